@@ -36,10 +36,10 @@ function(chaostrack_configure_target target)
   endif()
 endfunction()
 
-# chaostrack_add_library(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...):
-# builds chaostrack::<name> from <name>/src with headers in <name>/include.
+# chaostrack_add_library(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... [NO_HEADERS]):
+# builds chaostrack::<name> from the current folder's src/ with headers in its include/.
 function(chaostrack_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_HEADERS" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target chaostrack_${name})
   add_library(${target} ${ARG_SOURCES})
   add_library(chaostrack::${name} ALIAS ${target})
@@ -52,7 +52,9 @@ function(chaostrack_add_library name)
   install(TARGETS ${target} EXPORT chaostrackTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(NOT ARG_NO_HEADERS) # NO_HEADERS: a second target over the same include/
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 # Every dependency is a Debian package found by its own CMake config.
@@ -101,8 +103,10 @@ find_dependency(nlohmann_json 3.11 CONFIG)
 find_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs videoio)
 find_dependency(Threads)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")
-find_dependency(dlib 19.24 CONFIG)
-find_dependency(LIBSVM 3.24)
+# Only chaostrack::learners (and the factory, scenarios and render above it)
+# need dlib and libsvm: a program using the filters or OTP-SSCT alone does not.
+find_package(dlib 19.24 CONFIG QUIET)
+find_package(LIBSVM 3.24 QUIET)
 find_dependency(TBB 2021 CONFIG)
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackTargets.cmake")
 check_required_components(chaostrack)

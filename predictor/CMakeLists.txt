@@ -1,10 +1,20 @@
+# The predictor library in rooms (README.md): the interface, the parameter
+# declarations and the registry here; each room a target of its own.
 chaostrack_add_library(
   predictor
-  SOURCES src/predictor.cpp src/kalman.cpp src/parameters.cpp src/factory.cpp src/metrics.cpp src/volterra.cpp
-          src/identification.cpp src/initial_population.cpp src/particle_swarm.cpp src/embedding.cpp
-          src/dynamic_split_window.cpp src/spatiotemporal.cpp src/residual_compensator.cpp
-          src/otp_ssct.cpp src/population_search.cpp src/improved_particle_swarm.cpp
-          src/genetic_algorithm.cpp src/beetle_antennae_search.cpp src/window_support.cpp
-          src/windowed_regression.cpp src/kernel_learners.cpp src/lstm.cpp src/imm.cpp
+  SOURCES src/predictor.cpp src/parameters.cpp src/registry.cpp src/seeds.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt dlib::dlib LIBSVM::LIBSVM)
+  PRIVATE_DEPS fmt::fmt)
+
+add_subdirectory(filters)        # chaostrack::filters
+add_subdirectory(identification) # chaostrack::identification
+add_subdirectory(otp_ssct)       # chaostrack::otp_ssct
+add_subdirectory(learners)       # chaostrack::learners (dlib, libsvm)
+
+# Every built-in type in one registry: chaostrack::factory.
+chaostrack_add_library(
+  factory
+  SOURCES src/factory.cpp
+  PUBLIC_DEPS chaostrack::predictor
+  PRIVATE_DEPS chaostrack::filters chaostrack::otp_ssct chaostrack::learners fmt::fmt
+  NO_HEADERS)

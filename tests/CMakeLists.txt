@@ -1,19 +1,29 @@
 if(CHAOSTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   include(GoogleTest)
-  # One test file per module.
+  # One test file per module, in folders that follow the rooms.
   add_executable(
     chaostrack_tests
-    test_cvode_integrator.cpp test_simulator.cpp test_maneuver.cpp test_sensor.cpp
-    test_schedule_spec.cpp test_csv_output.cpp test_kalman.cpp test_metrics.cpp test_factory.cpp
-    test_scenarios.cpp test_recorded_track.cpp test_volterra.cpp test_identification.cpp
-    test_initial_population.cpp test_particle_swarm.cpp test_identification_experiment.cpp
-    test_embedding.cpp test_dynamic_split_window.cpp test_spatiotemporal.cpp test_otp_ssct.cpp
-    test_render.cpp test_population_search.cpp
-    test_windowed_regression.cpp test_imm.cpp
-    test_comparison_experiment.cpp test_sweep.cpp)
+    sim/test_cvode_integrator.cpp sim/test_simulator.cpp sim/test_maneuver.cpp sim/test_sensor.cpp
+    sim/test_schedule_spec.cpp sim/test_csv_output.cpp
+    predictor/test_parameter_table.cpp predictor/test_seeds.cpp predictor/test_factory.cpp
+    predictor/test_conformance.cpp
+    filters/test_kalman.cpp filters/test_imm.cpp
+    identification/test_volterra.cpp identification/test_identification.cpp
+    identification/test_initial_population.cpp identification/test_particle_swarm.cpp
+    identification/test_population_search.cpp
+    otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
+    otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp
+    learners/test_windowed_regression.cpp
+    metrics/test_metrics.cpp
+    scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
+    scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
+    scenarios/test_sweep.cpp
+    render/test_render.cpp)
+  target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
-                                                 GTest::gtest_main Boost::headers)
+                                                 chaostrack::filters chaostrack::otp_ssct
+                                                 chaostrack::learners GTest::gtest_main Boost::headers)
   target_compile_definitions(
     chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"
                              CHAOSTRACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -47,11 +57,12 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
   target_link_libraries(chaostrack_bench_sim PRIVATE chaostrack::sim benchmark::benchmark)
   chaostrack_configure_target(chaostrack_bench_sim)
   add_executable(chaostrack_bench_identification bench_identification.cpp)
-  target_link_libraries(chaostrack_bench_identification PRIVATE chaostrack::predictor
+  target_link_libraries(chaostrack_bench_identification PRIVATE chaostrack::identification
                                                                 benchmark::benchmark)
   chaostrack_configure_target(chaostrack_bench_identification)
   add_executable(chaostrack_bench_predictors bench_predictors.cpp)
-  target_link_libraries(chaostrack_bench_predictors PRIVATE chaostrack::predictor chaostrack::sim
+  target_link_libraries(chaostrack_bench_predictors PRIVATE chaostrack::factory chaostrack::filters
+                                                            chaostrack::otp_ssct chaostrack::sim
                                                             benchmark::benchmark)
   chaostrack_configure_target(chaostrack_bench_predictors)
   add_executable(chaostrack_bench_sweep bench_sweep.cpp)

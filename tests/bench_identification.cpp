@@ -1,9 +1,9 @@
 // Identification speed (issue targets: one PSO identification of the
 // experiment-1 model, N = 100, 500 iterations, 200 samples, <= 50 ms; one WLS
 // solve of it <= 20 us).
-#include "chaostrack/predictor/identification.hpp"
-#include "chaostrack/predictor/particle_swarm.hpp"
-#include "chaostrack/predictor/volterra.hpp"
+#include "chaostrack/predictor/identification/identification.hpp"
+#include "chaostrack/predictor/identification/particle_swarm.hpp"
+#include "chaostrack/predictor/identification/volterra.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by several test files.
-#include "chaostrack/predictor/volterra.hpp"
+#include "chaostrack/predictor/identification/volterra.hpp"
 
 #include <Eigen/Core>
 

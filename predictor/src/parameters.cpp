@@ -1,4 +1,4 @@
-#include "chaostrack/predictor/parameters.hpp"
+#include "chaostrack/predictor/parameter_table.hpp"
 
 #include <fmt/format.h>
 
@@ -117,6 +117,88 @@ std::vector<double> Parameters::per_axis(const std::string &key, double fallback
     return *v;
   }
   return std::vector<double>(axes, number(key, fallback));
+}
+
+} // namespace chaostrack::predictor
+
+namespace chaostrack::predictor {
+
+const char *to_string(ParameterKind kind) {
+  switch (kind) {
+  case ParameterKind::integer:
+    return "integer";
+  case ParameterKind::flag:
+    return "flag";
+  case ParameterKind::choice:
+    return "choice";
+  case ParameterKind::seed:
+    return "seed";
+  default:
+    return "number";
+  }
+}
+
+bool Range::contains(double v) const {
+  return (min_open ? v > min : v >= min) && (max_open ? v < max : v <= max);
+}
+
+std::string Range::describe() const {
+  const bool low = std::isfinite(min), high = std::isfinite(max);
+  if (low && high)
+    return fmt::format("{}{}, {}{}", min_open ? "(" : "[", min, max, max_open ? ")" : "]");
+  if (low)
+    return fmt::format("{} {}", min_open ? ">" : ">=", min);
+  if (high)
+    return fmt::format("{} {}", max_open ? "<" : "<=", max);
+  return "any";
+}
+
+void check_number(const ParameterInfo &info, double value) {
+  const std::string &key = info.key;
+  if (!std::isfinite(value))
+    throw ParameterError(key, fmt::format("parameter '{}' must be finite, got {}", key, value));
+  const bool whole = info.kind == ParameterKind::integer || info.kind == ParameterKind::seed;
+  if (whole && value != std::floor(value))
+    throw ParameterError(key,
+                         fmt::format("parameter '{}' must be a whole number, got {}", key, value));
+  if (info.kind == ParameterKind::seed && (value < 0 || value > static_cast<double>(kMaxSeed)))
+    throw ParameterError(key, fmt::format("parameter '{}' must be a whole number in [0, 2^53), got "
+                                          "{}",
+                                          key, value));
+  if (!info.range.contains(value))
+    throw ParameterError(key, fmt::format("parameter '{}' must be {}{}, got {}", key,
+                                          std::isfinite(info.range.min) &&
+                                                  std::isfinite(info.range.max)
+                                              ? "in "
+                                              : "",
+                                          info.range.describe(), value));
+}
+
+ParameterValue read_parameter(const ParameterInfo &info, const Parameters &p, int axis, int axes,
+                              const ParameterValue &fallback) {
+  const std::string &key = info.key;
+  switch (info.kind) {
+  case ParameterKind::flag:
+    return p.flag(key, std::get<bool>(fallback));
+  case ParameterKind::choice: {
+    const std::string v = p.text(key, std::get<std::string>(fallback));
+    const std::set<std::string> choices(info.choices.begin(), info.choices.end());
+    if (!choices.count(v)) {
+      std::string list;
+      for (const auto &c : info.choices)
+        list += (list.empty() ? "" : ", ") + c;
+      throw ParameterError(key, fmt::format("parameter '{}' is one of {}, not '{}'{}", key, list,
+                                            v, did_you_mean(v, choices)));
+    }
+    return v;
+  }
+  default: {
+    const double d = std::get<double>(fallback);
+    const double v = info.per_axis ? p.per_axis(key, d, axes)[axis] : p.number(key, d);
+    check_number(info, v);
+    return v;
+  }
+  }
 }
 
 } // namespace chaostrack::predictor

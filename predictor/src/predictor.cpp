@@ -34,10 +34,12 @@ const Eigen::VectorXd *PerAxisPredictor::step(double t,
   return all ? &prediction_ : nullptr;
 }
 
-std::optional<double> PersistencePredictor::step(double, std::optional<double> value, double) {
-  if (value)
-    last_ = value;
-  return last_;
+Counters PerAxisPredictor::counters() const {
+  Counters all;
+  for (const auto &axis : axes_)
+    for (const auto &[name, value] : axis->counters())
+      all[name].push_back(value);
+  return all;
 }
 
 } // namespace chaostrack::predictor

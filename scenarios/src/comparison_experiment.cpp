@@ -131,9 +131,12 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
   std::vector<RunResult> results(e.runs);
   const auto run = [&](int k) {
     Scenario s = e.scenario;
-    for (auto &p : s.predictors)
-      if (predictor::predictor_parameters(p.type).count("seed"))
-        p.parameters.set("seed", static_cast<double>(e.seed + static_cast<std::uint64_t>(k)));
+    for (std::size_t i = 0; i < s.predictors.size(); ++i) {
+      auto &p = s.predictors[i];
+      if (predictor::builtin_predictors().at(p.type).seeded() && !p.parameters.has("seed"))
+        p.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
+                                     e.seed, i, static_cast<std::uint64_t>(k))));
+    }
     s.outputs = {false, false, false, false};
     results[k] = run_scenario(s);
   };

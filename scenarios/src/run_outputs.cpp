@@ -15,7 +15,7 @@ using nlohmann::json;
 
 json optional_number(const std::optional<double> &v) { return v ? json(*v) : json(nullptr); }
 
-json metrics_object(const predictor::PredictionMetrics &m, const std::vector<std::string> &axes,
+json metrics_object(const metrics::PredictionMetrics &m, const std::vector<std::string> &axes,
                     double threshold) {
   json j;
   j["scored"] = m.scored;
@@ -33,6 +33,13 @@ json metrics_object(const predictor::PredictionMetrics &m, const std::vector<std
   j["threshold"] = threshold;
   j["fraction_above_threshold"] = m.fraction_above;
   j["block_mae_3d"] = m.block_mae_3d;
+  return j;
+}
+
+json parameters_object(const predictor::Parameters &p) {
+  json j = json::object();
+  for (const auto &[key, value] : p.values())
+    std::visit([&, k = key](const auto &v) { j[k] = v; }, value);
   return j;
 }
 
@@ -55,6 +62,8 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
     json e;
     e["name"] = p.name;
     e["type"] = p.type;
+    e["parameters"] = parameters_object(p.parameters);
+    e["counters"] = p.counters;
     e["predicted"] = std::count(p.predicted.begin(), p.predicted.end(), true);
     e["against_truth"] =
         metrics_object(p.against_truth, r.series.axes, sc.metrics.options.threshold);
@@ -90,6 +99,14 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
   {
     sim::AtomicOutputFile f(dir / "metrics.json");
     f.stream() << metrics_json(sc, r).dump(2) << '\n';
+    f.commit();
+  }
+  {
+    sim::AtomicOutputFile f(dir / "scenario.resolved.yaml");
+    f.stream() << "# " << r.scenario
+               << " as run: every default and seed written out; `chaostrack run` on this file "
+                  "repeats the run.\n"
+               << save_scenario(r.resolved) << '\n';
     f.commit();
   }
   if (sc.outputs.metrics_csv) {

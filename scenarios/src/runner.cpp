@@ -139,6 +139,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   const int stride = static_cast<int>(std::lround(sensor.interval / interval));
   Series s;
   s.axes = names;
+  s.source_samples = static_cast<int>(truth.size());
   const auto n = measured.size(), d = axes.size();
   s.t.resize(n);
   s.truth.resize(n, d);
@@ -159,21 +160,50 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   return s;
 }
 
+Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
+  Scenario r = sc;
+  r.seed = options.seed.value_or(sc.seed);
+  const auto m = sensor_model(sc, 1.0, options.seed); // the seeds only
+  r.sensor.gaussian_seed = m.gaussian ? m.gaussian->seed : sim::derive_seed(r.seed, sim::kGaussianStream);
+  r.sensor.outlier_seed = m.outliers ? m.outliers->seed : sim::derive_seed(r.seed, sim::kOutlierStream);
+  r.sensor.dropout_seed = m.dropout ? m.dropout->seed : sim::derive_seed(r.seed, sim::kDropoutStream);
+  if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
+    c->file = std::filesystem::absolute(sc.base_directory / c->file).lexically_normal().string();
+  const auto &registry = predictor::builtin_predictors();
+  for (std::size_t i = 0; i < r.predictors.size(); ++i) {
+    auto &spec = r.predictors[i];
+    if (registry.at(spec.type).seeded() && !spec.parameters.has("seed"))
+      spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(r.seed, i)));
+  }
+  return r;
+}
+
 RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   RunResult result;
   result.scenario = sc.name;
   result.seed = options.seed.value_or(sc.seed);
-  result.series = make_series(sc, options);
+  result.resolved = resolve_seeds(sc, options);
+  // Everything from here on reads only the resolved scenario.
+  RunOptions shortened;
+  shortened.max_samples = options.max_samples;
+  result.series = make_series(result.resolved, shortened);
+  if (options.max_samples) { // the same count again from the resolved scenario alone
+    result.resolved.sampling.samples = result.series.source_samples;
+    result.resolved.sampling.duration.reset();
+  }
   const auto &s = result.series;
   const int d = static_cast<int>(s.axes.size());
   const auto n = static_cast<Eigen::Index>(s.size());
 
   std::vector<std::unique_ptr<predictor::Predictor>> predictors;
-  for (const auto &spec : sc.predictors) {
-    predictors.push_back(predictor::make_predictor(spec, d));
+  for (auto &spec : result.resolved.predictors) {
+    auto built = predictor::builtin_predictors().build(spec, d);
+    predictors.push_back(std::move(built.predictor));
+    spec.parameters = built.in_force;
     PredictorRun run;
     run.name = spec.display_name();
     run.type = spec.type;
+    run.parameters = spec.parameters;
     run.prediction = Eigen::MatrixXd::Zero(n, d);
     run.predicted.assign(n, false);
     run.step_time_us.reserve(n);
@@ -194,13 +224,15 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       }
     }
   }
+  for (std::size_t p = 0; p < predictors.size(); ++p)
+    result.predictors[p].counters = predictors[p]->counters();
   for (auto &run : result.predictors) {
-    run.against_truth = predictor::evaluate(run.prediction, run.predicted, s.truth, s.truth_valid,
+    run.against_truth = metrics::evaluate(run.prediction, run.predicted, s.truth, s.truth_valid,
                                             sc.metrics.options);
     if (sc.metrics.against_measurements)
-      run.against_measurements = predictor::evaluate(run.prediction, run.predicted, s.measured,
+      run.against_measurements = metrics::evaluate(run.prediction, run.predicted, s.measured,
                                                      s.measured_valid, sc.metrics.options);
-    run.step_time = predictor::summarise_times(run.step_time_us);
+    run.step_time = metrics::summarise_times(run.step_time_us);
   }
   return result;
 }

@@ -20,8 +20,11 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
   predictor::PredictorSpec spec = p.spec;
   for (const auto &key : p.follow_sigma)
     spec.parameters.set(key, std::max(c.sigma, sweep.sigma_floor));
-  if (predictor::predictor_parameters(spec.type).count("seed"))
-    spec.parameters.set("seed", static_cast<double>(c.seed));
+  // The case's own streams: derived from its seed and the predictor's place in
+  // the sweep, the same at every noise setting (common random numbers).
+  if (predictor::builtin_predictors().at(spec.type).seeded() && !spec.parameters.has("seed"))
+    spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
+                                    c.seed, static_cast<std::size_t>(c.predictor))));
   s.predictors = {spec};
   s.sensor.sigma = {c.sigma, c.sigma, c.sigma};
   if (c.outlier_rate) {

@@ -108,10 +108,13 @@ std::optional<std::uint64_t> YamlReader::optional_seed(const YAML::Node &map,
   const auto node = map[key];
   if (!node)
     return std::nullopt;
-  const long long v = integer(node, key);
-  if (v < 0)
-    fail(node, fmt::format("{} must be >= 0, got {}", key, v));
-  return static_cast<std::uint64_t>(v);
+  // Any 64-bit seed: derived noise seeds use the whole range.
+  std::uint64_t v = 0;
+  if (!node.IsScalar() || !YAML::convert<std::uint64_t>::decode(node, v) ||
+      node.Scalar().find_first_not_of("0123456789") != std::string::npos)
+    fail(node, fmt::format("{} must be a whole number in [0, 2^64), got '{}'", key,
+                           node.IsScalar() ? node.Scalar() : "a map or list"));
+  return v;
 }
 
 bool YamlReader::boolean(const YAML::Node &map, const std::string &key, bool fallback) const {

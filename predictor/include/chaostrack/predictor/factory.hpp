@@ -1,7 +1,7 @@
 #pragma once
-// Builds predictors by type name with their parameters.
-#include "chaostrack/predictor/parameters.hpp"
-#include "chaostrack/predictor/predictor.hpp"
+// Every built-in predictor type (the filters, OTP-SSCT and the learners) in
+// one registry, and building predictors by type name (target chaostrack::factory).
+#include "chaostrack/predictor/registry.hpp"
 
 #include <memory>
 #include <set>
@@ -9,22 +9,18 @@
 
 namespace chaostrack::predictor {
 
-struct PredictorSpec {
-  std::string type;  // e.g. "cv-kalman"
-  std::string label; // shown in tables and plots; defaults to the type
-  Parameters parameters;
-  std::string display_name() const { return label.empty() ? type : label; }
-  bool operator==(const PredictorSpec &o) const {
-    return type == o.type && label == o.label && parameters == o.parameters;
-  }
-};
+const PredictorRegistry &builtin_predictors();
 
 const std::set<std::string> &predictor_types();
 // The parameters a type accepts (empty for an unknown type).
-const std::set<std::string> &predictor_parameters(const std::string &type);
+std::set<std::string> predictor_parameters(const std::string &type);
 
 // Throws ParameterError (a bad parameter) or std::invalid_argument (an
 // unknown type, with a suggestion).
 std::unique_ptr<Predictor> make_predictor(const PredictorSpec &spec, int dimension);
+
+// A Markdown table per type of its parameters (key, kind, default, range,
+// unit, doc), as predictor/README.md shows them.
+std::string parameter_docs(const PredictorRegistry &registry);
 
 } // namespace chaostrack::predictor

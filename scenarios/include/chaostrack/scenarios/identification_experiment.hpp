@@ -3,8 +3,8 @@
 // filter y(n) = sum_k h_k prod_j x(n - i_j), driven by white noise x ~ U[a, b],
 // with the particle swarm under each initial population, many seeded runs
 // each, and the exact weighted least squares beside them.
-#include "chaostrack/predictor/particle_swarm.hpp"
-#include "chaostrack/predictor/volterra.hpp"
+#include "chaostrack/predictor/identification/particle_swarm.hpp"
+#include "chaostrack/predictor/identification/volterra.hpp"
 
 #include <Eigen/Core>
 

@@ -2,7 +2,7 @@
 // A scenario: what flies, how it is sensed, which predictors are compared and
 // how they are scored. The YAML format is documented in scenarios/README.md.
 #include "chaostrack/predictor/factory.hpp"
-#include "chaostrack/predictor/metrics.hpp"
+#include "chaostrack/metrics/metrics.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/schedule_spec.hpp"
 
@@ -77,7 +77,7 @@ struct SensorSpec {
 };
 
 struct MetricsSpec {
-  predictor::MetricOptions options;
+  metrics::MetricOptions options;
   bool against_measurements = false;
 };
 

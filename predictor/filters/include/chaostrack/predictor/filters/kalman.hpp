@@ -1,0 +1,66 @@
+#pragma once
+// Room filters: the reference predictors a tracking engineer uses (persistence, Kalman, IMM).
+// Kinematic Kalman filters per axis, the tracking engineer's yardstick:
+// constant velocity (state [p v], discrete white-noise acceleration) and
+// constant acceleration (state [p v a], discrete Wiener-process acceleration),
+// Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to Tracking and
+// Navigation", Sections 6.3.2-6.3.3. Each predicts one sample ahead.
+#include "chaostrack/predictor/parameter_table.hpp"
+#include "chaostrack/predictor/predictor.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace chaostrack::predictor {
+
+struct KalmanParameters {
+  // Std of the white process noise per step: acceleration (CV, m/s^2) or
+  // acceleration increment (CA, m/s^2 per step).
+  double process_noise = 1.0;
+  double measurement_noise = 1.0; // std of the position measurement, m; > 0
+  void validate() const;          // throws ParameterError naming the key
+  static const ParameterTable<KalmanParameters> &parameters();
+};
+
+// Order N = 2 (constant velocity) or 3 (constant acceleration). Initialised
+// from the first N valid samples by the exact polynomial through them (two-
+// and three-point initialisation), with P = r J J^T for that linear map J.
+template <int N> class KinematicKalmanFilter final : public ScalarPredictor {
+public:
+  static_assert(N == 2 || N == 3, "constant velocity (2) or constant acceleration (3)");
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+
+  explicit KinematicKalmanFilter(KalmanParameters parameters = {});
+
+  std::optional<double> step(double t, std::optional<double> value, double t_next) override;
+  std::vector<std::pair<std::string, double>> counters() const override;
+
+  bool initialised() const { return initialised_; }
+  const Vector &state() const { return x_; }
+  const Matrix &covariance() const { return P_; }
+  const Vector &gain() const { return K_; } // of the last update
+
+  static Matrix transition(double dt);
+  static Matrix process_covariance(double dt, double sigma);
+
+private:
+  void predict_to(double t);
+  void update(double z);
+  void initialise();
+
+  KalmanParameters p_;
+  bool initialised_ = false;
+  double t_ = 0.0;
+  Vector x_ = Vector::Zero();
+  Matrix P_ = Matrix::Zero();
+  Vector K_ = Vector::Zero();
+  long updates_ = 0, coasts_ = 0; // steps with and without a measurement
+  std::vector<std::pair<double, double>> first_; // (t, z) until initialised
+};
+
+using ConstantVelocityKalman = KinematicKalmanFilter<2>;
+using ConstantAccelerationKalman = KinematicKalmanFilter<3>;
+
+} // namespace chaostrack::predictor

@@ -1,0 +1,134 @@
+#include "chaostrack/predictor/filters/kalman.hpp"
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace chaostrack::predictor {
+
+const ParameterTable<KalmanParameters> &KalmanParameters::parameters() {
+  static const auto table =
+      ParameterTable<KalmanParameters>()
+          .add(
+              "process_noise", [](KalmanParameters &k) -> double & { return k.process_noise; },
+              Range::at_least(0), "m/s^2",
+              "std of the white process noise: acceleration (CV), acceleration increment per "
+              "step (CA)",
+              true)
+          .add(
+              "measurement_noise",
+              [](KalmanParameters &k) -> double & { return k.measurement_noise; }, Range::above(0),
+              "m", "std of the position measurement", true);
+  return table;
+}
+
+void KalmanParameters::validate() const { parameters().check(*this); }
+
+template <int N>
+KinematicKalmanFilter<N>::KinematicKalmanFilter(KalmanParameters parameters) : p_(parameters) {
+  p_.validate();
+  first_.reserve(N);
+}
+
+template <int N>
+typename KinematicKalmanFilter<N>::Matrix KinematicKalmanFilter<N>::transition(double dt) {
+  Matrix F = Matrix::Identity();
+  F(0, 1) = dt;
+  if constexpr (N == 3) {
+    F(0, 2) = dt * dt / 2;
+    F(1, 2) = dt;
+  }
+  return F;
+}
+
+template <int N>
+typename KinematicKalmanFilter<N>::Matrix
+KinematicKalmanFilter<N>::process_covariance(double dt, double sigma) {
+  // Q = sigma^2 G G^T with the noise gain G = [dt^2/2, dt] (CV) or [dt^2/2, dt, 1] (CA).
+  Vector G;
+  if constexpr (N == 2)
+    G << dt * dt / 2, dt;
+  else
+    G << dt * dt / 2, dt, 1.0;
+  return sigma * sigma * G * G.transpose();
+}
+
+template <int N> void KinematicKalmanFilter<N>::predict_to(double t) {
+  const double dt = t - t_;
+  if (dt == 0.0)
+    return;
+  const Matrix F = transition(dt);
+  x_ = F * x_;
+  P_ = F * P_ * F.transpose() + process_covariance(dt, p_.process_noise);
+  t_ = t;
+}
+
+template <int N> void KinematicKalmanFilter<N>::update(double z) {
+  const double r = p_.measurement_noise * p_.measurement_noise;
+  const double S = P_(0, 0) + r; // H = [1 0 ...]
+  K_ = P_.col(0) / S;
+  x_ += K_ * (z - x_[0]);
+  // Joseph form keeps P symmetric positive semi-definite.
+  Matrix I_KH = Matrix::Identity();
+  I_KH.col(0) -= K_;
+  P_ = I_KH * P_ * I_KH.transpose() + r * K_ * K_.transpose();
+}
+
+template <int N> void KinematicKalmanFilter<N>::initialise() {
+  // Derivatives at the last time of the polynomial through the N samples:
+  // state = J z, with J from the Vandermonde system in (t - t_last).
+  Matrix V;
+  for (int i = 0; i < N; ++i) {
+    const double s = first_[i].first - first_[N - 1].first;
+    double power = 1.0;
+    for (int j = 0; j < N; ++j) {
+      V(i, j) = power; // coefficient c_j of s^j; derivative j at s = 0 is j! c_j
+      power *= s;
+    }
+  }
+  Matrix J = V.inverse();
+  if constexpr (N == 3)
+    J.row(2) *= 2.0;
+  Vector z;
+  for (int i = 0; i < N; ++i)
+    z[i] = first_[i].second;
+  x_ = J * z;
+  P_ = p_.measurement_noise * p_.measurement_noise * J * J.transpose();
+  t_ = first_[N - 1].first;
+  initialised_ = true;
+  first_.clear();
+}
+
+template <int N>
+std::optional<double> KinematicKalmanFilter<N>::step(double t, std::optional<double> value,
+                                                     double t_next) {
+  if (!initialised_) {
+    if (value && std::isfinite(*value))
+      first_.emplace_back(t, *value);
+    if (static_cast<int>(first_.size()) < N)
+      return std::nullopt;
+    initialise();
+  } else {
+    predict_to(t);
+    if (value && std::isfinite(*value)) {
+      update(*value);
+      ++updates_;
+    } else {
+      ++coasts_;
+    }
+  }
+  // One-step-ahead position prediction, without changing the filter's state.
+  return transition(t_next - t_).row(0).dot(x_);
+}
+
+template <int N>
+std::vector<std::pair<std::string, double>> KinematicKalmanFilter<N>::counters() const {
+  return {{"updates", static_cast<double>(updates_)}, {"coasts", static_cast<double>(coasts_)}};
+}
+
+template class KinematicKalmanFilter<2>;
+template class KinematicKalmanFilter<3>;
+
+} // namespace chaostrack::predictor

@@ -1,0 +1,155 @@
+#include "chaostrack/predictor/learners/windowed_regression.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace chaostrack::predictor {
+
+const ParameterTable<WindowedRegressionOptions> &WindowedRegressionOptions::parameters() {
+  using W = WindowedRegressionOptions;
+  static const auto table =
+      ParameterTable<W>()
+          .include(WindowSettings::parameters())
+          .add(
+              "increments", [](W &w) -> bool & { return w.increments; }, Range::any(), "",
+              "learn x(n+1) - x(n) (false: x(n+1), the paper's literal reading)");
+  return table;
+}
+
+void WindowedRegressionOptions::validate() const {
+  parameters().check(*this);
+  WindowSettings::validate();
+}
+
+WindowedRegressionPredictor::WindowedRegressionPredictor(WindowedRegressionOptions options,
+                                                         std::unique_ptr<WindowRegressor> regressor)
+    : o_(options), regressor_(std::move(regressor)) {
+  o_.validate();
+  if (!regressor_)
+    throw std::invalid_argument("windowed regression: no regressor");
+}
+
+void WindowedRegressionPredictor::start() {
+  const Eigen::Map<const Eigen::VectorXd> history(history_.data(),
+                                                  static_cast<Eigen::Index>(history_.size()));
+  embedding_ = choose_embedding(history, o_.delay, o_.memory, o_.max_delay, o_.max_memory);
+  const int span = (embedding_.memory - 1) * embedding_.delay;
+  const int min_w = o_.min_window > 0 ? o_.min_window : span + 5;
+  const WindowRule rule =
+      make_window_rule(o_.window, min_w, o_.max_window, o_.delta, o_.epsilon, o_.dtw_centre);
+  window_.emplace(rule, o_.dtw_threshold);
+  history_limit_ = rule.max_length;
+  window_length_ = rule.base;
+  X_.resize(rule.max_length, embedding_.memory);
+  y_.resize(rule.max_length);
+  z_.resize(rule.max_length);
+  newest_.resize(embedding_.memory);
+  started_ = true;
+}
+
+double WindowedRegressionPredictor::fit_and_predict() {
+  const int available = static_cast<int>(history_.size());
+  const Eigen::Map<const Eigen::VectorXd> all(history_.data(), available);
+  const Eigen::Map<const Eigen::VectorXd> errors(errors_.data(), available);
+  int W = window_length_;
+  if (o_.dynamic_window) {
+    if (!window_reset_) {
+      window_->reset(all.tail(W), errors.tail(W));
+      window_reset_ = true;
+    } else
+      W = window_->update(all, errors);
+  }
+  W = std::min(W, available);
+  window_length_ = W;
+  const auto raw = all.tail(W);
+  const Normalisation norm = Normalisation::of(raw);
+  auto z = z_.head(W);
+  z = (raw.array() - norm.centre) / norm.scale;
+  const int m = embedding_.memory, tau = embedding_.delay, span = (m - 1) * tau;
+  const int L = W - 1 - span; // phase points ending at span..W-2
+  const auto phase_point = [&](int end, auto &&row) {
+    for (int j = 0; j < m; ++j)
+      row[j] = z[end - (m - 1 - j) * tau];
+  };
+  // Rows touching a stand-in for a missing sample are left out (as in
+  // OTP-SSCT) while at least 3 remain.
+  const int offset = available - W;
+  const auto clean = [&](int l) {
+    for (int j = 0; j <= m; ++j) // the m samples of the phase point and the target
+      if (!observed_[offset + (j < m ? span + l - j * tau : span + l + 1)])
+        return false;
+    return true;
+  };
+  const auto build = [&](bool only_clean) {
+    int rows = 0;
+    for (int l = 0; l < L; ++l)
+      if (!only_clean || clean(l)) {
+        phase_point(span + l, X_.row(rows));
+        y_[rows++] = z[span + l + 1] - (o_.increments ? z[span + l] : 0.0);
+      }
+    return rows;
+  };
+  int rows = build(true);
+  if (rows < 3)
+    rows = build(false);
+  phase_point(W - 1, newest_);
+  auto y = y_.head(rows);
+  const double mean = y.mean();
+  const double sd = std::sqrt((y.array() - mean).square().sum() / rows);
+  double target = mean;
+  if (sd > 1e-12 * (1 + std::abs(mean))) { // else every target is the mean
+    y = (y.array() - mean) / sd;
+    regressor_->fit(X_.topRows(rows), y);
+    ++fits_;
+    target = mean + sd * regressor_->predict(newest_);
+  }
+  double prediction = norm.centre + norm.scale * (target + (o_.increments ? z[W - 1] : 0.0));
+  if (guard_prediction(raw, prediction, observed_.data() + offset))
+    ++fallbacks_;
+  return prediction;
+}
+
+std::optional<double> WindowedRegressionPredictor::step(double, std::optional<double> value,
+                                                        double) {
+  // A missing sample: the last prediction stands in for it (as OTP-SSCT).
+  const bool observed = value && std::isfinite(*value);
+  if (!observed && history_.empty())
+    return std::nullopt;
+  const double x = observed ? *value : pending_ ? *pending_ : history_.back();
+  errors_.push_back(observed && pending_ ? x - *pending_ : 0.0);
+  history_.push_back(x);
+  observed_.push_back(observed ? 1 : 0);
+  if (!started_) {
+    if (static_cast<int>(history_.size()) < o_.window)
+      return std::nullopt;
+    start();
+  }
+  if (static_cast<int>(history_.size()) > 2 * history_limit_) { // keep the longest window
+    const auto drop = static_cast<std::ptrdiff_t>(history_.size()) - history_limit_;
+    history_.erase(history_.begin(), history_.begin() + drop);
+    errors_.erase(errors_.begin(), errors_.begin() + drop);
+    observed_.erase(observed_.begin(), observed_.begin() + drop);
+  }
+  if (static_cast<int>(history_.size()) < window_length_)
+    return std::nullopt;
+  pending_ = fit_and_predict();
+  return pending_;
+}
+
+std::vector<std::pair<std::string, double>> WindowedRegressionPredictor::counters() const {
+  std::vector<std::pair<std::string, double>> c = {{"fits", static_cast<double>(fits_)},
+                                                   {"fallbacks", static_cast<double>(fallbacks_)},
+                                                   {"window", static_cast<double>(window_length_)}};
+  if (started_) {
+    c.emplace_back("tau", embedding_.delay);
+    c.emplace_back("m", embedding_.memory);
+  }
+  for (const auto &r : regressor_->counters())
+    c.push_back(r);
+  return c;
+}
+
+} // namespace chaostrack::predictor

@@ -1,0 +1,132 @@
+#include "chaostrack/predictor/otp_ssct/window_support.hpp"
+
+#include <fmt/format.h>
+
+#include "chaostrack/predictor/otp_ssct/embedding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace chaostrack::predictor {
+
+const ParameterTable<WindowSettings> &WindowSettings::parameters() {
+  using W = WindowSettings;
+  static const auto table =
+      ParameterTable<W>()
+          .add(
+              "tau", [](W &w) -> int & { return w.delay; }, Range::at_least(0), "samples",
+              "delay tau (Eq. 4); 0 = the first minimum of the average mutual information", true)
+          .add(
+              "m", [](W &w) -> int & { return w.memory; }, Range::at_least(0), "",
+              "embedding dimension m (Eq. 4); 0 = Cao's E1", true)
+          .add(
+              "max_tau", [](W &w) -> int & { return w.max_delay; }, Range::at_least(1), "samples",
+              "largest tau the automatic choice tries")
+          .add(
+              "max_m", [](W &w) -> int & { return w.max_memory; }, Range::at_least(1), "",
+              "largest m the automatic choice tries")
+          .add(
+              "window", [](W &w) -> int & { return w.window; }, Range::at_least(3), "samples",
+              "base window w (Eq. 13)")
+          .add(
+              "min_window", [](W &w) -> int & { return w.min_window; }, Range::at_least(0),
+              "samples", "smallest window; 0 = the fewest rows that determine the model")
+          .add(
+              "max_window", [](W &w) -> int & { return w.max_window; }, Range::at_least(0),
+              "samples", "largest window; 0 = 4 w")
+          .add(
+              "dtw_threshold", [](W &w) -> double & { return w.dtw_threshold; },
+              Range::at_least(0), "as the data",
+              "TH_dtw (Eq. 10); 0 = 3 sqrt(w) x the first window's mean absolute step", true)
+          .add(
+              "dtw_centre", [](W &w) -> bool & { return w.dtw_centre; }, Range::any(), "",
+              "DTW of the mean-removed windows")
+          .add(
+              "delta", [](W &w) -> double & { return w.delta; }, Range::between(0, 1), "",
+              "delta of Eq. 11")
+          .add(
+              "epsilon", [](W &w) -> double & { return w.epsilon; }, Range::between(0, 1), "",
+              "epsilon of Eq. 12")
+          .add(
+              "dynamic_window", [](W &w) -> bool & { return w.dynamic_window; }, Range::any(), "",
+              "resize the window by Eq. 13 (false: fixed w)");
+  return table;
+}
+
+void WindowSettings::validate() const {
+  parameters().check(*this);
+  if ((max_window > 0 && max_window < window) ||
+      (min_window > 0 && max_window > 0 && min_window > max_window))
+    throw ParameterError(max_window > 0 && max_window < window ? "max_window" : "min_window",
+                         fmt::format("window clamp [{}, {}] must hold w = {}", min_window,
+                                     max_window, window));
+}
+
+
+Embedding choose_embedding(const Eigen::Ref<const Eigen::VectorXd> &history, int delay, int memory,
+                           int max_delay, int max_memory) {
+  const int n = static_cast<int>(history.size());
+  Embedding e{delay, memory};
+  if (e.delay == 0) {
+    try {
+      e.delay = select_delay(history, std::min(max_delay, n / 4), 8);
+    } catch (const std::invalid_argument &) {
+      e.delay = 1;
+    }
+  }
+  if (e.memory == 0) {
+    try {
+      e.memory = select_dimension(history, e.delay, std::min(max_memory, (n - 10) / e.delay - 1));
+    } catch (const std::invalid_argument &) {
+      e.memory = 2;
+    }
+  }
+  e.delay = std::max(e.delay, 1);
+  e.memory = std::max(e.memory, 1);
+  return e;
+}
+
+WindowRule make_window_rule(int window, int min_length, int max_length, double delta,
+                            double epsilon, bool centre) {
+  WindowRule rule;
+  rule.base = std::max(window, min_length);
+  rule.min_length = std::min(min_length, rule.base);
+  rule.max_length = std::max(max_length > 0 ? max_length : 4 * window, rule.base);
+  rule.delta = delta;
+  rule.epsilon = epsilon;
+  rule.centre = centre;
+  return rule;
+}
+
+Normalisation Normalisation::of(const Eigen::Ref<const Eigen::VectorXd> &window) {
+  Normalisation n;
+  n.centre = window.mean();
+  n.scale = (window.array() - n.centre).abs().maxCoeff();
+  if (!(n.scale > 0))
+    n.scale = 1;
+  return n;
+}
+
+bool guard_prediction(const Eigen::Ref<const Eigen::VectorXd> &raw, double &prediction,
+                      const char *observed) {
+  const Eigen::Index W = raw.size();
+  const double last = raw[W - 1];
+  double step = 0, newest_step = raw[W - 1] - raw[W - 2];
+  bool newest_found = false;
+  for (Eigen::Index i = W - 1; i >= 1; --i)
+    if (!observed || (observed[i] && observed[i - 1])) {
+      step = std::max(step, std::abs(raw[i] - raw[i - 1]));
+      if (!newest_found) {
+        newest_step = raw[i] - raw[i - 1];
+        newest_found = true;
+      }
+    }
+  if (std::isfinite(prediction) &&
+      std::abs(prediction - last) <= 10 * step + 1e-9 * (1 + std::abs(last)))
+    return false;
+  prediction = last + newest_step; // constant velocity from the newest observed step
+  return true;
+}
+
+} // namespace chaostrack::predictor

@@ -1,0 +1,79 @@
+#include "chaostrack/predictor/registry.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace chaostrack::predictor {
+
+bool PredictorType::seeded() const {
+  for (const auto &p : parameters)
+    if (p.kind == ParameterKind::seed)
+      return true;
+  return false;
+}
+
+ParameterInfo seed_parameter() {
+  ParameterInfo s;
+  s.key = "seed";
+  s.kind = ParameterKind::seed;
+  s.range = Range::at_least(0);
+  s.doc = "the predictor's random streams; default: derived from the run's seed and the "
+          "predictor's place in the list";
+  s.default_value = 1.0;
+  return s;
+}
+
+void PredictorRegistry::add(PredictorType type) {
+  if (type.name.empty() || !type.build)
+    throw std::invalid_argument("a predictor type needs a name and a builder");
+  const std::string name = type.name;
+  if (!types_.emplace(name, std::move(type)).second)
+    throw std::invalid_argument(fmt::format("predictor type '{}' is registered twice", name));
+}
+
+const PredictorType *PredictorRegistry::find(const std::string &name) const {
+  const auto it = types_.find(name);
+  return it == types_.end() ? nullptr : &it->second;
+}
+
+std::set<std::string> PredictorRegistry::names() const {
+  std::set<std::string> n;
+  for (const auto &[name, type] : types_)
+    n.insert(name);
+  return n;
+}
+
+const PredictorType &PredictorRegistry::at(const std::string &name) const {
+  if (const auto *t = find(name))
+    return *t;
+  std::string list;
+  for (const auto &n : names())
+    list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument(fmt::format("unknown predictor type '{}'{}; known: {}", name,
+                                          did_you_mean(name, names()), list));
+}
+
+std::set<std::string> PredictorRegistry::keys(const std::string &type) const {
+  std::set<std::string> k;
+  if (const auto *t = find(type))
+    for (const auto &p : t->parameters)
+      k.insert(p.key);
+  return k;
+}
+
+BuiltPredictor PredictorRegistry::build(const PredictorSpec &spec, int dimension) const {
+  const PredictorType &type = at(spec.type);
+  if (dimension < 1)
+    throw std::invalid_argument(fmt::format("predictor dimension must be >= 1, got {}", dimension));
+  spec.parameters.allow_only(keys(spec.type), fmt::format("predictor '{}'", spec.type));
+  try {
+    return type.build(spec.parameters, dimension);
+  } catch (const ParameterError &) {
+    throw;
+  } catch (const std::invalid_argument &e) { // a check across parameters, or a constructor's
+    throw ParameterError("", fmt::format("predictor '{}': {}", spec.type, e.what()));
+  }
+}
+
+} // namespace chaostrack::predictor

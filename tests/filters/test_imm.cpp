@@ -1,0 +1,170 @@
+// The IMM over constant velocity (6 states) and coordinated turn (7 states).
+#include "chaostrack/predictor/filters/imm.hpp"
+
+#include "eigen_test_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace chaostrack::predictor;
+
+namespace {
+
+std::string fmt_values(double a, double b, double c) {
+  return std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c);
+}
+
+ImmPredictor::Ct turning_state(double omega) {
+  ImmPredictor::Ct x;
+  x << 100, 30, -50, 10, omega, 1000, 2;
+  return x;
+}
+
+// Closed form: a coordinated turn keeps the speed and the distance v / |w|
+// from the centre p + (-vy, vx) / w; the height moves at vz.
+TEST(CoordinatedTurn, StaysOnItsCircle) {
+  const double w = 0.2;
+  const ImmPredictor::Ct x0 = turning_state(w);
+  const double v = std::hypot(x0[1], x0[3]);
+  const double cx = x0[0] - x0[3] / w, cy = x0[2] + x0[1] / w;
+  for (double t : {0.2, 1.0, 7.5, 31.4}) {
+    const auto x = ImmPredictor::ct_transition(x0, t, nullptr);
+    EXPECT_NEAR(std::hypot(x[0] - cx, x[2] - cy), v / w, 1e-9) << t;
+    EXPECT_NEAR(std::hypot(x[1], x[3]), v, 1e-9) << t;
+    // heading turned by w t
+    EXPECT_NEAR(std::remainder(std::atan2(x[3], x[1]) - std::atan2(x0[3], x0[1]) - w * t, 2 * M_PI),
+                0.0, 1e-9);
+    EXPECT_NEAR(x[5], 1000 + 2 * t, 1e-9);
+  }
+  // Ten steps of 0.1 s are one step of 1 s.
+  ImmPredictor::Ct x = x0;
+  for (int k = 0; k < 10; ++k)
+    x = ImmPredictor::ct_transition(x, 0.1, nullptr);
+  EXPECT_EIGEN_NEAR(x, ImmPredictor::ct_transition(x0, 1.0, nullptr), 1e-9);
+}
+
+TEST(CoordinatedTurn, JacobianMatchesFiniteDifferences) {
+  for (double w : {0.15, 1e-7, 0.0}) { // the closed form and the series near w = 0
+    const ImmPredictor::Ct x0 = turning_state(w);
+    ImmPredictor::CtCov F;
+    ImmPredictor::ct_transition(x0, 0.5, &F);
+    ImmPredictor::CtCov numeric;
+    for (int j = 0; j < 7; ++j) {
+      const double h = j == 4 ? 1e-6 : 1e-4;
+      ImmPredictor::Ct up = x0, down = x0;
+      up[j] += h;
+      down[j] -= h;
+      numeric.col(j) = (ImmPredictor::ct_transition(up, 0.5, nullptr) -
+                        ImmPredictor::ct_transition(down, 0.5, nullptr)) /
+                       (2 * h);
+    }
+    EXPECT_EIGEN_NEAR(F, numeric, 1e-6);
+  }
+}
+
+// Straight flight without noise: both models predict it exactly.
+TEST(Imm, PredictsStraightFlightExactly) {
+  ImmParameters p;
+  p.measurement_noise = 0.01;
+  ImmPredictor imm(p);
+  Eigen::Vector3d z;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.2 * k;
+    z << 5 + 30 * t, -2 + 12 * t, 800 + 1.5 * t;
+    const auto *next = imm.step(t, z, true, t + 0.2);
+    if (k == 0) {
+      EXPECT_EQ(next, nullptr);
+      continue;
+    }
+    ASSERT_NE(next, nullptr);
+    const Eigen::Vector3d truth(5 + 30 * (t + 0.2), -2 + 12 * (t + 0.2), 800 + 1.5 * (t + 0.2));
+    EXPECT_EIGEN_NEAR(*next, truth, 1e-6);
+  }
+}
+
+// Straight for 40 s, a coordinated turn at 0.2 rad/s (about a 31 deg bank at
+// 30 m/s) for 40 s, straight again; 0.5 m noise. The turn model's probability
+// rises in the turn and falls after it.
+TEST(Imm, ModeProbabilityMovesToTheTurnModelDuringATurn) {
+  ImmParameters p;
+  p.measurement_noise = 0.5;
+  ImmPredictor imm(p);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  const double v = 30, w = 0.2, dt = 0.2;
+  double straight = 0, turning = 0, after = 0;
+  int n_straight = 0, n_turning = 0, n_after = 0;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = k * dt;
+    double x, y;
+    if (t <= 40) {
+      x = v * t;
+      y = 0;
+    } else if (t <= 80) { // centre (v * 40, v / w), counter-clockwise
+      const double a = w * (t - 40);
+      x = v * 40 + v / w * std::sin(a);
+      y = v / w * (1 - std::cos(a));
+    } else {
+      const double a = w * 40;
+      const double x1 = v * 40 + v / w * std::sin(a), y1 = v / w * (1 - std::cos(a));
+      x = x1 + v * std::cos(a) * (t - 80);
+      y = y1 + v * std::sin(a) * (t - 80);
+    }
+    const Eigen::Vector3d z(x + noise(rng), y + noise(rng), 1000 + noise(rng));
+    imm.step(t, z, true, t + dt);
+    const double ct = imm.mode_probabilities()[1];
+    EXPECT_NEAR(imm.mode_probabilities()[0] + ct, 1.0, 1e-12);
+    if (t > 20 && t <= 40)
+      straight += ct, ++n_straight;
+    else if (t > 50 && t <= 80)
+      turning += ct, ++n_turning;
+    else if (t > 100)
+      after += ct, ++n_after;
+  }
+  straight /= n_straight;
+  turning /= n_turning;
+  after /= n_after;
+  EXPECT_GT(turning, 0.75) << straight << " " << after;
+  EXPECT_LT(straight, 0.5);
+  RecordProperty("mu_ct", fmt_values(straight, turning, after));
+  EXPECT_LT(after, 0.5);
+  EXPECT_GT(turning, straight + 0.4) << straight << " " << turning << " " << after;
+}
+
+TEST(Imm, PredictsThroughMissingSamples) {
+  ImmPredictor imm;
+  Eigen::Vector3d z;
+  for (int k = 0; k < 10; ++k) {
+    z << 10.0 * k, 0, 100;
+    imm.step(k, z, true, k + 1);
+  }
+  const auto *next = imm.step(10, z, false, 11);
+  ASSERT_NE(next, nullptr);
+  EXPECT_NEAR((*next)[0], 110.0, 1e-3);
+}
+
+TEST(Imm, BadParametersThrowNamingTheValue) {
+  const auto message = [](ImmParameters p) {
+    try {
+      ImmPredictor{p};
+    } catch (const std::invalid_argument &e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ImmParameters p;
+  p.stay_probability = 1.0;
+  EXPECT_EQ(message(p), "parameter 'stay_probability' must be in (0, 1), got 1");
+  p = {};
+  p.measurement_noise = 0;
+  EXPECT_EQ(message(p), "parameter 'measurement_noise' must be > 0, got 0");
+  p = {};
+  p.turn_rate_noise = -1;
+  EXPECT_EQ(message(p), "parameter 'turn_rate_noise' must be >= 0, got -1");
+  ImmPredictor imm;
+  EXPECT_THROW(imm.step(0, Eigen::Vector2d(1, 2), true, 1), std::invalid_argument);
+}
+
+} // namespace

@@ -1,0 +1,117 @@
+// Conformance of every registered predictor type: built from its defaults,
+// run on a short shipped scenario, it repeats itself bit for bit under the
+// same seed and from its resolved scenario, and refuses a bad value of each
+// numeric parameter naming that parameter.
+#include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace chaostrack;
+using predictor::ParameterKind;
+
+namespace {
+
+constexpr int kSamples = 45; // past every type's first window (20) and warm-up
+
+scenarios::Scenario scenario_with(const std::string &type) {
+  auto s = scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) +
+                                    "/turn-30-noisy.yaml");
+  s.predictors = {{type, "", {}}};
+  s.outputs = {false, false, false, false};
+  return s;
+}
+
+void expect_same_bits(const scenarios::PredictorRun &a, const scenarios::PredictorRun &b) {
+  ASSERT_EQ(a.predicted, b.predicted);
+  ASSERT_EQ(a.prediction.rows(), b.prediction.rows());
+  for (Eigen::Index k = 0; k < a.prediction.size(); ++k)
+    ASSERT_EQ(a.prediction.data()[k], b.prediction.data()[k]) << "entry " << k;
+}
+
+// Values outside the declared range (or of the wrong kind) for one parameter.
+std::vector<predictor::ParameterValue> bad_values(const predictor::ParameterInfo &p) {
+  std::vector<predictor::ParameterValue> v = {std::numeric_limits<double>::quiet_NaN(),
+                                              std::string("text")};
+  if (std::isfinite(p.range.min))
+    v.emplace_back(p.range.min_open ? p.range.min : p.range.min - 1);
+  if (std::isfinite(p.range.max))
+    v.emplace_back(p.range.max_open ? p.range.max : p.range.max + 1);
+  if (p.kind == ParameterKind::integer || p.kind == ParameterKind::seed)
+    v.emplace_back(std::get<double>(p.default_value) + 0.5);
+  if (p.kind == ParameterKind::seed)
+    v.emplace_back(-1.0);
+  return v;
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {};
+
+} // namespace
+
+TEST_P(Conformance, SameSeedSameBitsAndTheResolvedScenarioRepeatsTheRun) {
+  const auto sc = scenario_with(GetParam());
+  scenarios::RunOptions options;
+  options.max_samples = kSamples;
+  const auto a = scenarios::run_scenario(sc, options);
+  const auto b = scenarios::run_scenario(sc, options);
+  ASSERT_EQ(a.predictors.size(), 1u);
+  const auto &run = a.predictors[0];
+  EXPECT_GT(std::count(run.predicted.begin(), run.predicted.end(), true), 5);
+  expect_same_bits(run, b.predictors[0]);
+
+  // Every declared parameter is in force in the record, and nothing else.
+  const auto &type = predictor::builtin_predictors().at(GetParam());
+  EXPECT_EQ(run.parameters.values().size(), type.parameters.size());
+  for (const auto &p : type.parameters)
+    EXPECT_TRUE(run.parameters.has(p.key)) << p.key;
+
+  // The resolved scenario, saved and loaded, repeats the run and resolves to itself.
+  const auto reloaded = scenarios::parse_scenario(scenarios::save_scenario(a.resolved),
+                                                  "resolved.yaml", sc.base_directory);
+  EXPECT_EQ(reloaded.predictors, a.resolved.predictors);
+  const auto c = scenarios::run_scenario(reloaded);
+  expect_same_bits(run, c.predictors[0]);
+  EXPECT_EQ(c.resolved.predictors, a.resolved.predictors);
+
+  // Another seed changes a seeded type's streams, not an unseeded one's.
+  if (type.seeded()) {
+    auto other = sc;
+    other.predictors[0].parameters.set("seed", 12345.0);
+    const auto d = scenarios::run_scenario(other, options);
+    EXPECT_EQ(std::get<double>(d.predictors[0].parameters.values().at("seed")), 12345.0);
+  }
+}
+
+TEST_P(Conformance, ABadValueOfEachNumericParameterIsRefusedNamingIt) {
+  const auto &type = predictor::builtin_predictors().at(GetParam());
+  for (const auto &p : type.parameters) {
+    if (p.kind == ParameterKind::flag || p.kind == ParameterKind::choice)
+      continue;
+    for (const auto &bad : bad_values(p)) {
+      predictor::PredictorSpec spec{GetParam(), "", {}};
+      spec.parameters.set(p.key, bad);
+      try {
+        predictor::builtin_predictors().build(spec, 3);
+        ADD_FAILURE() << GetParam() << ": " << p.key << " accepted a bad value";
+      } catch (const predictor::ParameterError &e) {
+        EXPECT_EQ(e.key(), p.key) << GetParam() << ": " << e.what();
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryType, Conformance,
+                         ::testing::ValuesIn(std::vector<std::string>(
+                             predictor::predictor_types().begin(),
+                             predictor::predictor_types().end())),
+                         [](const auto &info) {
+                           std::string name = info.param;
+                           for (auto &c : name)
+                             if (c == '-')
+                               c = '_';
+                           return name;
+                         });

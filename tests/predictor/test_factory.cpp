@@ -1,0 +1,69 @@
+// Predictor factory and parameters.
+#include "chaostrack/predictor/factory.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace chaostrack::predictor;
+
+namespace {
+
+std::string error_of(const PredictorSpec &spec, int dim = 3) {
+  try {
+    make_predictor(spec, dim);
+  } catch (const std::invalid_argument &e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Factory, BuildsEveryTypeForAnyDimension) {
+  for (const auto &type : predictor_types())
+    for (int d : {1, 3}) {
+      if (type == "imm" && d != 3) { // the IMM's models are 3-D; other sizes are refused
+        EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError);
+        continue;
+      }
+      const auto p = make_predictor({type, "", {}}, d);
+      ASSERT_NE(p, nullptr);
+      EXPECT_EQ(p->dimension(), d);
+    }
+}
+
+TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
+  EXPECT_EQ(error_of({"cv-kalmn", "", {}}),
+            "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
+            "cv-kalman, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
+  Parameters p;
+  p.set("proces_noise", 1.0);
+  EXPECT_EQ(error_of({"cv-kalman", "", p}),
+            "predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
+            "'process_noise'?); known: measurement_noise, process_noise");
+  try {
+    make_predictor({"cv-kalman", "", p}, 3);
+  } catch (const ParameterError &e) {
+    EXPECT_EQ(e.key(), "proces_noise");
+  }
+}
+
+TEST(Factory, PerAxisListsAndTypeErrors) {
+  Parameters p;
+  p.set("measurement_noise", std::vector<double>{1.0, 2.0, 3.0});
+  EXPECT_NO_THROW(make_predictor({"cv-kalman", "", p}, 3));
+  EXPECT_NE(error_of({"cv-kalman", "", p}, 1).find("lists 3 values, expected one per axis (1)"),
+            std::string::npos);
+  p.set("measurement_noise", std::string("big"));
+  EXPECT_NE(error_of({"cv-kalman", "", p}).find("must be a number, not a string"),
+            std::string::npos);
+  p.set("measurement_noise", -1.0);
+  EXPECT_NE(error_of({"cv-kalman", "", p}).find("parameter 'measurement_noise' must be > 0"),
+            std::string::npos);
+}
+
+TEST(DidYouMean, EditDistance) {
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(closest_match("sampels", {"samples", "seed", "sensor"}), "samples");
+  EXPECT_EQ(closest_match("zzzzzz", {"samples", "seed"}), "");
+}
+
+} // namespace

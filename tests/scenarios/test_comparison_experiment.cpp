@@ -1,0 +1,152 @@
+// Experiments 2 and 3 (Tables 3 and 4): loading, averaging over seeded runs,
+// the reports, and the file's bad input.
+#include "chaostrack/scenarios/comparison_experiment.hpp"
+#include "chaostrack/scenarios/runner.hpp"
+
+#include "chaostrack/predictor/seeds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace chaostrack::scenarios;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kShipped = fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "experiments";
+
+TEST(ComparisonExperiment, ShippedTablesLoadWithThePapersValues) {
+  const auto t3 = load_comparison_experiment(kShipped / "paper-table3.yaml");
+  EXPECT_EQ(t3.runs, 50);
+  ASSERT_EQ(t3.scenario.predictors.size(), 6u);
+  EXPECT_EQ(t3.scenario.predictors[1].parameters.text("identifier", ""), "ipso");
+  EXPECT_EQ(*t3.paper.at("ours").axes.at("x").rmse, 0.1618);
+  EXPECT_EQ(*t3.paper.at("bas").fraction_above, 0.384);
+  const auto t4 = load_comparison_experiment(kShipped / "paper-table4.yaml");
+  EXPECT_EQ(t4.scenario.name, "paper-uav");
+  EXPECT_EQ(*t4.paper.at("krls").axes.at("z").mse, 0.7959);
+  EXPECT_EQ(*t4.paper.at("svr").max_3d, 8.93);
+  EXPECT_EQ(*t4.paper.at("lstm").step_ms, 43.44);
+}
+
+// A short experiment, against the same runs made one by one here.
+ComparisonExperiment short_experiment() {
+  auto e = load_comparison_experiment(kShipped / "paper-table4.yaml");
+  e.runs = 3;
+  e.seed = 10;
+  e.scenario.sampling.samples = 70;
+  chaostrack::predictor::Parameters lstm;
+  lstm.set("tau", std::vector<double>{5, 6, 6});
+  lstm.set("m", 2.0);
+  lstm.set("initial_epochs", 30.0);
+  lstm.set("epochs", 5.0);
+  e.scenario.predictors = {{"lstm", "", lstm}, {"cv-kalman", "", {}}};
+  return e;
+}
+
+TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
+  const auto e = short_experiment();
+  const auto report = run_comparison_experiment(e, 1);
+  ASSERT_EQ(report.rows.size(), 2u);
+  std::vector<double> rmse_x, rmse_3d;
+  for (int r = 0; r < 3; ++r) {
+    Scenario s = e.scenario;
+    // Run r's seed of predictor 0: derived from the experiment's seed (Seeds tests the derivation).
+    s.predictors[0].parameters.set(
+        "seed", static_cast<double>(chaostrack::predictor::predictor_seed(e.seed, 0, r)));
+    const auto run = run_scenario(s);
+    rmse_x.push_back(run.predictors[0].against_truth.axes[0].rmse);
+    rmse_3d.push_back(run.predictors[0].against_truth.rmse_3d);
+  }
+  const double mean = (rmse_x[0] + rmse_x[1] + rmse_x[2]) / 3;
+  double ss = 0;
+  for (double v : rmse_x)
+    ss += (v - mean) * (v - mean);
+  const auto &lstm = report.rows[0];
+  EXPECT_EQ(lstm.name, "lstm");
+  EXPECT_NEAR(lstm.rmse[0].mean, mean, 1e-14);
+  EXPECT_NEAR(lstm.rmse[0].sd, std::sqrt(ss / 2), 1e-14);
+  EXPECT_EQ(lstm.rmse_3d.max, *std::max_element(rmse_3d.begin(), rmse_3d.end()));
+  EXPECT_GT(lstm.rmse[0].sd, 0.0); // the seeds made different runs
+  const auto &cv = report.rows[1]; // deterministic: no spread
+  EXPECT_EQ(cv.rmse_3d.sd, 0.0);
+  EXPECT_FALSE(cv.paper.has_value());
+}
+
+TEST(ComparisonExperiment, ResultsDoNotDependOnTheJobs) {
+  const auto e = short_experiment();
+  const auto one = run_comparison_experiment(e, 1), two = run_comparison_experiment(e, 2);
+  for (std::size_t p = 0; p < one.rows.size(); ++p)
+    for (std::size_t a = 0; a < 3; ++a) {
+      EXPECT_EQ(one.rows[p].mse[a].mean, two.rows[p].mse[a].mean);
+      // R2 is undefined (NaN, shown as "-") on an axis whose truth is constant.
+      const double r1 = one.rows[p].r2[a].mean, r2 = two.rows[p].r2[a].mean;
+      EXPECT_TRUE(r1 == r2 || (std::isnan(r1) && std::isnan(r2))) << r1 << " " << r2;
+    }
+}
+
+TEST(ComparisonExperiment, WritesCsvAndMarkdownBesideThePaper) {
+  auto e = short_experiment();
+  e.scenario.predictors[0].label = "ours"; // the label the paper's values are under
+  e.scenario.predictors[0].type = "otp-ssct-wls";
+  e.scenario.predictors[0].parameters = {};
+  e.scenario.predictors[0].parameters.set("tau", std::vector<double>{5, 6, 6});
+  e.scenario.predictors[0].parameters.set("m", 2.0);
+  e.runs = 1;
+  const auto report = run_comparison_experiment(e);
+  ASSERT_TRUE(report.rows[0].paper.has_value());
+  const fs::path dir = fs::temp_directory_path() / "chaostrack_comparison_test";
+  fs::remove_all(dir);
+  write_comparison_report(report, dir);
+  std::ifstream table(dir / "table.csv"), summary(dir / "summary.csv");
+  std::string header, first;
+  std::getline(table, header);
+  std::getline(table, first);
+  EXPECT_EQ(header, "predictor,type,axis,runs,mse,mse_sd,rmse,rmse_sd,mae,mape,r2,paper_mse,"
+                    "paper_rmse,paper_mape,paper_r2");
+  EXPECT_EQ(first.substr(0, 21), "ours,otp-ssct-wls,x,1");
+  EXPECT_EQ(first.substr(first.size() - 28), ",0.3521,0.5934,0.0059,0.9998");
+  std::getline(summary, header);
+  EXPECT_EQ(header.substr(0, 33), "predictor,type,runs,rmse_3d,rmse_");
+  const std::string md = comparison_markdown(report);
+  EXPECT_NE(md.find("| x | ours | "), std::string::npos);
+  EXPECT_NE(md.find("| 0.5934 |"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+std::string error_of(const std::string &text) {
+  const fs::path dir = fs::temp_directory_path() / "chaostrack_comparison_bad";
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "paper-uav.yaml", dir / "uav.yaml",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "e.yaml") << text;
+  try {
+    load_comparison_experiment(dir / "e.yaml");
+  } catch (const ScenarioError &e) {
+    const std::string what = e.what();
+    return what.substr(what.find(".yaml") + 5);
+  }
+  return "";
+}
+
+TEST(ComparisonExperiment, BadFilesNameTheProblem) {
+  const std::string head = "experiment: comparison\nscenario: uav.yaml\n";
+  EXPECT_EQ(error_of(head + "paper:\n  kmls: {max_3d: 1}\n"),
+            ":4:3: paper values for 'kmls', which is not a predictor here (did you mean 'krls'?)");
+  EXPECT_EQ(error_of(head + "paper:\n  otp-ssct: {w: {mse: 1}}\n").substr(0, 26),
+            ":4:14: unknown key 'w' in ");
+  EXPECT_EQ(error_of(head + "runs: 0\n"), ":3:7: runs = 0 is out of range [1, 100000]");
+  EXPECT_EQ(error_of(head + "predictors:\n  - {type: cv-kalman}\n  - {type: cv-kalman}\n"),
+            ":5:5: two predictors are called 'cv-kalman': give them labels");
+  EXPECT_EQ(error_of(head + "predictors:\n  - {type: krls, kernel_width: -1}\n"),
+            ":4:18: parameter 'kernel_width' must be >= 0, got -1");
+  EXPECT_EQ(error_of("experiment: comparison\nscenario: nowhere.yaml\n").substr(0, 17),
+            ":2:11: in the sce");
+  EXPECT_EQ(error_of("experiment: identification\n"),
+            ":1:1: this file is not a comparison experiment (experiment: comparison)");
+}
+
+} // namespace

@@ -1,0 +1,164 @@
+// Scenario loading, saving and bad input.
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace chaostrack::scenarios;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kShipped = CHAOSTRACK_SHIPPED_SCENARIOS;
+
+std::vector<fs::path> shipped() {
+  std::vector<fs::path> files;
+  for (const auto &e : fs::directory_iterator(kShipped))
+    if (e.path().extension() == ".yaml")
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string error_of(const std::string &yaml) {
+  try {
+    parse_scenario(yaml, "s.yaml", CHAOSTRACK_TEST_DATA);
+  } catch (const ScenarioError &e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::string kMinimal = R"(name: t
+source:
+  type: uav3dof
+  maneuvers:
+    - {maneuver: level, duration: 10}
+)";
+
+TEST(Scenario, EveryShippedScenarioLoadsAndRunsShortened) {
+  const auto files = shipped();
+  ASSERT_GE(files.size(), 19u); // paper UAV (3), Lorenz-X, 8 maneuvers x clean and noisy
+  for (const auto &f : files) {
+    SCOPED_TRACE(f.string());
+    const auto sc = load_scenario(f);
+    EXPECT_EQ(sc.name, f.stem().string());
+    RunOptions o;
+    o.max_samples = sc.metrics.options.warmup + 40;
+    const auto r = run_scenario(sc, o);
+    EXPECT_EQ(static_cast<int>(r.series.size()), *o.max_samples);
+    ASSERT_EQ(r.predictors.size(), sc.predictors.size());
+    for (const auto &p : r.predictors) {
+      EXPECT_GT(p.against_truth.scored, 0u) << p.name;
+      EXPECT_TRUE(std::isfinite(p.against_truth.rmse_3d));
+    }
+  }
+}
+
+TEST(Scenario, DefaultsAreThoseDocumented) {
+  const auto sc = parse_scenario(kMinimal, "t.yaml");
+  EXPECT_EQ(sc.seed, 1u);
+  const auto &u = std::get<UavSource>(sc.source);
+  EXPECT_EQ(u.initial, (std::array<double, 6>{0, 0, 1000, 30, 0, 0}));
+  EXPECT_EQ(u.integrator.method, "cvode-adams");
+  ASSERT_EQ(sc.predictors.size(), 3u);
+  EXPECT_EQ(sc.predictors[0].type, "persistence");
+  const auto series = make_series(sc);
+  EXPECT_EQ(series.size(), 51u); // 10 s at 0.2 s
+  EXPECT_DOUBLE_EQ(series.t[1], 0.2);
+}
+
+TEST(Scenario, SaveLoadRoundTripIsAFixedPointAndRunsTheSame) {
+  for (const auto &f : shipped()) {
+    SCOPED_TRACE(f.string());
+    const auto a = load_scenario(f);
+    const std::string saved = save_scenario(a);
+    const auto b = parse_scenario(saved, f.string(), f.parent_path());
+    EXPECT_EQ(save_scenario(b), saved);
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.predictors, a.predictors);
+    RunOptions o;
+    o.max_samples = 40;
+    const auto ra = make_series(a, o), rb = make_series(b, o);
+    EXPECT_TRUE((ra.measured.array() == rb.measured.array()).all());
+    EXPECT_TRUE((ra.truth.array() == rb.truth.array()).all());
+  }
+}
+
+TEST(Scenario, SameSeedSameBitsAndSeedOverrideChangesTheNoise) {
+  const auto sc = load_scenario(kShipped / "turn-30-noisy.yaml");
+  RunOptions o;
+  o.max_samples = 100;
+  const auto a = make_series(sc, o), b = make_series(sc, o);
+  EXPECT_TRUE((a.measured.array() == b.measured.array()).all());
+  EXPECT_EQ(a.measured_valid, b.measured_valid);
+  o.seed = 99;
+  const auto c = make_series(sc, o);
+  EXPECT_FALSE((a.measured.array() == c.measured.array()).all());
+  EXPECT_TRUE((a.truth.array() == c.truth.array()).all()); // the flight is not noise
+}
+
+TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
+  EXPECT_EQ(error_of("name: t\nsamplng: 3\n" + kMinimal.substr(8)),
+            "s.yaml:2:1: unknown key 'samplng' in the scenario (did you mean 'sampling'?); "
+            "expected one of: description, metrics, name, outputs, predictors, sampling, seed, "
+            "sensor, source");
+  EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalman, proces_noise: 1}\n"),
+            "s.yaml:7:23: predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
+            "'process_noise'?); known: measurement_noise, process_noise");
+  EXPECT_EQ(
+      error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
+      "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
+      "ca-kalman, cv-kalman, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
+  EXPECT_NE(error_of(R"(source:
+  type: uav3dof
+  maneuvers:
+    - {maneuver: turn, duration: 10, bnk: 30}
+)")
+                .find("s.yaml:4:38: unknown key 'bnk' in maneuver 'turn' (did you mean 'bank'?)"),
+            std::string::npos);
+}
+
+TEST(ScenarioErrors, WrongTypesAndRanges) {
+  EXPECT_EQ(error_of(kMinimal + "sampling: {interval: fast}\n"),
+            "s.yaml:6:22: interval must be a number, got 'fast'");
+  EXPECT_EQ(error_of(kMinimal + "sampling: {interval: -0.2}\n"),
+            "s.yaml:6:22: interval = -0.2 is out of range (0, inf]");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 1.5}}\n"),
+            "s.yaml:6:33: probability = 1.5 is out of range [0, 1)");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: [1, 2]}}\n"),
+            "s.yaml:6:28: sigma must be a number or a list of three numbers");
+  EXPECT_EQ(error_of(kMinimal + "seed: -3\n"), "s.yaml:6:7: seed must be a whole number in [0, 2^64), got '-3'");
+  EXPECT_EQ(error_of(kMinimal + "sampling: {interval: .nan}\n"),
+            "s.yaml:6:22: interval must be finite, got '.nan'");
+  EXPECT_EQ(error_of(kMinimal + "metrics: {against_measurements: maybe}\n"),
+            "s.yaml:6:33: against_measurements must be true or false");
+  EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  initial: {v: 0}\n  maneuvers: "
+                     "[{maneuver: level, duration: 1}]\n"),
+            "s.yaml:4:16: initial speed v = 0 m/s must be positive");
+  EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers: [{maneuver: level, "
+                     "duration: -1}]\n"),
+            "s.yaml:4:43: duration = -1 is out of range (0, inf]");
+  EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, observe: w}\n"),
+            "s.yaml:2:33: observe 'w' is not one of x, xyz, y, z (did you mean 'x'?)");
+  EXPECT_EQ(error_of("name: a/b\n" + kMinimal.substr(8)).substr(0, 21), "s.yaml:1:7: name 'a/b");
+  EXPECT_EQ(error_of("name: t\nsource: [1, 2\n"), "s.yaml:3:1: end of sequence flow not found");
+  EXPECT_EQ(error_of(""), "s.yaml: the scenario is empty");
+}
+
+TEST(ScenarioErrors, MissingFiles) {
+  EXPECT_EQ(error_of("name: t\nsource: {type: csv, file: nope.csv}\n"),
+            "s.yaml:2:27: track file '" + (fs::path(CHAOSTRACK_TEST_DATA) / "nope.csv").string() +
+                "' does not exist");
+  try {
+    load_scenario("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const ScenarioError &e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/scenario.yaml: cannot open the scenario file");
+  }
+}
+
+} // namespace

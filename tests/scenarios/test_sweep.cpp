@@ -1,0 +1,355 @@
+// Noise sweeps: expansion, resume after a kill, shards, threads, failures,
+// foreign files, the summary.
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+using namespace chaostrack::scenarios;
+namespace fs = std::filesystem;
+
+namespace {
+
+class SweepTest : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("chaostrack_sweep_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "turn.yaml") << "name: turn\n"
+                                         "source:\n"
+                                         "  type: uav3dof\n"
+                                         "  maneuvers:\n"
+                                         "    - {maneuver: level, duration: 4}\n"
+                                         "    - {maneuver: turn, duration: 8, bank: 30}\n"
+                                         "sampling: {interval: 0.2}\n"
+                                         "metrics: {warmup: 20}\n";
+    // Loads, but its simulation fails: every case of it must be recorded failed.
+    std::ofstream(dir_ / "broken.yaml") << "name: broken\n"
+                                           "source:\n"
+                                           "  type: uav3dof\n"
+                                           "  maneuvers: [{maneuver: level, duration: 10}]\n"
+                                           "  integrator: {method: rk4, step: 0.07}\n"
+                                           "sampling: {interval: 0.2}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Sweep write_and_load(const std::string &scenarios = "[turn.yaml]") {
+    std::ofstream(dir_ / "sweep.yaml")
+        << "experiment: sweep\nname: test\nscenarios: " << scenarios
+        << "\ngrid: {sigma: [0, 1], dropout: [0, 0.1]}\nseeds: [1, 2, 3]\npredictors:\n"
+           "  - {type: cv-kalman, process_noise: 3, measurement_noise: sigma}\n"
+           "  - {type: krls, tau: 3, m: 2}\n"
+           "  - {type: persistence}\n";
+    return load_sweep(dir_ / "sweep.yaml");
+  }
+
+  // The results without timing, keyed by case.
+  static std::map<int, std::string> identity(const std::vector<CaseResult> &results) {
+    std::map<int, std::string> m;
+    for (const auto &r : results) {
+      std::ostringstream s;
+      s.precision(17);
+      s << r.ok << ' ' << r.error << ' ' << r.rmse_3d << ' ' << r.max_3d << ' ' << r.fraction_above
+        << ' ' << r.scored;
+      for (double v : r.rmse)
+        s << ' ' << v;
+      m[r.id] = s.str();
+    }
+    return m;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SweepTest, ExpandsTheGridWithSeedsInnermost) {
+  const Sweep s = write_and_load();
+  ASSERT_EQ(s.cases.size(), 3u * 2 * 2 * 3); // predictors x dropout x sigma x seeds
+  EXPECT_EQ(s.cases[0].seed, 1u);
+  EXPECT_EQ(s.cases[1].seed, 2u);
+  EXPECT_EQ(s.cases[3].sigma, 1.0);
+  EXPECT_EQ(*s.cases[6].dropout, 0.1);
+  EXPECT_EQ(s.cases[12].predictor, 1);
+  EXPECT_EQ(s.predictors[0].follow_sigma, std::vector<std::string>{"measurement_noise"});
+  EXPECT_EQ(s.fingerprint.size(), 16u);
+  EXPECT_EQ(write_and_load().fingerprint, s.fingerprint);
+  // The measurement noise follows sigma (floored), the seed is the case's.
+  const Scenario sc = case_scenario(s, s.cases[3]);
+  EXPECT_EQ(sc.predictors.at(0).parameters.number("measurement_noise", 0), 1.0);
+  EXPECT_EQ(case_scenario(s, s.cases[0]).predictors.at(0).parameters.number("measurement_noise", 0),
+            0.01);
+  EXPECT_EQ(sc.sensor.sigma[2], 1.0);
+}
+
+TEST_F(SweepTest, ShippedSweepIsThePapersUavUnderFiveNoiseLevels) {
+  const Sweep s =
+      load_sweep(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "sweeps" / "paper-uav-noise.yaml");
+  EXPECT_EQ(s.cases.size(), 5u * 20 * 10);
+  std::set<double> sigmas;
+  for (const auto &c : s.cases)
+    sigmas.insert(c.sigma);
+  EXPECT_EQ(sigmas, (std::set<double>{0, 0.1, 0.3, 1, 3}));
+}
+
+// A case is `chaostrack run SCENARIO --seed SEED` with the case's noise.
+TEST_F(SweepTest, ACaseIsTheScenarioRunWithItsSeed) {
+  const Sweep s = write_and_load();
+  const SweepCase &c = s.cases[10]; // cv-kalman, dropout 0.1, sigma 1, seed 2
+  const CaseResult r = run_case(s, c);
+  ASSERT_TRUE(r.ok) << r.error;
+  RunOptions o;
+  o.seed = c.seed;
+  const auto run = run_scenario(case_scenario(s, c), o);
+  EXPECT_EQ(r.rmse_3d, run.predictors[0].against_truth.rmse_3d);
+  EXPECT_GT(r.rmse_3d, 0.0);
+}
+
+TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
+  const Sweep s = write_and_load();
+  std::vector<CaseResult> uninterrupted;
+  {
+    SweepResults all(dir_ / "all.jsonl", s);
+    run_sweep(s, all, {});
+    uninterrupted = all.results();
+  }
+  const fs::path file = dir_ / "killed.jsonl";
+  {
+    SweepResults part(file, s);
+    SweepRunOptions o;
+    o.limit = 7; // stop part-way
+    EXPECT_EQ(run_sweep(s, part, o), 7);
+  }
+  // The writer was killed in the middle of its next line.
+  std::ofstream(file, std::ios::app) << R"({"case":20,"dropout":0.1,"fraction_ab)";
+  SweepResults resumed(file, s);
+  EXPECT_EQ(resumed.results().size(), 7u);
+  EXPECT_EQ(run_sweep(s, resumed, {}), static_cast<int>(s.cases.size()) - 7);
+  // On disk: the header and every case exactly once, as an uninterrupted run.
+  const auto on_disk = read_sweep_results(file, s);
+  EXPECT_EQ(on_disk.size(), s.cases.size());
+  EXPECT_EQ(identity(on_disk), identity(uninterrupted));
+  std::ifstream in(file);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line))
+    ++lines;
+  EXPECT_EQ(lines, static_cast<int>(s.cases.size()) + 1);
+  // A rerun of a finished sweep runs nothing.
+  SweepResults again(file, s);
+  EXPECT_EQ(run_sweep(s, again, {}), 0);
+}
+
+TEST_F(SweepTest, ShardsPartitionTheGridExactlyAndMergeToTheWhole) {
+  const Sweep s = write_and_load();
+  for (int n = 1; n <= 7; ++n) {
+    std::multiset<int> seen;
+    for (int i = 0; i < n; ++i)
+      for (int id : shard_cases(s, i, n))
+        seen.insert(id);
+    ASSERT_EQ(seen.size(), s.cases.size()) << n;
+    for (const auto &c : s.cases)
+      EXPECT_EQ(seen.count(c.id), 1u) << "case " << c.id << " of " << n << " shards";
+  }
+  EXPECT_THROW(shard_cases(s, 3, 3), std::invalid_argument);
+  std::vector<fs::path> files;
+  for (int i = 0; i < 3; ++i) {
+    files.push_back(dir_ / ("shard" + std::to_string(i) + ".jsonl"));
+    SweepResults shard(files.back(), s, i, 3);
+    SweepRunOptions o;
+    o.shard_index = i;
+    o.shard_count = 3;
+    run_sweep(s, shard, o);
+    EXPECT_EQ(shard.results().size(), shard_cases(s, i, 3).size());
+  }
+  const auto merged = merge_sweep_results(s, files, dir_ / "merged.jsonl");
+  SweepResults whole(dir_ / "whole.jsonl", s);
+  run_sweep(s, whole, {});
+  EXPECT_EQ(identity(merged), identity(whole.results()));
+  EXPECT_EQ(identity(read_sweep_results(dir_ / "merged.jsonl", s)), identity(merged));
+  // A shard file opened as another shard is refused.
+  EXPECT_THROW(SweepResults(files[0], s, 1, 3), ScenarioError);
+  // The same case in two files is refused.
+  fs::copy_file(files[0], dir_ / "copy.jsonl");
+  EXPECT_THROW(merge_sweep_results(s, {files[0], dir_ / "copy.jsonl"}, dir_ / "m2.jsonl"),
+               ScenarioError);
+}
+
+TEST_F(SweepTest, ResultsAreTheSameForOneAndTwoThreads) {
+  const Sweep s = write_and_load();
+  SweepResults one(dir_ / "one.jsonl", s), two(dir_ / "two.jsonl", s);
+  SweepRunOptions o;
+  o.threads = 1;
+  run_sweep(s, one, o);
+  o.threads = 2;
+  run_sweep(s, two, o);
+  EXPECT_EQ(identity(one.results()), identity(two.results()));
+}
+
+TEST_F(SweepTest, AFailingCaseIsRecordedAndTheSweepGoesOn) {
+  const Sweep s = write_and_load("[turn.yaml, broken.yaml]");
+  SweepResults results(dir_ / "r.jsonl", s);
+  std::vector<SweepProgress> seen;
+  SweepRunOptions o;
+  o.progress = [&](const SweepProgress &p) { seen.push_back(p); };
+  run_sweep(s, results, o);
+  ASSERT_EQ(results.results().size(), s.cases.size());
+  int failed = 0;
+  for (const auto &r : results.results()) {
+    const bool broken = s.cases[r.id].scenario == 1;
+    EXPECT_EQ(r.ok, !broken) << r.id;
+    if (broken) {
+      ++failed;
+      EXPECT_EQ(r.error, "RK4 step 0.07 must divide the sample interval 0.2 into a whole number "
+                         "of steps");
+    }
+  }
+  EXPECT_EQ(failed, static_cast<int>(s.cases.size()) / 2);
+  EXPECT_EQ(seen.back().done, static_cast<int>(s.cases.size()));
+  EXPECT_EQ(seen.back().failed, failed);
+  // ... and read back as failed, with the message.
+  const auto back = read_sweep_results(dir_ / "r.jsonl", s);
+  EXPECT_EQ(identity(back), identity(results.results()));
+  const auto summary = summarise_sweep(s, back);
+  EXPECT_EQ(summary.failed, failed);
+}
+
+std::string read_file(const fs::path &p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string refusal(const fs::path &file, const Sweep &s) {
+  try {
+    SweepResults r(file, s);
+  } catch (const ScenarioError &e) {
+    return std::string(e.what()).substr(file.string().size());
+  }
+  return "(accepted)";
+}
+
+TEST_F(SweepTest, AForeignOrCorruptResultsFileIsRefusedAndLeftAlone) {
+  const Sweep s = write_and_load();
+  const fs::path f = dir_ / "foreign.jsonl";
+  std::ofstream(f) << "time,x,y\n1,2,3\n";
+  EXPECT_EQ(refusal(f, s), ":1: not a results line (corrupt file?); refusing to touch it");
+  EXPECT_EQ(read_file(f), "time,x,y\n1,2,3\n");
+  std::ofstream(f, std::ios::trunc) << "no newline at all";
+  EXPECT_EQ(refusal(f, s), ": not a chaostrack sweep results file; refusing to touch it");
+  EXPECT_EQ(read_file(f), "no newline at all");
+  std::ofstream(f, std::ios::trunc) << R"({"schema":"something/2"})" << '\n';
+  EXPECT_EQ(refusal(f, s).substr(0, 39), ":1: not a chaostrack sweep results file");
+  // Another sweep's results.
+  {
+    SweepResults mine(dir_ / "mine.jsonl", s);
+    SweepRunOptions o;
+    o.limit = 2;
+    run_sweep(s, mine, o);
+  }
+  Sweep other = s;
+  other.fingerprint = "0123456789abcdef";
+  const std::string before = read_file(dir_ / "mine.jsonl");
+  EXPECT_NE(refusal(dir_ / "mine.jsonl", other).find("written by another sweep"),
+            std::string::npos);
+  EXPECT_EQ(read_file(dir_ / "mine.jsonl"), before);
+  // A corrupt line in the middle.
+  std::string text = before;
+  text.insert(text.find('\n') + 1, "garbage\n");
+  std::ofstream(f, std::ios::trunc) << text;
+  EXPECT_EQ(refusal(f, s), ":2: not a results line (corrupt file?); refusing to touch it");
+}
+
+TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
+  const Sweep s = write_and_load();
+  std::vector<CaseResult> fake;
+  // cv-kalman, dropout 0: sigma 0 -> rmse 1, 2, 3 over the seeds; sigma 1 -> 4, 5, 6.
+  for (int id = 0; id < 6; ++id) {
+    CaseResult r;
+    r.id = id;
+    r.ok = true;
+    r.rmse_3d = id + 1;
+    r.max_3d = 10 * (id + 1);
+    fake.push_back(r);
+  }
+  const auto summary = summarise_sweep(s, fake);
+  EXPECT_EQ(summary.completed, 6);
+  const auto &curve = summary.curves.at(0);
+  EXPECT_EQ(curve.predictor, "cv-kalman");
+  ASSERT_EQ(curve.points.size(), 2u);
+  EXPECT_EQ(curve.points[0].rmse_median, 2.0);
+  EXPECT_DOUBLE_EQ(curve.points[0].rmse_p10, 1.2); // type 7: 1 + 0.2 (2 - 1)
+  EXPECT_DOUBLE_EQ(curve.points[1].rmse_p90, 5.8);
+  EXPECT_EQ(curve.points[1].max_median, 50.0);
+  ASSERT_TRUE(curve.breakdown_sigma.has_value()); // 5 > 3 x 1
+  EXPECT_EQ(*curve.breakdown_sigma, 1.0);
+  const std::string md = sweep_summary_markdown(summary);
+  EXPECT_NE(md.find("| cv-kalman | 2 [1.2, 2.8] | 5 [4.2, 5.8] | 1 |"), std::string::npos) << md;
+  // Breakdown: above 3 sigma from some sigma on, at every larger one too.
+  Sweep t = s;
+  t.cases.clear();
+  for (double sigma : {0.1, 0.3, 1.0}) {
+    SweepCase c;
+    c.id = static_cast<int>(t.cases.size());
+    c.sigma = sigma;
+    t.cases.push_back(c);
+  }
+  const auto breakdown = [&](std::vector<double> rmse) {
+    std::vector<CaseResult> rs;
+    for (int id = 0; id < 3; ++id) {
+      CaseResult r;
+      r.id = id;
+      r.ok = true;
+      r.rmse_3d = rmse[id];
+      rs.push_back(r);
+    }
+    return summarise_sweep(t, rs).curves.at(0).breakdown_sigma;
+  };
+  EXPECT_FALSE(breakdown({0.5, 0.5, 0.5}).has_value()); // above 3 x 0.1 only: a model error
+  EXPECT_EQ(breakdown({0.2, 1.0, 4.0}), 0.3);
+  EXPECT_EQ(breakdown({0.4, 1.0, 4.0}), 0.1);
+  EXPECT_FALSE(breakdown({0.4, 1.0, 2.0}).has_value());
+}
+
+std::string load_error(const fs::path &dir, const std::string &text) {
+  std::ofstream(dir / "bad.yaml") << text;
+  try {
+    load_sweep(dir / "bad.yaml");
+  } catch (const ScenarioError &e) {
+    const std::string w = e.what();
+    return w.substr(w.find("bad.yaml") + 8);
+  }
+  return "(accepted)";
+}
+
+TEST_F(SweepTest, BadSweepFilesNameTheProblem) {
+  const std::string head = "experiment: sweep\nscenarios: [turn.yaml]\n";
+  EXPECT_EQ(load_error(dir_, head), ":1:1: the sweep needs a grid (sigma, outlier_rate, dropout "
+                                    "lists) or a list of noise settings");
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0, -1]}\n"),
+            ":3:19: sigma -1 is out of range [0, inf]");
+  EXPECT_EQ(load_error(dir_, head + "grid: {dropout: [1]}\n"),
+            ":3:18: dropout 1 is out of range [0, 1)");
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0]}\nseeds: [1, 1]\n"),
+            ":4:12: seed 1 is listed twice");
+  EXPECT_EQ(load_error(dir_, "experiment: sweep\nscenarios: [nowhere.yaml]\ngrid: {sigma: [0]}\n")
+                .substr(0, 24),
+            ":2:13: in the scenario: ");
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0]}\npredictors: [{type: krls, kernel_width: "
+                                    "-1}]\n"),
+            ":4:27: parameter 'kernel_width' must be >= 0, got -1");
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0]}\nsead: 3\n").substr(0, 25),
+            ":4:1: unknown key 'sead' ");
+  EXPECT_EQ(load_error(dir_, "experiment: comparison\n"),
+            ":1:1: this file is not a sweep (experiment: sweep)");
+}
+
+} // namespace
