@@ -35,6 +35,24 @@ done
 [ "$(wc -l <"$work/one/metrics.csv")" -eq 5 ] || fail "metrics.csv is not 4 predictors"
 grep -q -i -E 'nan|inf' "$work/one"/*.csv "$work/one/metrics.json" && fail "NaN or Inf in the outputs"
 grep -q 'ca-kalman' "$work/stdout" || fail "no table printed"
+grep -q '"parameters": {' "$work/one/metrics.json" && grep -q '"process_noise": 3' "$work/one/metrics.json" ||
+  fail "metrics.json lacks the parameters in force"
+grep -q '"updates": \[' "$work/one/metrics.json" || fail "metrics.json lacks the counters"
+
+# scenario.resolved.yaml repeats the run bit for bit, with no options at all.
+[ -s "$work/one/scenario.resolved.yaml" ] || fail "run did not write scenario.resolved.yaml"
+expect 0 '' "$work/one/scenario.resolved.yaml" --out "$work/resolved" --no-plots --no-video
+cmp -s "$work/one/trajectory.csv" "$work/resolved/trajectory.csv" ||
+  fail "the resolved scenario did not repeat the run's predictions"
+cmp -s "$work/one/scenario.resolved.yaml" "$work/resolved/scenario.resolved.yaml" ||
+  fail "the resolved scenario does not resolve to itself"
+
+# chaostrack predictors lists every type and prints a type's declared parameters.
+"$bin" predictors | grep -q '^otp-ssct ' || fail "predictors does not list otp-ssct"
+"$bin" predictors imm | grep -q '| `stay_probability` | number | 0.95 | (0, 1) |' ||
+  fail "predictors imm does not show stay_probability"
+"$bin" predictors nope 2>"$work/stderr" >/dev/null
+[ $? -eq 2 ] && grep -q "unknown predictor type 'nope'" "$work/stderr" || fail "predictors nope: $(cat "$work/stderr")"
 
 # --seed changes the noise, not the flight; the same seed repeats bit for bit.
 expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/two" --samples 80

@@ -1,5 +1,6 @@
 add_executable(chaostrack main.cpp simulate_command.cpp run_command.cpp experiment_command.cpp
-                          sweep_command.cpp)
+                          sweep_command.cpp
+                          predictors_command.cpp)
 target_link_libraries(chaostrack PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
                                          Boost::program_options
                                          fmt::fmt)

@@ -25,5 +25,6 @@ int simulate_command(const std::vector<std::string> &args);
 int run_command(const std::vector<std::string> &args);
 int experiment_command(const std::vector<std::string> &args);
 int sweep_command(const std::vector<std::string> &args);
+int predictors_command(const std::vector<std::string> &args);
 
 } // namespace chaostrack::cli

@@ -59,6 +59,7 @@ void usage(std::ostream &out) {
          "             or any comparison file\n"
          "  sweep      noise sweeps over a grid of cases, parallel, resumable, shardable\n"
          "             (and across machines with mpirun); 'sweep merge' joins shards\n"
+         "  predictors the predictor types and every parameter each declares\n"
          "  simulate   simulate a model (UAV 3-DOF or Lorenz) and write truth and\n"
          "             measurement CSV; with no model options, the paper's cases\n\n"
          "Run 'chaostrack <command> --help' for the command's options.\n";
@@ -77,6 +78,8 @@ int main(int argc, char **argv) {
     usage(std::cout);
     return kExitOk;
   }
+  if (command == "predictors")
+    return predictors_command(args);
   if (command == "run")
     return run_command(args);
   if (command == "experiment")

@@ -47,31 +47,31 @@ std::string show(const ParameterInfo &p) {
 }
 } // namespace
 
+std::string parameter_docs(const PredictorType &t) {
+  std::string out = fmt::format("### `{}`\n\n{}.\n\n", t.name, t.summary);
+  if (t.parameters.empty())
+    return out + "No parameters.\n\n";
+  out += "| key | kind | default | range | unit | what |\n|---|---|---|---|---|---|\n";
+  for (const auto &p : t.parameters) {
+    std::string range = p.range.describe();
+    if (p.kind == ParameterKind::flag)
+      range = "true, false";
+    else if (p.kind == ParameterKind::choice) {
+      range.clear();
+      for (const auto &c : p.choices)
+        range += (range.empty() ? "" : ", ") + c;
+    } else if (p.kind == ParameterKind::seed)
+      range = "[0, 2^53)";
+    out += fmt::format("| `{}` | {}{} | {} | {} | {} | {} |\n", p.key, to_string(p.kind),
+                       p.per_axis ? ", per axis" : "", show(p), range, p.unit, p.doc);
+  }
+  return out + "\n";
+}
+
 std::string parameter_docs(const PredictorRegistry &registry) {
   std::string out;
-  for (const auto &name : registry.names()) {
-    const PredictorType &t = *registry.find(name);
-    out += fmt::format("### `{}`\n\n{}.\n\n", name, t.summary);
-    if (t.parameters.empty()) {
-      out += "No parameters.\n\n";
-      continue;
-    }
-    out += "| key | kind | default | range | unit | what |\n|---|---|---|---|---|---|\n";
-    for (const auto &p : t.parameters) {
-      std::string range = p.range.describe();
-      if (p.kind == ParameterKind::flag)
-        range = "true, false";
-      else if (p.kind == ParameterKind::choice) {
-        range.clear();
-        for (const auto &c : p.choices)
-          range += (range.empty() ? "" : ", ") + c;
-      } else if (p.kind == ParameterKind::seed)
-        range = "[0, 2^53)";
-      out += fmt::format("| `{}` | {}{} | {} | {} | {} | {} |\n", p.key, to_string(p.kind),
-                         p.per_axis ? ", per axis" : "", show(p), range, p.unit, p.doc);
-    }
-    out += "\n";
-  }
+  for (const auto &name : registry.names())
+    out += parameter_docs(*registry.find(name));
   return out;
 }
 

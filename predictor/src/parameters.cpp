@@ -166,12 +166,11 @@ void check_number(const ParameterInfo &info, double value) {
                                           "{}",
                                           key, value));
   if (!info.range.contains(value))
-    throw ParameterError(key, fmt::format("parameter '{}' must be {}{}, got {}", key,
-                                          std::isfinite(info.range.min) &&
-                                                  std::isfinite(info.range.max)
-                                              ? "in "
-                                              : "",
-                                          info.range.describe(), value));
+    throw ParameterError(
+        key,
+        fmt::format("parameter '{}' must be {}{}, got {}", key,
+                    std::isfinite(info.range.min) && std::isfinite(info.range.max) ? "in " : "",
+                    info.range.describe(), value));
 }
 
 ParameterValue read_parameter(const ParameterInfo &info, const Parameters &p, int axis, int axes,
@@ -187,8 +186,8 @@ ParameterValue read_parameter(const ParameterInfo &info, const Parameters &p, in
       std::string list;
       for (const auto &c : info.choices)
         list += (list.empty() ? "" : ", ") + c;
-      throw ParameterError(key, fmt::format("parameter '{}' is one of {}, not '{}'{}", key, list,
-                                            v, did_you_mean(v, choices)));
+      throw ParameterError(key, fmt::format("parameter '{}' is one of {}, not '{}'{}", key, list, v,
+                                            did_you_mean(v, choices)));
     }
     return v;
   }

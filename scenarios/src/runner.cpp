@@ -164,9 +164,12 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
   Scenario r = sc;
   r.seed = options.seed.value_or(sc.seed);
   const auto m = sensor_model(sc, 1.0, options.seed); // the seeds only
-  r.sensor.gaussian_seed = m.gaussian ? m.gaussian->seed : sim::derive_seed(r.seed, sim::kGaussianStream);
-  r.sensor.outlier_seed = m.outliers ? m.outliers->seed : sim::derive_seed(r.seed, sim::kOutlierStream);
-  r.sensor.dropout_seed = m.dropout ? m.dropout->seed : sim::derive_seed(r.seed, sim::kDropoutStream);
+  r.sensor.gaussian_seed =
+      m.gaussian ? m.gaussian->seed : sim::derive_seed(r.seed, sim::kGaussianStream);
+  r.sensor.outlier_seed =
+      m.outliers ? m.outliers->seed : sim::derive_seed(r.seed, sim::kOutlierStream);
+  r.sensor.dropout_seed =
+      m.dropout ? m.dropout->seed : sim::derive_seed(r.seed, sim::kDropoutStream);
   if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
     c->file = std::filesystem::absolute(sc.base_directory / c->file).lexically_normal().string();
   const auto &registry = predictor::builtin_predictors();
@@ -228,10 +231,10 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     result.predictors[p].counters = predictors[p]->counters();
   for (auto &run : result.predictors) {
     run.against_truth = metrics::evaluate(run.prediction, run.predicted, s.truth, s.truth_valid,
-                                            sc.metrics.options);
+                                          sc.metrics.options);
     if (sc.metrics.against_measurements)
       run.against_measurements = metrics::evaluate(run.prediction, run.predicted, s.measured,
-                                                     s.measured_valid, sc.metrics.options);
+                                                   s.measured_valid, sc.metrics.options);
     run.step_time = metrics::summarise_times(run.step_time_us);
   }
   return result;

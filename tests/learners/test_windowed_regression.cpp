@@ -257,7 +257,8 @@ TEST(Learners, BadParametersThrowNamingTheValue) {
   EXPECT_EQ(message_of([&] { Klms{k}; }), "parameter 'step_size' must be in (0, 2), got 2.5");
   KrlsOptions r;
   r.max_dictionary = 0;
-  EXPECT_EQ(message_of([&] { Krls{r}; }), "parameter 'max_dictionary' must be in [1, 100000], got 0");
+  EXPECT_EQ(message_of([&] { Krls{r}; }),
+            "parameter 'max_dictionary' must be in [1, 100000], got 0");
   SvrOptions s;
   s.C = -1;
   EXPECT_EQ(message_of([&] { EpsilonSvr{s}; }), "parameter 'C' must be > 0, got -1");

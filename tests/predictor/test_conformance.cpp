@@ -19,8 +19,8 @@ namespace {
 constexpr int kSamples = 45; // past every type's first window (20) and warm-up
 
 scenarios::Scenario scenario_with(const std::string &type) {
-  auto s = scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) +
-                                    "/turn-30-noisy.yaml");
+  auto s =
+      scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/turn-30-noisy.yaml");
   s.predictors = {{type, "", {}}};
   s.outputs = {false, false, false, false};
   return s;
@@ -104,14 +104,14 @@ TEST_P(Conformance, ABadValueOfEachNumericParameterIsRefusedNamingIt) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryType, Conformance,
-                         ::testing::ValuesIn(std::vector<std::string>(
-                             predictor::predictor_types().begin(),
-                             predictor::predictor_types().end())),
-                         [](const auto &info) {
-                           std::string name = info.param;
-                           for (auto &c : name)
-                             if (c == '-')
-                               c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    EveryType, Conformance,
+    ::testing::ValuesIn(std::vector<std::string>(predictor::predictor_types().begin(),
+                                                 predictor::predictor_types().end())),
+    [](const auto &info) {
+      std::string name = info.param;
+      for (auto &c : name)
+        if (c == '-')
+          c = '_';
+      return name;
+    });

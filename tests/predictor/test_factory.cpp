@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 using namespace chaostrack::predictor;
 
 namespace {
@@ -67,3 +70,17 @@ TEST(DidYouMean, EditDistance) {
 }
 
 } // namespace
+
+TEST(Factory, TheReadmeParameterTablesAreTheDeclarations) {
+  // predictor/README.md shows parameter_docs() between its markers; when a
+  // declaration changes, paste `chaostrack predictors --markdown` there.
+  std::ifstream in(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/../../predictor/README.md");
+  ASSERT_TRUE(in) << "predictor/README.md not found";
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string begin = "<!-- parameters:begin -->\n", end = "<!-- parameters:end -->";
+  const auto b = text.find(begin), e = text.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(text.substr(b + begin.size(), e - b - begin.size()),
+            parameter_docs(builtin_predictors()));
+}

@@ -29,8 +29,7 @@ const ParameterTable<Toy> &toy_table() {
               "window", [](Toy &t) -> int & { return t.window; }, Range::at_least(3), "samples",
               "w")
           .add(
-              "noise", [](Toy &t) -> double & { return t.noise; }, Range::above(0), "m", "sd",
-              true)
+              "noise", [](Toy &t) -> double & { return t.noise; }, Range::above(0), "m", "sd", true)
           .add(
               "on", [](Toy &t) -> bool & { return t.on; }, Range::any(), "", "switch")
           .choice(
@@ -105,15 +104,15 @@ TEST(ParameterTable, EveryBadValueNamesItsKey) {
     p.set(key, std::move(v));
     return p;
   };
-  EXPECT_EQ(key_of_error(with("window", 2.0)), "window");   // below its range
-  EXPECT_EQ(key_of_error(with("window", 20.5)), "window");  // not whole
-  EXPECT_EQ(key_of_error(with("noise", 0.0)), "noise");     // open at 0
+  EXPECT_EQ(key_of_error(with("window", 2.0)), "window");  // below its range
+  EXPECT_EQ(key_of_error(with("window", 20.5)), "window"); // not whole
+  EXPECT_EQ(key_of_error(with("noise", 0.0)), "noise");    // open at 0
   EXPECT_EQ(key_of_error(with("noise", std::nan(""))), "noise");
   EXPECT_EQ(key_of_error(with("noise", std::vector<double>{1, 2})), "noise"); // 2 of 3 axes
-  EXPECT_EQ(key_of_error(with("on", 1.0)), "on");           // a number for a flag
+  EXPECT_EQ(key_of_error(with("on", 1.0)), "on");                             // a number for a flag
   EXPECT_EQ(key_of_error(with("mode", std::string("c"))), "mode");
   EXPECT_EQ(key_of_error(with("gain", 1.0)), "gain");
-  EXPECT_EQ(key_of_error(with("window", 3.0)), "(none)");   // the bound itself is allowed
+  EXPECT_EQ(key_of_error(with("window", 3.0)), "(none)"); // the bound itself is allowed
 }
 
 TEST(ParameterTable, CheckRefusesAnOptionsStructOutOfRange) {

@@ -39,7 +39,7 @@ source:
     - {maneuver: level, duration: 10}
 )";
 
-TEST(Scenario, EveryShippedScenarioLoadsAndRunsShortened) {
+TEST(Scenario, EveryShippedScenarioRunsShortenedAndItsResolvedCopyRepeatsIt) {
   const auto files = shipped();
   ASSERT_GE(files.size(), 19u); // paper UAV (3), Lorenz-X, 8 maneuvers x clean and noisy
   for (const auto &f : files) {
@@ -48,6 +48,7 @@ TEST(Scenario, EveryShippedScenarioLoadsAndRunsShortened) {
     EXPECT_EQ(sc.name, f.stem().string());
     RunOptions o;
     o.max_samples = sc.metrics.options.warmup + 40;
+    o.seed = 7; // an override, which the resolved copy must carry too
     const auto r = run_scenario(sc, o);
     EXPECT_EQ(static_cast<int>(r.series.size()), *o.max_samples);
     ASSERT_EQ(r.predictors.size(), sc.predictors.size());
@@ -55,6 +56,20 @@ TEST(Scenario, EveryShippedScenarioLoadsAndRunsShortened) {
       EXPECT_GT(p.against_truth.scored, 0u) << p.name;
       EXPECT_TRUE(std::isfinite(p.against_truth.rmse_3d));
     }
+    // scenario.resolved.yaml, run with no options: the same measurements and
+    // the same predictions, bit for bit, and it resolves to itself.
+    const auto copy = parse_scenario(save_scenario(r.resolved), "resolved.yaml", "/nowhere");
+    const auto again = run_scenario(copy);
+    EXPECT_TRUE((again.series.measured.array() == r.series.measured.array()).all());
+    EXPECT_EQ(again.series.measured_valid, r.series.measured_valid);
+    ASSERT_EQ(again.predictors.size(), r.predictors.size());
+    for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+      EXPECT_EQ(again.predictors[p].predicted, r.predictors[p].predicted);
+      EXPECT_TRUE(
+          (again.predictors[p].prediction.array() == r.predictors[p].prediction.array()).all())
+          << r.predictors[p].name;
+    }
+    EXPECT_EQ(save_scenario(again.resolved), save_scenario(r.resolved));
   }
 }
 
@@ -131,7 +146,8 @@ TEST(ScenarioErrors, WrongTypesAndRanges) {
             "s.yaml:6:33: probability = 1.5 is out of range [0, 1)");
   EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: [1, 2]}}\n"),
             "s.yaml:6:28: sigma must be a number or a list of three numbers");
-  EXPECT_EQ(error_of(kMinimal + "seed: -3\n"), "s.yaml:6:7: seed must be a whole number in [0, 2^64), got '-3'");
+  EXPECT_EQ(error_of(kMinimal + "seed: -3\n"),
+            "s.yaml:6:7: seed must be a whole number in [0, 2^64), got '-3'");
   EXPECT_EQ(error_of(kMinimal + "sampling: {interval: .nan}\n"),
             "s.yaml:6:22: interval must be finite, got '.nan'");
   EXPECT_EQ(error_of(kMinimal + "metrics: {against_measurements: maybe}\n"),

@@ -17,31 +17,31 @@ std::optional<double> PersistencePredictor::step(double, std::optional<double> v
 
 void register_filters(PredictorRegistry &registry) {
   static const ParameterTable<NoOptions> none;
-  registry.add(per_axis_type("persistence", "next = the last measurement", none,
+  registry.add(per_axis_type("persistence", "Next = the last measurement", none,
                              [](const NoOptions &) -> std::unique_ptr<ScalarPredictor> {
                                return std::make_unique<PersistencePredictor>();
                              }));
+  registry.add(per_axis_type("cv-kalman",
+                             "Constant-velocity Kalman filter per axis (white-noise acceleration)",
+                             KalmanParameters::parameters(),
+                             [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
+                               return std::make_unique<ConstantVelocityKalman>(k);
+                             }));
   registry.add(per_axis_type(
-      "cv-kalman", "constant-velocity Kalman filter per axis (white-noise acceleration)",
-      KalmanParameters::parameters(),
-      [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
-        return std::make_unique<ConstantVelocityKalman>(k);
-      }));
-  registry.add(per_axis_type(
-      "ca-kalman", "constant-acceleration Kalman filter per axis (Wiener-process acceleration)",
+      "ca-kalman", "Constant-acceleration Kalman filter per axis (Wiener-process acceleration)",
       KalmanParameters::parameters(),
       [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
         return std::make_unique<ConstantAccelerationKalman>(k);
       }));
-  registry.add(whole_type("imm", "IMM of constant velocity and the coordinated turn (3 axes)",
-                          ImmParameters::parameters(),
-                          [](const ImmParameters &m, int axes) -> std::unique_ptr<Predictor> {
-                            if (axes != 3)
-                              throw std::invalid_argument(fmt::format(
-                                  "predictor 'imm' needs 3 axes (x, y, z), the source has {}",
-                                  axes));
-                            return std::make_unique<ImmPredictor>(m);
-                          }));
+  registry.add(
+      whole_type("imm", "IMM of constant velocity and the coordinated turn (3 axes)",
+                 ImmParameters::parameters(),
+                 [](const ImmParameters &m, int axes) -> std::unique_ptr<Predictor> {
+                   if (axes != 3)
+                     throw std::invalid_argument(fmt::format(
+                         "predictor 'imm' needs 3 axes (x, y, z), the source has {}", axes));
+                   return std::make_unique<ImmPredictor>(m);
+                 }));
 }
 
 } // namespace chaostrack::predictor

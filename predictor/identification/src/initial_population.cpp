@@ -135,9 +135,8 @@ void PaperInitOptions::validate(int population) const {
   if (intervals < 2)
     throw ParameterError("Q", fmt::format("paper init: Q must be >= 2, got {}", intervals));
   if (compensation < 1 || compensation >= intervals)
-    throw ParameterError(
-        "M", fmt::format("paper init: M must satisfy 1 <= M < Q = {}, got {}", intervals,
-                         compensation));
+    throw ParameterError("M", fmt::format("paper init: M must satisfy 1 <= M < Q = {}, got {}",
+                                          intervals, compensation));
   if (compensation < population % 2)
     throw ParameterError("M", "paper init: M must make up an odd population");
   if (!(tent_nu > 0 && tent_nu < 1))

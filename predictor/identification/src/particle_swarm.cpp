@@ -59,8 +59,8 @@ const ParameterTable<PsoOptions> &PsoOptions::parameters() {
               "upper", [](P &p) -> double & { return p.upper; }, Range::any(), "",
               "search box per kernel, upper bound (> lower)")
           .add(
-              "velocity_clamp", [](P &p) -> double & { return p.velocity_clamp; },
-              Range::above(0), "", "|v| <= velocity_clamp (upper - lower) (the paper gives none)")
+              "velocity_clamp", [](P &p) -> double & { return p.velocity_clamp; }, Range::above(0),
+              "", "|v| <= velocity_clamp (upper - lower) (the paper gives none)")
           .add(
               "Q", [](P &p) -> int & { return p.paper.intervals; }, Range::at_least(2), "",
               "intervals per dimension of the paper's C3 (Table 2)")
@@ -76,8 +76,8 @@ const ParameterTable<PsoOptions> &PsoOptions::parameters() {
 void PsoOptions::validate() const {
   parameters().check(*this);
   if (!(lower < upper))
-    throw ParameterError("upper", fmt::format("PSO: search bounds inverted: lower {} >= upper {}",
-                                              lower, upper));
+    throw ParameterError(
+        "upper", fmt::format("PSO: search bounds inverted: lower {} >= upper {}", lower, upper));
   if (stall_iterations < 0 || !(stall_tolerance >= 0))
     throw ParameterError("stall_iterations",
                          fmt::format("PSO: stall_iterations {} and stall_tolerance {} must be >= 0",

@@ -50,8 +50,8 @@ const ParameterTable<KlmsOptions> &KlmsOptions::parameters() {
               "novelty_distance", [](K &k) -> double & { return k.novelty_distance; },
               Range::at_least(0), "widths", "a new centre is farther than this from every centre")
           .add(
-              "novelty_error", [](K &k) -> double & { return k.novelty_error; },
-              Range::at_least(0), "", "and its |error| exceeds this (standardised targets)")
+              "novelty_error", [](K &k) -> double & { return k.novelty_error; }, Range::at_least(0),
+              "", "and its |error| exceeds this (standardised targets)")
           .add(
               "max_dictionary", [](K &k) -> int & { return k.max_dictionary; },
               Range::between(1, 100000), "", "largest dictionary")

@@ -24,8 +24,8 @@ PredictorType learner_type(const char *name, const char *summary,
   return per_axis_type(
       name, summary, table,
       [](const L &l) -> std::unique_ptr<ScalarPredictor> {
-        return std::make_unique<WindowedRegressionPredictor>(
-            l.window, std::make_unique<Model>(l.regressor));
+        return std::make_unique<WindowedRegressionPredictor>(l.window,
+                                                             std::make_unique<Model>(l.regressor));
       },
       seed_into);
 }
@@ -34,13 +34,13 @@ PredictorType learner_type(const char *name, const char *summary,
 
 void register_learners(PredictorRegistry &registry) {
   registry.add(learner_type<Klms, KlmsOptions>(
-      "klms", "kernel least mean squares (quantised, novelty criterion) on OTP-SSCT's window"));
+      "klms", "Kernel least mean squares (quantised, novelty criterion) on OTP-SSCT's window"));
   registry.add(learner_type<Krls, KrlsOptions>(
-      "krls", "kernel recursive least squares (dlib, Engel's ALD) on OTP-SSCT's window"));
+      "krls", "Kernel recursive least squares (dlib, Engel's ALD) on OTP-SSCT's window"));
   registry.add(learner_type<EpsilonSvr, SvrOptions>(
-      "svr", "epsilon-SVR with the Gaussian kernel (libsvm) on OTP-SSCT's window"));
+      "svr", "Epsilon-SVR with the Gaussian kernel (libsvm) on OTP-SSCT's window"));
   registry.add(learner_type<Lstm, LstmOptions>(
-      "lstm", "one LSTM layer and a linear read-out (Adam) on OTP-SSCT's window",
+      "lstm", "One LSTM layer and a linear read-out (Adam) on OTP-SSCT's window",
       [](LearnerOptions<LstmOptions> &l, std::uint64_t seed) {
         l.regressor.seed = derive_seed(seed, {kWeights});
       }));

@@ -1,9 +1,9 @@
 #include "chaostrack/predictor/otp_ssct/otp_ssct.hpp"
 
 #include "chaostrack/predictor/identification/beetle_antennae_search.hpp"
-#include "chaostrack/predictor/otp_ssct/embedding.hpp"
 #include "chaostrack/predictor/identification/genetic_algorithm.hpp"
 #include "chaostrack/predictor/identification/improved_particle_swarm.hpp"
+#include "chaostrack/predictor/otp_ssct/embedding.hpp"
 #include "chaostrack/predictor/otp_ssct/spatiotemporal.hpp"
 #include "chaostrack/predictor/otp_ssct/window_support.hpp"
 
@@ -160,10 +160,10 @@ void OtpSsctPredictor::make_searches() {
     }
     }
   };
-  first_search_ = make(o_.pso.iterations, o_.pso.stall_iterations,
-                       derive_seed(o_.pso.seed, {kFirstSearch}));
-  warm_search_ = make(o_.warm_iterations, o_.stall_iterations,
-                      derive_seed(o_.pso.seed, {kWarmSearch}));
+  first_search_ =
+      make(o_.pso.iterations, o_.pso.stall_iterations, derive_seed(o_.pso.seed, {kFirstSearch}));
+  warm_search_ =
+      make(o_.warm_iterations, o_.stall_iterations, derive_seed(o_.pso.seed, {kWarmSearch}));
 }
 
 void OtpSsctPredictor::start() {

@@ -36,8 +36,8 @@ const ParameterTable<WindowSettings> &WindowSettings::parameters() {
               "max_window", [](W &w) -> int & { return w.max_window; }, Range::at_least(0),
               "samples", "largest window; 0 = 4 w")
           .add(
-              "dtw_threshold", [](W &w) -> double & { return w.dtw_threshold; },
-              Range::at_least(0), "as the data",
+              "dtw_threshold", [](W &w) -> double & { return w.dtw_threshold; }, Range::at_least(0),
+              "as the data",
               "TH_dtw (Eq. 10); 0 = 3 sqrt(w) x the first window's mean absolute step", true)
           .add(
               "dtw_centre", [](W &w) -> bool & { return w.dtw_centre; }, Range::any(), "",
@@ -58,11 +58,10 @@ void WindowSettings::validate() const {
   parameters().check(*this);
   if ((max_window > 0 && max_window < window) ||
       (min_window > 0 && max_window > 0 && min_window > max_window))
-    throw ParameterError(max_window > 0 && max_window < window ? "max_window" : "min_window",
-                         fmt::format("window clamp [{}, {}] must hold w = {}", min_window,
-                                     max_window, window));
+    throw ParameterError(
+        max_window > 0 && max_window < window ? "max_window" : "min_window",
+        fmt::format("window clamp [{}, {}] must hold w = {}", min_window, max_window, window));
 }
-
 
 Embedding choose_embedding(const Eigen::Ref<const Eigen::VectorXd> &history, int delay, int memory,
                            int max_delay, int max_memory) {

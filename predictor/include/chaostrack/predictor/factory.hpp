@@ -22,5 +22,6 @@ std::unique_ptr<Predictor> make_predictor(const PredictorSpec &spec, int dimensi
 // A Markdown table per type of its parameters (key, kind, default, range,
 // unit, doc), as predictor/README.md shows them.
 std::string parameter_docs(const PredictorRegistry &registry);
+std::string parameter_docs(const PredictorType &type);
 
 } // namespace chaostrack::predictor

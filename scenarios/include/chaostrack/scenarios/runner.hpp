@@ -29,7 +29,7 @@ struct PredictorRun {
   std::string name, type;
   predictor::Parameters parameters; // every parameter in force, seed included
   predictor::Counters counters;     // after the last step
-  Eigen::MatrixXd prediction; // row k: the prediction of sample k, made at sample k - 1
+  Eigen::MatrixXd prediction;       // row k: the prediction of sample k, made at sample k - 1
   std::vector<bool> predicted;
   std::vector<double> step_time_us; // wall time of each step
   metrics::PredictionMetrics against_truth;
@@ -50,7 +50,7 @@ struct RunResult {
 struct RunOptions {
   // Replaces the scenario's seed, every noise seed and every derived predictor seed.
   std::optional<std::uint64_t> seed;
-  std::optional<int> max_samples;    // shortens the run (tests, CI)
+  std::optional<int> max_samples; // shortens the run (tests, CI)
 };
 
 // The noise seeds used: the scenario's own where given, else derived from its

@@ -1,8 +1,8 @@
 #pragma once
 // A scenario: what flies, how it is sensed, which predictors are compared and
 // how they are scored. The YAML format is documented in scenarios/README.md.
-#include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/metrics/metrics.hpp"
+#include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/schedule_spec.hpp"
 

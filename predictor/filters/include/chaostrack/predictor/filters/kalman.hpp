@@ -56,7 +56,7 @@ private:
   Vector x_ = Vector::Zero();
   Matrix P_ = Matrix::Zero();
   Vector K_ = Vector::Zero();
-  long updates_ = 0, coasts_ = 0; // steps with and without a measurement
+  long updates_ = 0, coasts_ = 0;                // steps with and without a measurement
   std::vector<std::pair<double, double>> first_; // (t, z) until initialised
 };
 

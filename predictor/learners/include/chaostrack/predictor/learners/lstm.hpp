@@ -23,7 +23,7 @@ struct LstmOptions {
   int initial_epochs = 300, epochs = 30;
   double learning_rate = 0.01; // Adam, beta1 0.9, beta2 0.999
   std::uint64_t seed = 1;
-  void validate() const; // throws ParameterError naming the key
+  void validate() const;                                  // throws ParameterError naming the key
   static const ParameterTable<LstmOptions> &parameters(); // all but the seed
 };
 

@@ -12,9 +12,9 @@
 // range (a target in straight flight always does), an increment it can.
 // `increments: false` learns x(n + 1) itself, the paper's literal reading.
 #include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
+#include "chaostrack/predictor/otp_ssct/window_support.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 #include "chaostrack/predictor/registry.hpp"
-#include "chaostrack/predictor/otp_ssct/window_support.hpp"
 
 #include <Eigen/Core>
 

@@ -3,13 +3,13 @@
 // OTP-SSCT (paper Algorithm 1) for one coordinate: a Volterra model on a
 // delay embedding, identified at every step on a dynamically sized window of
 // the newest samples, with spatiotemporal weights and residual compensation.
-#include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
 #include "chaostrack/predictor/identification/identification.hpp"
 #include "chaostrack/predictor/identification/particle_swarm.hpp"
-#include "chaostrack/predictor/predictor.hpp"
-#include "chaostrack/predictor/otp_ssct/residual_compensator.hpp"
 #include "chaostrack/predictor/identification/volterra.hpp"
+#include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
+#include "chaostrack/predictor/otp_ssct/residual_compensator.hpp"
 #include "chaostrack/predictor/otp_ssct/window_support.hpp"
+#include "chaostrack/predictor/predictor.hpp"
 #include "chaostrack/predictor/registry.hpp"
 
 #include <memory>

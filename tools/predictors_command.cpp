@@ -1,0 +1,35 @@
+// chaostrack predictors: the predictor types and their declared parameters.
+#include "cli_common.hpp"
+
+#include "chaostrack/predictor/factory.hpp"
+
+#include <fmt/format.h>
+
+#include <iostream>
+
+namespace chaostrack::cli {
+
+int predictors_command(const std::vector<std::string> &args) {
+  return report_errors("predictors", [&] {
+    const auto &registry = predictor::builtin_predictors();
+    if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+      std::cout << "usage: chaostrack predictors            every type, one line each\n"
+                   "       chaostrack predictors TYPE       its parameters (Markdown table)\n"
+                   "       chaostrack predictors --markdown every type's table, as in "
+                   "predictor/README.md\n";
+      return kExitOk;
+    }
+    if (args.empty()) {
+      for (const auto &name : registry.names())
+        std::cout << fmt::format("{:<14} {}\n", name, registry.at(name).summary);
+      return kExitOk;
+    }
+    if (args.size() != 1)
+      throw std::invalid_argument("expected at most one argument: a type or --markdown");
+    std::cout << (args[0] == "--markdown" ? predictor::parameter_docs(registry)
+                                          : predictor::parameter_docs(registry.at(args[0])));
+    return kExitOk;
+  });
+}
+
+} // namespace chaostrack::cli
