@@ -18,7 +18,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     metrics/test_metrics.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
-    scenarios/test_sweep.cpp
+    scenarios/test_sweep.cpp scenarios/test_runner.cpp
     render/test_render.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
@@ -34,6 +34,14 @@ if(CHAOSTRACK_BUILD_TESTS)
                                      $<TARGET_FILE:chaostrack>)
   add_test(NAME cli.run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_test.sh
                                 $<TARGET_FILE:chaostrack> ${PROJECT_SOURCE_DIR}/scenarios/shipped)
+
+  # Independent references in NumPy (Debian's python3-numpy, so Debian's own
+  # interpreter, whatever python3 is first on PATH).
+  set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python that python3-numpy serves")
+  add_test(NAME reference.filters
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh
+                   $<TARGET_FILE:chaostrack> ${PROJECT_SOURCE_DIR}/scenarios/shipped
+                   ${CHAOSTRACK_PYTHON})
 
   add_test(NAME cli.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh
                                   $<TARGET_FILE:chaostrack>)

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 
 using namespace chaostrack::predictor;
 
@@ -64,6 +65,96 @@ TEST(ConstantVelocityKalman, SteadyStateGainIsTheAlphaBetaClosedForm) {
     EXPECT_EIGEN_NEAR(f.gain(), Eigen::Vector2d(alpha, beta / dt), 1e-9)
         << "sigma_w " << sigma_w << " sigma_v " << sigma_v << " dt " << dt;
   }
+}
+
+namespace {
+
+// The steady-state predicted covariance P- of a kinematic filter of order N,
+// by iterating the Riccati equation P- = F (P- - P- H^T H P- / (H P- H^T + r^2)) F^T + Q
+// written here from the model (Bar-Shalom 6.3): Q = q^2 G G^T,
+// G = [dt^2/2, dt] (CV) or [dt^2/2, dt, 1] (CA).
+template <int N> Eigen::Matrix<double, N, N> riccati(double q, double r, double dt) {
+  using M = Eigen::Matrix<double, N, N>;
+  M F = M::Identity();
+  F(0, 1) = dt;
+  Eigen::Matrix<double, N, 1> G;
+  if constexpr (N == 3) {
+    F(0, 2) = dt * dt / 2;
+    F(1, 2) = dt;
+    G << dt * dt / 2, dt, 1;
+  } else {
+    G << dt * dt / 2, dt;
+  }
+  M P = M::Identity() * 1e3;
+  for (int k = 0; k < 20000; ++k) {
+    const M updated = P - P.col(0) * P.row(0) / (P(0, 0) + r * r);
+    P = F * updated * F.transpose() + q * q * G * G.transpose();
+  }
+  return P;
+}
+
+// Truth of the filter's own model (white-noise acceleration for CV, Wiener-
+// process acceleration for CA), measured with noise r; returns the mean
+// squared one-step prediction error of the filter against the truth.
+template <int N> double one_step_mse(double q, double r, double dt, int steps) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> unit;
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero(), G;
+  if constexpr (N == 3)
+    G << dt * dt / 2, dt, 1;
+  else
+    G << dt * dt / 2, dt;
+  const auto F = KinematicKalmanFilter<N>::transition(dt);
+  KinematicKalmanFilter<N> f({q, r});
+  double ss = 0;
+  int n = 0;
+  std::optional<double> pending;
+  for (int k = 0; k < steps; ++k) {
+    if (pending && k > 200) { // past the start-up transient
+      ss += (*pending - x[0]) * (*pending - x[0]);
+      ++n;
+    }
+    pending = f.step(k * dt, x[0] + r * unit(rng), (k + 1) * dt);
+    x = F * x + G * (q * unit(rng));
+  }
+  return ss / n;
+}
+
+} // namespace
+
+TEST(KinematicKalman, SteadyStateCovarianceAndGainAreTheRiccatiSolution) {
+  // CV: the alpha-beta closed form too, P+ = [alpha, beta/dt; beta/dt,
+  // beta (alpha - beta/2) / (1 - alpha) / dt^2] r^2 (Bar-Shalom 6.5.3).
+  const double q = 1.5, r = 2.0, dt = 0.2;
+  ConstantVelocityKalman cv({q, r});
+  ConstantAccelerationKalman ca({q, r});
+  for (int k = 0; k < 3000; ++k) {
+    cv.step(k * dt, 0.0, (k + 1) * dt);
+    ca.step(k * dt, 0.0, (k + 1) * dt);
+  }
+  const double lambda = q * dt * dt / r;
+  const double rr = (4 + lambda - std::sqrt(8 * lambda + lambda * lambda)) / 4;
+  const double alpha = 1 - rr * rr, beta = 2 * (2 - alpha) - 4 * std::sqrt(1 - alpha);
+  Eigen::Matrix2d updated;
+  updated << alpha, beta / dt, beta / dt, beta * (alpha - beta / 2) / (1 - alpha) / (dt * dt);
+  EXPECT_EIGEN_NEAR(cv.covariance(), updated * r * r, 1e-9);
+  const auto Pcv = riccati<2>(q, r, dt);
+  const auto Pca = riccati<3>(q, r, dt);
+  EXPECT_EIGEN_NEAR(cv.gain(), Eigen::Vector2d(Pcv.col(0) / (Pcv(0, 0) + r * r)), 1e-9);
+  EXPECT_EIGEN_NEAR(ca.gain(), Eigen::Vector3d(Pca.col(0) / (Pca(0, 0) + r * r)), 1e-9);
+}
+
+TEST(KinematicKalman, OneStepErrorOnItsOwnModelIsThePredictedVariance) {
+  // On a truth drawn from the filter's own model, the one-step error has
+  // variance P-(0, 0) of the steady state. 60000 steps: the sample mean of
+  // e^2 has a relative sd of about sqrt(2 tau / N) < 2 % for the errors'
+  // correlation time tau of a few steps; tolerance 8 % (4 sd).
+  const double q = 1.5, r = 2.0, dt = 0.2;
+  const double cv = one_step_mse<2>(q, r, dt, 60000), ca = one_step_mse<3>(q, r, dt, 60000);
+  const double want_cv = riccati<2>(q, r, dt)(0, 0);
+  const double want_ca = riccati<3>(q, r, dt)(0, 0);
+  EXPECT_NEAR(cv / want_cv, 1.0, 0.08) << cv << " vs " << want_cv;
+  EXPECT_NEAR(ca / want_ca, 1.0, 0.08) << ca << " vs " << want_ca;
 }
 
 TEST(ConstantVelocityKalman, MissingSamplesArePredictedThrough) {

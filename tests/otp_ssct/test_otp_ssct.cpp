@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include <cmath>
 #include <random>
 
@@ -109,24 +112,182 @@ TEST(OtpSsct, MissingSamplesShortSeriesAndNeverNaN) {
     EXPECT_FALSE(p.step(k, x[k], k + 1).has_value());
 }
 
-TEST(OtpSsct, WildIdentificationFallsBackToConstantVelocity) {
-  // A jump of 1e6 inside the window makes any fitted model extrapolate wildly.
+TEST(OtpSsct, AWildPredictionFallsBackToConstantVelocity) {
+  // A slow ramp, then a parabola: the cubic model fitted on the ramp's
+  // window extrapolates the first curved samples far beyond ten of the
+  // window's steps, so the guard replaces it by x(k) + x(k) - x(k-1).
   OtpSsctOptions o;
   o.exact = true;
   o.delay = 1;
   o.memory = 3;
   o.window = 20;
   o.dynamic_window = false;
+  o.residual_compensation = false;
   OtpSsctPredictor p(o);
-  std::optional<double> last;
+  std::vector<double> x;
+  int before = 0, fired = 0;
   for (int k = 0; k < 40; ++k) {
-    const double v = k == 30 ? 1e6 : std::sin(0.3 * k);
-    last = p.step(k, v, k + 1);
-    if (last) {
-      EXPECT_TRUE(std::isfinite(*last));
+    x.push_back(k < 30 ? 0.01 * k : 0.3 + 0.02 * (k - 30) * (k - 30));
+    const auto next = p.step(k, x.back(), k + 1);
+    if (p.fallbacks() > before) {
+      ASSERT_TRUE(next.has_value());
+      EXPECT_DOUBLE_EQ(*next, 2 * x[k] - x[k - 1]) << "k = " << k; // constant velocity
+      ++fired;
+    }
+    before = p.fallbacks();
+  }
+  EXPECT_GE(fired, 1);
+  EXPECT_EQ(fired, p.fallbacks());
+}
+
+// The logistic map x(n+1) = 3.8 x(n) (1 - x(n)): chaotic, and exactly a
+// Volterra model of order 2 with a constant (m 2, tau 1: the lag-1 kernels are 0).
+Eigen::VectorXd logistic_series(int n) {
+  Eigen::VectorXd x(n);
+  x[0] = x[1] = 0.3;
+  for (int k = 1; k + 1 < n; ++k)
+    x[k + 1] = 3.8 * x[k] * (1 - x[k]);
+  return x;
+}
+
+OtpSsctOptions logistic_options() {
+  OtpSsctOptions o;
+  o.delay = 1;
+  o.memory = 2;
+  o.order = 2;
+  o.constant = true;
+  o.window = 20;
+  o.pso.seed = 5;
+  return o;
+}
+
+TEST(OtpSsct, ThePaperPsoFitsAVolterraMapWithinTheBoundItsFitnessGives) {
+  // Plain fitness (no weights, no compensation, a fixed window): the window's
+  // rows X (normalised), targets y exact for the true kernels h*, so the
+  // PSO's fitness F = |X h - y|^2 / L = (h - h*)^T A (h - h*), A = X^T X / L,
+  // and by Cauchy-Schwarz the normalised error of the next prediction,
+  // (h - h*)^T phi, is at most sqrt(F phi^T A^-1 phi). Stated accuracy: RMSE
+  // < 0.03 over 160 steps (persistence: 0.47; measured 0.012).
+  const Eigen::VectorXd x = logistic_series(200);
+  OtpSsctOptions o = logistic_options();
+  o.spatiotemporal_weights = false;
+  o.residual_compensation = false;
+  o.dynamic_window = false;
+  OtpSsctPredictor p(o);
+  const VolterraStructure s(2, 1, 2, true);
+  double ss = 0;
+  int n = 0;
+  for (int k = 0; k + 1 < x.size(); ++k) {
+    const auto next = p.step(k, x[k], k + 1);
+    if (!next)
+      continue;
+    ASSERT_EQ(p.window_length(), 20);
+    const Eigen::VectorXd raw = x.segment(k - 19, 20);
+    const auto norm = Normalisation::of(raw);
+    const Eigen::VectorXd z = (raw.array() - norm.centre) / norm.scale;
+    const Eigen::MatrixXd X = s.feature_matrix(z, s.span(), 18); // rows predict z(n + 1)
+    const Eigen::VectorXd y = z.segment(s.span() + 1, X.rows());
+    const Eigen::VectorXd h = p.kernels();
+    const double F = (X * h - y).squaredNorm() / X.rows();
+    const Eigen::MatrixXd A = X.transpose() * X / X.rows();
+    const Eigen::MatrixXd phi = s.feature_matrix(z, 19, 19).transpose();
+    const double bound = std::sqrt(F * (phi.transpose() * A.ldlt().solve(phi))(0, 0));
+    const double e = (*next - x[k + 1]) / norm.scale;
+    EXPECT_LE(std::abs(e), bound * (1 + 1e-6) + 1e-12) << "k = " << k;
+    if (k >= 40) {
+      ss += (*next - x[k + 1]) * (*next - x[k + 1]);
+      ++n;
     }
   }
-  EXPECT_TRUE(last.has_value());
+  EXPECT_EQ(n, 159);
+  EXPECT_LT(std::sqrt(ss / n), 0.03);
+}
+
+TEST(OtpSsct, EveryIdentifierRunsInsideTheMethodAndBeatsPersistence) {
+  // The whole method (weights, compensation, dynamic window) with each
+  // search of experiment 2, and the exact WLS, on the logistic map. Measured
+  // RMSE: PSO 0.021, IPSO 0.046, GA 0.017, BAS 0.062, WLS 3e-16; persistence 0.47.
+  const Eigen::VectorXd x = logistic_series(200);
+  using S = OtpSsctOptions::Search;
+  for (const auto &[search, exact, limit] :
+       std::vector<std::tuple<S, bool, double>>{{S::pso, false, 0.05},
+                                                 {S::ipso, false, 0.1},
+                                                 {S::ga, false, 0.05},
+                                                 {S::bas, false, 0.12},
+                                                 {S::pso, true, 1e-12}}) {
+    SCOPED_TRACE(to_string(search) + (exact ? " (exact)" : ""));
+    OtpSsctOptions o = logistic_options();
+    o.search = search;
+    o.exact = exact;
+    OtpSsctPredictor p(o);
+    double ss = 0;
+    int n = 0;
+    for (int k = 0; k + 1 < x.size(); ++k) {
+      const auto next = p.step(k, x[k], k + 1);
+      if (next && k >= 40) {
+        ss += (*next - x[k + 1]) * (*next - x[k + 1]);
+        ++n;
+      }
+    }
+    EXPECT_EQ(n, 159);
+    EXPECT_LT(std::sqrt(ss / n), limit);
+    EXPECT_EQ(p.identifications(), 180); // one per step from the first window on
+    EXPECT_EQ(p.fallbacks(), 0);
+  }
+}
+
+TEST(OtpSsct, RowsTouchingAStandInAreLeftOutOfTheFit) {
+  // The logistic map, exactly a Volterra model: samples 5 and 12 go missing
+  // inside the first window, where the stand-in (no prediction yet: the last
+  // value) is wrong. Left out of the fit, the rows touching them cannot bend
+  // the exact WLS, so every prediction from a phase point of observed samples
+  // is exact; with them in the fit the error reaches 0.12. Samples 60 and 61
+  // go missing later, stood in for by (exact) predictions.
+  const Eigen::VectorXd x = logistic_series(120);
+  for (bool compensation : {false, true}) {
+    OtpSsctOptions o = logistic_options();
+    o.exact = true;
+    o.residual_compensation = compensation;
+    OtpSsctPredictor p(o);
+    int exact = 0;
+    for (int k = 0; k + 1 < x.size(); ++k) {
+      const bool missing = k == 5 || k == 12 || k == 60 || k == 61;
+      const auto next =
+          p.step(k, missing ? std::nullopt : std::optional<double>(x[k]), k + 1);
+      if (!next)
+        continue;
+      ASSERT_TRUE(std::isfinite(*next));
+      if (k >= 60 && k <= 62) // the phase point (x(k), x(k-1)) holds a stand-in
+        continue;
+      EXPECT_NEAR(*next, x[k + 1], 1e-9) << "k = " << k;
+      ++exact;
+    }
+    EXPECT_EQ(exact, 97); // k = 19..118 less 60, 61, 62
+    EXPECT_EQ(p.fallbacks(), 0);
+  }
+}
+
+TEST(OtpSsct, TheAutomaticEmbeddingIsChosenOnTheFirstWindow) {
+  // tau and m 0: chosen by AMI and Cao on the first window (choose_embedding,
+  // tested in test_embedding), not the fallback tau 1, m 2.
+  Eigen::VectorXd x(200);
+  for (int k = 0; k < x.size(); ++k)
+    x[k] = std::sin(2 * 3.14159265358979 * k / 40) + 0.5 * std::sin(2 * 3.14159265358979 * k / 13);
+  OtpSsctOptions o;
+  o.exact = true;
+  o.window = 100;
+  OtpSsctPredictor p(o);
+  for (int k = 0; k < 120; ++k)
+    p.step(k, x[k], k + 1);
+  ASSERT_TRUE(p.structure().has_value());
+  const Embedding want = choose_embedding(x.head(100), 0, 0, o.max_delay, o.max_memory);
+  EXPECT_EQ(p.structure()->delay(), want.delay);
+  EXPECT_EQ(p.structure()->memory(), want.memory);
+  EXPECT_FALSE(want.delay == 1 && want.memory == 2) << "the estimators fell back";
+  const auto counters = p.counters();
+  EXPECT_NE(std::find(counters.begin(), counters.end(),
+                      std::pair<std::string, double>{"tau", want.delay}),
+            counters.end());
 }
 
 TEST(OtpSsct, FactoryParametersAndBadValues) {

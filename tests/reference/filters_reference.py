@@ -1,0 +1,340 @@
+#!/usr/bin/python3
+"""Independent references for a chaostrack run, written from the documented
+equations (Bar-Shalom, Li, Kirubarajan, Sections 6.3 and 11.6) with NumPy,
+not from the library's code:
+
+- the run loop: predictor P's prediction of sample k+1 is made from the
+  measurements up to sample k (never the truth);
+- persistence, the CV and CA Kalman filters per axis, and the IMM of CV and
+  the coordinated turn, recomputed prediction by prediction from the
+  measurement columns of trajectory.csv with the parameters metrics.json
+  says were in force;
+- the metrics: RMSE per axis, 3-D RMSE and largest 3-D error against the
+  truth, recomputed from the CSV.
+
+Usage: filters_reference.py RUN_DIR [RUN_DIR ...]; prints one line per check
+and "N passed, M failed"; exits 1 on any failure.
+"""
+import csv
+import json
+import math
+import sys
+
+import numpy as np
+
+TOLERANCE = 1e-9  # m: predictions and metrics agree to this
+
+
+def read_run(directory):
+    with open(f"{directory}/trajectory.csv") as f:
+        rows = list(csv.DictReader(f))
+    with open(f"{directory}/trajectory_columns.csv") as f:
+        columns = {r["predictor"]: r["column_prefix"] for r in csv.DictReader(f)}
+    with open(f"{directory}/metrics.json") as f:
+        metrics = json.load(f)
+    return rows, columns, metrics
+
+
+def cell(row, key):
+    return float(row[key]) if row[key] != "" else None
+
+
+# --- per-axis kinematic Kalman filters (Sections 6.3.2, 6.3.3) ---------------
+
+
+def kinematic_transition(n, dt):
+    F = np.eye(n)
+    F[0, 1] = dt
+    if n == 3:
+        F[0, 2] = dt * dt / 2
+        F[1, 2] = dt
+    return F
+
+
+def kinematic_noise(n, dt, q):
+    G = np.array([dt * dt / 2, dt]) if n == 2 else np.array([dt * dt / 2, dt, 1.0])
+    return q * q * np.outer(G, G)
+
+
+class KinematicKalman:
+    """Initialised by the polynomial through the first n valid samples
+    (derivatives at the last one), P = r J J^T for that linear map J."""
+
+    def __init__(self, n, q, r):
+        self.n, self.q, self.r = n, q, r
+        self.first = []
+        self.x = None
+
+    def step(self, t, z, t_next):
+        if self.x is None:
+            if z is not None:
+                self.first.append((t, z))
+            if len(self.first) < self.n:
+                return None
+            s = np.array([tk - self.first[-1][0] for tk, _ in self.first])
+            V = np.vander(s, self.n, increasing=True)
+            J = np.linalg.inv(V)
+            J[2:, :] *= 2.0  # second derivative = 2 c_2
+            self.x = J @ np.array([zk for _, zk in self.first])
+            self.P = self.r * self.r * J @ J.T
+            self.t = self.first[-1][0]
+        else:
+            dt = t - self.t
+            if dt != 0:
+                F = kinematic_transition(self.n, dt)
+                self.x = F @ self.x
+                self.P = F @ self.P @ F.T + kinematic_noise(self.n, dt, self.q)
+                self.t = t
+            if z is not None:
+                S = self.P[0, 0] + self.r * self.r
+                K = self.P[:, 0] / S
+                self.x = self.x + K * (z - self.x[0])
+                self.P = self.P - np.outer(K, self.P[0, :])
+        return (kinematic_transition(self.n, t_next - self.t) @ self.x)[0]
+
+
+class Persistence:
+    def __init__(self):
+        self.last = None
+
+    def step(self, t, z, t_next):
+        if z is not None:
+            self.last = z
+        return self.last
+
+
+# --- the IMM (Section 11.6): CV [x vx y vy z vz], CT [x vx y vy w z vz] -----
+
+CV_IN_CT = [0, 1, 2, 3, 5, 6]
+
+
+def dwna(dt, s):
+    return s * s * np.array([[dt**4 / 4, dt**3 / 2], [dt**3 / 2, dt * dt]])
+
+
+def ct_motion(x, dt):
+    """The coordinated turn and its Jacobian, by the closed form and (near
+    w = 0) its series."""
+    w, vx, vy = x[4], x[1], x[3]
+    s, c = math.sin(w * dt), math.cos(w * dt)
+    if abs(w * dt) < 1e-4:
+        a, b = dt - w * w * dt**3 / 6, w * dt * dt / 2
+        da, db = -w * dt**3 / 3, dt * dt / 2
+    else:
+        a, b = s / w, (1 - c) / w
+        da, db = (dt * c - a) / w, (dt * s - b) / w
+    y = x.copy()
+    y[0] = x[0] + a * vx - b * vy
+    y[1] = c * vx - s * vy
+    y[2] = x[2] + b * vx + a * vy
+    y[3] = s * vx + c * vy
+    y[5] = x[5] + dt * x[6]
+    F = np.eye(7)
+    F[0, 1], F[0, 3], F[0, 4] = a, -b, da * vx - db * vy
+    F[1, 1], F[1, 3], F[1, 4] = c, -s, -dt * s * vx - dt * c * vy
+    F[2, 1], F[2, 3], F[2, 4] = b, a, db * vx + da * vy
+    F[3, 1], F[3, 3], F[3, 4] = s, c, dt * c * vx - dt * s * vy
+    F[5, 6] = dt
+    return y, F
+
+
+class Imm:
+    def __init__(self, p):
+        self.p = p
+        self.first = []
+        self.ready = False
+        self.mu = np.array([0.5, 0.5])
+
+    def predict_cv(self, x, P, dt):
+        F, Q = np.eye(6), np.zeros((6, 6))
+        for k in range(3):
+            F[2 * k, 2 * k + 1] = dt
+            Q[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] = dwna(dt, self.p["cv_process_noise"])
+        return F @ x, F @ P @ F.T + Q
+
+    def predict_ct(self, x, P, dt):
+        y, F = ct_motion(x, dt)
+        Q = np.zeros((7, 7))
+        Q[0:2, 0:2] = Q[2:4, 2:4] = dwna(dt, self.p["ct_process_noise"])
+        Q[5:7, 5:7] = dwna(dt, self.p["cv_process_noise"])
+        Q[4, 4] = (self.p["turn_rate_noise"] * dt) ** 2
+        return y, F @ P @ F.T + Q
+
+    def cv_to_ct(self, x, P):
+        y, Q = np.zeros(7), np.zeros((7, 7))
+        y[CV_IN_CT] = x
+        Q[np.ix_(CV_IN_CT, CV_IN_CT)] = P
+        Q[4, 4] = self.p["initial_turn_rate_sd"] ** 2
+        return y, Q
+
+    def step(self, t, z, t_next):
+        p = self.p
+        if not self.ready:
+            if z is None:
+                return None
+            self.first.append((t, z))
+            if len(self.first) < 2:
+                return None
+            (t0, z0), (t1, z1) = self.first
+            dt, r2 = t1 - t0, p["measurement_noise"] ** 2
+            v = (z1 - z0) / dt
+            self.cv = np.array([z1[0], v[0], z1[1], v[1], z1[2], v[2]])
+            self.cvP = np.zeros((6, 6))
+            for k in range(3):  # two-point differencing
+                self.cvP[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] = [
+                    [r2, r2 / dt],
+                    [r2 / dt, 2 * r2 / dt**2],
+                ]
+            self.ct, self.ctP = self.cv_to_ct(self.cv, self.cvP)
+            self.t, self.ready = t1, True
+        else:
+            if t > self.t:
+                self.mix_and_predict(t - self.t)
+            self.t = t
+            if z is not None:
+                self.update(z)
+        dt = t_next - self.t
+        xv, _ = self.predict_cv(self.cv, self.cvP, dt)
+        xc, _ = self.predict_ct(self.ct, self.ctP, dt)
+        stay = p["stay_probability"]
+        w_cv = stay * self.mu[0] + (1 - stay) * self.mu[1]  # predicted mode probability
+        return w_cv * xv[[0, 2, 4]] + (1 - w_cv) * xc[[0, 2, 5]]
+
+    def mix_and_predict(self, dt):
+        stay = self.p["stay_probability"]
+        Pi = np.array([[stay, 1 - stay], [1 - stay, stay]])
+        c = Pi.T @ self.mu
+        mixing = Pi * self.mu[:, None] / c[None, :]  # mu_{i|j}
+        xs, Ps = zip(self.cv_to_ct(self.cv, self.cvP), (self.ct, self.ctP))
+        mixed = []
+        for j in range(2):
+            x = sum(mixing[i, j] * xs[i] for i in range(2))
+            P = sum(mixing[i, j] * (Ps[i] + np.outer(xs[i] - x, xs[i] - x)) for i in range(2))
+            mixed.append((x, P))
+        self.cv = mixed[0][0][CV_IN_CT]
+        self.cvP = mixed[0][1][np.ix_(CV_IN_CT, CV_IN_CT)]
+        self.ct, self.ctP = mixed[1]
+        self.mu = c
+        self.cv, self.cvP = self.predict_cv(self.cv, self.cvP, dt)
+        self.ct, self.ctP = self.predict_ct(self.ct, self.ctP, dt)
+
+    def update(self, z):
+        R = np.eye(3) * self.p["measurement_noise"] ** 2
+
+        def kalman(x, P, at):
+            H = np.zeros((3, len(x)))
+            H[[0, 1, 2], at] = 1.0
+            nu = z - H @ x
+            S = H @ P @ H.T + R
+            lik = math.exp(-0.5 * nu @ np.linalg.solve(S, nu))
+            lik /= (2 * math.pi) ** 1.5 * math.sqrt(np.linalg.det(S))
+            K = P @ H.T @ np.linalg.inv(S)
+            return x + K @ nu, (np.eye(len(x)) - K @ H) @ P, max(lik, 1e-300)
+
+        self.cv, self.cvP, l_cv = kalman(self.cv, self.cvP, [0, 2, 4])
+        self.ct, self.ctP, l_ct = kalman(self.ct, self.ctP, [0, 2, 5])
+        mu = self.mu * np.array([l_cv, l_ct])
+        m0 = min(max(mu[0] / mu.sum(), 1e-12), 1 - 1e-12)
+        self.mu = np.array([m0, 1 - m0])
+
+
+# --- the checks ---------------------------------------------------------------
+
+
+def per_axis(make, axes):
+    filters = [make() for _ in axes]
+
+    def step(t, z, t_next):
+        out = [f.step(t, None if z is None else z[a], t_next) for a, f in enumerate(filters)]
+        return None if any(v is None for v in out) else np.array(out)
+
+    return step
+
+
+def reference_for(entry, axes):
+    p, kind = entry["parameters"], entry["type"]
+    if kind == "persistence":
+        return per_axis(Persistence, axes)
+    if kind in ("cv-kalman", "ca-kalman"):
+        n = 2 if kind == "cv-kalman" else 3
+        q, r = p["process_noise"], p["measurement_noise"]
+        if isinstance(q, list) or isinstance(r, list):
+            return None
+        return per_axis(lambda: KinematicKalman(n, q, r), axes)
+    if kind == "imm":
+        imm = Imm(p)
+        return imm.step
+    return None
+
+
+def check_run(directory, report):
+    rows, columns, metrics = read_run(directory)
+    axes = metrics["axes"]
+    warmup = metrics["warmup"]
+    t = [float(r["t"]) for r in rows]
+    meas = [
+        np.array([cell(r, f"meas_{a}") for a in axes]) if r["meas_valid"] == "1" else None
+        for r in rows
+    ]
+    truth = np.array([[cell(r, f"truth_{a}") for a in axes] for r in rows])
+    truth_ok = [r["truth_valid"] == "1" for r in rows]
+    for entry in metrics["predictors"]:
+        name = entry["name"]
+        prefix = columns[name]
+        got = [
+            None if rows[k][f"{prefix}_{axes[0]}"] == "" else
+            np.array([cell(rows[k], f"{prefix}_{a}") for a in axes])
+            for k in range(len(rows))
+        ]
+        step = reference_for(entry, axes)
+        if step is not None:
+            worst, mismatched = 0.0, 0
+            for k in range(len(rows) - 1):
+                want = step(t[k], meas[k], t[k + 1])
+                have = got[k + 1]
+                if (want is None) != (have is None):
+                    mismatched += 1
+                elif want is not None:
+                    worst = max(worst, float(np.max(np.abs(want - have))))
+            report(
+                mismatched == 0 and worst <= TOLERANCE,
+                f"{directory}: {name} ({entry['type']}) prediction by prediction: "
+                f"largest difference {worst:.3g} m, {mismatched} samples predicted by one side only",
+            )
+        # The metrics against the truth, from the CSV.
+        scored = [k for k in range(warmup, len(rows)) if got[k] is not None and truth_ok[k]]
+        e = np.array([got[k] - truth[k] for k in scored])
+        want = {
+            "rmse_3d": math.sqrt(float(np.mean(np.sum(e * e, axis=1)))),
+            "max_error_3d": float(np.max(np.sqrt(np.sum(e * e, axis=1)))),
+        }
+        for a, axis in enumerate(axes):
+            want[f"rmse_{axis}"] = math.sqrt(float(np.mean(e[:, a] ** 2)))
+        have = {"rmse_3d": entry["rmse_3d"], "max_error_3d": entry["max_error_3d"]}
+        for axis in axes:
+            have[f"rmse_{axis}"] = entry["axes"][axis]["rmse"]
+        worst = max(abs(want[k] - have[k]) for k in want)
+        report(
+            worst <= TOLERANCE * max(1.0, want["rmse_3d"])
+            and entry["against_truth"]["scored"] == len(scored),
+            f"{directory}: {name} metrics from the CSV: largest difference {worst:.3g}, "
+            f"scored {len(scored)} vs {entry['against_truth']['scored']}",
+        )
+
+
+def main(directories):
+    passed = failed = 0
+
+    def report(ok, line):
+        nonlocal passed, failed
+        print(("ok   " if ok else "FAIL ") + line)
+        passed, failed = passed + ok, failed + (not ok)
+
+    for d in directories:
+        check_run(d, report)
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed or not passed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

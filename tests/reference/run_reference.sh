@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Runs chaostrack on two noisy shipped scenarios (one with dropouts and
+# outliers) and checks every filter's predictions and metrics against the
+# independent NumPy reference (filters_reference.py).
+# Usage: run_reference.sh path/to/chaostrack path/to/scenarios/shipped PYTHON
+set -u
+bin=$(realpath "$1")
+shipped=$(realpath "$2")
+python=$3
+here=$(dirname "$(realpath "$0")")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for s in turn-30-noisy speed-changes-noisy; do
+  "$bin" run "$shipped/$s.yaml" --out "$work/$s" --samples 150 --no-plots --no-video >/dev/null ||
+    { echo "FAIL: chaostrack run $s"; exit 1; }
+done
+"$python" "$here/filters_reference.py" "$work/turn-30-noisy" "$work/speed-changes-noisy"

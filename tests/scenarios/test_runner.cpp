@@ -1,0 +1,66 @@
+// The run loop, pinned end to end: whole runs whose metrics follow from a
+// derivation (given in each test), so that a loop that fed the truth instead
+// of the measurement, scored the wrong sample or dropped a rule would fail.
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace chaostrack::scenarios;
+
+namespace {
+
+// Straight level flight at 30 m/s along x, sampled every 0.2 s for 60 s.
+Scenario straight_level(double sigma) {
+  auto s = parse_scenario(R"(name: straight
+seed: 3
+source:
+  type: uav3dof
+  initial: {x: 0, y: 0, z: 1000, v: 30, theta: 0, psi: 0}
+  maneuvers:
+    - {maneuver: level, duration: 60}
+predictors:
+  - {type: persistence}
+  - {type: cv-kalman, process_noise: 0.01, measurement_noise: 1}
+)",
+                          "straight.yaml");
+  s.sensor.sigma = {sigma, sigma, sigma};
+  s.outputs = {false, false, false, false};
+  return s;
+}
+
+} // namespace
+
+TEST(Runner, PersistenceOnStraightLevelFlightIsOffByOneStep) {
+  // Noise-free: persistence predicts x(k) for x(k+1), off by v dt = 6 m
+  // along x only, at every scored sample; the CV filter is exact.
+  const auto r = run_scenario(straight_level(0.0));
+  const auto &persistence = r.predictors[0].against_truth;
+  EXPECT_EQ(persistence.scored, 300u); // samples 1..300 of 301
+  EXPECT_NEAR(persistence.rmse_3d, 6.0, 1e-9);
+  EXPECT_NEAR(persistence.max_error_3d, 6.0, 1e-9);
+  EXPECT_NEAR(persistence.axes[0].rmse, 6.0, 1e-9);
+  EXPECT_NEAR(persistence.axes[1].rmse, 0.0, 1e-9);
+  const auto &cv = r.predictors[1].against_truth;
+  EXPECT_EQ(cv.scored, 299u); // from its second sample on
+  EXPECT_LT(cv.rmse_3d, 1e-9);
+}
+
+TEST(Runner, PersistenceUnderSensorNoiseCarriesTheNoise) {
+  // sigma = 2 m: persistence's error is x(k) + n(k) - x(k+1), so along z
+  // (level) it is the noise alone, RMSE_z ~ sigma, and along x RMSE_x^2 ~
+  // (v dt)^2 + sigma^2. With N = 300 samples, RMSE_z has a relative sd of
+  // 1/sqrt(2N) = 4 %: tolerance 4 sd. Fed the truth, RMSE_z would be 0 and
+  // RMSE_x 6.
+  const double sigma = 2.0, n = 300;
+  const auto r = run_scenario(straight_level(sigma));
+  const auto &m = r.predictors[0].against_truth;
+  ASSERT_EQ(m.scored, 300u);
+  EXPECT_NEAR(m.axes[2].rmse / sigma, 1.0, 4 / std::sqrt(2 * n));
+  // x: var(e^2) = 2 sigma^4 + 4 (v dt)^2 sigma^2 per sample.
+  const double mse_x = 36 + sigma * sigma;
+  const double sd = std::sqrt((2 * std::pow(sigma, 4) + 4 * 36 * sigma * sigma) / n);
+  EXPECT_NEAR(m.axes[0].rmse * m.axes[0].rmse, mse_x, 4 * sd);
+}
