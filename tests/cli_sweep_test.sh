@@ -52,17 +52,23 @@ grep -q 'cases/s' "$work/err" || fail "no progress lines"
 
 # Killed with kill -9 and rerun: nothing lost, nothing twice.
 "$bin" sweep "$work/slow.yaml" --out "$work/slowref" --threads 2 >/dev/null 2>&1 || fail "slow sweep failed"
-"$bin" sweep "$work/slow.yaml" --out "$work/killed" --threads 2 --no-plots >/dev/null 2>&1 &
+# One thread: the 16 LSTM cases alone take seconds, so the kill lands mid-sweep;
+# a sweep that finished first, or a kill that did not happen, fails the test.
+"$bin" sweep "$work/slow.yaml" --out "$work/killed" --threads 1 --no-plots >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 600); do
   [ -f "$work/killed/results.jsonl" ] && [ "$(wc -l <"$work/killed/results.jsonl")" -ge 4 ] && break
-  sleep 0.05
+  sleep 0.02
 done
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
+status=$?
 lines=$(wc -l <"$work/killed/results.jsonl")
-[ "$lines" -lt 33 ] && echo "killed with $((lines - 1)) of 32 cases written" ||
-  echo "note: the sweep finished before the kill ($lines lines)"
+if [ "$status" -eq 137 ] && [ "$lines" -lt 33 ]; then
+  echo "killed with $((lines - 1)) of 32 cases written"
+else
+  fail "the kill did not land mid-sweep (exit $status, $lines lines)"
+fi
 "$bin" sweep "$work/slow.yaml" --out "$work/killed" --threads 2 >/dev/null 2>"$work/err" ||
   fail "resume failed: $(cat "$work/err")"
 [ "$(wc -l <"$work/killed/results.jsonl")" -eq 33 ] || fail "resumed results are not header + 32 cases"

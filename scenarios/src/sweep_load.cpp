@@ -218,6 +218,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
 
   Fnv f;
   f.add("chaostrack.sweep/1");
+  f.add("seeds: std::seed_seq"); // predictor seeds derived (issue 12): older files do not mix in
   f.add(s.name);
   for (const auto &sc : s.scenarios)
     f.add(save_scenario(sc));

@@ -211,10 +211,10 @@ TEST(OtpSsct, EveryIdentifierRunsInsideTheMethodAndBeatsPersistence) {
   using S = OtpSsctOptions::Search;
   for (const auto &[search, exact, limit] :
        std::vector<std::tuple<S, bool, double>>{{S::pso, false, 0.05},
-                                                 {S::ipso, false, 0.1},
-                                                 {S::ga, false, 0.05},
-                                                 {S::bas, false, 0.12},
-                                                 {S::pso, true, 1e-12}}) {
+                                                {S::ipso, false, 0.1},
+                                                {S::ga, false, 0.05},
+                                                {S::bas, false, 0.12},
+                                                {S::pso, true, 1e-12}}) {
     SCOPED_TRACE(to_string(search) + (exact ? " (exact)" : ""));
     OtpSsctOptions o = logistic_options();
     o.search = search;
@@ -252,8 +252,7 @@ TEST(OtpSsct, RowsTouchingAStandInAreLeftOutOfTheFit) {
     int exact = 0;
     for (int k = 0; k + 1 < x.size(); ++k) {
       const bool missing = k == 5 || k == 12 || k == 60 || k == 61;
-      const auto next =
-          p.step(k, missing ? std::nullopt : std::optional<double>(x[k]), k + 1);
+      const auto next = p.step(k, missing ? std::nullopt : std::optional<double>(x[k]), k + 1);
       if (!next)
         continue;
       ASSERT_TRUE(std::isfinite(*next));

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 using namespace chaostrack;
@@ -80,16 +81,74 @@ TEST(Plot, APlottedSeriesLandsOnTheExpectedPixelsOfAPng) {
   EXPECT_FALSE(fs::exists(dir / "p.partial.png"));
 }
 
-TEST(RunPlots, WritesTheFourPlots) {
+// Pixels of `image` within 30 (per channel) of `colour`, outside the legend
+// (drawn at the top right, one short line per predictor).
+int pixels_of(const cv::Mat &image, const cv::Scalar &colour, int legend_rows = 0) {
+  const cv::Rect legend(image.cols - 230, 30, 230, 20 + 18 * legend_rows);
+  int n = 0;
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      if (legend_rows > 0 && legend.contains({x, y}))
+        continue;
+      const auto v = image.at<cv::Vec3b>(y, x);
+      if (std::abs(v[0] - colour[0]) <= 30 && std::abs(v[1] - colour[1]) <= 30 &&
+          std::abs(v[2] - colour[2]) <= 30)
+        ++n;
+    }
+  return n;
+}
+
+// Vertical extent (rows) of a colour's pixels inside rows [top, bottom).
+int extent_of(const cv::Mat &image, const cv::Scalar &colour, int top, int bottom) {
+  int lo = image.rows, hi = -1;
+  for (int y = top; y < bottom; ++y)
+    for (int x = 0; x < image.cols - 230; ++x) { // left of the legend
+      const auto v = image.at<cv::Vec3b>(y, x);
+      if (std::abs(v[0] - colour[0]) <= 20 && std::abs(v[1] - colour[1]) <= 20 &&
+          std::abs(v[2] - colour[2]) <= 20) {
+        lo = std::min(lo, y);
+        hi = std::max(hi, y);
+      }
+    }
+  return hi < 0 ? 0 : hi - lo + 1;
+}
+
+TEST(RunPlots, WritesTheFourPlotsWithEveryPredictorInItsColour) {
   const auto r = short_run(60);
   const auto dir = temp_dir("plots");
   const auto files = render::write_run_plots(r, dir);
   ASSERT_EQ(files.size(), 4u);
+  const int n = static_cast<int>(r.predictors.size());
   for (const auto &f : files) {
+    SCOPED_TRACE(f.string());
     const cv::Mat m = cv::imread(f.string());
-    EXPECT_FALSE(m.empty()) << f;
+    ASSERT_FALSE(m.empty());
     EXPECT_GT(m.cols, 500);
+    // Drawn, not only named in the legend: a blank plot or a missing series fails.
+    for (int p = 0; p < n; ++p)
+      EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
   }
+  const cv::Mat trajectory = cv::imread((dir / "trajectory.png").string());
+  EXPECT_GT(pixels_of(trajectory, render::truth_colour(), n), 500);       // the true track
+  EXPECT_GT(pixels_of(trajectory, render::measurement_colour(), n), 100); // the measurements
+}
+
+TEST(RunPlots, ErrorsAreDrawnWhereTheirSizeSaysOnASharedAxis) {
+  // The noise-free 30-degree turn: along x, persistence's error swings over
+  // +-6 m and the IMM's stays within 0.3 m; on the panel's common axis the
+  // persistence line spans many times the rows the IMM's does.
+  auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-30.yaml");
+  scenarios::RunOptions o;
+  o.max_samples = 150;
+  const auto r = scenarios::run_scenario(sc, o);
+  ASSERT_EQ(r.predictors[0].type, "persistence");
+  ASSERT_EQ(r.predictors[3].type, "imm");
+  const cv::Mat m = render::error_plot(r, {1400, 900});
+  const int panel = 900 / 3; // x, y, z stacked
+  const int persistence = extent_of(m, render::predictor_colour(0), 0, panel);
+  const int imm = extent_of(m, render::predictor_colour(3), 0, panel);
+  EXPECT_GT(persistence, 100);
+  EXPECT_LT(imm * 5, persistence);
 }
 
 TEST(RunVideo, ReadsBackWithTheExpectedFrameCountAndSize) {
@@ -103,14 +162,21 @@ TEST(RunVideo, ReadsBackWithTheExpectedFrameCountAndSize) {
   EXPECT_TRUE(report.codec == "avc1" || report.codec == "mp4v");
   cv::VideoCapture in((dir / "v.mp4").string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(in.isOpened());
-  cv::Mat frame;
+  cv::Mat frame, last;
   int frames = 0;
   while (in.read(frame)) {
     EXPECT_EQ(frame.cols, 640);
     EXPECT_EQ(frame.rows, 360);
+    last = frame.clone();
     ++frames;
   }
   EXPECT_EQ(frames, 45);
+  // The last frame shows the true track and every predictor's error trace
+  // and marker in its colour (compressed: within 30 per channel).
+  ASSERT_FALSE(last.empty());
+  EXPECT_GT(pixels_of(last, render::truth_colour()), 200);
+  for (std::size_t p = 0; p < r.predictors.size(); ++p)
+    EXPECT_GT(pixels_of(last, render::predictor_colour(p)), 30) << r.predictors[p].name;
   for (const auto &e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "v.mp4") << "left behind: " << e.path();
 }

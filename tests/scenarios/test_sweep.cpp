@@ -147,6 +147,53 @@ TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
   EXPECT_EQ(run_sweep(s, again, {}), 0);
 }
 
+TEST_F(SweepTest, TheFingerprintChangesWithEveryInputThatDecidesACase) {
+  // A resumed file must never hold results of another sweep: every input
+  // that changes what a case computes changes the fingerprint; the breakdown
+  // factor (the summary only) does not.
+  const std::string scenario = "name: turn\nsource:\n  type: uav3dof\n  maneuvers:\n"
+                               "    - {maneuver: turn, duration: 8, bank: 30}\n"
+                               "sampling: {interval: 0.2}\n";
+  const std::string sweep = "experiment: sweep\nname: test\nscenarios: [t.yaml]\n"
+                            "grid: {sigma: [0, 1], outlier_rate: [0, 0.1], dropout: [0, 0.1]}\n"
+                            "seeds: [1, 2]\nnoise: {outlier_scale: 10, dropout_burst: 1, "
+                            "sigma_floor: 0.01}\nbreakdown_factor: 3\npredictors:\n"
+                            "  - {type: cv-kalman, process_noise: 3, measurement_noise: sigma}\n"
+                            "  - {type: lstm, tau: 3, m: 2}\n";
+  const auto fingerprint = [&](const std::string &sc, const std::string &sw) {
+    std::ofstream(dir_ / "t.yaml") << sc;
+    std::ofstream(dir_ / "s.yaml") << sw;
+    return load_sweep(dir_ / "s.yaml").fingerprint;
+  };
+  const auto edit = [](std::string text, const std::string &from, const std::string &to) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  const std::string base = fingerprint(scenario, sweep);
+  EXPECT_EQ(fingerprint(scenario, sweep), base);
+  EXPECT_EQ(fingerprint(scenario, edit(sweep, "breakdown_factor: 3", "breakdown_factor: 5")), base);
+  EXPECT_NE(fingerprint(edit(scenario, "bank: 30", "bank: 31"), sweep), base);
+  EXPECT_NE(fingerprint(edit(scenario, "interval: 0.2", "interval: 0.1"), sweep), base);
+  for (const auto &[from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"name: test", "name: other"},
+           {"sigma: [0, 1]", "sigma: [0, 2]"},
+           {"outlier_rate: [0, 0.1]", "outlier_rate: [0, 0.2]"},
+           {"dropout: [0, 0.1]", "dropout: [0, 0.2]"},
+           {"seeds: [1, 2]", "seeds: [1, 3]"},
+           {"outlier_scale: 10", "outlier_scale: 20"},
+           {"dropout_burst: 1", "dropout_burst: 2"},
+           {"sigma_floor: 0.01", "sigma_floor: 0.02"},
+           {"process_noise: 3", "process_noise: 4"},
+           {"measurement_noise: sigma", "measurement_noise: 1"},
+           {"type: cv-kalman", "type: ca-kalman"},
+           {"tau: 3, m: 2}", "tau: 3, m: 2, label: x}"},
+           {"tau: 3", "tau: 4"}}) {
+    SCOPED_TRACE(from + " -> " + to);
+    EXPECT_NE(fingerprint(scenario, edit(sweep, from, to)), base);
+  }
+}
+
 TEST_F(SweepTest, ShardsPartitionTheGridExactlyAndMergeToTheWhole) {
   const Sweep s = write_and_load();
   for (int n = 1; n <= 7; ++n) {
