@@ -74,6 +74,18 @@ TEST(Metrics, UndefinedValuesAreAbsentNotNaN) {
   EXPECT_EQ(none.rmse_3d, 0.0);
 }
 
+TEST(Metrics, MapeLeavesOutReferencesBelowItsFloor) {
+  // reference 0 2 4 (0 is below mape_floor), every error 1: MAPE averages
+  // 1/2 and 1/4 over the two samples it can divide by, (0.5 + 0.25) / 2.
+  Eigen::MatrixXd ref(3, 1), pred(3, 1);
+  ref << 0, 2, 4;
+  pred << 1, 3, 5;
+  const auto m = evaluate(pred, {true, true, true}, ref, {true, true, true}, {});
+  ASSERT_TRUE(m.axes[0].mape.has_value());
+  EXPECT_DOUBLE_EQ(*m.axes[0].mape, 0.375);
+  EXPECT_DOUBLE_EQ(m.axes[0].mae, 1.0); // every sample counts for the others
+}
+
 TEST(Metrics, BadInputThrows) {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 1), b = Eigen::MatrixXd::Zero(2, 1);
   EXPECT_THROW(evaluate(a, {true, true, true}, b, {true, true}, {}), std::invalid_argument);

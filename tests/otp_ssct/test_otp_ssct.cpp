@@ -266,6 +266,55 @@ TEST(OtpSsct, RowsTouchingAStandInAreLeftOutOfTheFit) {
   }
 }
 
+TEST(OtpSsct, ResidualCompensationAddsEq24sCorrectionLearntFromTheModelsErrors) {
+  // Two predictors in lockstep on a series a linear model cannot fit, one
+  // with compensation and one without; their models are identified on the
+  // same windows, so they differ by exactly the correction of Eqs. 23-24:
+  // theta fitted (ridge LS, ResidualCompensator) from the window's phase-point
+  // features to the model's online errors of the samples they predict, times
+  // the newest phase point, in the window's units.
+  Eigen::VectorXd x(200);
+  for (int k = 0; k < x.size(); ++k)
+    x[k] = std::sin(0.3 * k) + 0.3 * std::sin(0.71 * k);
+  OtpSsctOptions o;
+  o.exact = true;
+  o.delay = 1;
+  o.memory = 2;
+  o.order = 1;
+  o.window = 30;
+  o.dynamic_window = false;
+  o.residual_compensation = false;
+  OtpSsctPredictor plain(o);
+  o.residual_compensation = true;
+  OtpSsctPredictor compensated(o);
+  const VolterraStructure s(2, 1, 1);
+  std::vector<double> model_error(x.size(), 0.0); // x(j) - the model's prediction of it
+  int checked = 0;
+  double largest = 0;
+  for (int k = 0; k + 1 < x.size(); ++k) {
+    const auto a = plain.step(k, x[k], k + 1), b = compensated.step(k, x[k], k + 1);
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (!a)
+      continue;
+    const Eigen::VectorXd raw = x.segment(k - 29, 30);
+    const auto norm = Normalisation::of(raw);
+    const Eigen::VectorXd z = (raw.array() - norm.centre) / norm.scale;
+    const Eigen::MatrixXd X = s.feature_matrix(z, 1, 28); // phase points predicting 2..29
+    Eigen::VectorXd e(X.rows());
+    for (int l = 0; l < X.rows(); ++l)
+      e[l] = model_error[k - 29 + 1 + l + 1] / norm.scale;
+    ResidualCompensator c;
+    const double want = c.fit(X, e) ? norm.scale * c.correction(s.feature_matrix(z, 29, 29)) : 0;
+    EXPECT_NEAR(*b - *a, want, 1e-9 * (1 + std::abs(want))) << "k = " << k;
+    largest = std::max(largest, std::abs(want));
+    model_error[k + 1] = x[k + 1] - *a;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 170);  // k = 29..198
+  EXPECT_GT(largest, 1e-3); // the correction is not nothing
+  EXPECT_EQ(plain.fallbacks() + compensated.fallbacks(), 0);
+}
+
 TEST(OtpSsct, TheAutomaticEmbeddingIsChosenOnTheFirstWindow) {
   // tau and m 0: chosen by AMI and Cao on the first window (choose_embedding,
   // tested in test_embedding), not the fallback tau 1, m 2.
