@@ -69,8 +69,9 @@ PredictorType per_axis_type(std::string name, std::string summary,
     t.parameters.push_back(seed_parameter());
   t.build = [&table, make, seed_into](const Parameters &p, int dimension) {
     const ParameterInfo seed_info = seed_parameter();
-    const auto seed = static_cast<std::uint64_t>(
-        std::get<double>(read_parameter(seed_info, p, 0, dimension, seed_info.default_value)));
+    const auto seed = seed_into ? static_cast<std::uint64_t>(std::get<double>(read_parameter(
+                                      seed_info, p, 0, dimension, seed_info.default_value)))
+                                : 0;
     std::vector<Options> axes(dimension);
     std::vector<std::unique_ptr<ScalarPredictor>> predictors;
     for (int a = 0; a < dimension; ++a) {
