@@ -2,6 +2,7 @@
 
 #include "chaostrack/scenarios/recorded_track.hpp"
 #include "chaostrack/sim/errors.hpp"
+#include "chaostrack/sim/kinematic.hpp"
 #include "chaostrack/sim/sensor.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
@@ -103,6 +104,24 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
         sim::simulate_uav(sim::Uav3Dof(u->gravity), x0, schedule, sim::SampleGrid{0.0, interval, n},
                           integrator_options(u->integrator, interval));
     truth_valid.assign(truth.size(), true);
+  } else if (const auto *kin = std::get_if<KinematicSource>(&sc.source)) {
+    interval = sc.sampling.interval.value_or(0.2);
+    const int n = limit(sample_count(sc.sampling, interval, 0.0, 301));
+    sim::KinematicModel model;
+    model.order = kin->model == "ca" ? 3 : 2;
+    model.process_noise = kin->process_noise;
+    model.seed = kin->seed && !options.seed
+                     ? *kin->seed
+                     : sim::derive_seed(options.seed.value_or(sc.seed), sim::kTruthStream);
+    Eigen::VectorXd x0(3 * model.order);
+    for (int a = 0; a < 3; ++a) {
+      x0[a] = kin->position[a];
+      x0[3 + a] = kin->velocity[a];
+      if (model.order == 3)
+        x0[6 + a] = kin->acceleration[a];
+    }
+    truth = sim::simulate_kinematic(model, x0, sim::SampleGrid{0.0, interval, n});
+    truth_valid.assign(truth.size(), true);
   } else if (const auto *l = std::get_if<LorenzSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.02);
     const int n = limit(sample_count(sc.sampling, interval, 0.0, 700));
@@ -170,6 +189,8 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
       m.outliers ? m.outliers->seed : sim::derive_seed(r.seed, sim::kOutlierStream);
   r.sensor.dropout_seed =
       m.dropout ? m.dropout->seed : sim::derive_seed(r.seed, sim::kDropoutStream);
+  if (auto *k = std::get_if<KinematicSource>(&r.source); k && (!k->seed || options.seed))
+    k->seed = sim::derive_seed(r.seed, sim::kTruthStream); // the truth's own stream
   if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
     c->file = std::filesystem::absolute(sc.base_directory / c->file).lexically_normal().string();
   const auto &registry = predictor::builtin_predictors();

@@ -115,6 +115,21 @@ LorenzSource read_lorenz(const YamlReader &r, const YAML::Node &node) {
   return s;
 }
 
+KinematicSource read_kinematic(const YamlReader &r, const YAML::Node &node) {
+  r.expect_map(node, "source (kinematic)",
+               {"type", "model", "process_noise", "position", "velocity", "acceleration", "seed"});
+  KinematicSource s;
+  s.model = r.choice(node, "model", s.model, {"cv", "ca"});
+  s.process_noise = r.bounded(node, "process_noise", s.process_noise, 0, kInf, false);
+  s.position = r.triple(node, "position", s.position);
+  s.velocity = r.triple(node, "velocity", s.velocity);
+  s.acceleration = r.triple(node, "acceleration", s.acceleration);
+  if (s.model == "cv" && node["acceleration"])
+    r.fail(node["acceleration"], "acceleration is a state of the ca model only");
+  s.seed = r.optional_seed(node, "seed");
+  return s;
+}
+
 CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::filesystem::path &base) {
   r.expect_map(node, "source (csv)", {"type", "file", "columns", "origin", "max_gap"});
   CsvSource s;
@@ -294,14 +309,16 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     s.seed = *seed;
   const auto source = root["source"];
   if (!source)
-    r.fail(root, "the scenario needs a source (type: uav3dof, lorenz or csv)");
+    r.fail(root, "the scenario needs a source (type: uav3dof, lorenz, csv or kinematic)");
   if (!source.IsMap() || !source["type"])
-    r.fail(source, "source needs a type: uav3dof, lorenz or csv");
-  const std::string type = r.choice(source, "type", "", {"uav3dof", "lorenz", "csv"});
+    r.fail(source, "source needs a type: uav3dof, lorenz, csv or kinematic");
+  const std::string type = r.choice(source, "type", "", {"uav3dof", "lorenz", "csv", "kinematic"});
   if (type == "uav3dof")
     s.source = read_uav(r, source);
   else if (type == "lorenz")
     s.source = read_lorenz(r, source);
+  else if (type == "kinematic")
+    s.source = read_kinematic(r, source);
   else
     s.source = read_csv(r, source, base_directory);
   s.sampling = read_sampling(r, root["sampling"]);

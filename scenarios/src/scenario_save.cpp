@@ -61,6 +61,20 @@ void emit_source(YAML::Emitter &out, const Source &source) {
     emit_triple(out, l->initial);
     out << YAML::Key << "observe" << YAML::Value << l->observe;
     emit_integrator(out, l->integrator);
+  } else if (const auto *k = std::get_if<KinematicSource>(&source)) {
+    out << YAML::Key << "type" << YAML::Value << "kinematic";
+    out << YAML::Key << "model" << YAML::Value << k->model;
+    out << YAML::Key << "process_noise" << YAML::Value << num(k->process_noise);
+    out << YAML::Key << "position" << YAML::Value;
+    emit_triple(out, k->position);
+    out << YAML::Key << "velocity" << YAML::Value;
+    emit_triple(out, k->velocity);
+    if (k->model == "ca") {
+      out << YAML::Key << "acceleration" << YAML::Value;
+      emit_triple(out, k->acceleration);
+    }
+    if (k->seed)
+      out << YAML::Key << "seed" << YAML::Value << *k->seed;
   } else {
     const auto &c = std::get<CsvSource>(source);
     out << YAML::Key << "type" << YAML::Value << "csv";

@@ -116,6 +116,36 @@ TEST(Scenario, SameSeedSameBitsAndSeedOverrideChangesTheNoise) {
   EXPECT_TRUE((a.truth.array() == c.truth.array()).all()); // the flight is not noise
 }
 
+TEST(Scenario, AKinematicTruthLoadsSavesRunsAndFollowsTheSeed) {
+  const std::string yaml = R"(name: k
+source: {type: kinematic, model: ca, process_noise: 0.5, position: [1, 2, 3],
+         velocity: [10, 0, 0], acceleration: [0, 1, 0]}
+sampling: {interval: 0.1, samples: 50}
+predictors: [{type: ca-kalman, process_noise: 0.5, measurement_noise: 0.01}]
+)";
+  const auto sc = parse_scenario(yaml, "k.yaml");
+  const auto &k = std::get<KinematicSource>(sc.source);
+  EXPECT_EQ(k.model, "ca");
+  EXPECT_EQ(k.acceleration, (std::array<double, 3>{0, 1, 0}));
+  const auto again = parse_scenario(save_scenario(sc), "k.yaml");
+  EXPECT_EQ(save_scenario(again), save_scenario(sc));
+  const auto a = make_series(sc), b = make_series(again);
+  ASSERT_EQ(a.size(), 50u);
+  EXPECT_EQ(a.truth.row(0), Eigen::RowVector3d(1, 2, 3));
+  EXPECT_TRUE((a.truth.array() == b.truth.array()).all());
+  RunOptions other;
+  other.seed = 9; // the truth is random: another seed, another truth
+  EXPECT_FALSE((make_series(sc, other).truth.array() == a.truth.array()).all());
+  const auto r = run_scenario(sc);
+  const auto replay = run_scenario(parse_scenario(save_scenario(r.resolved), "r.yaml"));
+  EXPECT_TRUE((replay.series.truth.array() == r.series.truth.array()).all());
+  EXPECT_LT(r.predictors[0].against_truth.rmse_3d, 0.2); // a matched filter on its own model
+  EXPECT_EQ(error_of("name: k\nsource: {type: kinematic, model: cv, acceleration: [0, 0, 1]}\n"),
+            "s.yaml:2:52: acceleration is a state of the ca model only"); // column of the list
+  EXPECT_EQ(error_of("name: k\nsource: {type: kinematic, model: cj}\n"),
+            "s.yaml:2:34: model 'cj' is not one of ca, cv (did you mean 'ca'?)");
+}
+
 TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
   EXPECT_EQ(error_of("name: t\nsamplng: 3\n" + kMinimal.substr(8)),
             "s.yaml:2:1: unknown key 'samplng' in the scenario (did you mean 'sampling'?); "

@@ -54,12 +54,22 @@ struct CsvSource {
   std::optional<double> max_gap;
 };
 
-using Source = std::variant<UavSource, LorenzSource, CsvSource>;
+// A truth drawn from a Kalman filter's own motion model (sim/kinematic.hpp):
+// a matched filter is the optimal predictor on it.
+struct KinematicSource {
+  std::string model = "cv";   // cv (white-noise acceleration) | ca (Wiener-process acceleration)
+  double process_noise = 1.0; // q: m/s^2 (cv), m/s^2 per step (ca)
+  std::array<double, 3> position{0.0, 0.0, 1000.0}, velocity{30.0, 0.0, 0.0},
+      acceleration{0.0, 0.0, 0.0};   // acceleration: ca only
+  std::optional<std::uint64_t> seed; // default: derived from the scenario's seed
+};
+
+using Source = std::variant<UavSource, LorenzSource, CsvSource, KinematicSource>;
 
 struct Sampling {
   std::optional<double> interval; // s; default 0.2 (uav), 0.02 (lorenz), median step (csv)
   std::optional<double> duration; // s; default the script (uav) or the recording (csv)
-  std::optional<int> samples;     // instead of duration; lorenz default 700
+  std::optional<int> samples;     // instead of duration; lorenz default 700, kinematic 301
 };
 
 struct SensorSpec {

@@ -58,7 +58,12 @@ struct SensorModel {
 // A seed for stream `stream` of a run seeded with `base` (SplitMix64 of both),
 // so that the noise models' streams are distinct and reproducible.
 std::uint64_t derive_seed(std::uint64_t base, std::uint64_t stream);
-enum NoiseStream : std::uint64_t { kGaussianStream = 1, kOutlierStream = 2, kDropoutStream = 3 };
+enum NoiseStream : std::uint64_t {
+  kGaussianStream = 1,
+  kOutlierStream = 2,
+  kDropoutStream = 3,
+  kTruthStream = 4 // a random truth (the kinematic source)
+};
 
 // Applies, per valid sample: truth + bias + Gaussian + outlier, then
 // quantisation; dropouts clear the validity flag.
