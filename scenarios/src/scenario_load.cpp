@@ -282,12 +282,7 @@ int scenario_axes(const Scenario &s) {
 Scenario parse_scenario(const std::string &text, const std::string &file,
                         const std::filesystem::path &base_directory) {
   const YamlReader r(file);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception &e) {
-    r.fail(e.mark, e.msg);
-  }
+  const YAML::Node root = r.load(text);
   if (!root || root.IsNull())
     throw ScenarioError(fmt::format("{}: the scenario is empty", file));
   r.expect_map(root, "the scenario",

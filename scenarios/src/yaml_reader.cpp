@@ -17,6 +17,54 @@ void YamlReader::fail(const YAML::Mark &at, const std::string &message) const {
   throw ScenarioError(fmt::format("{}:{}:{}: {}", file_, at.line + 1, at.column + 1, message));
 }
 
+namespace {
+// Length of the UTF-8 sequence starting at text[i] (RFC 3629: no overlong
+// forms, no surrogates, at most U+10FFFF), or 0 if it is not one.
+std::size_t utf8_length(const std::string &text, std::size_t i) {
+  const auto byte = [&](std::size_t k) {
+    return k < text.size() ? static_cast<unsigned char>(text[k]) : 0u;
+  };
+  const unsigned c = byte(i);
+  const auto continuation = [&](std::size_t k) { return (byte(k) & 0xC0u) == 0x80u; };
+  if (c < 0x80)
+    return 1;
+  if (c >= 0xC2 && c <= 0xDF)
+    return continuation(i + 1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    return byte(i + 1) >= lo && byte(i + 1) <= hi && continuation(i + 2) ? 3 : 0;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    return byte(i + 1) >= lo && byte(i + 1) <= hi && continuation(i + 2) && continuation(i + 3) ? 4
+                                                                                                : 0;
+  }
+  return 0;
+}
+} // namespace
+
+YAML::Node YamlReader::load(const std::string &text) const {
+  YAML::Mark at;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_length(text, i);
+    if (n == 0)
+      fail(at, fmt::format("the text is not UTF-8 (byte 0x{:02x})",
+                           static_cast<unsigned char>(text[i])));
+    if (text[i] == '\n') {
+      ++at.line;
+      at.column = 0;
+    } else {
+      ++at.column;
+    }
+    i += n;
+  }
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception &e) {
+    fail(e.mark, e.msg);
+  }
+}
+
 void YamlReader::fail(const YAML::Node &at, const std::string &message) const {
   fail(at.Mark(), message);
 }
@@ -174,12 +222,7 @@ YAML::Node load_yaml_map(const YamlReader &r, const std::filesystem::path &path,
     throw ScenarioError(fmt::format("{}: cannot open the {} file", path.string(), what));
   std::ostringstream text;
   text << in.rdbuf();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception &e) {
-    r.fail(e.mark, e.msg);
-  }
+  const YAML::Node root = r.load(text.str());
   if (!root || !root.IsMap())
     throw ScenarioError(fmt::format("{}: the {} is empty or not a map", path.string(), what));
   return root;

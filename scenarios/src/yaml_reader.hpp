@@ -19,6 +19,10 @@ public:
 
   [[noreturn]] void fail(const YAML::Node &at, const std::string &message) const;
   [[noreturn]] void fail(const YAML::Mark &at, const std::string &message) const;
+  // YAML text to a node: refuses text that is not UTF-8 (yaml-cpp would
+  // replace the bytes, so a saved copy would differ) and syntax errors, at
+  // their line and column.
+  YAML::Node load(const std::string &text) const;
 
   // `node` must be a map whose keys are all in `allowed` (a typo gets a suggestion).
   void expect_map(const YAML::Node &node, const std::string &what,

@@ -195,6 +195,20 @@ TEST(ScenarioErrors, WrongTypesAndRanges) {
   EXPECT_EQ(error_of(""), "s.yaml: the scenario is empty");
 }
 
+TEST(ScenarioErrors, TextThatIsNotUtf8IsRefusedWhereItStops) {
+  // yaml-cpp would turn the bytes into U+FFFD, so the scenario saved would
+  // not load back the same (the fuzzer found it in a label).
+  EXPECT_EQ(error_of("name: t\ndescription: \"caf\xe9\"\n"),
+            "s.yaml:2:18: the text is not UTF-8 (byte 0xe9)");
+  EXPECT_EQ(error_of("name: t\ndescription: \"\xed\xa0\x80\"\n"), // a surrogate
+            "s.yaml:2:15: the text is not UTF-8 (byte 0xed)");
+  EXPECT_EQ(error_of("name: t\ndescription: \"\xc0\xaf\"\n"), // overlong '/'
+            "s.yaml:2:15: the text is not UTF-8 (byte 0xc0)");
+  EXPECT_EQ( // well-formed UTF-8 loads
+      error_of(kMinimal + "description: \"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9b\xa9\"\n"),
+      "(no error)");
+}
+
 TEST(ScenarioErrors, MissingFiles) {
   EXPECT_EQ(error_of("name: t\nsource: {type: csv, file: nope.csv}\n"),
             "s.yaml:2:27: track file '" + (fs::path(CHAOSTRACK_TEST_DATA) / "nope.csv").string() +
