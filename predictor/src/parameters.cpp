@@ -161,6 +161,10 @@ void check_number(const ParameterInfo &info, double value) {
   if (whole && value != std::floor(value))
     throw ParameterError(key,
                          fmt::format("parameter '{}' must be a whole number, got {}", key, value));
+  if (info.kind == ParameterKind::integer && std::abs(value) > 1e9) // an int holds it
+    throw ParameterError(key, fmt::format("parameter '{}' must be a whole number with |value| <= "
+                                          "1e9, got {}",
+                                          key, value));
   if (info.kind == ParameterKind::seed && (value < 0 || value > static_cast<double>(kMaxSeed)))
     throw ParameterError(key, fmt::format("parameter '{}' must be a whole number in [0, 2^53), got "
                                           "{}",
