@@ -98,6 +98,7 @@ include(CMakeFindDependencyMacro)
 find_dependency(SUNDIALS 6.4 CONFIG COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolfixedpoint)
 find_dependency(Eigen3 3.4 CONFIG)
 find_dependency(fmt CONFIG)
+find_dependency(Boost 1.74) # Boost.Math (headers) in chaostrack::metrics
 find_dependency(yaml-cpp 0.7 CONFIG)
 find_dependency(nlohmann_json 3.11 CONFIG)
 find_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs videoio)

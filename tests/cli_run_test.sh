@@ -27,7 +27,7 @@ for f in metrics.json metrics.csv trajectory.csv trajectory_columns.csv trajecto
   block_mae.png step_time.png video.mp4; do
   [ -s "$work/one/$f" ] || fail "run did not write $f"
 done
-for key in '"schema": "chaostrack.metrics/1"' '"scenario": "turn-30-noisy"' '"rmse_3d"' \
+for key in '"schema": "chaostrack.metrics/2"' '"scenario": "turn-30-noisy"' '"rmse_3d"' \
   '"max_error_3d"' '"step_time_us"' '"median"' '"p95"' '"mse"' '"mape"' '"r2"' '"name": "ca-kalman"'; do
   grep -q -- "$key" "$work/one/metrics.json" || fail "metrics.json lacks $key"
 done

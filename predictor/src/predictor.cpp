@@ -7,7 +7,8 @@
 namespace chaostrack::predictor {
 
 PerAxisPredictor::PerAxisPredictor(std::vector<std::unique_ptr<ScalarPredictor>> axes)
-    : axes_(std::move(axes)), prediction_(static_cast<Eigen::Index>(axes_.size())) {
+    : axes_(std::move(axes)), prediction_(static_cast<Eigen::Index>(axes_.size())),
+      covariance_(Eigen::MatrixXd::Zero(prediction_.size(), prediction_.size())) {
   if (axes_.empty())
     throw std::invalid_argument("a per-axis predictor needs at least one axis");
   for (const auto &a : axes_)
@@ -31,7 +32,50 @@ const Eigen::VectorXd *PerAxisPredictor::step(double t,
     else
       all = false;
   }
+  predicted_ = all;
   return all ? &prediction_ : nullptr;
+}
+
+const Eigen::MatrixXd *PerAxisPredictor::covariance() const {
+  if (!predicted_)
+    return nullptr;
+  for (int a = 0; a < dimension(); ++a) { // asked for, so the step itself costs nothing more
+    const auto v = axes_[a]->variance();
+    if (!v)
+      return nullptr;
+    covariance_(a, a) = *v;
+  }
+  return &covariance_;
+}
+
+bool ScalarPredictor::forecast(const std::vector<double> &, ScalarForecast &) { return false; }
+
+bool Predictor::forecast(const std::vector<double> &, Forecast &) { return false; }
+
+bool PerAxisPredictor::forecast(const std::vector<double> &times, Forecast &out) {
+  const auto h = static_cast<Eigen::Index>(times.size());
+  const int d = dimension();
+  out.mean.resize(d, h);
+  bool variances = true;
+  for (int a = 0; a < d; ++a) {
+    auto &f = axis_forecast_;
+    if (!axes_[a]->forecast(times, f) || static_cast<Eigen::Index>(f.mean.size()) != h)
+      return false;
+    for (Eigen::Index i = 0; i < h; ++i)
+      out.mean(a, i) = f.mean[i];
+    variances = variances && static_cast<Eigen::Index>(f.variance.size()) == h;
+    if (variances) {
+      out.covariance.resize(h);
+      for (Eigen::Index i = 0; i < h; ++i) {
+        if (a == 0)
+          out.covariance[i] = Eigen::MatrixXd::Zero(d, d);
+        out.covariance[i](a, a) = f.variance[i];
+      }
+    }
+  }
+  if (!variances)
+    out.covariance.clear();
+  return true;
 }
 
 Counters PerAxisPredictor::counters() const {

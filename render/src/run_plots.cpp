@@ -46,8 +46,9 @@ void view(cv::Mat &image, cv::Rect area, const RunResult &r, int a, int b,
   axes.line(image, xs, ys, truth_colour(), 2, &s.truth_valid);
   for (std::size_t p = 0; p < r.predictors.size(); ++p) {
     const auto &run = r.predictors[p];
-    const auto px = a < 0 ? s.t : column(run.prediction, a);
-    axes.line(image, px, column(run.prediction, b), predictor_colour(p), 1, &run.predicted);
+    const auto px = a < 0 ? s.t : column(run.next().prediction, a);
+    axes.line(image, px, column(run.next().prediction, b), predictor_colour(p), 1,
+              &run.next().predicted);
   }
 }
 
@@ -95,8 +96,8 @@ cv::Mat error_plot(const RunResult &r, cv::Size size) {
       std::vector<double> e(s.size(), 0.0);
       std::vector<bool> ok(s.size(), false);
       for (std::size_t k = 0; k < s.size(); ++k)
-        if (run.predicted[k] && s.truth_valid[k]) {
-          e[k] = run.prediction(k, a) - s.truth(k, a);
+        if (run.next().predicted[k] && s.truth_valid[k]) {
+          e[k] = run.next().prediction(k, a) - s.truth(k, a);
           ok[k] = true;
         }
       const Range range = data_range(e, &ok);
@@ -121,8 +122,8 @@ cv::Mat block_mae_plot(const RunResult &r, cv::Size size) {
   std::size_t blocks = 0;
   std::vector<double> all;
   for (const auto &run : r.predictors) {
-    blocks = std::max(blocks, run.against_truth.block_mae_3d.size());
-    for (double v : run.against_truth.block_mae_3d)
+    blocks = std::max(blocks, run.next().against_truth.block_mae_3d.size());
+    for (double v : run.next().against_truth.block_mae_3d)
       if (v > 0)
         all.push_back(std::log10(v));
   }
@@ -131,8 +132,8 @@ cv::Mat block_mae_plot(const RunResult &r, cv::Size size) {
   axes.frame(image, fmt::format("{}: MAE per block (log10)", r.scenario), "block", "log10 MAE");
   for (std::size_t p = 0; p < r.predictors.size(); ++p) {
     std::vector<double> x, y;
-    for (std::size_t b = 0; b < r.predictors[p].against_truth.block_mae_3d.size(); ++b) {
-      const double v = r.predictors[p].against_truth.block_mae_3d[b];
+    for (std::size_t b = 0; b < r.predictors[p].next().against_truth.block_mae_3d.size(); ++b) {
+      const double v = r.predictors[p].next().against_truth.block_mae_3d[b];
       x.push_back(b + 1.0);
       y.push_back(v > 0 ? std::log10(v) : NAN);
     }

@@ -101,8 +101,8 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
   std::vector<double> all;
   for (std::size_t p = 0; p < P; ++p)
     for (std::size_t k = 0; k < s.size(); ++k)
-      if (r.predictors[p].predicted[k] && s.truth_valid[k]) {
-        const double e = (r.predictors[p].prediction.row(k) - s.truth.row(k)).norm();
+      if (r.predictors[p].next().predicted[k] && s.truth_valid[k]) {
+        const double e = (r.predictors[p].next().prediction.row(k) - s.truth.row(k)).norm();
         log_error[p][k] = std::log10(std::max(e, 1e-9));
         all.push_back(log_error[p][k]);
       }
@@ -128,9 +128,9 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
       cv::circle(frame, track.to_pixel(xs[k], ys[k]), 6, truth_colour(), 2, cv::LINE_AA);
     for (std::size_t p = 0; p < P; ++p) {
       const auto &run = r.predictors[p];
-      if (k + 1 < s.size() && run.predicted[k + 1]) { // the predicted next point
-        const double px = planar ? run.prediction(k + 1, 0) : s.t[k + 1];
-        const double py = run.prediction(k + 1, planar ? 1 : 0);
+      if (k + 1 < s.size() && run.next().predicted[k + 1]) { // the predicted next point
+        const double px = planar ? run.next().prediction(k + 1, 0) : s.t[k + 1];
+        const double py = run.next().prediction(k + 1, planar ? 1 : 0);
         if (std::isfinite(px) && std::isfinite(py))
           cv::circle(frame, track.to_pixel(px, py), 5, predictor_colour(p), 2, cv::LINE_AA);
       }

@@ -1,6 +1,7 @@
-# The metrics room: accuracy and timing of any predictor's output.
+# The metrics room: accuracy, consistency (Boost.Math's chi-square quantiles)
+# and timing of any predictor's output.
 chaostrack_add_library(
   metrics
-  SOURCES src/metrics.cpp
+  SOURCES src/metrics.cpp src/consistency.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt Boost::headers)

@@ -158,7 +158,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     std::vector<std::vector<double>> mse(A), rmse(A), mae(A), mape(A), r2(A);
     std::vector<double> rmse3, max3, above, step;
     for (const auto &result : results) {
-      const auto &m = result.predictors[p].against_truth;
+      const auto &m = result.predictors[p].next().against_truth;
       for (std::size_t a = 0; a < A; ++a) {
         mse[a].push_back(m.axes[a].mse);
         rmse[a].push_back(m.axes[a].rmse);

@@ -6,6 +6,7 @@
 #include <fmt/ostream.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <ostream>
 
 namespace chaostrack::scenarios {
@@ -45,11 +46,34 @@ json parameters_object(const predictor::Parameters &p) {
 
 std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
 
+json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c) {
+  if (!c)
+    return nullptr;
+  json j;
+  j["scored"] = c->scored;
+  j["singular"] = c->singular;
+  const bool any = c->scored > 0;
+  j["nees"] = any ? json(c->nees) : json(nullptr);
+  j["nees_interval_95"] = any ? json({c->nees_lower, c->nees_upper}) : json(nullptr);
+  j["nees_inside_interval"] =
+      any ? json(c->nees >= c->nees_lower && c->nees <= c->nees_upper) : json(nullptr);
+  j["coverage_95"] = any ? json(c->coverage_95) : json(nullptr);
+  j["log_density"] = any ? json(c->log_density) : json(nullptr);
+  j["block_nees"] = c->block_nees;
+  return j;
+}
+
+double interval_of(const Series &s) { return s.size() > 1 ? s.t[1] - s.t[0] : 0.0; }
+
+std::string sd_cell(const HorizonRun &h, std::size_t k, std::size_t a, std::size_t d) {
+  return h.covariance_valid[k] ? fmt::format("{}", std::sqrt(h.covariance(k, a * d + a))) : "";
+}
+
 } // namespace
 
 json metrics_json(const Scenario &sc, const RunResult &r) {
   json j;
-  j["schema"] = "chaostrack.metrics/1";
+  j["schema"] = "chaostrack.metrics/2";
   j["scenario"] = r.scenario;
   j["description"] = sc.description;
   j["seed"] = r.seed;
@@ -57,33 +81,54 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
   j["axes"] = r.series.axes;
   j["warmup"] = sc.metrics.options.warmup;
   j["block"] = sc.metrics.options.block;
+  j["interval_s"] = interval_of(r.series);
+  j["horizons"] = r.horizons;
   j["predictors"] = json::array();
+  const double threshold = sc.metrics.options.threshold;
   for (const auto &p : r.predictors) {
     json e;
     e["name"] = p.name;
     e["type"] = p.type;
     e["parameters"] = parameters_object(p.parameters);
     e["counters"] = p.counters;
-    e["predicted"] = std::count(p.predicted.begin(), p.predicted.end(), true);
-    e["against_truth"] =
-        metrics_object(p.against_truth, r.series.axes, sc.metrics.options.threshold);
-    if (p.against_measurements)
+    const auto &next = p.next();
+    e["predicted"] = std::count(next.predicted.begin(), next.predicted.end(), true);
+    e["against_truth"] = metrics_object(next.against_truth, r.series.axes, threshold);
+    if (next.against_measurements)
       e["against_measurements"] =
-          metrics_object(*p.against_measurements, r.series.axes, sc.metrics.options.threshold);
-    // Flat copies of the headline numbers (against the truth).
+          metrics_object(*next.against_measurements, r.series.axes, threshold);
+    e["consistency"] = consistency_object(next.consistency);
+    e["horizons"] = json::array();
+    for (const auto &h : p.horizons) {
+      json eh;
+      eh["horizon"] = h.horizon;
+      eh["seconds"] = h.horizon * interval_of(r.series);
+      eh["predicted"] = std::count(h.predicted.begin(), h.predicted.end(), true);
+      eh["against_truth"] = metrics_object(h.against_truth, r.series.axes, threshold);
+      if (h.against_measurements)
+        eh["against_measurements"] =
+            metrics_object(*h.against_measurements, r.series.axes, threshold);
+      eh["consistency"] = consistency_object(h.consistency);
+      e["horizons"].push_back(eh);
+    }
+    // Flat copies of the headline numbers (the next sample, against the truth).
     for (std::size_t a = 0; a < r.series.axes.size(); ++a) {
-      const auto &am = p.against_truth.axes[a];
+      const auto &am = next.against_truth.axes[a];
       e["axes"][r.series.axes[a]] = {{"mse", am.mse},
                                      {"rmse", am.rmse},
                                      {"mape", optional_number(am.mape)},
                                      {"r2", optional_number(am.r2)}};
     }
-    e["rmse_3d"] = p.against_truth.rmse_3d;
-    e["max_error_3d"] = p.against_truth.max_error_3d;
+    e["rmse_3d"] = next.against_truth.rmse_3d;
+    e["max_error_3d"] = next.against_truth.max_error_3d;
     e["step_time_us"] = {{"median", p.step_time.median},
                          {"p95", p.step_time.p95},
                          {"mean", p.step_time.mean},
                          {"max", p.step_time.max}};
+    e["forecast_time_us"] = {{"median", p.forecast_time.median},
+                             {"p95", p.forecast_time.p95},
+                             {"mean", p.forecast_time.mean},
+                             {"max", p.forecast_time.max}};
     j["predictors"].push_back(e);
   }
   return j;
@@ -115,15 +160,24 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
     out << "scenario,predictor,type,scored";
     for (const auto &a : axes)
       fmt::print(out, ",mse_{0},rmse_{0},mape_{0},r2_{0}", a);
-    out << ",rmse_3d,max_error_3d,fraction_above_threshold,step_us_median,step_us_p95\n";
-    for (const auto &p : r.predictors) {
-      const auto &m = p.against_truth;
-      fmt::print(out, "{},{},{},{}", r.scenario, p.name, p.type, m.scored);
-      for (const auto &am : m.axes)
-        fmt::print(out, ",{},{},{},{}", am.mse, am.rmse, cell(am.mape), cell(am.r2));
-      fmt::print(out, ",{},{},{},{},{}\n", m.rmse_3d, m.max_error_3d, m.fraction_above,
-                 p.step_time.median, p.step_time.p95);
-    }
+    out << ",rmse_3d,max_error_3d,fraction_above_threshold,step_us_median,step_us_p95"
+           ",horizon,horizon_s,nees,nees_lower,nees_upper,coverage_95,log_density\n";
+    for (const auto &p : r.predictors)
+      for (const auto &h : p.horizons) {
+        const auto &m = h.against_truth;
+        fmt::print(out, "{},{},{},{}", r.scenario, p.name, p.type, m.scored);
+        for (const auto &am : m.axes)
+          fmt::print(out, ",{},{},{},{}", am.mse, am.rmse, cell(am.mape), cell(am.r2));
+        fmt::print(out, ",{},{},{},{},{},{},{}", m.rmse_3d, m.max_error_3d, m.fraction_above,
+                   p.step_time.median, p.step_time.p95, h.horizon,
+                   h.horizon * interval_of(r.series));
+        const auto &c = h.consistency;
+        if (c && c->scored > 0)
+          fmt::print(out, ",{},{},{},{},{}\n", c->nees, c->nees_lower, c->nees_upper,
+                     c->coverage_95, c->log_density);
+        else
+          out << ",,,,,\n";
+      }
     f.commit();
   }
   if (sc.outputs.trajectory_csv) {
@@ -139,6 +193,19 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
     for (std::size_t p = 0; p < r.predictors.size(); ++p)
       for (const auto &a : axes)
         fmt::print(out, ",pred{}_{}", p, a);
+    // Then, per predictor: its further horizons, and standard deviations where stated.
+    const auto prefix = [](std::size_t p, const HorizonRun &h) {
+      return h.horizon == 1 ? fmt::format("pred{}", p) : fmt::format("pred{}_h{}", p, h.horizon);
+    };
+    for (std::size_t p = 0; p < r.predictors.size(); ++p)
+      for (const auto &h : r.predictors[p].horizons) {
+        if (h.horizon > 1)
+          for (const auto &a : axes)
+            fmt::print(out, ",{}_{}", prefix(p, h), a);
+        if (h.covariance.size() > 0)
+          for (const auto &a : axes)
+            fmt::print(out, ",{}_sd_{}", prefix(p, h), a);
+      }
     out << '\n';
     const auto &s = r.series;
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -149,17 +216,30 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
       for (std::size_t a = 0; a < axes.size(); ++a)
         s.measured_valid[k] ? fmt::print(out, ",{}", s.measured(k, a)) : fmt::print(out, ",");
       fmt::print(out, ",{}", s.measured_valid[k] ? 1 : 0);
-      for (const auto &p : r.predictors)
+      const auto means = [&](const HorizonRun &h) {
         for (std::size_t a = 0; a < axes.size(); ++a)
-          p.predicted[k] ? fmt::print(out, ",{}", p.prediction(k, a)) : fmt::print(out, ",");
+          h.predicted[k] ? fmt::print(out, ",{}", h.prediction(k, a)) : fmt::print(out, ",");
+      };
+      for (const auto &p : r.predictors)
+        means(p.next());
+      for (const auto &p : r.predictors)
+        for (const auto &h : p.horizons) {
+          if (h.horizon > 1)
+            means(h);
+          if (h.covariance.size() > 0)
+            for (std::size_t a = 0; a < axes.size(); ++a)
+              fmt::print(out, ",{}", sd_cell(h, k, a, axes.size()));
+        }
       out << '\n';
     }
     f.commit();
-    // Which prediction columns belong to which predictor.
+    // Which prediction columns belong to which predictor and horizon.
     sim::AtomicOutputFile legend(dir / "trajectory_columns.csv");
-    legend.stream() << "column_prefix,predictor,type\n";
+    legend.stream() << "column_prefix,predictor,type,horizon\n";
     for (std::size_t p = 0; p < r.predictors.size(); ++p)
-      fmt::print(legend.stream(), "pred{},{},{}\n", p, r.predictors[p].name, r.predictors[p].type);
+      for (const auto &h : r.predictors[p].horizons)
+        fmt::print(legend.stream(), "{},{},{},{}\n", prefix(p, h), r.predictors[p].name,
+                   r.predictors[p].type, h.horizon);
     legend.commit();
   }
 }
@@ -172,13 +252,42 @@ void print_table(std::ostream &out, const RunResult &r) {
   header += fmt::format(" {:>10} {:>10} {:>9} {:>9}", "rmse_3d", "max_3d", "step_us", "p95_us");
   fmt::print(out, "{}\n", header);
   for (const auto &p : r.predictors) {
+    const auto &m = p.next().against_truth;
     std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
-    for (const auto &am : p.against_truth.axes)
+    for (const auto &am : m.axes)
       row += fmt::format(" {:>10.4g}", am.rmse);
-    row += fmt::format(" {:>10.4g} {:>10.4g} {:>9.3g} {:>9.3g}", p.against_truth.rmse_3d,
-                       p.against_truth.max_error_3d, p.step_time.median, p.step_time.p95);
+    row += fmt::format(" {:>10.4g} {:>10.4g} {:>9.3g} {:>9.3g}", m.rmse_3d, m.max_error_3d,
+                       p.step_time.median, p.step_time.p95);
     fmt::print(out, "{}\n", row);
   }
+  if (r.horizons.size() > 1) {
+    std::string h = fmt::format("  {:<22}", "rmse_3d at horizon");
+    for (int v : r.horizons)
+      h += fmt::format(" {:>10}", fmt::format("{} ({:.3g}s)", v, v * interval_of(r.series)));
+    fmt::print(out, "{}\n", h);
+    for (const auto &p : r.predictors) {
+      std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
+      for (const auto &hr : p.horizons)
+        row += hr.against_truth.scored > 0 ? fmt::format(" {:>10.4g}", hr.against_truth.rmse_3d)
+                                           : fmt::format(" {:>10}", "-");
+      fmt::print(out, "{}\n", row);
+    }
+  }
+  bool consistency = false;
+  for (const auto &p : r.predictors)
+    consistency = consistency || p.next().consistency.has_value();
+  if (!consistency)
+    return;
+  fmt::print(out, "  {:<22} {:>7} {:>8} {:>17} {:>8} {:>9}\n", "consistency", "horizon", "nees",
+             "95% interval", "cover95", "log_dens");
+  for (const auto &p : r.predictors)
+    for (const auto &h : p.horizons)
+      if (h.consistency && h.consistency->scored > 0) {
+        const auto &c = *h.consistency;
+        fmt::print(out, "  {:<22} {:>7} {:>8.3g} {:>17} {:>8.3f} {:>9.3g}\n", p.name.substr(0, 22),
+                   h.horizon, c.nees, fmt::format("[{:.3g}, {:.3g}]", c.nees_lower, c.nees_upper),
+                   c.coverage_95, c.log_density);
+      }
 }
 
 } // namespace chaostrack::scenarios

@@ -202,6 +202,53 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
   return r;
 }
 
+std::vector<int> scored_horizons(const MetricsSpec &m, double interval) {
+  std::vector<int> h = {1};
+  for (int v : m.horizons)
+    h.push_back(v);
+  for (double seconds : m.horizons_s) {
+    const double samples = interval > 0 ? std::round(seconds / interval) : 1.0;
+    h.push_back(static_cast<int>(std::clamp(samples, 1.0, static_cast<double>(kMaxHorizon))));
+  }
+  std::sort(h.begin(), h.end());
+  h.erase(std::unique(h.begin(), h.end()), h.end());
+  return h;
+}
+
+namespace {
+
+void score(HorizonRun &h, const Series &s, const MetricsSpec &m) {
+  h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, m.options);
+  if (m.against_measurements)
+    h.against_measurements =
+        metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, m.options);
+  if (h.covariance.size() > 0)
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                      s.truth, s.truth_valid, m.options);
+}
+
+// Stores a prediction (and its covariance, if finite) as row `row` of `h`;
+// a non-finite prediction counts as none.
+template <class Mean>
+void store(HorizonRun &h, Eigen::Index row, const Mean &mean, const Eigen::MatrixXd *covariance) {
+  if (!mean.allFinite())
+    return;
+  h.prediction.row(row) = mean.transpose();
+  h.predicted[row] = true;
+  const auto d = h.prediction.cols();
+  if (!covariance || covariance->rows() != d || covariance->cols() != d || !covariance->allFinite())
+    return;
+  if (h.covariance.size() == 0) { // the first covariance this predictor states
+    h.covariance = Eigen::MatrixXd::Zero(h.prediction.rows(), d * d);
+    h.covariance_valid.assign(h.prediction.rows(), false);
+  }
+  h.covariance.row(row) = Eigen::Map<const Eigen::RowVectorXd>(covariance->data(), d * d);
+  h.covariance_valid[row] = true;
+}
+
+} // namespace
+
 RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   RunResult result;
   result.scenario = sc.name;
@@ -218,6 +265,14 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   const auto &s = result.series;
   const int d = static_cast<int>(s.axes.size());
   const auto n = static_cast<Eigen::Index>(s.size());
+  result.horizons = scored_horizons(result.resolved.metrics, n > 1 ? s.t[1] - s.t[0] : 0.0);
+  if (!result.resolved.metrics.horizons_s.empty()) { // the resolved scenario lists samples
+    result.resolved.metrics.horizons.assign(result.horizons.begin() + 1, result.horizons.end());
+    if (result.resolved.metrics.horizons.empty())
+      result.resolved.metrics.horizons = {1};
+    result.resolved.metrics.horizons_s.clear();
+  }
+  const std::size_t H = result.horizons.size();
 
   std::vector<std::unique_ptr<predictor::Predictor>> predictors;
   for (auto &spec : result.resolved.predictors) {
@@ -228,35 +283,64 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     run.name = spec.display_name();
     run.type = spec.type;
     run.parameters = spec.parameters;
-    run.prediction = Eigen::MatrixXd::Zero(n, d);
-    run.predicted.assign(n, false);
+    for (int h : result.horizons) {
+      HorizonRun hr;
+      hr.horizon = h;
+      hr.prediction = Eigen::MatrixXd::Zero(n, d);
+      hr.predicted.assign(n, false);
+      run.horizons.push_back(std::move(hr));
+    }
     run.step_time_us.reserve(n);
     result.predictors.push_back(std::move(run));
   }
   Eigen::VectorXd z(d);
+  std::vector<double> times;
+  std::vector<std::size_t> at; // the horizon of each of `times`
+  predictor::Forecast forecast;
+  std::vector<std::vector<double>> forecast_us(predictors.size());
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
     z = s.measured.row(k).transpose();
+    times.clear();
+    at.clear();
+    for (std::size_t i = 1; i < H; ++i)
+      if (k + result.horizons[i] < n) {
+        times.push_back(s.t[k + result.horizons[i]]);
+        at.push_back(i);
+      }
     for (std::size_t p = 0; p < predictors.size(); ++p) {
       auto &run = result.predictors[p];
       const auto start = std::chrono::steady_clock::now();
       const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, s.measured_valid[k], s.t[k + 1]);
       const auto stop = std::chrono::steady_clock::now();
       run.step_time_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-      if (next && next->allFinite()) { // a non-finite prediction counts as none
-        run.prediction.row(k + 1) = next->transpose();
-        run.predicted[k + 1] = true;
+      if (!next)
+        continue;
+      store(run.next(), k + 1, *next, predictors[p]->covariance());
+      if (times.empty())
+        continue;
+      const auto begin = std::chrono::steady_clock::now();
+      const bool ok = predictors[p]->forecast(times, forecast);
+      forecast_us[p].push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - begin)
+              .count());
+      if (!ok || forecast.mean.rows() != d ||
+          forecast.mean.cols() != static_cast<Eigen::Index>(times.size()))
+        continue;
+      const bool covariances = forecast.covariance.size() == times.size();
+      for (std::size_t j = 0; j < times.size(); ++j) {
+        auto &h = run.horizons[at[j]];
+        store(h, k + h.horizon, forecast.mean.col(j),
+              covariances ? &forecast.covariance[j] : nullptr);
       }
     }
   }
-  for (std::size_t p = 0; p < predictors.size(); ++p)
-    result.predictors[p].counters = predictors[p]->counters();
-  for (auto &run : result.predictors) {
-    run.against_truth = metrics::evaluate(run.prediction, run.predicted, s.truth, s.truth_valid,
-                                          sc.metrics.options);
-    if (sc.metrics.against_measurements)
-      run.against_measurements = metrics::evaluate(run.prediction, run.predicted, s.measured,
-                                                   s.measured_valid, sc.metrics.options);
+  for (std::size_t p = 0; p < predictors.size(); ++p) {
+    auto &run = result.predictors[p];
+    run.counters = predictors[p]->counters();
+    for (auto &h : run.horizons)
+      score(h, s, result.resolved.metrics);
     run.step_time = metrics::summarise_times(run.step_time_us);
+    run.forecast_time = metrics::summarise_times(forecast_us[p]);
   }
   return result;
 }

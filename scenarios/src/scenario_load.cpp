@@ -263,12 +263,41 @@ MetricsSpec read_metrics(const YamlReader &r, const YAML::Node &node) {
   if (!node)
     return m;
   r.expect_map(node, "metrics",
-               {"warmup", "threshold", "block", "mape_floor", "against_measurements"});
+               {"warmup", "threshold", "block", "mape_floor", "against_measurements", "horizons",
+                "horizons_s"});
   m.options.warmup = r.whole(node, "warmup", m.options.warmup, 0, 100000000);
   m.options.threshold = r.bounded(node, "threshold", m.options.threshold, 0, kInf);
   m.options.block = r.whole(node, "block", m.options.block, 1, 100000000);
   m.options.mape_floor = r.bounded(node, "mape_floor", m.options.mape_floor, 0, kInf);
   m.against_measurements = r.boolean(node, "against_measurements", m.against_measurements);
+  if (node["horizons"] && node["horizons_s"])
+    r.fail(node["horizons_s"], "give metrics horizons (samples) or horizons_s (seconds), not both");
+  for (const char *key : {"horizons", "horizons_s"}) {
+    const YAML::Node list = node[key];
+    if (!list)
+      continue;
+    r.expect_sequence(list, fmt::format("metrics {}", key));
+    if (list.size() < 1 || list.size() > kMaxHorizons)
+      r.fail(list, fmt::format("metrics {} needs 1 to {} entries, got {}", key, kMaxHorizons,
+                               list.size()));
+    const bool seconds = std::string(key) == "horizons_s";
+    m.horizons.clear();
+    m.horizons_s.clear();
+    for (const auto &item : list) {
+      if (seconds) {
+        const double h = r.number(item, "a horizon in seconds");
+        if (!(h > 0) || h > 1e7)
+          r.fail(item, fmt::format("a horizon in seconds must be in (0, 1e7], got {}", h));
+        m.horizons_s.push_back(h);
+      } else {
+        const long long h = r.integer(item, "a horizon");
+        if (h < 1 || h > kMaxHorizon)
+          r.fail(item, fmt::format("a horizon must be a whole number of samples in [1, {}], got {}",
+                                   kMaxHorizon, h));
+        m.horizons.push_back(static_cast<int>(h));
+      }
+    }
+  }
   return m;
 }
 

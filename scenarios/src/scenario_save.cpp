@@ -169,7 +169,17 @@ std::string save_scenario(const Scenario &s) {
       << YAML::Value << m.warmup << YAML::Key << "threshold" << YAML::Value << num(m.threshold)
       << YAML::Key << "block" << YAML::Value << m.block << YAML::Key << "mape_floor" << YAML::Value
       << num(m.mape_floor) << YAML::Key << "against_measurements" << YAML::Value
-      << s.metrics.against_measurements << YAML::EndMap;
+      << s.metrics.against_measurements;
+  if (s.metrics.horizons_s.empty()) {
+    out << YAML::Key << "horizons" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int h : s.metrics.horizons)
+      out << h;
+  } else {
+    out << YAML::Key << "horizons_s" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double h : s.metrics.horizons_s)
+      out << num(h);
+  }
+  out << YAML::EndSeq << YAML::EndMap;
   out << YAML::Key << "outputs" << YAML::Value << YAML::BeginMap << YAML::Key << "trajectory_csv"
       << YAML::Value << s.outputs.trajectory_csv << YAML::Key << "metrics_csv" << YAML::Value
       << s.outputs.metrics_csv << YAML::Key << "plots" << YAML::Value << s.outputs.plots

@@ -49,7 +49,7 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
     options.seed = c.seed; // so `chaostrack run SCENARIO --seed SEED` repeats the case
     const RunResult run = run_scenario(case_scenario(sweep, c), options);
     const auto &p = run.predictors.at(0);
-    const auto &m = p.against_truth;
+    const auto &m = p.next().against_truth;
     r.rmse_3d = m.rmse_3d;
     r.max_3d = m.max_error_3d;
     r.fraction_above = m.fraction_above;

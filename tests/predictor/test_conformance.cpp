@@ -23,14 +23,27 @@ scenarios::Scenario scenario_with(const std::string &type) {
       scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/turn-30-noisy.yaml");
   s.predictors = {{type, "", {}}};
   s.outputs = {false, false, false, false};
+  s.metrics.horizons = {1, 5};
   return s;
 }
 
+void expect_same_bits(const Eigen::MatrixXd &a, const Eigen::MatrixXd &b) {
+  ASSERT_EQ(a.rows(), b.rows());
+  ASSERT_EQ(a.cols(), b.cols());
+  for (Eigen::Index k = 0; k < a.size(); ++k)
+    ASSERT_EQ(a.data()[k], b.data()[k]) << "entry " << k;
+}
+
+// Every horizon's predictions and covariances, bit for bit.
 void expect_same_bits(const scenarios::PredictorRun &a, const scenarios::PredictorRun &b) {
-  ASSERT_EQ(a.predicted, b.predicted);
-  ASSERT_EQ(a.prediction.rows(), b.prediction.rows());
-  for (Eigen::Index k = 0; k < a.prediction.size(); ++k)
-    ASSERT_EQ(a.prediction.data()[k], b.prediction.data()[k]) << "entry " << k;
+  ASSERT_EQ(a.horizons.size(), b.horizons.size());
+  for (std::size_t i = 0; i < a.horizons.size(); ++i) {
+    SCOPED_TRACE("horizon " + std::to_string(a.horizons[i].horizon));
+    ASSERT_EQ(a.horizons[i].predicted, b.horizons[i].predicted);
+    expect_same_bits(a.horizons[i].prediction, b.horizons[i].prediction);
+    ASSERT_EQ(a.horizons[i].covariance_valid, b.horizons[i].covariance_valid);
+    expect_same_bits(a.horizons[i].covariance, b.horizons[i].covariance);
+  }
 }
 
 // Values outside the declared range (or of the wrong kind) for one parameter.
@@ -60,7 +73,14 @@ TEST_P(Conformance, SameSeedSameBitsAndTheResolvedScenarioRepeatsTheRun) {
   const auto b = scenarios::run_scenario(sc, options);
   ASSERT_EQ(a.predictors.size(), 1u);
   const auto &run = a.predictors[0];
-  EXPECT_GT(std::count(run.predicted.begin(), run.predicted.end(), true), 5);
+  ASSERT_EQ(run.horizons.size(), 2u);
+  const auto &next = run.next().predicted;
+  EXPECT_GT(std::count(next.begin(), next.end(), true), 5);
+  // Every type predicts at every horizon after each step that predicted.
+  const auto &ahead = run.horizons[1];
+  const auto n = static_cast<int>(next.size());
+  for (int k = 0; k + 1 < n; ++k)
+    EXPECT_EQ(k + 5 < n && next[k + 1], k + 5 < n && ahead.predicted[k + 5]) << "sample " << k;
   expect_same_bits(run, b.predictors[0]);
 
   // Every declared parameter is in force in the record, and nothing else.

@@ -58,8 +58,8 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
     s.predictors[0].parameters.set(
         "seed", static_cast<double>(chaostrack::predictor::predictor_seed(e.seed, 0, r)));
     const auto run = run_scenario(s);
-    rmse_x.push_back(run.predictors[0].against_truth.axes[0].rmse);
-    rmse_3d.push_back(run.predictors[0].against_truth.rmse_3d);
+    rmse_x.push_back(run.predictors[0].next().against_truth.axes[0].rmse);
+    rmse_3d.push_back(run.predictors[0].next().against_truth.rmse_3d);
   }
   const double mean = (rmse_x[0] + rmse_x[1] + rmse_x[2]) / 3;
   double ss = 0;

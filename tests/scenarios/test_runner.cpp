@@ -37,13 +37,13 @@ TEST(Runner, PersistenceOnStraightLevelFlightIsOffByOneStep) {
   // Noise-free: persistence predicts x(k) for x(k+1), off by v dt = 6 m
   // along x only, at every scored sample; the CV filter is exact.
   const auto r = run_scenario(straight_level(0.0));
-  const auto &persistence = r.predictors[0].against_truth;
+  const auto &persistence = r.predictors[0].next().against_truth;
   EXPECT_EQ(persistence.scored, 300u); // samples 1..300 of 301
   EXPECT_NEAR(persistence.rmse_3d, 6.0, 1e-9);
   EXPECT_NEAR(persistence.max_error_3d, 6.0, 1e-9);
   EXPECT_NEAR(persistence.axes[0].rmse, 6.0, 1e-9);
   EXPECT_NEAR(persistence.axes[1].rmse, 0.0, 1e-9);
-  const auto &cv = r.predictors[1].against_truth;
+  const auto &cv = r.predictors[1].next().against_truth;
   EXPECT_EQ(cv.scored, 299u); // from its second sample on
   EXPECT_LT(cv.rmse_3d, 1e-9);
 }
@@ -56,7 +56,7 @@ TEST(Runner, PersistenceUnderSensorNoiseCarriesTheNoise) {
   // RMSE_x 6.
   const double sigma = 2.0, n = 300;
   const auto r = run_scenario(straight_level(sigma));
-  const auto &m = r.predictors[0].against_truth;
+  const auto &m = r.predictors[0].next().against_truth;
   ASSERT_EQ(m.scored, 300u);
   EXPECT_NEAR(m.axes[2].rmse / sigma, 1.0, 4 / std::sqrt(2 * n));
   // x: var(e^2) = 2 sigma^4 + 4 (v dt)^2 sigma^2 per sample.

@@ -53,8 +53,8 @@ TEST(Scenario, EveryShippedScenarioRunsShortenedAndItsResolvedCopyRepeatsIt) {
     EXPECT_EQ(static_cast<int>(r.series.size()), *o.max_samples);
     ASSERT_EQ(r.predictors.size(), sc.predictors.size());
     for (const auto &p : r.predictors) {
-      EXPECT_GT(p.against_truth.scored, 0u) << p.name;
-      EXPECT_TRUE(std::isfinite(p.against_truth.rmse_3d));
+      EXPECT_GT(p.next().against_truth.scored, 0u) << p.name;
+      EXPECT_TRUE(std::isfinite(p.next().against_truth.rmse_3d));
     }
     // scenario.resolved.yaml, run with no options: the same measurements and
     // the same predictions, bit for bit, and it resolves to itself.
@@ -64,9 +64,10 @@ TEST(Scenario, EveryShippedScenarioRunsShortenedAndItsResolvedCopyRepeatsIt) {
     EXPECT_EQ(again.series.measured_valid, r.series.measured_valid);
     ASSERT_EQ(again.predictors.size(), r.predictors.size());
     for (std::size_t p = 0; p < r.predictors.size(); ++p) {
-      EXPECT_EQ(again.predictors[p].predicted, r.predictors[p].predicted);
-      EXPECT_TRUE(
-          (again.predictors[p].prediction.array() == r.predictors[p].prediction.array()).all())
+      EXPECT_EQ(again.predictors[p].next().predicted, r.predictors[p].next().predicted);
+      EXPECT_TRUE((again.predictors[p].next().prediction.array() ==
+                   r.predictors[p].next().prediction.array())
+                      .all())
           << r.predictors[p].name;
     }
     EXPECT_EQ(save_scenario(again.resolved), save_scenario(r.resolved));
@@ -139,7 +140,7 @@ predictors: [{type: ca-kalman, process_noise: 0.5, measurement_noise: 0.01}]
   const auto r = run_scenario(sc);
   const auto replay = run_scenario(parse_scenario(save_scenario(r.resolved), "r.yaml"));
   EXPECT_TRUE((replay.series.truth.array() == r.series.truth.array()).all());
-  EXPECT_LT(r.predictors[0].against_truth.rmse_3d, 0.2); // a matched filter on its own model
+  EXPECT_LT(r.predictors[0].next().against_truth.rmse_3d, 0.2); // a matched filter on its own model
   EXPECT_EQ(error_of("name: k\nsource: {type: kinematic, model: cv, acceleration: [0, 0, 1]}\n"),
             "s.yaml:2:52: acceleration is a state of the ca model only"); // column of the list
   EXPECT_EQ(error_of("name: k\nsource: {type: kinematic, model: cj}\n"),

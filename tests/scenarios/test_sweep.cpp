@@ -108,7 +108,7 @@ TEST_F(SweepTest, ACaseIsTheScenarioRunWithItsSeed) {
   RunOptions o;
   o.seed = c.seed;
   const auto run = run_scenario(case_scenario(s, c), o);
-  EXPECT_EQ(r.rmse_3d, run.predictors[0].against_truth.rmse_3d);
+  EXPECT_EQ(r.rmse_3d, run.predictors[0].next().against_truth.rmse_3d);
   EXPECT_GT(r.rmse_3d, 0.0);
 }
 

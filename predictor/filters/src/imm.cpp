@@ -252,6 +252,7 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   }
   // The next sample: each model predicted to t_next, weighted by Pi^T mu.
   const double dt = t_next - t_;
+  dt_next_ = dt;
   Cv xv = cv_;
   CvCov Pv = cv_P_;
   Ct xc = ct_;
@@ -259,10 +260,59 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   predict_cv(xv, Pv, dt);
   predict_ct(xc, Pc, dt);
   const double stay = p_.stay_probability, move = 1 - stay;
-  const double w_cv = stay * mu_[0] + move * mu_[1], w_ct = 1 - w_cv;
-  prediction_ << w_cv * xv[0] + w_ct * xc[0], w_cv * xv[2] + w_ct * xc[2],
-      w_cv * xv[4] + w_ct * xc[5];
+  mixture(xv, Pv, xc, Pc, stay * mu_[0] + move * mu_[1], prediction_, covariance_);
   return &prediction_;
+}
+
+void ImmPredictor::mixture(const Cv &xv, const CvCov &Pv, const Ct &xc, const CtCov &Pc,
+                           double w_cv, Eigen::Ref<Eigen::VectorXd> mean,
+                           Eigen::MatrixXd &covariance) {
+  constexpr std::array<int, 3> cv{0, 2, 4}, ct{0, 2, 5}; // positions in each state
+  const double w_ct = 1 - w_cv;
+  Eigen::Vector3d a, b;
+  for (int r = 0; r < 3; ++r) {
+    a[r] = xv[cv[r]];
+    b[r] = xc[ct[r]];
+  }
+  const Eigen::Vector3d m = w_cv * a + w_ct * b, da = a - m, db = b - m;
+  mean = m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      covariance(r, c) =
+          w_cv * (Pv(cv[r], cv[c]) + da[r] * da[c]) + w_ct * (Pc(ct[r], ct[c]) + db[r] * db[c]);
+}
+
+const Eigen::MatrixXd *ImmPredictor::covariance() const {
+  return initialised_ ? &covariance_ : nullptr;
+}
+
+bool ImmPredictor::forecast(const std::vector<double> &times, Forecast &out) {
+  if (!initialised_)
+    return false;
+  const auto H = static_cast<Eigen::Index>(times.size());
+  out.mean.resize(3, H);
+  out.covariance.resize(H);
+  Cv xv = cv_;
+  CvCov Pv = cv_P_;
+  Ct xc = ct_;
+  CtCov Pc = ct_P_;
+  std::array<double, 2> mu = mu_;
+  const double stay = p_.stay_probability, move = 1 - stay;
+  double now = t_;
+  for (Eigen::Index i = 0; i < H; ++i) {
+    // Steps of the sample interval, so the discrete process noise is the filter's own.
+    const double span = times[i] - now;
+    const long steps = dt_next_ > 0 && span > 0 ? std::max(1L, std::lround(span / dt_next_)) : 1L;
+    for (long s = 0; s < steps && span > 0; ++s) {
+      predict_cv(xv, Pv, span / steps);
+      predict_ct(xc, Pc, span / steps);
+      mu = {stay * mu[0] + move * mu[1], move * mu[0] + stay * mu[1]};
+    }
+    now = std::max(now, times[i]);
+    out.covariance[i].resize(3, 3);
+    mixture(xv, Pv, xc, Pc, mu[0], out.mean.col(i), out.covariance[i]);
+  }
+  return true;
 }
 
 Counters ImmPredictor::counters() const {

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -120,7 +121,42 @@ std::optional<double> KinematicKalmanFilter<N>::step(double t, std::optional<dou
     }
   }
   // One-step-ahead position prediction, without changing the filter's state.
-  return transition(t_next - t_).row(0).dot(x_);
+  dt_next_ = t_next - t_;
+  return transition(dt_next_).row(0).dot(x_);
+}
+
+template <int N> std::optional<double> KinematicKalmanFilter<N>::variance() const {
+  if (!initialised_)
+    return std::nullopt;
+  const Matrix F = transition(dt_next_);
+  return (F * P_ * F.transpose() + process_covariance(dt_next_, p_.process_noise))(0, 0);
+}
+
+template <int N>
+bool KinematicKalmanFilter<N>::forecast(const std::vector<double> &times, ScalarForecast &out) {
+  if (!initialised_)
+    return false;
+  out.mean.resize(times.size());
+  out.variance.resize(times.size());
+  Vector x = x_;
+  Matrix P = P_;
+  double now = t_;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double span = times[i] - now;
+    const long steps = dt_next_ > 0 && span > 0 ? std::max(1L, std::lround(span / dt_next_)) : 1L;
+    if (span > 0) {
+      const double dt = span / static_cast<double>(steps);
+      const Matrix F = transition(dt), Q = process_covariance(dt, p_.process_noise);
+      for (long s = 0; s < steps; ++s) {
+        x = F * x;
+        P = F * P * F.transpose() + Q;
+      }
+      now = times[i];
+    }
+    out.mean[i] = x[0];
+    out.variance[i] = P(0, 0);
+  }
+  return true;
 }
 
 template <int N>

@@ -15,6 +15,14 @@ std::optional<double> PersistencePredictor::step(double, std::optional<double> v
   return last_;
 }
 
+bool PersistencePredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
+  if (!last_)
+    return false;
+  out.mean.assign(times.size(), *last_);
+  out.variance.clear();
+  return true;
+}
+
 void register_filters(PredictorRegistry &registry) {
   static const ParameterTable<NoOptions> none;
   registry.add(per_axis_type("persistence", "Next = the last measurement", none,

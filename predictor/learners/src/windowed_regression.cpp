@@ -100,7 +100,11 @@ double WindowedRegressionPredictor::fit_and_predict() {
   const double mean = y.mean();
   const double sd = std::sqrt((y.array() - mean).square().sum() / rows);
   double target = mean;
-  if (sd > 1e-12 * (1 + std::abs(mean))) { // else every target is the mean
+  norm_ = norm;
+  target_mean_ = mean;
+  target_sd_ = sd;
+  fitted_ = sd > 1e-12 * (1 + std::abs(mean)); // else every target is the mean
+  if (fitted_) {
     y = (y.array() - mean) / sd;
     regressor_->fit(X_.topRows(rows), y);
     ++fits_;
@@ -112,9 +116,12 @@ double WindowedRegressionPredictor::fit_and_predict() {
   return prediction;
 }
 
-std::optional<double> WindowedRegressionPredictor::step(double, std::optional<double> value,
-                                                        double) {
+std::optional<double> WindowedRegressionPredictor::step(double t, std::optional<double> value,
+                                                        double t_next) {
   // A missing sample: the last prediction stands in for it (as OTP-SSCT).
+  t_ = t;
+  t_next_ = t_next;
+  predicted_ = false;
   const bool observed = value && std::isfinite(*value);
   if (!observed && history_.empty())
     return std::nullopt;
@@ -136,7 +143,32 @@ std::optional<double> WindowedRegressionPredictor::step(double, std::optional<do
   if (static_cast<int>(history_.size()) < window_length_)
     return std::nullopt;
   pending_ = fit_and_predict();
+  predicted_ = true;
   return pending_;
+}
+
+bool WindowedRegressionPredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
+  if (!predicted_ || times.empty())
+    return false;
+  const int steps = samples_ahead(t_, t_next_, times.back());
+  const int W = window_length_, available = static_cast<int>(history_.size());
+  const int m = embedding_.memory, tau = embedding_.delay;
+  const auto map = [&](const Eigen::Ref<const Eigen::VectorXd> &series) {
+    const Eigen::Index last = series.size() - 1;
+    for (int j = 0; j < m; ++j)
+      newest_[j] = (series[last - (m - 1 - j) * tau] - norm_.centre) / norm_.scale;
+    const double target =
+        target_mean_ + (fitted_ ? target_sd_ * regressor_->predict(newest_) : 0.0);
+    const double z_last = (series[last] - norm_.centre) / norm_.scale;
+    return norm_.centre + norm_.scale * (target + (o_.increments ? z_last : 0.0));
+  };
+  const Eigen::Map<const Eigen::VectorXd> window(history_.data() + (available - W), W);
+  iterate_map(window, observed_.data() + (available - W), *pending_, steps, map, iterates_);
+  out.mean.resize(times.size());
+  out.variance.clear();
+  for (std::size_t i = 0; i < times.size(); ++i)
+    out.mean[i] = iterates_[samples_ahead(t_, t_next_, times[i]) - 1];
+  return true;
 }
 
 std::vector<std::pair<std::string, double>> WindowedRegressionPredictor::counters() const {

@@ -221,6 +221,7 @@ double OtpSsctPredictor::identify_and_predict() {
   const int w0 = end_ - W; // window = buffer_[w0, end_)
   const auto raw = buffer_.segment(w0, W);
   const Normalisation norm = o_.normalise ? Normalisation::of(raw) : Normalisation{};
+  norm_ = norm;
   const double centre = norm.centre, scale = norm.scale;
   auto z = z_.head(W);
   z = (raw.array() - centre) / scale;
@@ -316,9 +317,12 @@ double OtpSsctPredictor::identify_and_predict() {
   return prediction;
 }
 
-std::optional<double> OtpSsctPredictor::step(double, std::optional<double> value, double) {
+std::optional<double> OtpSsctPredictor::step(double t, std::optional<double> value, double t_next) {
   // A missing sample keeps the time axis with the last prediction standing
   // in for it (before any prediction: the last sample).
+  t_ = t;
+  t_next_ = t_next;
+  predicted_ = false;
   const bool observed = value && std::isfinite(*value);
   if (!observed && count_ == 0)
     return std::nullopt;
@@ -334,7 +338,30 @@ std::optional<double> OtpSsctPredictor::step(double, std::optional<double> value
   begin_ = std::max(begin_, end_ - history_limit_); // the longest window is all that is kept
   const double prediction = identify_and_predict();
   pending_final_ = prediction;
+  predicted_ = true;
   return prediction;
+}
+
+bool OtpSsctPredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
+  if (!predicted_ || times.empty())
+    return false;
+  const int steps = samples_ahead(t_, t_next_, times.back());
+  const int W = window_length_;
+  const VolterraStructure &s = *structure_;
+  Eigen::VectorXd z;
+  Eigen::RowVectorXd row(s.kernel_count());
+  const auto map = [&](const Eigen::Ref<const Eigen::VectorXd> &series) {
+    z = (series.array() - norm_.centre) / norm_.scale;
+    s.features(z, static_cast<int>(z.size()) - 1, row);
+    return norm_.centre + norm_.scale * row.dot(kernels_);
+  };
+  iterate_map(buffer_.segment(end_ - W, W), observed_.data() + (end_ - W), *pending_final_, steps,
+              map, iterates_);
+  out.mean.resize(times.size());
+  out.variance.clear();
+  for (std::size_t i = 0; i < times.size(); ++i)
+    out.mean[i] = iterates_[samples_ahead(t_, t_next_, times[i]) - 1];
+  return true;
 }
 
 std::vector<std::pair<std::string, double>> OtpSsctPredictor::counters() const {

@@ -128,4 +128,32 @@ bool guard_prediction(const Eigen::Ref<const Eigen::VectorXd> &raw, double &pred
   return true;
 }
 
+void iterate_map(const Eigen::Ref<const Eigen::VectorXd> &window, const char *observed,
+                 double first, int steps, const OneStepMap &map, std::vector<double> &out) {
+  const Eigen::Index W = window.size();
+  Eigen::VectorXd series(W + steps);
+  std::vector<char> flags(static_cast<std::size_t>(W + steps), 0);
+  series.head(W) = window;
+  for (Eigen::Index i = 0; i < W; ++i)
+    flags[i] = observed ? observed[i] : 1;
+  out.resize(static_cast<std::size_t>(std::max(steps, 0)));
+  for (int j = 0; j < steps; ++j) {
+    const Eigen::Index n = W + j; // samples known (observed or iterated)
+    double next = first;
+    if (j > 0) {
+      next = map(series.head(n));
+      guard_prediction(series.head(n), next, flags.data());
+    }
+    series[n] = next;
+    out[j] = next;
+  }
+}
+
+int samples_ahead(double t, double t_next, double time) {
+  const double dt = t_next - t;
+  if (!(dt > 0))
+    return 1;
+  return static_cast<int>(std::max(1L, std::lround((time - t) / dt)));
+}
+
 } // namespace chaostrack::predictor

@@ -1,8 +1,10 @@
 #pragma once
 // The online predictor interface the runner drives: one sample at a time, a
 // timestamped observation (possibly missing) in, the prediction of the next
-// sample out. The paper predicts each coordinate independently, so scalar
-// per-axis predictors compose into a multi-axis one.
+// sample out; after a step, predictions at later times (the horizons) and,
+// where the predictor states one, the predicted covariance. The paper
+// predicts each coordinate independently, so scalar per-axis predictors
+// compose into a multi-axis one.
 #include <Eigen/Core>
 
 #include <map>
@@ -17,6 +19,19 @@ namespace chaostrack::predictor {
 // dictionary sizes, the embedding it chose...): one value per axis, or one.
 using Counters = std::map<std::string, std::vector<double>>;
 
+// Predictions of one coordinate at later times: mean[i] at times[i]; the
+// variances, one per time, or none (empty) if the predictor states none.
+struct ScalarForecast {
+  std::vector<double> mean, variance;
+};
+
+// Predictions of every axis at later times: column i of `mean` at times[i];
+// one covariance (dimension() square) per time, or none (empty).
+struct Forecast {
+  Eigen::MatrixXd mean;
+  std::vector<Eigen::MatrixXd> covariance;
+};
+
 class ScalarPredictor {
 public:
   virtual ~ScalarPredictor() = default;
@@ -25,6 +40,13 @@ public:
   // Feeds the sample at time t (nullopt: missing) and returns the prediction
   // of the value at t_next > t, or nullopt while it cannot predict yet.
   virtual std::optional<double> step(double t, std::optional<double> value, double t_next) = 0;
+  // The variance of the last step's prediction, if the predictor states one.
+  virtual std::optional<double> variance() const { return std::nullopt; }
+  // After a step that predicted: the predictions at `times` (ascending, each
+  // after the step's t), from what the predictor knew then; the next step is
+  // unchanged by it. Reuses `out`'s storage. Returns false if it cannot
+  // (the default: a predictor of the next sample only).
+  virtual bool forecast(const std::vector<double> &times, ScalarForecast &out);
 };
 
 class Predictor {
@@ -38,6 +60,11 @@ public:
   virtual const Eigen::VectorXd *step(double t,
                                       const Eigen::Ref<const Eigen::VectorXd> &observation,
                                       bool valid, double t_next) = 0;
+  // The covariance of the last step's prediction (owned by the predictor,
+  // valid until the next call), or nullptr if the predictor states none.
+  virtual const Eigen::MatrixXd *covariance() const { return nullptr; }
+  // As ScalarPredictor::forecast, for every axis.
+  virtual bool forecast(const std::vector<double> &times, Forecast &out);
 };
 
 // One scalar predictor per axis; predicts only once every axis does.
@@ -48,10 +75,16 @@ public:
   Counters counters() const override; // each axis's, in axis order
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override;
+  // Diagonal: the axes' variances, if every axis states one.
+  const Eigen::MatrixXd *covariance() const override;
+  bool forecast(const std::vector<double> &times, Forecast &out) override;
 
 private:
   std::vector<std::unique_ptr<ScalarPredictor>> axes_;
   Eigen::VectorXd prediction_;
+  mutable Eigen::MatrixXd covariance_; // filled when asked for
+  bool predicted_ = false;
+  ScalarForecast axis_forecast_;
 };
 
 } // namespace chaostrack::predictor

@@ -1,6 +1,7 @@
 #pragma once
 // The online run: simulate (or load) the truth, sense it, feed every
-// predictor one sample at a time, and score the predictions.
+// predictor one sample at a time, and score its predictions at every horizon.
+#include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/metrics.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/sim/sensor.hpp"
@@ -25,16 +26,30 @@ struct Series {
   std::size_t size() const { return t.size(); }
 };
 
+// A predictor's predictions h samples ahead and their scores.
+struct HorizonRun {
+  int horizon = 1;
+  Eigen::MatrixXd prediction; // row k: the prediction of sample k, made after sample k - h
+  std::vector<bool> predicted;
+  // Row k: the d x d covariance of prediction row k, column by column, where
+  // covariance_valid[k]; empty if the predictor stated none.
+  Eigen::MatrixXd covariance;
+  std::vector<bool> covariance_valid;
+  metrics::PredictionMetrics against_truth;
+  std::optional<metrics::PredictionMetrics> against_measurements;
+  std::optional<metrics::ConsistencyMetrics> consistency; // against the truth, with a covariance
+};
+
 struct PredictorRun {
   std::string name, type;
   predictor::Parameters parameters; // every parameter in force, seed included
   predictor::Counters counters;     // after the last step
-  Eigen::MatrixXd prediction;       // row k: the prediction of sample k, made at sample k - 1
-  std::vector<bool> predicted;
+  std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
   std::vector<double> step_time_us; // wall time of each step
-  metrics::PredictionMetrics against_truth;
-  std::optional<metrics::PredictionMetrics> against_measurements;
   metrics::TimingSummary step_time;
+  metrics::TimingSummary forecast_time; // of the horizons beyond 1 after each step, us
+  const HorizonRun &next() const { return horizons.front(); }
+  HorizonRun &next() { return horizons.front(); }
 };
 
 struct RunResult {
@@ -44,6 +59,7 @@ struct RunResult {
   // out, so that running it (no options) repeats this run bit for bit.
   Scenario resolved;
   Series series;
+  std::vector<int> horizons; // scored, ascending, 1 first
   std::vector<PredictorRun> predictors;
 };
 
@@ -63,6 +79,9 @@ Series make_series(const Scenario &scenario, const RunOptions &options = {});
 // scenario's seed and its place in the list) and the sample count of a
 // shortened run; predictors' other defaults are filled in by run_scenario.
 Scenario resolve_seeds(const Scenario &scenario, const RunOptions &options = {});
+// The horizons scored, in samples (1 and the scenario's, ascending, each
+// once), for a series sampled every `interval` seconds.
+std::vector<int> scored_horizons(const MetricsSpec &metrics, double interval);
 RunResult run_scenario(const Scenario &scenario, const RunOptions &options = {});
 
 } // namespace chaostrack::scenarios

@@ -86,9 +86,17 @@ struct SensorSpec {
   double quantization = 0.0;
 };
 
+// Horizons: `horizons` in samples, or `horizons_s` in seconds (each rounded
+// to the nearest whole number of sample intervals, at least 1; the run's
+// resolved scenario lists them in samples). Horizon 1, the next sample, is
+// always scored.
+constexpr int kMaxHorizon = 10000;       // samples
+constexpr std::size_t kMaxHorizons = 16; // entries of the list
 struct MetricsSpec {
   metrics::MetricOptions options;
   bool against_measurements = false;
+  std::vector<int> horizons{1};
+  std::vector<double> horizons_s; // if given, replaces `horizons`
 };
 
 struct OutputsSpec {

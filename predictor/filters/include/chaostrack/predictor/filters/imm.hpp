@@ -9,7 +9,11 @@
 // Mixing happens in the larger (CT) space: a CV estimate enters it with
 // omega = 0 and variance initial_turn_rate_sd^2, and the CT estimate enters
 // the CV space by dropping omega. The prediction of the next sample is the
-// mode-probability-weighted mean of both models' predictions.
+// mode-probability-weighted mean of both models' predictions, its covariance
+// the mixture's (Bar-Shalom 11.6.7: each model's covariance plus the spread
+// of the means). A horizon of h samples predicts each model h steps of the
+// sample interval without measurements and weighs them by (Pi^T)^h mu, which
+// at h = 1 is the step's own prediction.
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 
@@ -44,6 +48,8 @@ public:
   Counters counters() const override;
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override;
+  const Eigen::MatrixXd *covariance() const override;
+  bool forecast(const std::vector<double> &times, Forecast &out) override;
 
   // Mode probabilities (CV, CT) after the last step.
   const std::array<double, 2> &mode_probabilities() const { return mu_; }
@@ -58,6 +64,9 @@ private:
   void update(const Eigen::Vector3d &z);
   void predict_cv(Cv &x, CvCov &P, double dt) const;
   void predict_ct(Ct &x, CtCov &P, double dt) const;
+  // The position mixture of both models with weights (w_cv, 1 - w_cv).
+  static void mixture(const Cv &xv, const CvCov &Pv, const Ct &xc, const CtCov &Pc, double w_cv,
+                      Eigen::Ref<Eigen::VectorXd> mean, Eigen::MatrixXd &covariance);
 
   ImmParameters p_;
   bool initialised_ = false;
@@ -69,7 +78,9 @@ private:
   CtCov ct_P_ = CtCov::Zero();
   std::array<double, 2> mu_{0.5, 0.5};
   long updates_ = 0, coasts_ = 0;
+  double dt_next_ = 0.0; // t_next - t of the last step
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);
+  Eigen::MatrixXd covariance_ = Eigen::MatrixXd::Zero(3, 3);
 };
 
 } // namespace chaostrack::predictor

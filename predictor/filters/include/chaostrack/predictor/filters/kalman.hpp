@@ -4,7 +4,10 @@
 // constant velocity (state [p v], discrete white-noise acceleration) and
 // constant acceleration (state [p v a], discrete Wiener-process acceleration),
 // Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to Tracking and
-// Navigation", Sections 6.3.2-6.3.3. Each predicts one sample ahead.
+// Navigation", Sections 6.3.2-6.3.3. Each predicts the next sample and, by
+// its model propagated in steps of the sample interval (so the discrete
+// process noise stays the filter's own), any later time, with the variance
+// F P F^T + Q of the predicted position.
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 
@@ -36,6 +39,8 @@ public:
 
   std::optional<double> step(double t, std::optional<double> value, double t_next) override;
   std::vector<std::pair<std::string, double>> counters() const override;
+  std::optional<double> variance() const override;
+  bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
 
   bool initialised() const { return initialised_; }
   const Vector &state() const { return x_; }
@@ -52,7 +57,7 @@ private:
 
   KalmanParameters p_;
   bool initialised_ = false;
-  double t_ = 0.0;
+  double t_ = 0.0, dt_next_ = 0.0; // dt_next_: t_next - t of the last step
   Vector x_ = Vector::Zero();
   Matrix P_ = Matrix::Zero();
   Vector K_ = Vector::Zero();

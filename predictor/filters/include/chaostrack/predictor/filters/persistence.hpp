@@ -8,10 +8,11 @@
 
 namespace chaostrack::predictor {
 
-// next = last valid value.
+// next = last valid value, at every horizon; no variance.
 class PersistencePredictor final : public ScalarPredictor {
 public:
   std::optional<double> step(double t, std::optional<double> value, double t_next) override;
+  bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
 
 private:
   std::optional<double> last_;

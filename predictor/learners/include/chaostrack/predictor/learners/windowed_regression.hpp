@@ -11,6 +11,8 @@
 // a kernel machine cannot extrapolate a position that leaves the window's
 // range (a target in straight flight always does), an increment it can.
 // `increments: false` learns x(n + 1) itself, the paper's literal reading.
+// A horizon iterates the fitted mapping on its own predictions (Eq. 2), each
+// iterate guarded as a prediction is. No variance.
 #include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
 #include "chaostrack/predictor/otp_ssct/window_support.hpp"
 #include "chaostrack/predictor/predictor.hpp"
@@ -51,6 +53,7 @@ public:
   std::optional<double> step(double t, std::optional<double> value, double t_next) override;
   // fits, fallbacks, window, tau, m, and the regressor's own.
   std::vector<std::pair<std::string, double>> counters() const override;
+  bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
 
   int window_length() const { return window_length_; }
   int fallbacks() const { return fallbacks_; }
@@ -74,6 +77,12 @@ private:
   Eigen::MatrixXd X_;
   Eigen::VectorXd y_, z_;
   Eigen::RowVectorXd newest_;
+  // The last fit: the step's times, the window's normalisation, the targets'
+  // mean and sd (fitted_ false: every target was the mean).
+  double t_ = 0, t_next_ = 0, target_mean_ = 0, target_sd_ = 1;
+  bool fitted_ = false, predicted_ = false;
+  Normalisation norm_;
+  std::vector<double> iterates_;
 };
 
 // klms, krls, svr, lstm: the learners of experiment 3 as predictor types.

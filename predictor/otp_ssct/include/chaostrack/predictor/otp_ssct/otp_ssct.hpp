@@ -3,6 +3,9 @@
 // OTP-SSCT (paper Algorithm 1) for one coordinate: a Volterra model on a
 // delay embedding, identified at every step on a dynamically sized window of
 // the newest samples, with spatiotemporal weights and residual compensation.
+// A horizon iterates the identified model on its own predictions (Eq. 2);
+// Eq. 24's correction, learnt on observed phase points, is not applied to a
+// phase point holding an iterate (as for a stand-in). No variance.
 #include "chaostrack/predictor/identification/identification.hpp"
 #include "chaostrack/predictor/identification/particle_swarm.hpp"
 #include "chaostrack/predictor/identification/volterra.hpp"
@@ -55,6 +58,7 @@ public:
   std::optional<double> step(double t, std::optional<double> value, double t_next) override;
   // identifications, fallbacks, window (its length now), tau and m chosen.
   std::vector<std::pair<std::string, double>> counters() const override;
+  bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
 
   // Inspection, for tests and reports.
   const std::optional<VolterraStructure> &structure() const { return structure_; }
@@ -91,6 +95,11 @@ private:
   bool pending_from_standin_ = false;                   // made from a phase point with a stand-in
   int window_length_ = 0, fallbacks_ = 0;
   long identifications_ = 0;
+  // The last step: its times, whether it predicted, its window's normalisation.
+  double t_ = 0, t_next_ = 0;
+  bool predicted_ = false;
+  Normalisation norm_;
+  std::vector<double> iterates_;
 };
 
 // otp-ssct (the PSO and the other identifiers) and otp-ssct-wls.

@@ -9,6 +9,9 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+#include <vector>
+
 namespace chaostrack::predictor {
 
 // The embedding and window settings of every window-trained predictor.
@@ -56,5 +59,20 @@ struct Normalisation {
 // loosen the guard.
 bool guard_prediction(const Eigen::Ref<const Eigen::VectorXd> &window, double &prediction,
                       const char *observed = nullptr);
+
+// Horizons of a window-trained predictor (Eq. 2 iterated: its own
+// predictions fed back as inputs). `first` is the step's own, guarded,
+// prediction of the sample after `window`; each later iterate is
+// map(series) of the window extended by the iterates so far, guarded like a
+// prediction on that series with the iterates counted as unobserved (a
+// stand-in's rule: the limit stays the window's largest observed step, and a
+// wild iterate continues at the newest observed step's velocity). `out[j]`
+// is the prediction of the sample j + 1 after the window, j < steps.
+using OneStepMap = std::function<double(const Eigen::Ref<const Eigen::VectorXd> &series)>;
+void iterate_map(const Eigen::Ref<const Eigen::VectorXd> &window, const char *observed,
+                 double first, int steps, const OneStepMap &map, std::vector<double> &out);
+
+// Samples from the step at t (its next sample at t_next) to `time`: at least 1.
+int samples_ahead(double t, double t_next, double time);
 
 } // namespace chaostrack::predictor
