@@ -15,10 +15,10 @@ if(CHAOSTRACK_BUILD_TESTS)
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp
     learners/test_windowed_regression.cpp
-    metrics/test_metrics.cpp
+    metrics/test_metrics.cpp metrics/test_consistency.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
-    scenarios/test_sweep.cpp scenarios/test_runner.cpp
+    scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
     render/test_render.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim

@@ -207,7 +207,8 @@ std::vector<int> scored_horizons(const MetricsSpec &m, double interval) {
   for (int v : m.horizons)
     h.push_back(v);
   for (double seconds : m.horizons_s) {
-    const double samples = interval > 0 ? std::round(seconds / interval) : 1.0;
+    // Nearest, ties up (1e-9 against the binary fractions: 0.3 / 0.2 is 1.4999...).
+    const double samples = interval > 0 ? std::floor(seconds / interval + 0.5 + 1e-9) : 1.0;
     h.push_back(static_cast<int>(std::clamp(samples, 1.0, static_cast<double>(kMaxHorizon))));
   }
   std::sort(h.begin(), h.end());

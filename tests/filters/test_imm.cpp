@@ -168,3 +168,89 @@ TEST(Imm, BadParametersThrowNamingTheValue) {
 }
 
 } // namespace
+
+namespace {
+
+// [p v] white-noise acceleration over dt, written from Bar-Shalom 6.3.2.
+Eigen::Matrix2d dwna_by_hand(double dt, double sigma) {
+  Eigen::Matrix2d q;
+  q << std::pow(dt, 4) / 4, std::pow(dt, 3) / 2, std::pow(dt, 3) / 2, dt * dt;
+  return sigma * sigma * q;
+}
+
+// Horizons by hand from each model's estimate: CV and CT each predicted h
+// steps of dt (the CT by its exact transition and Jacobian), weights
+// (Pi^T)^h mu, and the position mixture with the spread of the means.
+TEST(Imm, ForecastIsTheMixtureOfBothModelsPredictionsWithMarkovWeights) {
+  ImmParameters p;
+  p.measurement_noise = 0.5;
+  ImmPredictor imm(p);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  const double v = 30, w = 0.2, dt = 0.2;
+  const Eigen::VectorXd *next = nullptr;
+  double t = 0;
+  for (int k = 0; k <= 120; ++k) { // a turn from the start
+    t = k * dt;
+    const double a = w * t;
+    const Eigen::Vector3d z(v / w * std::sin(a) + noise(rng),
+                            v / w * (1 - std::cos(a)) + noise(rng), 1000 + noise(rng));
+    next = imm.step(t, z, true, t + dt);
+  }
+  ASSERT_NE(next, nullptr);
+  const Eigen::Vector3d step_prediction = *next;
+  const Eigen::Matrix3d step_covariance = *imm.covariance();
+  const std::vector<int> horizons = {1, 3, 10};
+  std::vector<double> times;
+  for (int h : horizons)
+    times.push_back(t + h * dt);
+  Forecast out;
+  ASSERT_TRUE(imm.forecast(times, out));
+  ASSERT_EQ(out.mean.cols(), 3);
+  ASSERT_EQ(out.covariance.size(), 3u);
+  EXPECT_EIGEN_NEAR(out.mean.col(0), step_prediction, 0.0);
+  EXPECT_EIGEN_NEAR(out.covariance[0], step_covariance, 0.0);
+
+  for (std::size_t i = 0; i < horizons.size(); ++i) {
+    ImmPredictor::Cv xv = imm.cv_state();
+    ImmPredictor::CvCov Pv = imm.cv_covariance();
+    ImmPredictor::Ct xc = imm.ct_state();
+    ImmPredictor::CtCov Pc = imm.ct_covariance();
+    double mu = imm.mode_probabilities()[0];
+    for (int s = 0; s < horizons[i]; ++s) {
+      ImmPredictor::CvCov F = ImmPredictor::CvCov::Identity(), Q = ImmPredictor::CvCov::Zero();
+      for (int a = 0; a < 3; ++a) {
+        F(2 * a, 2 * a + 1) = dt;
+        Q.block<2, 2>(2 * a, 2 * a) = dwna_by_hand(dt, p.cv_process_noise);
+      }
+      xv = F * xv;
+      Pv = F * Pv * F.transpose() + Q;
+      ImmPredictor::CtCov J, Qc = ImmPredictor::CtCov::Zero();
+      xc = ImmPredictor::ct_transition(xc, dt, &J);
+      Qc.block<2, 2>(0, 0) = Qc.block<2, 2>(2, 2) = dwna_by_hand(dt, p.ct_process_noise);
+      Qc.block<2, 2>(5, 5) = dwna_by_hand(dt, p.cv_process_noise);
+      Qc(4, 4) = std::pow(p.turn_rate_noise * dt, 2);
+      Pc = J * Pc * J.transpose() + Qc;
+      mu = p.stay_probability * mu + (1 - p.stay_probability) * (1 - mu);
+    }
+    const Eigen::Vector3d a(xv[0], xv[2], xv[4]), b(xc[0], xc[2], xc[5]);
+    const Eigen::Vector3d mean = mu * a + (1 - mu) * b;
+    Eigen::Matrix3d Pa, Pb;
+    const int cv[3] = {0, 2, 4}, ct[3] = {0, 2, 5};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        Pa(r, c) = Pv(cv[r], cv[c]);
+        Pb(r, c) = Pc(ct[r], ct[c]);
+      }
+    const Eigen::Matrix3d P = mu * (Pa + (a - mean) * (a - mean).transpose()) +
+                              (1 - mu) * (Pb + (b - mean) * (b - mean).transpose());
+    SCOPED_TRACE("h " + std::to_string(horizons[i]));
+    EXPECT_EIGEN_NEAR(out.mean.col(i), mean, 1e-9 * mean.norm());
+    EXPECT_EIGEN_NEAR(out.covariance[i], P, 1e-9 * P.norm());
+  }
+  // Uncertainty grows with the horizon.
+  EXPECT_LT(out.covariance[0].trace(), out.covariance[1].trace());
+  EXPECT_LT(out.covariance[1].trace(), out.covariance[2].trace());
+}
+
+} // namespace

@@ -196,3 +196,108 @@ TEST(PerAxisPredictor, ComposesAxesAndPredictsOnlyWhenAllCan) {
 }
 
 } // namespace
+
+namespace {
+
+// Horizons by hand: h steps of F = [1 dt; 0 1], Q = q^2 [dt^4/4 dt^3/2; dt^3/2 dt^2]
+// from the filter's estimate: mean (F^h x)_0, variance (F^h P F^hT + sum_j F^j Q F^jT)_00.
+TEST(ConstantVelocityKalman, ForecastsPropagateTheModelSampleBySample) {
+  const double q = 0.7, r = 0.5, dt = 0.2;
+  ConstantVelocityKalman f({q, r}), twin({q, r});
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, r);
+  std::optional<double> next;
+  double t = 0;
+  for (int k = 0; k < 30; ++k) {
+    t = k * dt;
+    const double z = 1.0 + 4.0 * t + noise(rng);
+    next = f.step(t, z, t + dt);
+    twin.step(t, z, t + dt);
+  }
+  ASSERT_TRUE(next.has_value());
+  ScalarForecast out;
+  const std::vector<int> horizons = {1, 5, 25};
+  std::vector<double> times;
+  for (int h : horizons)
+    times.push_back(t + h * dt);
+  ASSERT_TRUE(f.forecast(times, out));
+  ASSERT_EQ(out.mean.size(), 3u);
+  ASSERT_EQ(out.variance.size(), 3u);
+  Eigen::Matrix2d F, Q;
+  F << 1, dt, 0, 1;
+  Q << std::pow(dt, 4) / 4, std::pow(dt, 3) / 2, std::pow(dt, 3) / 2, dt * dt;
+  Q *= q * q;
+  for (std::size_t i = 0; i < horizons.size(); ++i) {
+    Eigen::Vector2d x = f.state();
+    Eigen::Matrix2d P = f.covariance();
+    for (int s = 0; s < horizons[i]; ++s) {
+      x = F * x;
+      P = F * P * F.transpose() + Q;
+    }
+    EXPECT_NEAR(out.mean[i], x[0], 1e-9 * (1 + std::abs(x[0]))) << "h " << horizons[i];
+    EXPECT_NEAR(out.variance[i], P(0, 0), 1e-12 * P(0, 0)) << "h " << horizons[i];
+  }
+  EXPECT_EQ(out.mean[0], *next); // horizon 1 is the step's own
+  EXPECT_EQ(out.variance[0], *f.variance());
+  // Forecasting changed nothing: the next step is the twin's, bit for bit.
+  EXPECT_EQ(f.step(t + dt, 2.0, t + 2 * dt), twin.step(t + dt, 2.0, t + 2 * dt));
+}
+
+TEST(ConstantAccelerationKalman, ForecastOfAParabolaIsExact) {
+  ConstantAccelerationKalman f({0.1, 0.5});
+  const auto truth = [](double t) { return 1.0 - 2.0 * t + 0.75 * t * t; };
+  for (int k = 0; k < 50; ++k)
+    f.step(0.1 * k, truth(0.1 * k), 0.1 * (k + 1));
+  ScalarForecast out;
+  ASSERT_TRUE(f.forecast({4.9 + 0.1, 4.9 + 1.0, 4.9 + 3.0}, out));
+  EXPECT_NEAR(out.mean[0], truth(5.0), 1e-8);
+  EXPECT_NEAR(out.mean[1], truth(5.9), 1e-7);
+  EXPECT_NEAR(out.mean[2], truth(7.9), 1e-6);
+  EXPECT_LT(out.variance[0], out.variance[1]);
+  EXPECT_LT(out.variance[1], out.variance[2]);
+}
+
+TEST(Persistence, HoldsTheLastValueAtEveryHorizonWithoutAVariance) {
+  PersistencePredictor p;
+  ScalarForecast out;
+  p.step(0.0, std::nullopt, 1.0);
+  EXPECT_FALSE(p.forecast({2.0}, out)); // nothing to hold yet
+  p.step(1.0, 3.5, 2.0);
+  p.step(2.0, std::nullopt, 3.0);
+  ASSERT_TRUE(p.forecast({3.0, 7.0}, out));
+  EXPECT_EQ(out.mean, (std::vector<double>{3.5, 3.5}));
+  EXPECT_TRUE(out.variance.empty());
+  EXPECT_FALSE(p.variance().has_value());
+}
+
+TEST(PerAxisPredictor, CombinesTheAxesVariancesIntoADiagonalCovariance) {
+  std::vector<std::unique_ptr<ScalarPredictor>> axes;
+  axes.push_back(std::make_unique<ConstantVelocityKalman>(KalmanParameters{1.0, 1.0}));
+  axes.push_back(std::make_unique<ConstantVelocityKalman>(KalmanParameters{2.0, 0.5}));
+  PerAxisPredictor p(std::move(axes));
+  ConstantVelocityKalman x({1.0, 1.0}), y({2.0, 0.5});
+  Eigen::Vector2d z;
+  for (int k = 0; k < 10; ++k) {
+    z << k, 2.0 * k;
+    p.step(k, z, true, k + 1);
+    x.step(k, z[0], k + 1);
+    y.step(k, z[1], k + 1);
+  }
+  ASSERT_NE(p.covariance(), nullptr);
+  Eigen::Matrix2d expected = Eigen::Matrix2d::Zero();
+  expected.diagonal() << *x.variance(), *y.variance();
+  EXPECT_EIGEN_NEAR(*p.covariance(), expected, 0.0);
+  Forecast f;
+  ASSERT_TRUE(p.forecast({10.0, 13.0}, f));
+  ScalarForecast fx, fy;
+  x.forecast({10.0, 13.0}, fx);
+  y.forecast({10.0, 13.0}, fy);
+  ASSERT_EQ(f.covariance.size(), 2u);
+  EXPECT_EQ(f.mean(0, 1), fx.mean[1]);
+  EXPECT_EQ(f.mean(1, 1), fy.mean[1]);
+  EXPECT_EQ(f.covariance[1](0, 0), fx.variance[1]);
+  EXPECT_EQ(f.covariance[1](1, 1), fy.variance[1]);
+  EXPECT_EQ(f.covariance[1](0, 1), 0.0);
+}
+
+} // namespace

@@ -63,6 +63,27 @@ TEST_P(EveryLearner, PredictsALinearSeriesExactly) {
   EXPECT_LT(worst_error(p, ramp, 120, 20), 1e-9);
 }
 
+// On the ramp every horizon is exact too: the iterated map keeps adding the
+// constant increment.
+TEST_P(EveryLearner, ForecastsALinearSeriesExactlyAtEveryHorizon) {
+  WindowedRegressionOptions o;
+  o.delay = 2;
+  o.memory = 2;
+  WindowedRegressionPredictor p(o, learner(GetParam()));
+  const auto ramp = [](int k) { return 3.0 + 0.7 * k; };
+  for (int k = 0; k < 60; ++k) {
+    const auto next = p.step(k, ramp(k), k + 1);
+    if (!next)
+      continue;
+    ScalarForecast out;
+    ASSERT_TRUE(p.forecast({k + 1.0, k + 5.0, k + 25.0}, out));
+    EXPECT_EQ(out.mean[0], *next);
+    EXPECT_NEAR(out.mean[1], ramp(k + 5), 1e-9);
+    EXPECT_NEAR(out.mean[2], ramp(k + 25), 1e-8);
+    EXPECT_TRUE(out.variance.empty());
+  }
+}
+
 // A sine of period 25 samples, window 50: the delay vector (tau 6, about a
 // quarter period) traces a closed curve the learner interpolates.
 TEST_P(EveryLearner, PredictsASineAfterWarmUp) {
@@ -336,6 +357,38 @@ public:
   }
   double predict(const Eigen::Ref<const Eigen::RowVectorXd> &) override { return 0.0; }
 };
+
+// A mapping that predicts the same standardised increment c everywhere: each
+// iterate adds the step's own increment again, x(n + h) = x(n) + h (x(n+1) - x(n)).
+class ConstantIncrement final : public WindowRegressor {
+public:
+  void fit(const Eigen::Ref<const Eigen::MatrixXd> &,
+           const Eigen::Ref<const Eigen::VectorXd> &) override {}
+  double predict(const Eigen::Ref<const Eigen::RowVectorXd> &) override { return 0.3; }
+};
+
+TEST(WindowedRegression, ForecastFeedsTheMapItsOwnPredictions) {
+  WindowedRegressionOptions o;
+  o.delay = 1;
+  o.memory = 2;
+  WindowedRegressionPredictor p(o, std::make_unique<ConstantIncrement>());
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  int checked = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double x = std::sin(0.2 * k) + noise(rng);
+    const auto next = p.step(k, x, k + 1);
+    if (!next)
+      continue;
+    ScalarForecast out;
+    ASSERT_TRUE(p.forecast({k + 1.0, k + 2.0, k + 4.0}, out));
+    const double increment = *next - x;
+    EXPECT_NEAR(out.mean[1], x + 2 * increment, 1e-12 * (1 + std::abs(x)));
+    EXPECT_NEAR(out.mean[2], x + 4 * increment, 1e-12 * (1 + std::abs(x)));
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+}
 
 TEST(WindowedRegression, RowsOnAStandInAreLeftOutOfTheFit) {
   WindowedRegressionOptions o;

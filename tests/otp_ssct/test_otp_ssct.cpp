@@ -359,3 +359,52 @@ TEST(OtpSsct, FactoryParametersAndBadValues) {
 }
 
 } // namespace
+
+// Horizons iterate the identified model: on the logistic map, exactly a
+// Volterra model the WLS identifies, the forecast h samples ahead is the map
+// iterated h times from the newest sample.
+TEST(OtpSsct, ForecastIteratesTheIdentifiedMap) {
+  const Eigen::VectorXd x = logistic_series(80);
+  OtpSsctOptions o = logistic_options();
+  o.exact = true;
+  OtpSsctPredictor p(o);
+  int checked = 0;
+  for (int k = 0; k + 1 < x.size(); ++k) {
+    const auto next = p.step(k, x[k], k + 1);
+    if (!next || k < 30)
+      continue;
+    ScalarForecast out;
+    ASSERT_TRUE(p.forecast({k + 1.0, k + 2.0, k + 3.0, k + 5.0}, out));
+    EXPECT_TRUE(out.variance.empty());
+    EXPECT_EQ(out.mean[0], *next);
+    double y = x[k];
+    std::vector<double> iterated;
+    for (int h = 1; h <= 5; ++h)
+      iterated.push_back(y = 3.8 * y * (1 - y));
+    EXPECT_NEAR(out.mean[1], iterated[1], 1e-7) << "k = " << k;
+    EXPECT_NEAR(out.mean[2], iterated[2], 1e-7) << "k = " << k;
+    EXPECT_NEAR(out.mean[3], iterated[4], 1e-6) << "k = " << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+}
+
+// The iterates are guarded as predictions are, with the iterates counted as
+// unobserved: by hand on a window 0 1 2 3 whose step's own prediction is 4.
+TEST(IterateMap, GuardsEachIterateAgainstTheWindowsObservedSteps) {
+  const Eigen::Vector4d window(0, 1, 2, 3);
+  std::vector<double> out;
+  const auto nan = [](const Eigen::Ref<const Eigen::VectorXd> &) { return std::nan(""); };
+  iterate_map(window, nullptr, 4.0, 4, nan, out); // every iterate falls back to the step 3 - 2
+  EXPECT_EQ(out, (std::vector<double>{4, 5, 6, 7}));
+  const auto wild = [](const Eigen::Ref<const Eigen::VectorXd> &s) { return s[s.size() - 1] + 11; };
+  iterate_map(window, nullptr, 4.0, 3, wild, out); // 11 > 10 x the largest observed step
+  EXPECT_EQ(out, (std::vector<double>{4, 5, 6}));
+  const auto half = [](const Eigen::Ref<const Eigen::VectorXd> &s) {
+    return s[s.size() - 1] + 0.5;
+  };
+  iterate_map(window, nullptr, 4.0, 3, half, out);
+  EXPECT_EQ(out, (std::vector<double>{4, 4.5, 5}));
+  EXPECT_EQ(samples_ahead(10.0, 10.2, 11.0), 5);
+  EXPECT_EQ(samples_ahead(10.0, 10.2, 10.1), 1); // at least the next sample
+}

@@ -87,7 +87,7 @@ struct SensorSpec {
 };
 
 // Horizons: `horizons` in samples, or `horizons_s` in seconds (each rounded
-// to the nearest whole number of sample intervals, at least 1; the run's
+// to the nearest whole number of sample intervals, ties up, at least 1; the run's
 // resolved scenario lists them in samples). Horizon 1, the next sample, is
 // always scored.
 constexpr int kMaxHorizon = 10000;       // samples

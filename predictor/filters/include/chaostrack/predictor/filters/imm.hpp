@@ -54,6 +54,11 @@ public:
   // Mode probabilities (CV, CT) after the last step.
   const std::array<double, 2> &mode_probabilities() const { return mu_; }
   double turn_rate() const { return ct_[4]; }
+  // Each model's estimate after the last step (for tests).
+  const Cv &cv_state() const { return cv_; }
+  const CvCov &cv_covariance() const { return cv_P_; }
+  const Ct &ct_state() const { return ct_; }
+  const CtCov &ct_covariance() const { return ct_P_; }
 
   // The coordinated-turn motion over dt and its Jacobian (for tests).
   static Ct ct_transition(const Ct &x, double dt, CtCov *jacobian);

@@ -1,0 +1,84 @@
+// Consistency metrics against closed forms: chi-square quantiles with 2
+// degrees of freedom (-2 ln(1 - p)), NEES and log densities by hand.
+#include "chaostrack/metrics/consistency.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace chaostrack::metrics;
+
+namespace {
+
+TEST(NeesInterval, MatchesTheChiSquareClosedFormForTwoDegrees) {
+  // chi2 with 2 dof: quantile(p) = -2 ln(1 - p).
+  const auto [lo, hi] = nees_interval(1, 2);
+  EXPECT_NEAR(lo, -2 * std::log(0.975), 1e-12);
+  EXPECT_NEAR(hi, -2 * std::log(0.025), 1e-12);
+  const auto [lo2, hi2] = nees_interval(2, 1); // chi2(2) / 2
+  EXPECT_NEAR(lo2, -std::log(0.975), 1e-12);
+  EXPECT_NEAR(hi2, -std::log(0.025), 1e-12);
+  EXPECT_NEAR(ellipsoid_radius_squared(2), -2 * std::log(0.05), 1e-12);
+  // Many samples: the interval narrows around d as d +- 1.96 sqrt(2 d / N).
+  const auto [lo3, hi3] = nees_interval(10000, 3);
+  EXPECT_NEAR(lo3, 3 - 1.96 * std::sqrt(6.0 / 10000), 2e-3);
+  EXPECT_NEAR(hi3, 3 + 1.96 * std::sqrt(6.0 / 10000), 2e-3);
+  EXPECT_THROW(nees_interval(0, 3), std::invalid_argument);
+  EXPECT_THROW(ellipsoid_radius_squared(0), std::invalid_argument);
+}
+
+// Two axes, three scored rows, by hand. P = diag(4, 1) (row 0), [[2, 1], [1, 2]]
+// (row 1: P^-1 = [[2, -1], [-1, 2]] / 3, det 3), diag(1, 1) (row 2).
+TEST(Consistency, NeesCoverageAndLogDensityByHand) {
+  Eigen::MatrixXd prediction(4, 2), reference = Eigen::MatrixXd::Zero(4, 2), covariance(4, 4);
+  prediction << 2, 1, 1, 1, 3, 0, 9, 9;
+  covariance << 4, 0, 0, 1, 2, 1, 1, 2, 1, 0, 0, 1, 1, 0, 0, 1;
+  const std::vector<bool> yes(4, true), valid = {true, true, true, false};
+  MetricOptions o;
+  o.block = 2;
+  const auto m = evaluate_consistency(prediction, yes, covariance, yes, reference, valid, o);
+  // NEES: row 0: 4/4 + 1/1 = 2; row 1: [1 1] P^-1 [1 1]^T = (2 - 2 + 2) / 3 = 2/3; row 2: 9.
+  EXPECT_EQ(m.scored, 3u);
+  EXPECT_NEAR(m.nees, (2 + 2.0 / 3 + 9) / 3, 1e-12);
+  EXPECT_NEAR(m.coverage_95, 2.0 / 3, 1e-12); // 9 > 5.99
+  const double log2pi = std::log(2 * 3.14159265358979323846);
+  const double l0 = -0.5 * (2 * log2pi + std::log(4.0) + 2);
+  const double l1 = -0.5 * (2 * log2pi + std::log(3.0) + 2.0 / 3);
+  const double l2 = -0.5 * (2 * log2pi + 0 + 9);
+  EXPECT_NEAR(m.log_density, (l0 + l1 + l2) / 3, 1e-12);
+  const auto [lo, hi] = nees_interval(3, 2);
+  EXPECT_EQ(m.nees_lower, lo);
+  EXPECT_EQ(m.nees_upper, hi);
+  ASSERT_EQ(m.block_nees.size(), 2u);
+  EXPECT_NEAR(m.block_nees[0], (2 + 2.0 / 3) / 2, 1e-12);
+  EXPECT_NEAR(m.block_nees[1], 9, 1e-12);
+  const auto per = nees_per_sample(prediction, yes, covariance, yes, reference, valid);
+  EXPECT_NEAR(per[1], 2.0 / 3, 1e-12);
+  EXPECT_TRUE(std::isnan(per[3]));
+}
+
+TEST(Consistency, WarmupSingularAndMissingCovariancesAreLeftOut) {
+  Eigen::MatrixXd prediction = Eigen::MatrixXd::Ones(3, 1), reference = Eigen::MatrixXd::Zero(3, 1);
+  Eigen::MatrixXd covariance(3, 1);
+  covariance << 1, 0, 4; // row 1 singular
+  const std::vector<bool> yes(3, true);
+  MetricOptions o;
+  const auto all = evaluate_consistency(prediction, yes, covariance, yes, reference, yes, o);
+  EXPECT_EQ(all.scored, 2u);
+  EXPECT_EQ(all.singular, 1u);
+  EXPECT_NEAR(all.nees, (1 + 0.25) / 2, 1e-12);
+  o.warmup = 1;
+  const auto late =
+      evaluate_consistency(prediction, yes, covariance, {true, true, false}, reference, yes, o);
+  EXPECT_EQ(late.scored, 0u); // row 0 warm-up, row 1 singular, row 2 without covariance
+  EXPECT_EQ(late.nees, 0.0);
+  EXPECT_THROW(
+      evaluate_consistency(prediction, yes, Eigen::MatrixXd::Ones(3, 4), yes, reference, yes, o),
+      std::invalid_argument);
+  covariance(2, 0) = std::nan("");
+  EXPECT_THROW(
+      evaluate_consistency(prediction, yes, covariance, yes, reference, yes, MetricOptions{}),
+      std::invalid_argument);
+}
+
+} // namespace
