@@ -205,4 +205,15 @@ void legend(cv::Mat &image, cv::Point top_left,
   }
 }
 
+Axes::Ticks log10_ticks(double lo, double hi) {
+  Axes::Ticks ticks;
+  for (int k = static_cast<int>(std::ceil(lo)) - 1; k <= static_cast<int>(std::floor(hi)); ++k)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = std::log10(m) + k;
+      if (v >= lo && v <= hi && (m == 1.0 || hi - lo < 3))
+        ticks.emplace_back(v, fmt::format("{:g}", m * std::pow(10.0, k)));
+    }
+  return ticks;
+}
+
 } // namespace chaostrack::render

@@ -178,6 +178,17 @@ std::vector<std::filesystem::path> write_run_plots(const RunResult &r,
   write_png(files[1], error_plot(r));
   write_png(files[2], block_mae_plot(r));
   write_png(files[3], step_time_plot(r));
+  if (r.horizons.size() > 1) {
+    files.push_back(dir / "horizon_errors.png");
+    write_png(files.back(), horizon_error_plot(r));
+  }
+  bool consistency = false;
+  for (const auto &p : r.predictors)
+    consistency = consistency || p.next().consistency.has_value();
+  if (consistency) {
+    files.push_back(dir / "nees.png");
+    write_png(files.back(), nees_plot(r));
+  }
   return files;
 }
 

@@ -19,6 +19,31 @@
 namespace chaostrack::render {
 namespace {
 
+// The predicted point's 95 % region in the track view: the ellipse of the x-y
+// marginal (chi2_2(0.95) = 5.991), or for one axis the interval +-1.96 sd.
+void draw_ellipse(cv::Mat &frame, const Axes &track, double px, double py,
+                  const Eigen::RowVectorXd &covariance, bool planar, std::size_t d,
+                  const cv::Scalar &colour) {
+  if (!planar) {
+    const double r = 1.96 * std::sqrt(std::max(covariance[0], 0.0));
+    cv::line(frame, track.to_pixel(px, py - r), track.to_pixel(px, py + r), colour, 1, cv::LINE_AA);
+    return;
+  }
+  const double a = covariance[0], b = covariance[1], c = covariance[d + 1]; // P00, P10, P11
+  const double mean = (a + c) / 2, spread = std::hypot((a - c) / 2, b);
+  const double l1 = std::max(mean + spread, 0.0), l2 = std::max(mean - spread, 0.0);
+  const double angle = 0.5 * std::atan2(2 * b, a - c), k = std::sqrt(5.991464547107979);
+  std::vector<cv::Point> outline;
+  for (int i = 0; i < 48; ++i) {
+    const double th = 2 * 3.14159265358979323846 * i / 48;
+    const double u = k * std::sqrt(l1) * std::cos(th), v = k * std::sqrt(l2) * std::sin(th);
+    const cv::Point2d q = track.to_pixel(px + u * std::cos(angle) - v * std::sin(angle),
+                                         py + u * std::sin(angle) + v * std::cos(angle));
+    outline.emplace_back(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
+  }
+  cv::polylines(frame, outline, true, colour, 2, cv::LINE_AA);
+}
+
 using scenarios::RunResult;
 
 using detail::column;
@@ -131,8 +156,12 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
       if (k + 1 < s.size() && run.next().predicted[k + 1]) { // the predicted next point
         const double px = planar ? run.next().prediction(k + 1, 0) : s.t[k + 1];
         const double py = run.next().prediction(k + 1, planar ? 1 : 0);
-        if (std::isfinite(px) && std::isfinite(py))
+        if (std::isfinite(px) && std::isfinite(py)) {
           cv::circle(frame, track.to_pixel(px, py), 5, predictor_colour(p), 2, cv::LINE_AA);
+          if (!run.next().covariance_valid.empty() && run.next().covariance_valid[k + 1])
+            draw_ellipse(frame, track, px, py, run.next().covariance.row(k + 1), planar,
+                         s.axes.size(), predictor_colour(p));
+        }
       }
       if (std::isfinite(log_error[p][k])) {
         sum_sq[p] += std::pow(10.0, 2 * log_error[p][k]);

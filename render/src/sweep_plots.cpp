@@ -51,15 +51,10 @@ cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rms
   lo = std::floor(lo * 4) / 4 - 0.1;
   hi = std::ceil(hi * 4) / 4 + 0.1;
   const Axes axes(cv::Rect(0, 0, 680, 600), {-0.3, sigmas.size() - 0.7}, {lo, hi});
-  Axes::Ticks xt, yt;
+  Axes::Ticks xt;
   for (std::size_t i = 0; i < sigmas.size(); ++i)
     xt.emplace_back(static_cast<double>(i), fmt::format("{:g}", sigmas[i]));
-  for (int k = static_cast<int>(std::ceil(lo)); k <= static_cast<int>(std::floor(hi)); ++k)
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = std::log10(m) + k;
-      if (v >= lo && v <= hi && (m == 1.0 || hi - lo < 3))
-        yt.emplace_back(v, fmt::format("{:g}", m * std::pow(10.0, k)));
-    }
+  const Axes::Ticks yt = log10_ticks(lo, hi);
   axes.frame(image, title, "sensor sigma, m (even spacing)", "", xt, yt);
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -92,8 +87,8 @@ std::vector<std::filesystem::path> write_sweep_plots(const scenarios::SweepSumma
     for (bool rmse : {true, false}) {
       const auto path = dir / (name + (rmse ? "-rmse.png" : "-max.png"));
       write_png(path, panel(curves, rmse,
-                            fmt::format("{}: {}, m (log scale; median, 10-90 % over seeds)",
-                                        name, rmse ? "3-D RMSE" : "largest 3-D error")));
+                            fmt::format("{}: {}, m (log scale; median, 10-90 % over seeds)", name,
+                                        rmse ? "3-D RMSE" : "largest 3-D error")));
       written.push_back(path);
     }
   return written;

@@ -113,20 +113,31 @@ int extent_of(const cv::Mat &image, const cv::Scalar &colour, int top, int botto
   return hi < 0 ? 0 : hi - lo + 1;
 }
 
-TEST(RunPlots, WritesTheFourPlotsWithEveryPredictorInItsColour) {
-  const auto r = short_run(60);
+TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
+  auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-30-noisy.yaml");
+  sc.metrics.horizons = {5, 25};
+  scenarios::RunOptions o;
+  o.max_samples = 80;
+  const auto r = scenarios::run_scenario(sc, o);
   const auto dir = temp_dir("plots");
   const auto files = render::write_run_plots(r, dir);
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 6u);
+  EXPECT_EQ(files[4].filename(), "horizon_errors.png");
+  EXPECT_EQ(files[5].filename(), "nees.png");
   const int n = static_cast<int>(r.predictors.size());
+  ASSERT_EQ(r.predictors[0].type, "persistence"); // no covariance: not in nees.png
   for (const auto &f : files) {
     SCOPED_TRACE(f.string());
     const cv::Mat m = cv::imread(f.string());
     ASSERT_FALSE(m.empty());
     EXPECT_GT(m.cols, 500);
     // Drawn, not only named in the legend: a blank plot or a missing series fails.
-    for (int p = 0; p < n; ++p)
+    const bool nees = f.filename() == "nees.png";
+    for (int p = nees ? 1 : 0; p < n; ++p)
       EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
+    if (nees) {
+      EXPECT_EQ(pixels_of(m, render::predictor_colour(0), n), 0);
+    }
   }
   const cv::Mat trajectory = cv::imread((dir / "trajectory.png").string());
   EXPECT_GT(pixels_of(trajectory, render::truth_colour(), n), 500);       // the true track
@@ -179,6 +190,36 @@ TEST(RunVideo, ReadsBackWithTheExpectedFrameCountAndSize) {
     EXPECT_GT(pixels_of(last, render::predictor_colour(p)), 30) << r.predictors[p].name;
   for (const auto &e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename(), "v.mp4") << "left behind: " << e.path();
+}
+
+// A predictor with a covariance gets its 95 % ellipse around the predicted
+// point: blown up to be seen, it adds pixels of the predictor's colour.
+TEST(RunVideo, DrawsThePredictedEllipseWhereACovarianceIsGiven) {
+  auto r = short_run(40);
+  ASSERT_EQ(r.predictors[1].type, "cv-kalman");
+  r.predictors = {r.predictors[1]};
+  r.predictors[0].next().covariance *= 100; // sd 10 x larger
+  const auto last_frame = [&](const scenarios::RunResult &run, const std::string &name) {
+    const auto dir = temp_dir(name);
+    render::VideoOptions o;
+    o.width = 640;
+    o.height = 360;
+    render::write_run_video(run, dir / "v.mp4", o);
+    cv::VideoCapture in((dir / "v.mp4").string(), cv::CAP_FFMPEG);
+    cv::Mat frame, before_last, last; // the last frame has no next point to predict
+    while (in.read(frame)) {
+      before_last = last;
+      last = frame.clone();
+    }
+    return before_last;
+  };
+  const cv::Mat with = last_frame(r, "ellipse");
+  r.predictors[0].next().covariance_valid.assign(r.series.size(), false);
+  const cv::Mat without = last_frame(r, "no-ellipse");
+  const int a = pixels_of(with, render::predictor_colour(0)),
+            b = pixels_of(without, render::predictor_colour(0));
+  EXPECT_GT(a, b + 100) << a << " vs " << b;
+  RecordProperty("pixels", std::to_string(a) + " vs " + std::to_string(b));
 }
 
 TEST(RunVideo, BadOptionsAndAMissingDirectoryAreClearErrors) {

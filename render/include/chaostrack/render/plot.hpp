@@ -58,6 +58,10 @@ private:
   Range x_, y_;
 };
 
+// Ticks of a log10 axis over [lo, hi] (in log10 units): 1, 2, 5 x 10^k while
+// the range spans under 3 decades, else the decades, labelled in data units.
+Axes::Ticks log10_ticks(double lo, double hi);
+
 void legend(cv::Mat &image, cv::Point top_left,
             const std::vector<std::pair<std::string, cv::Scalar>> &entries);
 std::string format_tick(double value, double step);

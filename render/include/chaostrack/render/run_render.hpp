@@ -13,7 +13,10 @@ namespace chaostrack::render {
 // Writes trajectory.png (top and side view: truth, measurements, predictors),
 // errors.png (prediction error against time per axis, the paper's Figs. 11
 // and 15), block_mae.png (MAE per block, Figs. 13 and 16) and step_time.png
-// (median and p95 step time per predictor, Fig. 17). Returns the files.
+// (median and p95 step time per predictor, Fig. 17); with horizons beyond
+// 1, horizon_errors.png (3-D RMSE against horizon); with a predicted
+// covariance, nees.png (NEES against time with its 95 % band, per horizon).
+// Returns the files.
 std::vector<std::filesystem::path> write_run_plots(const scenarios::RunResult &result,
                                                    const std::filesystem::path &directory);
 
@@ -22,6 +25,8 @@ cv::Mat trajectory_plot(const scenarios::RunResult &result, cv::Size size = {140
 cv::Mat error_plot(const scenarios::RunResult &result, cv::Size size = {1400, 900});
 cv::Mat block_mae_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
 cv::Mat step_time_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
+cv::Mat horizon_error_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
+cv::Mat nees_plot(const scenarios::RunResult &result, cv::Size size = {1400, 900});
 
 // Writes `image` as PNG under a temporary name, renamed when complete.
 void write_png(const std::filesystem::path &path, const cv::Mat &image);
