@@ -45,6 +45,15 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
     j["fraction_above"] = r.fraction_above;
     j["rmse"] = r.rmse;
     j["scored"] = r.scored;
+    j["horizons"] = nlohmann::json::array();
+    for (const auto &h : r.horizons)
+      j["horizons"].push_back(
+          {{"horizon", h.horizon},
+           {"rmse_3d", h.rmse_3d},
+           {"max_3d", h.max_3d},
+           {"scored", h.scored},
+           {"nees", h.nees ? nlohmann::json(*h.nees) : nullptr},
+           {"coverage_95", h.coverage_95 ? nlohmann::json(*h.coverage_95) : nullptr}});
     j["step_us"] = r.step_us;
   } else {
     j["error"] = r.error;
@@ -76,6 +85,21 @@ CaseResult from_json(const Sweep &s, const nlohmann::json &j) {
     for (const auto &v : j.at("rmse"))
       r.rmse.push_back(v.is_null() ? std::nan("") : v.get<double>());
     r.scored = j.at("scored").get<std::size_t>();
+    for (const auto &h : j.at("horizons")) {
+      HorizonResult hr;
+      hr.horizon = h.at("horizon").get<int>();
+      const auto value = [&](const char *key) {
+        return h.at(key).is_null() ? std::nan("") : h.at(key).get<double>();
+      };
+      hr.rmse_3d = value("rmse_3d");
+      hr.max_3d = value("max_3d");
+      hr.scored = h.at("scored").get<std::size_t>();
+      if (!h.at("nees").is_null())
+        hr.nees = h.at("nees").get<double>();
+      if (!h.at("coverage_95").is_null())
+        hr.coverage_95 = h.at("coverage_95").get<double>();
+      r.horizons.push_back(hr);
+    }
     r.step_us = number("step_us");
   } else {
     r.error = j.at("error").get<std::string>();

@@ -56,6 +56,18 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
     for (const auto &a : m.axes)
       r.rmse.push_back(a.rmse);
     r.scored = m.scored;
+    for (const auto &h : p.horizons) {
+      HorizonResult hr;
+      hr.horizon = h.horizon;
+      hr.rmse_3d = h.against_truth.rmse_3d;
+      hr.max_3d = h.against_truth.max_error_3d;
+      hr.scored = h.against_truth.scored;
+      if (h.consistency && h.consistency->scored > 0) {
+        hr.nees = h.consistency->nees;
+        hr.coverage_95 = h.consistency->coverage_95;
+      }
+      r.horizons.push_back(hr);
+    }
     r.step_us = p.step_time.mean;
     r.ok = true;
   } catch (const std::exception &e) {

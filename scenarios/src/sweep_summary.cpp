@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <tuple>
 
 namespace chaostrack::scenarios {
@@ -36,6 +37,43 @@ std::string setting_name(const SweepCurve &c) {
 std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) : "-"; }
 std::string csv(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 std::string csv(const std::optional<double> &v) { return v ? csv(*v) : ""; }
+
+// Per horizon, the spread over the successful results that scored it.
+std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &rs) {
+  std::map<int, std::vector<const HorizonResult *>> by;
+  for (const auto *r : rs)
+    if (r->ok)
+      for (const auto &h : r->horizons)
+        by[h.horizon].push_back(&h);
+  std::vector<HorizonPoint> points;
+  for (const auto &[horizon, hs] : by) {
+    HorizonPoint p;
+    p.horizon = horizon;
+    std::vector<double> rmse, max, nees, coverage;
+    for (const auto *h : hs) {
+      rmse.push_back(h->rmse_3d);
+      max.push_back(h->max_3d);
+      if (h->nees)
+        nees.push_back(*h->nees);
+      if (h->coverage_95)
+        coverage.push_back(*h->coverage_95);
+    }
+    for (auto *v : {&rmse, &max, &nees, &coverage})
+      std::sort(v->begin(), v->end());
+    p.rmse_median = percentile(rmse, 0.5);
+    p.rmse_p10 = percentile(rmse, 0.1);
+    p.rmse_p90 = percentile(rmse, 0.9);
+    p.max_median = percentile(max, 0.5);
+    p.max_p10 = percentile(max, 0.1);
+    p.max_p90 = percentile(max, 0.9);
+    if (!nees.empty())
+      p.nees_median = percentile(nees, 0.5);
+    if (!coverage.empty())
+      p.coverage_median = percentile(coverage, 0.5);
+    points.push_back(p);
+  }
+  return points;
+}
 
 } // namespace
 
@@ -88,6 +126,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
       p.max_median = percentile(max, 0.5);
       p.max_p10 = percentile(max, 0.1);
       p.max_p90 = percentile(max, 0.9);
+      p.horizons = horizon_points(rs);
       curve.points.push_back(p);
     }
     // Broken down from the smallest sigma > 0 on which the median stays above
@@ -104,6 +143,68 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   }
   return s;
 }
+
+namespace {
+
+// Beyond the next sample: per scenario setting and horizon > 1, the median
+// 3-D RMSE; where a covariance exists, the median NEES and 95 % coverage.
+std::string horizons_markdown(const SweepSummary &s) {
+  std::map<std::string, std::vector<const SweepCurve *>> settings; // in the curves' order
+  std::vector<std::string> order;
+  for (const auto &c : s.curves) {
+    const std::string title = c.scenario + setting_name(c);
+    if (!settings.count(title))
+      order.push_back(title);
+    settings[title].push_back(&c);
+  }
+  std::string md;
+  for (const auto &title : order) {
+    const auto &curves = settings[title];
+    std::set<int> horizons;
+    bool consistency = false;
+    for (const auto *c : curves)
+      for (const auto &p : c->points)
+        for (const auto &h : p.horizons) {
+          horizons.insert(h.horizon);
+          consistency = consistency || h.nees_median.has_value();
+        }
+    if (horizons.size() <= 1 && !consistency)
+      continue;
+    md += fmt::format("\n### {}: by horizon (samples)\n\nMedian 3-D RMSE (m) over the seeds "
+                      "[10 %, 90 %]; NEES and coverage of the 95 % ellipsoid (medians) for "
+                      "predictors with a covariance.\n\n| predictor | horizon |",
+                      title);
+    const auto &sigmas = curves.front()->points;
+    for (const auto &p : sigmas)
+      md += fmt::format(" sigma {:g} |", p.sigma);
+    md += "\n|---|---|";
+    for (std::size_t i = 0; i < sigmas.size(); ++i)
+      md += "---|";
+    md += "\n";
+    for (const auto *c : curves)
+      for (int h : horizons) {
+        md += fmt::format("| {} | {} |", c->predictor, h);
+        for (const auto &p : c->points) {
+          const auto it = std::find_if(p.horizons.begin(), p.horizons.end(),
+                                       [h](const HorizonPoint &x) { return x.horizon == h; });
+          if (it == p.horizons.end()) {
+            md += " - |";
+            continue;
+          }
+          md += fmt::format(" {} [{}, {}]", num(it->rmse_median), num(it->rmse_p10),
+                            num(it->rmse_p90));
+          if (it->nees_median)
+            md += fmt::format("; NEES {}, {:.0f} %", num(*it->nees_median),
+                              100 * it->coverage_median.value_or(NAN));
+          md += " |";
+        }
+        md += "\n";
+      }
+  }
+  return md;
+}
+
+} // namespace
 
 std::string sweep_summary_markdown(const SweepSummary &s) {
   std::string md = fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
@@ -132,6 +233,7 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
                                       p.failed ? fmt::format(" ({} failed)", p.failed) : "");
     md += c.breakdown_sigma ? fmt::format(" {:g} |\n", *c.breakdown_sigma) : " - |\n";
   }
+  md += horizons_markdown(s);
   return md;
 }
 
@@ -143,13 +245,26 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
   sim::AtomicOutputFile csvf(dir / "summary.csv");
   csvf.stream() << "scenario,predictor,outlier_rate,dropout,sigma,runs,failed,rmse_median,"
-                   "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma\n";
+                   "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma,horizon,"
+                   "nees_median,coverage_median\n";
+  // One row per point and horizon (the next sample's first); breakdown_sigma
+  // is the next sample's.
   for (const auto &c : s.curves)
-    for (const auto &p : c.points)
-      fmt::print(csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.scenario,
-                 c.predictor, csv(c.outlier_rate), csv(c.dropout), p.sigma, p.runs, p.failed,
-                 csv(p.rmse_median), csv(p.rmse_p10), csv(p.rmse_p90), csv(p.max_median),
-                 csv(p.max_p10), csv(p.max_p90), csv(c.breakdown_sigma));
+    for (const auto &p : c.points) {
+      std::vector<HorizonPoint> rows = p.horizons;
+      if (rows.empty()) { // no successful run: the point still has its row
+        HorizonPoint h;
+        h.rmse_median = p.rmse_median, h.rmse_p10 = p.rmse_p10, h.rmse_p90 = p.rmse_p90;
+        h.max_median = p.max_median, h.max_p10 = p.max_p10, h.max_p90 = p.max_p90;
+        rows.push_back(h);
+      }
+      for (const auto &h : rows)
+        fmt::print(csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                   c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout), p.sigma, p.runs,
+                   p.failed, csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90),
+                   csv(h.max_median), csv(h.max_p10), csv(h.max_p90), csv(c.breakdown_sigma),
+                   h.horizon, csv(h.nees_median), csv(h.coverage_median));
+    }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");
   md.stream() << sweep_summary_markdown(s);

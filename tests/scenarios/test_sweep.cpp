@@ -31,7 +31,7 @@ protected:
                                          "    - {maneuver: level, duration: 4}\n"
                                          "    - {maneuver: turn, duration: 8, bank: 30}\n"
                                          "sampling: {interval: 0.2}\n"
-                                         "metrics: {warmup: 20}\n";
+                                         "metrics: {warmup: 20, horizons: [5]}\n";
     // Loads, but its simulation fails: every case of it must be recorded failed.
     std::ofstream(dir_ / "broken.yaml") << "name: broken\n"
                                            "source:\n"
@@ -62,6 +62,9 @@ protected:
         << ' ' << r.scored;
       for (double v : r.rmse)
         s << ' ' << v;
+      for (const auto &h : r.horizons)
+        s << " h" << h.horizon << ' ' << h.rmse_3d << ' ' << h.max_3d << ' ' << h.scored << ' '
+          << h.nees.value_or(-1) << ' ' << h.coverage_95.value_or(-1);
       m[r.id] = s.str();
     }
     return m;
@@ -110,6 +113,23 @@ TEST_F(SweepTest, ACaseIsTheScenarioRunWithItsSeed) {
   const auto run = run_scenario(case_scenario(s, c), o);
   EXPECT_EQ(r.rmse_3d, run.predictors[0].next().against_truth.rmse_3d);
   EXPECT_GT(r.rmse_3d, 0.0);
+  // Every horizon the scenario scores, with the filter's NEES and coverage.
+  ASSERT_EQ(r.horizons.size(), 2u);
+  EXPECT_EQ(r.horizons[1].horizon, 5);
+  const auto &h5 = run.predictors[0].horizons[1];
+  EXPECT_EQ(r.horizons[1].rmse_3d, h5.against_truth.rmse_3d);
+  EXPECT_EQ(r.horizons[1].scored, h5.against_truth.scored);
+  ASSERT_TRUE(r.horizons[1].nees.has_value());
+  EXPECT_EQ(*r.horizons[1].nees, h5.consistency->nees);
+  EXPECT_EQ(*r.horizons[1].coverage_95, h5.consistency->coverage_95);
+  // Through the results file and back, bit for bit.
+  {
+    SweepResults file(dir_ / "one.jsonl", s);
+    file.append(r);
+  }
+  const auto back = read_sweep_results(dir_ / "one.jsonl", s);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(identity(back), identity({r}));
 }
 
 TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
@@ -340,6 +360,24 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   EXPECT_EQ(*curve.breakdown_sigma, 1.0);
   const std::string md = sweep_summary_markdown(summary);
   EXPECT_NE(md.find("| cv-kalman | 2 [1.2, 2.8] | 5 [4.2, 5.8] | 1 |"), std::string::npos) << md;
+  // Horizons: medians per horizon, NEES and coverage where given.
+  for (auto &r : fake) {
+    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt},
+                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9}};
+  }
+  const auto by_horizon = summarise_sweep(s, fake);
+  const auto &h = by_horizon.curves.at(0).points[0].horizons;
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0].rmse_median, 2.0);
+  EXPECT_FALSE(h[0].nees_median.has_value());
+  EXPECT_EQ(h[1].rmse_median, 6.0);
+  EXPECT_DOUBLE_EQ(h[1].rmse_p10, 3.6);
+  EXPECT_EQ(*h[1].nees_median, 2.0); // of 0, 2, 4
+  const std::string md5 = sweep_summary_markdown(by_horizon);
+  EXPECT_NE(
+      md5.find("| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 % | 15 [12.6, 17.4]; NEES 8, 90 % |"),
+      std::string::npos)
+      << md5;
   // Breakdown: above 3 sigma from some sigma on, at every larger one too.
   Sweep t = s;
   t.cases.clear();

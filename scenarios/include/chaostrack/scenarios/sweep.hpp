@@ -53,13 +53,23 @@ Sweep load_sweep(const std::filesystem::path &path);
 // The scenario (with the one predictor and the case's noise) a case runs.
 Scenario case_scenario(const Sweep &sweep, const SweepCase &c);
 
+// A case's scores at one horizon (samples); NEES and coverage where the
+// predictor states a covariance.
+struct HorizonResult {
+  int horizon = 1;
+  double rmse_3d = 0, max_3d = 0;
+  std::size_t scored = 0;
+  std::optional<double> nees, coverage_95;
+};
+
 struct CaseResult {
   int id = 0;
   bool ok = false;
   std::string error; // when !ok
-  double rmse_3d = 0, max_3d = 0, fraction_above = 0;
-  std::vector<double> rmse; // per axis
+  double rmse_3d = 0, max_3d = 0, fraction_above = 0; // the next sample's
+  std::vector<double> rmse;                           // per axis
   std::size_t scored = 0;
+  std::vector<HorizonResult> horizons; // every scored horizon, 1 first
   double step_us = 0, seconds = 0; // timing: not part of a result's identity
 };
 // One case, its failure caught and recorded.
@@ -118,11 +128,18 @@ std::vector<CaseResult> merge_sweep_results(const Sweep &sweep,
 
 // The summary: per scenario, predictor and outlier/dropout setting, the
 // spread over seeds at each sigma.
+struct HorizonPoint {
+  int horizon = 1;
+  double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0;
+  double max_median = 0, max_p10 = 0, max_p90 = 0;
+  std::optional<double> nees_median, coverage_median; // over the seeds with a covariance
+};
 struct SweepPoint {
   double sigma = 0;
   int runs = 0, failed = 0;
-  double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0;
+  double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0; // the next sample's
   double max_median = 0, max_p10 = 0, max_p90 = 0;
+  std::vector<HorizonPoint> horizons; // every horizon the cases scored, 1 first
 };
 struct SweepCurve {
   std::string scenario, predictor;
