@@ -32,7 +32,7 @@ for key in '"schema": "chaostrack.metrics/2"' '"scenario": "turn-30-noisy"' '"rm
   grep -q -- "$key" "$work/one/metrics.json" || fail "metrics.json lacks $key"
 done
 [ "$(wc -l <"$work/one/trajectory.csv")" -eq 81 ] || fail "trajectory.csv is not 80 samples"
-[ "$(wc -l <"$work/one/metrics.csv")" -eq 5 ] || fail "metrics.csv is not 4 predictors"
+[ "$(wc -l <"$work/one/metrics.csv")" -eq 13 ] || fail "metrics.csv is not 4 predictors x 3 horizons"
 grep -q -i -E 'nan|inf' "$work/one"/*.csv "$work/one/metrics.json" && fail "NaN or Inf in the outputs"
 grep -q 'ca-kalman' "$work/stdout" || fail "no table printed"
 grep -q '"parameters": {' "$work/one/metrics.json" && grep -q '"process_noise": 3' "$work/one/metrics.json" ||

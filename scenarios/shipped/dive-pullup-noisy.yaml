@@ -20,4 +20,4 @@ predictors:
   - {type: cv-kalman, label: cv-kalman, process_noise: 3.0, measurement_noise: 1.0}
   - {type: ca-kalman, label: ca-kalman, process_noise: 1.0, measurement_noise: 1.0}
   - {type: imm, measurement_noise: 1.0}  # CV + coordinated turn
-metrics: {warmup: 20, threshold: 1.0, block: 20}
+metrics: {warmup: 20, threshold: 1.0, block: 20, horizons: [1, 5, 25]}  # horizons in samples: 0.2, 1 and 5 s

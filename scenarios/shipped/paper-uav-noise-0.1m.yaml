@@ -25,4 +25,4 @@ predictors:
   - {type: svr, tau: [5, 6, 6], m: 2, window: 20}
   - {type: otp-ssct, tau: [5, 6, 6], m: 2, order: 3, window: 20}       # the paper's method (PSO)
   - {type: otp-ssct-wls, tau: [5, 6, 6], m: 2, order: 3, window: 20}   # the same fitness, exact
-metrics: {warmup: 20, threshold: 1.0, block: 20}
+metrics: {warmup: 20, threshold: 1.0, block: 20, horizons: [1, 5, 25]}  # horizons in samples: 0.2, 1 and 5 s

@@ -9,8 +9,13 @@ not from the library's code:
   the coordinated turn, recomputed prediction by prediction from the
   measurement columns of trajectory.csv with the parameters metrics.json
   says were in force;
-- the metrics: RMSE per axis, 3-D RMSE and largest 3-D error against the
-  truth, recomputed from the CSV.
+- their predictions at every horizon (each model propagated sample by
+  sample without measurements; the IMM's models with Markov-propagated
+  weights and the mixture covariance) and the standard deviations;
+- the metrics at every horizon: RMSE per axis, 3-D RMSE and largest 3-D
+  error against the truth, recomputed from the CSV, and for the filters the
+  NEES, the coverage of the 95 % ellipsoid and the mean log density from the
+  reference's own covariances.
 
 Usage: filters_reference.py RUN_DIR [RUN_DIR ...]; prints one line per check
 and "N passed, M failed"; exits 1 on any failure.
@@ -23,13 +28,14 @@ import sys
 import numpy as np
 
 TOLERANCE = 1e-9  # m: predictions and metrics agree to this
+CHI2_3_95 = 7.814727903251178  # chi-square quantile, 3 degrees of freedom, 0.95 (tables)
 
 
 def read_run(directory):
     with open(f"{directory}/trajectory.csv") as f:
         rows = list(csv.DictReader(f))
     with open(f"{directory}/trajectory_columns.csv") as f:
-        columns = {r["predictor"]: r["column_prefix"] for r in csv.DictReader(f)}
+        columns = {(r["predictor"], int(r["horizon"])): r["column_prefix"] for r in csv.DictReader(f)}
     with open(f"{directory}/metrics.json") as f:
         metrics = json.load(f)
     return rows, columns, metrics
@@ -90,7 +96,16 @@ class KinematicKalman:
                 K = self.P[:, 0] / S
                 self.x = self.x + K * (z - self.x[0])
                 self.P = self.P - np.outer(K, self.P[0, :])
+        self.dt = t_next - self.t
         return (kinematic_transition(self.n, t_next - self.t) @ self.x)[0]
+
+    def forecast(self, h):
+        """Mean and variance of the position h sample intervals after the last step."""
+        F, Q = kinematic_transition(self.n, self.dt), kinematic_noise(self.n, self.dt, self.q)
+        x, P = self.x, self.P
+        for _ in range(h):
+            x, P = F @ x, F @ P @ F.T + Q
+        return x[0], P[0, 0]
 
 
 class Persistence:
@@ -101,6 +116,9 @@ class Persistence:
         if z is not None:
             self.last = z
         return self.last
+
+    def forecast(self, h):
+        return self.last, None
 
 
 # --- the IMM (Section 11.6): CV [x vx y vy z vz], CT [x vx y vy w z vz] -----
@@ -193,12 +211,25 @@ class Imm:
             self.t = t
             if z is not None:
                 self.update(z)
-        dt = t_next - self.t
-        xv, _ = self.predict_cv(self.cv, self.cvP, dt)
-        xc, _ = self.predict_ct(self.ct, self.ctP, dt)
-        stay = p["stay_probability"]
-        w_cv = stay * self.mu[0] + (1 - stay) * self.mu[1]  # predicted mode probability
-        return w_cv * xv[[0, 2, 4]] + (1 - w_cv) * xc[[0, 2, 5]]
+        self.dt = t_next - self.t
+        return self.forecast(1)[0]
+
+    def forecast(self, h):
+        """Each model h steps without measurements, weights (Pi^T)^h mu, and the
+        position mixture with the spread of the means."""
+        stay = self.p["stay_probability"]
+        Pi = np.array([[stay, 1 - stay], [1 - stay, stay]])
+        (xv, Pv), (xc, Pc), mu = (self.cv, self.cvP), (self.ct, self.ctP), self.mu
+        for _ in range(h):
+            xv, Pv = self.predict_cv(xv, Pv, self.dt)
+            xc, Pc = self.predict_ct(xc, Pc, self.dt)
+            mu = Pi.T @ mu
+        a, b = xv[[0, 2, 4]], xc[[0, 2, 5]]
+        m = mu[0] * a + mu[1] * b
+        P = mu[0] * (Pv[np.ix_([0, 2, 4], [0, 2, 4])] + np.outer(a - m, a - m)) + mu[1] * (
+            Pc[np.ix_([0, 2, 5], [0, 2, 5])] + np.outer(b - m, b - m)
+        )
+        return m, P
 
     def mix_and_predict(self, dt):
         stay = self.p["stay_probability"]
@@ -241,29 +272,33 @@ class Imm:
 # --- the checks ---------------------------------------------------------------
 
 
-def per_axis(make, axes):
-    filters = [make() for _ in axes]
+class PerAxis:
+    def __init__(self, make, axes):
+        self.filters = [make() for _ in axes]
 
-    def step(t, z, t_next):
-        out = [f.step(t, None if z is None else z[a], t_next) for a, f in enumerate(filters)]
+    def step(self, t, z, t_next):
+        out = [f.step(t, None if z is None else z[a], t_next) for a, f in enumerate(self.filters)]
         return None if any(v is None for v in out) else np.array(out)
 
-    return step
+    def forecast(self, h):
+        out = [f.forecast(h) for f in self.filters]
+        mean = np.array([m for m, _ in out])
+        variances = [v for _, v in out]
+        return mean, None if any(v is None for v in variances) else np.diag(variances)
 
 
 def reference_for(entry, axes):
     p, kind = entry["parameters"], entry["type"]
     if kind == "persistence":
-        return per_axis(Persistence, axes)
+        return PerAxis(Persistence, axes)
     if kind in ("cv-kalman", "ca-kalman"):
         n = 2 if kind == "cv-kalman" else 3
         q, r = p["process_noise"], p["measurement_noise"]
         if isinstance(q, list) or isinstance(r, list):
             return None
-        return per_axis(lambda: KinematicKalman(n, q, r), axes)
+        return PerAxis(lambda: KinematicKalman(n, q, r), axes)
     if kind == "imm":
-        imm = Imm(p)
-        return imm.step
+        return Imm(p)
     return None
 
 
@@ -278,48 +313,88 @@ def check_run(directory, report):
     ]
     truth = np.array([[cell(r, f"truth_{a}") for a in axes] for r in rows])
     truth_ok = [r["truth_valid"] == "1" for r in rows]
+    n, horizons = len(rows), metrics["horizons"]
     for entry in metrics["predictors"]:
         name = entry["name"]
-        prefix = columns[name]
-        got = [
-            None if rows[k][f"{prefix}_{axes[0]}"] == "" else
-            np.array([cell(rows[k], f"{prefix}_{a}") for a in axes])
-            for k in range(len(rows))
-        ]
-        step = reference_for(entry, axes)
-        if step is not None:
-            worst, mismatched = 0.0, 0
-            for k in range(len(rows) - 1):
-                want = step(t[k], meas[k], t[k + 1])
-                have = got[k + 1]
-                if (want is None) != (have is None):
-                    mismatched += 1
-                elif want is not None:
-                    worst = max(worst, float(np.max(np.abs(want - have))))
-            report(
-                mismatched == 0 and worst <= TOLERANCE,
-                f"{directory}: {name} ({entry['type']}) prediction by prediction: "
-                f"largest difference {worst:.3g} m, {mismatched} samples predicted by one side only",
-            )
-        # The metrics against the truth, from the CSV.
-        scored = [k for k in range(warmup, len(rows)) if got[k] is not None and truth_ok[k]]
-        e = np.array([got[k] - truth[k] for k in scored])
-        want = {
-            "rmse_3d": math.sqrt(float(np.mean(np.sum(e * e, axis=1)))),
-            "max_error_3d": float(np.max(np.sqrt(np.sum(e * e, axis=1)))),
-        }
-        for a, axis in enumerate(axes):
-            want[f"rmse_{axis}"] = math.sqrt(float(np.mean(e[:, a] ** 2)))
-        have = {"rmse_3d": entry["rmse_3d"], "max_error_3d": entry["max_error_3d"]}
-        for axis in axes:
-            have[f"rmse_{axis}"] = entry["axes"][axis]["rmse"]
-        worst = max(abs(want[k] - have[k]) for k in want)
+        reference = reference_for(entry, axes)
+        # want[h][k]: the reference's (mean, covariance) of sample k made after sample k - h.
+        want = {h: [None] * n for h in horizons}
+        if reference is not None:
+            for k in range(n - 1):
+                if reference.step(t[k], meas[k], t[k + 1]) is None:
+                    continue
+                for h in horizons:
+                    if k + h < n:
+                        want[h][k + h] = reference.forecast(h)
+        for i, h in enumerate(horizons):
+            check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, truth_ok,
+                          h, entry["horizons"][i], want[h] if reference is not None else None)
+
+
+def check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, truth_ok, h,
+                  scores, want):
+    name, n = entry["name"], len(rows)
+    prefix = columns[(name, h)]
+    got = [
+        None if rows[k][f"{prefix}_{axes[0]}"] == "" else
+        np.array([cell(rows[k], f"{prefix}_{a}") for a in axes])
+        for k in range(n)
+    ]
+    where = f"{directory}: {name} ({entry['type']}) h {h}"
+    if want is not None:
+        worst, worst_sd, mismatched = 0.0, 0.0, 0
+        for k in range(n):
+            if (want[k] is None) != (got[k] is None):
+                mismatched += 1
+            elif want[k] is not None:
+                mean, P = want[k]
+                worst = max(worst, float(np.max(np.abs(mean - got[k]))))
+                if P is not None:
+                    sd = np.array([cell(rows[k], f"{prefix}_sd_{a}") for a in axes])
+                    worst_sd = max(worst_sd, float(np.max(np.abs(np.sqrt(np.diag(P)) - sd))))
         report(
-            worst <= TOLERANCE * max(1.0, want["rmse_3d"])
-            and entry["against_truth"]["scored"] == len(scored),
-            f"{directory}: {name} metrics from the CSV: largest difference {worst:.3g}, "
-            f"scored {len(scored)} vs {entry['against_truth']['scored']}",
+            mismatched == 0 and worst <= TOLERANCE * 10 * h and worst_sd <= TOLERANCE * 10 * h,
+            f"{where} prediction by prediction: largest difference {worst:.3g} m, of the "
+            f"standard deviations {worst_sd:.3g} m, {mismatched} samples predicted by one side only",
         )
+    # The metrics against the truth, from the CSV.
+    scored = [k for k in range(warmup, n) if got[k] is not None and truth_ok[k]]
+    e = np.array([got[k] - truth[k] for k in scored])
+    expect = {
+        "rmse_3d": math.sqrt(float(np.mean(np.sum(e * e, axis=1)))),
+        "max_error_3d": float(np.max(np.sqrt(np.sum(e * e, axis=1)))),
+    }
+    for a, axis in enumerate(axes):
+        expect[f"rmse_{axis}"] = math.sqrt(float(np.mean(e[:, a] ** 2)))
+    m = scores["against_truth"]
+    have = {"rmse_3d": m["rmse_3d"], "max_error_3d": m["max_error_3d"]}
+    for axis in axes:
+        have[f"rmse_{axis}"] = m["axes"][axis]["rmse"]
+    worst = max(abs(expect[k] - have[k]) for k in expect)
+    report(
+        worst <= TOLERANCE * max(1.0, expect["rmse_3d"]) and m["scored"] == len(scored),
+        f"{where} metrics from the CSV: largest difference {worst:.3g}, "
+        f"scored {len(scored)} vs {m['scored']}",
+    )
+    if want is None or scores["consistency"] is None:
+        return
+    # NEES, coverage and log density from the reference's own covariances.
+    nees, logd = [], []
+    for k in scored:
+        mean, P = want[k]
+        d = got[k] - truth[k]
+        q = float(d @ np.linalg.solve(P, d))
+        nees.append(q)
+        logd.append(-0.5 * (len(axes) * math.log(2 * math.pi) + math.log(np.linalg.det(P)) + q))
+    c = scores["consistency"]
+    coverage = sum(q <= CHI2_3_95 for q in nees) / len(nees)
+    diffs = [abs(np.mean(nees) - c["nees"]) / max(1.0, c["nees"]),
+             abs(np.mean(logd) - c["log_density"]) / max(1.0, abs(c["log_density"]))]
+    report(
+        max(diffs) <= 1e-7 and coverage == c["coverage_95"] and c["scored"] == len(scored),
+        f"{where} NEES {np.mean(nees):.6g} vs {c['nees']:.6g}, coverage {coverage:.4g} vs "
+        f"{c['coverage_95']:.4g}, log density {np.mean(logd):.6g} vs {c['log_density']:.6g}",
+    )
 
 
 def main(directories):
