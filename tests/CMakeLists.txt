@@ -71,7 +71,7 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
   add_executable(chaostrack_bench_predictors bench_predictors.cpp)
   target_link_libraries(chaostrack_bench_predictors PRIVATE chaostrack::factory chaostrack::filters
                                                             chaostrack::otp_ssct chaostrack::sim
-                                                            benchmark::benchmark)
+                                                            benchmark::benchmark fmt::fmt)
   chaostrack_configure_target(chaostrack_bench_predictors)
   add_executable(chaostrack_bench_sweep bench_sweep.cpp)
   target_link_libraries(chaostrack_bench_sweep PRIVATE chaostrack::scenarios benchmark::benchmark)

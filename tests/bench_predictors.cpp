@@ -2,12 +2,14 @@
 // the warm-up of the first window: OTP-SSCT (issue targets on this 2-core
 // machine: faithful <= 1 ms, WLS <= 10 us per 3-axis step), OTP-SSCT with
 // experiment 2's identifiers, the learners on its window, the IMM and the
-// Kalman filters.
+// Kalman filters. BM_StepAndForecast adds the forecast at one later horizon
+// after each step: its cost over BM_Step is the cost of that horizon.
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/sim/paper_cases.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 using namespace chaostrack;
 
@@ -21,7 +23,9 @@ const sim::Trajectory &paper_uav() {
   return truth;
 }
 
-void BM_Step(benchmark::State &state, const std::string &type, const std::string &identifier) {
+// A step, then (horizon > 1) the forecast `horizon` samples ahead.
+void run_steps(benchmark::State &state, const std::string &type, const std::string &identifier,
+               int horizon) {
   const auto &truth = paper_uav();
   predictor::Parameters p;
   if (predictor::predictor_parameters(type).count("tau")) { // the paper's embedding
@@ -34,9 +38,16 @@ void BM_Step(benchmark::State &state, const std::string &type, const std::string
   auto make = [&] { return predictor::make_predictor({type, "", p}, 3); };
   auto predictor = make();
   std::size_t k = 0;
+  predictor::Forecast forecast;
+  std::vector<double> times(1);
   const auto feed = [&] {
     const Eigen::Vector3d z = truth.position(k);
-    benchmark::DoNotOptimize(predictor->step(truth.t[k], z, true, truth.t[k + 1]));
+    const auto *next = predictor->step(truth.t[k], z, true, truth.t[k + 1]);
+    benchmark::DoNotOptimize(next);
+    if (horizon > 1 && next) {
+      times[0] = truth.t[k] + horizon * (truth.t[k + 1] - truth.t[k]);
+      benchmark::DoNotOptimize(predictor->forecast(times, forecast));
+    }
     ++k;
   };
   for (auto _ : state) {
@@ -56,7 +67,16 @@ void BM_Step(benchmark::State &state, const std::string &type, const std::string
     }
     feed();
   }
-  state.SetLabel("3-axis step after warm-up");
+  state.SetLabel(horizon > 1 ? fmt::format("3-axis step and the forecast {} samples ahead", horizon)
+                             : std::string("3-axis step after warm-up"));
+}
+
+void BM_Step(benchmark::State &state, const std::string &type, const std::string &identifier) {
+  run_steps(state, type, identifier, 1);
+}
+
+void BM_StepAndForecast(benchmark::State &state, const std::string &type) {
+  run_steps(state, type, "", static_cast<int>(state.range(0)));
 }
 BENCHMARK_CAPTURE(BM_Step, otp_ssct_pso, std::string("otp-ssct"), std::string())
     ->Unit(benchmark::kMicrosecond);
@@ -76,6 +96,22 @@ BENCHMARK_CAPTURE(BM_Step, imm, std::string("imm"), std::string())->Unit(benchma
 BENCHMARK_CAPTURE(BM_Step, cv_kalman, std::string("cv-kalman"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, ca_kalman, std::string("ca-kalman"), std::string())
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepAndForecast, otp_ssct_pso, std::string("otp-ssct"))
+    ->Arg(5)
+    ->Arg(25)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepAndForecast, otp_ssct_wls, std::string("otp-ssct-wls"))
+    ->Arg(5)
+    ->Arg(25)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepAndForecast, imm, std::string("imm"))
+    ->Arg(5)
+    ->Arg(25)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepAndForecast, cv_kalman, std::string("cv-kalman"))
+    ->Arg(5)
+    ->Arg(25)
     ->Unit(benchmark::kMicrosecond);
 
 } // namespace
