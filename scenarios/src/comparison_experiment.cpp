@@ -184,6 +184,27 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     row.max_3d = spread(max3);
     row.fraction_above = spread(above);
     row.step_us = spread(step);
+    for (std::size_t i = 0; i < results[0].predictors[p].horizons.size(); ++i) {
+      HorizonSpread h;
+      h.horizon = results[0].predictors[p].horizons[i].horizon;
+      std::vector<double> r3, m3, nees, coverage;
+      for (const auto &result : results) {
+        const auto &hr = result.predictors[p].horizons[i];
+        r3.push_back(hr.against_truth.rmse_3d);
+        m3.push_back(hr.against_truth.max_error_3d);
+        if (hr.consistency && hr.consistency->scored > 0) {
+          nees.push_back(hr.consistency->nees);
+          coverage.push_back(hr.consistency->coverage_95);
+        }
+      }
+      h.rmse_3d = spread(r3);
+      h.max_3d = spread(m3);
+      if (!nees.empty()) {
+        h.nees = spread(nees);
+        h.coverage_95 = spread(coverage);
+      }
+      row.horizons.push_back(h);
+    }
     if (const auto it = e.paper.find(row.name); it != e.paper.end())
       row.paper = it->second;
     report.rows.push_back(std::move(row));
@@ -229,6 +250,25 @@ std::string comparison_markdown(const ComparisonReport &r) {
             : "-",
         cell(row.step_us.mean), step_paper ? cell(1000 * *step_paper) : std::string("-"));
   }
+  // Beyond the next sample (the paper has no values here).
+  if (r.rows.empty() || r.rows[0].horizons.size() < 2)
+    return md;
+  md += "\n| predictor |";
+  for (const auto &h : r.rows[0].horizons)
+    md += fmt::format(" 3-D RMSE, h = {} (sd) | NEES, coverage |", h.horizon);
+  md += "\n|---|";
+  for (std::size_t i = 0; i < r.rows[0].horizons.size(); ++i)
+    md += "---|---|";
+  md += "\n";
+  for (const auto &row : r.rows) {
+    md += fmt::format("| {} |", row.name);
+    for (const auto &h : row.horizons)
+      md += fmt::format(
+          " {} ({}) | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd),
+          h.nees ? fmt::format("{}, {:.1f} %", cell(h.nees->mean), 100 * h.coverage_95->mean)
+                 : std::string("-"));
+    md += "\n";
+  }
   return md;
 }
 
@@ -266,6 +306,17 @@ void write_comparison_report(const ComparisonReport &r, const std::filesystem::p
                csv(p.max_3d), csv(p.fraction_above), csv(p.step_ms));
   }
   summary.commit();
+  sim::AtomicOutputFile horizons(dir / "horizons.csv");
+  horizons.stream() << "predictor,type,horizon,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,nees,"
+                       "nees_sd,coverage_95,coverage_95_sd\n";
+  for (const auto &row : r.rows)
+    for (const auto &h : row.horizons)
+      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name, row.type,
+                 h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd), csv(h.max_3d.mean),
+                 csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "", h.nees ? csv(h.nees->sd) : "",
+                 h.coverage_95 ? csv(h.coverage_95->mean) : "",
+                 h.coverage_95 ? csv(h.coverage_95->sd) : "");
+  horizons.commit();
   sim::AtomicOutputFile md(dir / "table.md");
   md.stream() << comparison_markdown(r);
   md.commit();

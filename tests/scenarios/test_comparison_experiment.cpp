@@ -51,7 +51,7 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   const auto e = short_experiment();
   const auto report = run_comparison_experiment(e, 1);
   ASSERT_EQ(report.rows.size(), 2u);
-  std::vector<double> rmse_x, rmse_3d;
+  std::vector<double> rmse_x, rmse_3d, lstm_h25, cv_nees_h5;
   for (int r = 0; r < 3; ++r) {
     Scenario s = e.scenario;
     // Run r's seed of predictor 0: derived from the experiment's seed (Seeds tests the derivation).
@@ -60,6 +60,8 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
     const auto run = run_scenario(s);
     rmse_x.push_back(run.predictors[0].next().against_truth.axes[0].rmse);
     rmse_3d.push_back(run.predictors[0].next().against_truth.rmse_3d);
+    lstm_h25.push_back(run.predictors[0].horizons.at(2).against_truth.rmse_3d);
+    cv_nees_h5.push_back(run.predictors[1].horizons.at(1).consistency->nees);
   }
   const double mean = (rmse_x[0] + rmse_x[1] + rmse_x[2]) / 3;
   double ss = 0;
@@ -74,6 +76,16 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   const auto &cv = report.rows[1]; // deterministic: no spread
   EXPECT_EQ(cv.rmse_3d.sd, 0.0);
   EXPECT_FALSE(cv.paper.has_value());
+  // The shipped scenario's horizons (1, 5, 25), each averaged over the same runs.
+  ASSERT_EQ(lstm.horizons.size(), 3u);
+  EXPECT_EQ(lstm.horizons[2].horizon, 25);
+  EXPECT_NEAR(lstm.horizons[2].rmse_3d.mean, (lstm_h25[0] + lstm_h25[1] + lstm_h25[2]) / 3, 1e-12);
+  EXPECT_FALSE(lstm.horizons[2].nees.has_value());
+  ASSERT_TRUE(cv.horizons[1].nees.has_value());
+  EXPECT_EQ(cv.horizons[1].nees->mean, cv_nees_h5[0]); // deterministic: every run the same
+  EXPECT_EQ(cv.horizons[1].nees->sd, 0.0);
+  EXPECT_NE(comparison_markdown(report).find("| 3-D RMSE, h = 25 (sd) | NEES, coverage |"),
+            std::string::npos);
 }
 
 TEST(ComparisonExperiment, ResultsDoNotDependOnTheJobs) {

@@ -42,12 +42,21 @@ struct Spread {
   double mean = 0, sd = 0, min = 0, max = 0;
 };
 
+// The spread over the runs at one horizon (samples); NEES and coverage of
+// the 95 % ellipsoid where the predictor states a covariance.
+struct HorizonSpread {
+  int horizon = 1;
+  Spread rmse_3d, max_3d;
+  std::optional<Spread> nees, coverage_95;
+};
+
 struct ComparisonRow {
   std::string name, type;
   std::vector<std::string> axes;
   // Per axis, over the runs (MAPE / R2: over the runs that have them).
   std::vector<Spread> mse, rmse, mae, mape, r2;
   Spread rmse_3d, max_3d, fraction_above, step_us; // step_us: each run's mean step time
+  std::vector<HorizonSpread> horizons;             // every horizon scored, 1 first
   std::optional<PaperValues> paper;
 };
 
@@ -62,7 +71,8 @@ struct ComparisonReport {
 ComparisonReport run_comparison_experiment(const ComparisonExperiment &experiment, int jobs = 0);
 // A Markdown table of ours beside the paper's.
 std::string comparison_markdown(const ComparisonReport &report);
-// table.csv (per predictor and axis), summary.csv (3-D) and table.md.
+// table.csv (per predictor and axis), summary.csv (3-D), horizons.csv (per
+// predictor and horizon) and table.md.
 void write_comparison_report(const ComparisonReport &report,
                              const std::filesystem::path &directory);
 

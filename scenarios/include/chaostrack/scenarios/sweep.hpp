@@ -65,12 +65,12 @@ struct HorizonResult {
 struct CaseResult {
   int id = 0;
   bool ok = false;
-  std::string error; // when !ok
+  std::string error;                                  // when !ok
   double rmse_3d = 0, max_3d = 0, fraction_above = 0; // the next sample's
   std::vector<double> rmse;                           // per axis
   std::size_t scored = 0;
   std::vector<HorizonResult> horizons; // every scored horizon, 1 first
-  double step_us = 0, seconds = 0; // timing: not part of a result's identity
+  double step_us = 0, seconds = 0;     // timing: not part of a result's identity
 };
 // One case, its failure caught and recorded.
 CaseResult run_case(const Sweep &sweep, const SweepCase &c);
