@@ -131,18 +131,31 @@ bool guard_prediction(const Eigen::Ref<const Eigen::VectorXd> &raw, double &pred
 void iterate_map(const Eigen::Ref<const Eigen::VectorXd> &window, const char *observed,
                  double first, int steps, const OneStepMap &map, std::vector<double> &out) {
   const Eigen::Index W = window.size();
-  Eigen::VectorXd series(W + steps);
-  std::vector<char> flags(static_cast<std::size_t>(W + steps), 0);
-  series.head(W) = window;
-  for (Eigen::Index i = 0; i < W; ++i)
-    flags[i] = observed ? observed[i] : 1;
   out.resize(static_cast<std::size_t>(std::max(steps, 0)));
+  if (steps <= 0)
+    return;
+  // The guard on the window extended by unobserved iterates, in O(1) per
+  // iterate: its observed steps are the window's, so guard_prediction's limit
+  // and its fallback velocity stay those of the window (found by asking it
+  // once, with a non-finite prediction).
+  double fallback = std::nan("");
+  guard_prediction(window, fallback, observed);
+  const double velocity = fallback - window[W - 1];
+  double limit = 0;
+  for (Eigen::Index i = W - 1; i >= 1; --i)
+    if (!observed || (observed[i] && observed[i - 1]))
+      limit = std::max(limit, std::abs(window[i] - window[i - 1]));
+  // Only the newest W values reach the map (its phase points span fewer).
+  Eigen::VectorXd series(W + steps);
+  series.head(W) = window;
   for (int j = 0; j < steps; ++j) {
     const Eigen::Index n = W + j; // samples known (observed or iterated)
     double next = first;
     if (j > 0) {
-      next = map(series.head(n));
-      guard_prediction(series.head(n), next, flags.data());
+      const double last = series[n - 1];
+      next = map(series.segment(n - W, W));
+      if (!std::isfinite(next) || std::abs(next - last) > 10 * limit + 1e-9 * (1 + std::abs(last)))
+        next = last + velocity;
     }
     series[n] = next;
     out[j] = next;

@@ -66,7 +66,8 @@ bool guard_prediction(const Eigen::Ref<const Eigen::VectorXd> &window, double &p
 // map(series) of the window extended by the iterates so far, guarded like a
 // prediction on that series with the iterates counted as unobserved (a
 // stand-in's rule: the limit stays the window's largest observed step, and a
-// wild iterate continues at the newest observed step's velocity). `out[j]`
+// wild iterate continues at the newest observed step's velocity). The map
+// sees the newest window.size() values; the cost is O(steps) maps. `out[j]`
 // is the prediction of the sample j + 1 after the window, j < steps.
 using OneStepMap = std::function<double(const Eigen::Ref<const Eigen::VectorXd> &series)>;
 void iterate_map(const Eigen::Ref<const Eigen::VectorXd> &window, const char *observed,
