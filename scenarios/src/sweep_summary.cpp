@@ -38,6 +38,19 @@ std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.3g}", v) :
 std::string csv(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 std::string csv(const std::optional<double> &v) { return v ? csv(*v) : ""; }
 
+// Median, 10 % and 90 % of the RMSE and of the largest error (a SweepPoint or a HorizonPoint).
+template <class Point>
+void set_spreads(Point &p, std::vector<double> rmse, std::vector<double> max) {
+  std::sort(rmse.begin(), rmse.end());
+  std::sort(max.begin(), max.end());
+  p.rmse_median = percentile(rmse, 0.5);
+  p.rmse_p10 = percentile(rmse, 0.1);
+  p.rmse_p90 = percentile(rmse, 0.9);
+  p.max_median = percentile(max, 0.5);
+  p.max_p10 = percentile(max, 0.1);
+  p.max_p90 = percentile(max, 0.9);
+}
+
 // Per horizon, the spread over the successful results that scored it.
 std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &rs) {
   std::map<int, std::vector<const HorizonResult *>> by;
@@ -58,14 +71,9 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
       if (h->coverage_95)
         coverage.push_back(*h->coverage_95);
     }
-    for (auto *v : {&rmse, &max, &nees, &coverage})
-      std::sort(v->begin(), v->end());
-    p.rmse_median = percentile(rmse, 0.5);
-    p.rmse_p10 = percentile(rmse, 0.1);
-    p.rmse_p90 = percentile(rmse, 0.9);
-    p.max_median = percentile(max, 0.5);
-    p.max_p10 = percentile(max, 0.1);
-    p.max_p90 = percentile(max, 0.9);
+    std::sort(nees.begin(), nees.end());
+    std::sort(coverage.begin(), coverage.end());
+    set_spreads(p, rmse, max);
     if (!nees.empty())
       p.nees_median = percentile(nees, 0.5);
     if (!coverage.empty())
@@ -118,14 +126,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
         rmse.push_back(r->rmse_3d);
         max.push_back(r->max_3d);
       }
-      std::sort(rmse.begin(), rmse.end());
-      std::sort(max.begin(), max.end());
-      p.rmse_median = percentile(rmse, 0.5);
-      p.rmse_p10 = percentile(rmse, 0.1);
-      p.rmse_p90 = percentile(rmse, 0.9);
-      p.max_median = percentile(max, 0.5);
-      p.max_p10 = percentile(max, 0.1);
-      p.max_p90 = percentile(max, 0.9);
+      set_spreads(p, rmse, max);
       p.horizons = horizon_points(rs);
       curve.points.push_back(p);
     }
