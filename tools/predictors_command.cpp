@@ -11,7 +11,7 @@ namespace chaostrack::cli {
 
 int predictors_command(const std::vector<std::string> &args) {
   return report_errors("predictors", [&] {
-    const auto &registry = predictor::builtin_predictors();
+    const auto &registry = predictor::predictor_registry();
     if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
       std::cout << "usage: chaostrack predictors            every type, one line each\n"
                    "       chaostrack predictors TYPE       its parameters (Markdown table)\n"

@@ -1,6 +1,7 @@
 // chaostrack run: scenarios -> simulate, sense, predict online, score, write.
 #include "cli_common.hpp"
 
+#include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
@@ -72,6 +73,7 @@ int run_command(const std::vector<std::string> &args) {
                                      "replace every noise seed by streams of this one")(
       "samples", po::value(&o.samples),
       "shorten each run to at most N samples")("list", "list the shipped scenarios and exit")(
+      "list-predictors", "list the predictor types (built-in and registered) and exit")(
       "no-video", "write no video")("no-plots", "write no plots")(
       "video-size", po::value(&o.video_size)->default_value(o.video_size), "video WIDTHxHEIGHT")(
       "fps", po::value(&o.fps)->default_value(o.fps), "video frames per second")(
@@ -109,6 +111,12 @@ int run_command(const std::vector<std::string> &args) {
   }
   if (vm.count("help")) {
     std::cout << d << '\n';
+    return kExitOk;
+  }
+  if (vm.count("list-predictors")) {
+    const auto &registry = predictor::predictor_registry();
+    for (const auto &name : registry.names())
+      fmt::print("{:<14} {}\n", name, registry.at(name).summary);
     return kExitOk;
   }
 

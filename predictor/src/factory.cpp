@@ -21,17 +21,79 @@ const PredictorRegistry &builtin_predictors() {
   return registry;
 }
 
-const std::set<std::string> &predictor_types() {
-  static const std::set<std::string> types = builtin_predictors().names();
-  return types;
+PredictorRegistry &predictor_registry() {
+  static PredictorRegistry registry(builtin_predictors());
+  return registry;
 }
 
+namespace {
+
+PredictorType user_type(const std::string &name, const std::vector<std::string> &keys,
+                        const std::string &summary) {
+  PredictorType t;
+  t.name = name;
+  t.summary = summary.empty() ? "a registered type" : summary;
+  for (const auto &key : keys) {
+    ParameterInfo info;
+    info.key = key;
+    info.kind = key == "seed" ? ParameterKind::seed : ParameterKind::any;
+    info.doc = key == "seed" ? seed_parameter().doc : "passed to the type's factory as given";
+    t.parameters.push_back(info);
+  }
+  return t;
+}
+
+} // namespace
+
+void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
+                             ScalarFactory make, const std::string &summary) {
+  if (!make)
+    throw std::invalid_argument(fmt::format("predictor type '{}': no factory", name));
+  PredictorType t = user_type(name, parameters, summary);
+  t.build = [name, make](const Parameters &p, int dimension) {
+    std::vector<std::unique_ptr<ScalarPredictor>> axes;
+    for (int a = 0; a < dimension; ++a) {
+      Parameters axis = p; // each axis its own stream, as the built-in types
+      if (p.has("seed"))
+        axis.set("seed",
+                 static_cast<double>(derive_seed(static_cast<std::uint64_t>(p.number("seed", 0)),
+                                                 {static_cast<std::uint64_t>(a)})));
+      axes.push_back(make(axis, a));
+      if (!axes.back())
+        throw std::invalid_argument(
+            fmt::format("predictor type '{}': its factory gave no predictor for axis {}", name, a));
+    }
+    return BuiltPredictor{std::make_unique<PerAxisPredictor>(std::move(axes)), p};
+  };
+  predictor_registry().add(std::move(t));
+}
+
+void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
+                             WholeFactory make, const std::string &summary) {
+  if (!make)
+    throw std::invalid_argument(fmt::format("predictor type '{}': no factory", name));
+  PredictorType t = user_type(name, parameters, summary);
+  t.build = [name, make](const Parameters &p, int dimension) {
+    auto predictor = make(p, dimension);
+    if (!predictor)
+      throw std::invalid_argument(fmt::format("predictor type '{}': its factory gave none", name));
+    if (predictor->dimension() != dimension)
+      throw std::invalid_argument(
+          fmt::format("predictor type '{}': made for {} axes, the source has {}", name,
+                      predictor->dimension(), dimension));
+    return BuiltPredictor{std::move(predictor), p};
+  };
+  predictor_registry().add(std::move(t));
+}
+
+std::set<std::string> predictor_types() { return predictor_registry().names(); }
+
 std::set<std::string> predictor_parameters(const std::string &type) {
-  return builtin_predictors().keys(type);
+  return predictor_registry().keys(type);
 }
 
 std::unique_ptr<Predictor> make_predictor(const PredictorSpec &spec, int dimension) {
-  return builtin_predictors().build(spec, dimension).predictor;
+  return predictor_registry().build(spec, dimension).predictor;
 }
 
 namespace {

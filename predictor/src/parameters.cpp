@@ -133,6 +133,8 @@ const char *to_string(ParameterKind kind) {
     return "choice";
   case ParameterKind::seed:
     return "seed";
+  case ParameterKind::any:
+    return "any";
   default:
     return "number";
   }

@@ -24,20 +24,28 @@ ParameterInfo seed_parameter() {
   return s;
 }
 
+PredictorRegistry::PredictorRegistry(const PredictorRegistry &other) {
+  const std::lock_guard<std::mutex> lock(other.mutex_);
+  types_ = other.types_;
+}
+
 void PredictorRegistry::add(PredictorType type) {
   if (type.name.empty() || !type.build)
     throw std::invalid_argument("a predictor type needs a name and a builder");
   const std::string name = type.name;
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (!types_.emplace(name, std::move(type)).second)
     throw std::invalid_argument(fmt::format("predictor type '{}' is registered twice", name));
 }
 
 const PredictorType *PredictorRegistry::find(const std::string &name) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   const auto it = types_.find(name);
   return it == types_.end() ? nullptr : &it->second;
 }
 
 std::set<std::string> PredictorRegistry::names() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
   std::set<std::string> n;
   for (const auto &[name, type] : types_)
     n.insert(name);

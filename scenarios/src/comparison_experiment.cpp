@@ -133,7 +133,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     Scenario s = e.scenario;
     for (std::size_t i = 0; i < s.predictors.size(); ++i) {
       auto &p = s.predictors[i];
-      if (predictor::builtin_predictors().at(p.type).seeded() && !p.parameters.has("seed"))
+      if (predictor::predictor_registry().at(p.type).seeded() && !p.parameters.has("seed"))
         p.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
                                      e.seed, i, static_cast<std::uint64_t>(k))));
     }

@@ -193,7 +193,7 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
     k->seed = sim::derive_seed(r.seed, sim::kTruthStream); // the truth's own stream
   if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
     c->file = std::filesystem::absolute(sc.base_directory / c->file).lexically_normal().string();
-  const auto &registry = predictor::builtin_predictors();
+  const auto &registry = predictor::predictor_registry();
   for (std::size_t i = 0; i < r.predictors.size(); ++i) {
     auto &spec = r.predictors[i];
     if (registry.at(spec.type).seeded() && !spec.parameters.has("seed"))
@@ -277,7 +277,7 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
 
   std::vector<std::unique_ptr<predictor::Predictor>> predictors;
   for (auto &spec : result.resolved.predictors) {
-    auto built = predictor::builtin_predictors().build(spec, d);
+    auto built = predictor::predictor_registry().build(spec, d);
     predictors.push_back(std::move(built.predictor));
     spec.parameters = built.in_force;
     PredictorRun run;

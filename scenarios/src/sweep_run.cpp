@@ -22,7 +22,7 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
     spec.parameters.set(key, std::max(c.sigma, sweep.sigma_floor));
   // The case's own streams: derived from its seed and the predictor's place in
   // the sweep, the same at every noise setting (common random numbers).
-  if (predictor::builtin_predictors().at(spec.type).seeded() && !spec.parameters.has("seed"))
+  if (predictor::predictor_registry().at(spec.type).seeded() && !spec.parameters.has("seed"))
     spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
                                     c.seed, static_cast<std::size_t>(c.predictor))));
   s.predictors = {spec};

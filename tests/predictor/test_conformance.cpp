@@ -126,8 +126,10 @@ TEST_P(Conformance, ABadValueOfEachNumericParameterIsRefusedNamingIt) {
 
 INSTANTIATE_TEST_SUITE_P(
     EveryType, Conformance,
-    ::testing::ValuesIn(std::vector<std::string>(predictor::predictor_types().begin(),
-                                                 predictor::predictor_types().end())),
+    ::testing::ValuesIn([] {
+      const auto names = predictor::builtin_predictors().names();
+      return std::vector<std::string>(names.begin(), names.end());
+    }()),
     [](const auto &info) {
       std::string name = info.param;
       for (auto &c : name)

@@ -16,7 +16,8 @@
 
 namespace chaostrack::predictor {
 
-enum class ParameterKind { number, integer, flag, choice, seed };
+// any: a registered type's own parameter, passed to its factory as given.
+enum class ParameterKind { number, integer, flag, choice, seed, any };
 const char *to_string(ParameterKind kind);
 
 // Seeds are whole numbers below 2^53, so YAML, JSON and doubles carry them exactly.

@@ -10,6 +10,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <string>
 #include <vector>
@@ -39,8 +40,12 @@ struct PredictorType {
   bool seeded() const;
 };
 
+// Adding and looking up are safe from several threads (a mutex); types are
+// never removed, so a found type stays valid.
 class PredictorRegistry {
 public:
+  PredictorRegistry() = default;
+  PredictorRegistry(const PredictorRegistry &other);
   void add(PredictorType type); // throws std::invalid_argument for a taken name
   const PredictorType *find(const std::string &name) const;
   // Throws std::invalid_argument for an unknown name, with a suggestion.
@@ -51,6 +56,7 @@ public:
   BuiltPredictor build(const PredictorSpec &spec, int dimension) const;
 
 private:
+  mutable std::mutex mutex_;
   std::map<std::string, PredictorType> types_;
 };
 
