@@ -54,7 +54,9 @@ if(CHAOSTRACK_BUILD_TESTS)
            COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
                    ${CMAKE_BINARY_DIR}/consumer-build --build-generator ${CMAKE_GENERATOR}
                    --build-options -DCMAKE_PREFIX_PATH=${prefix}
-                   -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} --test-command consumer)
+                   -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} --test-command consumer
+                   ${prefix}/${CMAKE_INSTALL_DATADIR}/chaostrack/scenarios
+                   ${CMAKE_BINARY_DIR}/consumer-out)
   set_tests_properties(install.install PROPERTIES FIXTURES_SETUP installed)
   set_tests_properties(install.consumer PROPERTIES FIXTURES_REQUIRED installed)
 endif()

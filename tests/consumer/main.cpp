@@ -1,24 +1,80 @@
-// Level flight for 10 s at 30 m/s covers 300 m, and a CV Kalman filter fed
-// its positions predicts the next one exactly: exit 0 if the installed
-// libraries say so.
-#include <chaostrack/predictor/filters/kalman.hpp>
-#include <chaostrack/sim/simulator.hpp>
+// A downstream project using an installed chaostrack: it registers a
+// predictor of its own (an alpha-beta filter), loads a shipped scenario, runs
+// it with the library's run loop beside the built-in CV Kalman filter, and
+// writes the usual outputs. Exit 0 if its filter predicted every axis, beat
+// persistence and the files are there.
+#include <chaostrack/predictor/factory.hpp>
+#include <chaostrack/render/run_render.hpp>
+#include <chaostrack/scenarios/run_outputs.hpp>
+#include <chaostrack/scenarios/runner.hpp>
 
-#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <iostream>
 
-int main() {
-  using namespace chaostrack::sim;
-  Eigen::VectorXd x0(6);
-  x0 << 0, 0, 1000, 30, 0, 0;
-  const auto traj = simulate_uav(Uav3Dof(), x0, ControlSchedule({{10.0, level_flight()}}),
-                                 SampleGrid{0.0, 1.0, 11});
-  const double x = traj.states(10, 0);
-  std::printf("x(10 s) = %.9f m\n", x);
-  chaostrack::predictor::ConstantVelocityKalman cv;
-  std::optional<double> next;
-  for (int k = 0; k < 10; ++k)
-    next = cv.step(k, traj.states(k, 0), k + 1);
-  std::printf("CV prediction of x(10 s) = %.9f m\n", next.value_or(-1));
-  return std::abs(x - 300.0) < 1e-6 && next && std::abs(*next - x) < 1e-6 ? 0 : 1;
+namespace {
+
+// Kalata's alpha-beta filter per axis: x+ = x + a r, v+ = v + b r / dt with
+// the residual r = z - (x + v dt); predicts x + v dt.
+class AlphaBeta final : public chaostrack::predictor::ScalarPredictor {
+public:
+  AlphaBeta(double alpha, double beta) : a_(alpha), b_(beta) {}
+  std::optional<double> step(double t, std::optional<double> z, double t_next) override {
+    if (!started_) {
+      if (!z)
+        return std::nullopt;
+      x_ = *z, t_ = t, started_ = true;
+      return x_;
+    }
+    const double dt = t - t_;
+    x_ += v_ * dt;
+    if (z) {
+      const double r = *z - x_;
+      x_ += a_ * r;
+      v_ += dt > 0 ? b_ * r / dt : 0;
+    }
+    t_ = t;
+    return x_ + v_ * (t_next - t);
+  }
+
+private:
+  double a_, b_, x_ = 0, v_ = 0, t_ = 0;
+  bool started_ = false;
+};
+
+} // namespace
+
+int main(int argc, char **argv) {
+  namespace ct = chaostrack;
+  if (argc != 3) {
+    std::cerr << "usage: consumer SHIPPED_SCENARIOS_DIR OUT_DIR\n";
+    return 2;
+  }
+  ct::predictor::register_predictor_type(
+      "alpha-beta", {"alpha", "beta"},
+      ct::predictor::ScalarFactory([](const ct::predictor::Parameters &p, int) {
+        return std::make_unique<AlphaBeta>(p.number("alpha", 0.5), p.number("beta", 0.2));
+      }),
+      "alpha-beta filter per axis (the consumer's own)");
+  auto scenario =
+      ct::scenarios::load_scenario(std::filesystem::path(argv[1]) / "turn-30-noisy.yaml");
+  scenario.predictors = {
+      {"persistence", "", {}},
+      {"alpha-beta", "", ct::predictor::Parameters({{"alpha", 0.5}, {"beta", 0.15}})},
+      {"cv-kalman", "", {}}};
+  ct::scenarios::RunOptions options;
+  options.max_samples = 150;
+  const auto result = ct::scenarios::run_scenario(scenario, options);
+  const std::filesystem::path out = argv[2];
+  ct::scenarios::write_run_outputs(scenario, result, out);
+  ct::render::write_run_plots(result, out);
+  ct::scenarios::print_table(std::cout, result);
+  const auto &mine = result.predictors[1].next().against_truth;
+  const auto &persistence = result.predictors[0].next().against_truth;
+  const bool ok = mine.scored > 100 && mine.rmse_3d < persistence.rmse_3d &&
+                  std::filesystem::exists(out / "metrics.json") &&
+                  std::filesystem::exists(out / "errors.png");
+  std::printf("alpha-beta 3-D RMSE %.4g m, persistence %.4g m: %s\n", mine.rmse_3d,
+              persistence.rmse_3d, ok ? "ok" : "FAILED");
+  return ok ? 0 : 1;
 }
