@@ -8,41 +8,11 @@
 #include <chaostrack/scenarios/run_outputs.hpp>
 #include <chaostrack/scenarios/runner.hpp>
 
+#include "alpha_beta.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-
-namespace {
-
-// Kalata's alpha-beta filter per axis: x+ = x + a r, v+ = v + b r / dt with
-// the residual r = z - (x + v dt); predicts x + v dt.
-class AlphaBeta final : public chaostrack::predictor::ScalarPredictor {
-public:
-  AlphaBeta(double alpha, double beta) : a_(alpha), b_(beta) {}
-  std::optional<double> step(double t, std::optional<double> z, double t_next) override {
-    if (!started_) {
-      if (!z)
-        return std::nullopt;
-      x_ = *z, t_ = t, started_ = true;
-      return x_;
-    }
-    const double dt = t - t_;
-    x_ += v_ * dt;
-    if (z) {
-      const double r = *z - x_;
-      x_ += a_ * r;
-      v_ += dt > 0 ? b_ * r / dt : 0;
-    }
-    t_ = t;
-    return x_ + v_ * (t_next - t);
-  }
-
-private:
-  double a_, b_, x_ = 0, v_ = 0, t_ = 0;
-  bool started_ = false;
-};
-
-} // namespace
 
 int main(int argc, char **argv) {
   namespace ct = chaostrack;
@@ -53,7 +23,7 @@ int main(int argc, char **argv) {
   ct::predictor::register_predictor_type(
       "alpha-beta", {"alpha", "beta"},
       ct::predictor::ScalarFactory([](const ct::predictor::Parameters &p, int) {
-        return std::make_unique<AlphaBeta>(p.number("alpha", 0.5), p.number("beta", 0.2));
+        return std::make_unique<consumer::AlphaBeta>(p.number("alpha", 0.5), p.number("beta", 0.2));
       }),
       "alpha-beta filter per axis (the consumer's own)");
   auto scenario =

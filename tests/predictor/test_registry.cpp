@@ -5,6 +5,7 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
+#include "consumer/alpha_beta.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,33 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The alpha-beta filter (Kalata): x+ = x + a (z - x), v+ = v + b (z - x) / dt,
-// predicting x + v dt; an old tracker a user might bring.
-class AlphaBeta final : public predictor::ScalarPredictor {
-public:
-  AlphaBeta(double alpha, double beta) : a_(alpha), b_(beta) {}
-  std::optional<double> step(double t, std::optional<double> z, double t_next) override {
-    if (!started_) {
-      if (!z)
-        return std::nullopt;
-      x_ = *z, t_ = t, started_ = true;
-      return x_;
-    }
-    const double dt = t - t_;
-    x_ += v_ * dt;
-    if (z) {
-      const double r = *z - x_;
-      x_ += a_ * r;
-      v_ += dt > 0 ? b_ * r / dt : 0;
-    }
-    t_ = t;
-    return x_ + v_ * (t_next - t);
-  }
-
-private:
-  double a_, b_, x_ = 0, v_ = 0, t_ = 0;
-  bool started_ = false;
-};
+using consumer::AlphaBeta; // the consumer example's own predictor
 
 void register_alpha_beta() {
   static const bool once = [] {
