@@ -1,5 +1,6 @@
 #include "chaostrack/predictor/factory.hpp"
 
+#include "chaostrack/predictor/external/external.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
 #include "chaostrack/predictor/learners/windowed_regression.hpp"
 #include "chaostrack/predictor/otp_ssct/otp_ssct.hpp"
@@ -16,6 +17,7 @@ const PredictorRegistry &builtin_predictors() {
     register_filters(r);
     register_otp_ssct(r);
     register_learners(r);
+    register_external(r);
     return r;
   }();
   return registry;

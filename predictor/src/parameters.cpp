@@ -15,8 +15,10 @@ const char *type_name(const ParameterValue &v) {
     return "a boolean";
   case 2:
     return "a string";
+  case 3:
+    return "a list of numbers";
   default:
-    return "a list";
+    return "a list of words";
   }
 }
 } // namespace
@@ -122,6 +124,17 @@ std::vector<double> Parameters::per_axis(const std::string &key, double fallback
 } // namespace chaostrack::predictor
 
 namespace chaostrack::predictor {
+
+std::vector<std::string> Parameters::words(const std::string &key,
+                                           const std::vector<std::string> &fallback) const {
+  const auto it = values_.find(key);
+  if (it == values_.end())
+    return fallback;
+  if (const auto *w = std::get_if<std::vector<std::string>>(&it->second))
+    return *w;
+  throw ParameterError(key, fmt::format("parameter '{}' must be a list of words, not {}", key,
+                                        type_name(it->second)));
+}
 
 const char *to_string(ParameterKind kind) {
   switch (kind) {

@@ -74,7 +74,12 @@ BuiltPredictor PredictorRegistry::build(const PredictorSpec &spec, int dimension
   const PredictorType &type = at(spec.type);
   if (dimension < 1)
     throw std::invalid_argument(fmt::format("predictor dimension must be >= 1, got {}", dimension));
-  spec.parameters.allow_only(keys(spec.type), fmt::format("predictor '{}'", spec.type));
+  auto allowed = keys(spec.type);
+  if (!type.passthrough_prefix.empty())
+    for (const auto &[key, value] : spec.parameters.values())
+      if (key.rfind(type.passthrough_prefix, 0) == 0)
+        allowed.insert(key);
+  spec.parameters.allow_only(allowed, fmt::format("predictor '{}'", spec.type));
   try {
     return type.build(spec.parameters, dimension);
   } catch (const ParameterError &) {

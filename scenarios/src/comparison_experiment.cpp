@@ -98,7 +98,7 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
     r.expect_sequence(list, "predictors");
     e.scenario.predictors.clear();
     for (const auto &item : list)
-      e.scenario.predictors.push_back(detail::read_predictor(r, item, axes));
+      e.scenario.predictors.push_back(detail::read_predictor(r, item, axes, path.parent_path()));
     if (e.scenario.predictors.empty())
       r.fail(list, "predictors is empty");
   }

@@ -294,6 +294,12 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     run.step_time_us.reserve(n);
     result.predictors.push_back(std::move(run));
   }
+  predictor::RunInfo info;
+  info.interval = n > 1 ? s.t[1] - s.t[0] : 0.0;
+  info.horizons = result.horizons;
+  info.axes = s.axes;
+  for (auto &p : predictors)
+    p->prepare(info);
   Eigen::VectorXd z(d);
   std::vector<double> times;
   std::vector<std::size_t> at; // the horizon of each of `times`

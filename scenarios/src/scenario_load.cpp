@@ -205,7 +205,7 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
 } // namespace
 
 predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML::Node &item,
-                                                int axes) {
+                                                int axes, const std::filesystem::path &base) {
   if (!item.IsMap() || !item["type"])
     r.fail(item, "each predictor is a map with a 'type', e.g. {type: cv-kalman}");
   predictor::PredictorSpec spec;
@@ -219,12 +219,26 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
                        predictor::did_you_mean(spec.type, predictor::predictor_types()), list));
   }
   spec.label = r.text(item, "label", "");
+  std::vector<std::pair<std::string, YAML::Node>> entries;
   for (const auto &kv : item) {
     const std::string key = kv.first.Scalar();
-    if (key == "type" || key == "label")
-      continue;
-    const auto &v = kv.second;
+    if (key == "parameters" && kv.second.IsMap()) {
+      for (const auto &inner : kv.second)
+        entries.emplace_back("parameters." + inner.first.Scalar(), inner.second);
+    } else if (key != "type" && key != "label") {
+      entries.emplace_back(key, kv.second);
+    }
+  }
+  for (const auto &[key, v] : entries) {
     if (v.IsSequence()) {
+      double d = 0;
+      if (v.size() > 0 && !YAML::convert<double>::decode(v[0], d)) { // a list of words
+        std::vector<std::string> words;
+        for (const auto &x : v)
+          words.push_back(r.text(x, key));
+        spec.parameters.set(key, words);
+        continue;
+      }
       std::vector<double> list;
       for (const auto &x : v)
         list.push_back(r.number(x, key));
@@ -243,6 +257,11 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
                             key));
     }
   }
+  if (spec.type == "external" && !spec.parameters.has("directory"))
+    spec.parameters.set("directory",
+                        std::filesystem::absolute(base.empty() ? std::filesystem::path(".") : base)
+                            .lexically_normal()
+                            .string());
   try {
     predictor::make_predictor(spec, axes); // checks names, types and ranges now
   } catch (const predictor::ParameterError &e) {
@@ -350,7 +369,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   if (const auto list = root["predictors"]) {
     r.expect_sequence(list, "predictors");
     for (const auto &item : list)
-      s.predictors.push_back(detail::read_predictor(r, item, scenario_axes(s)));
+      s.predictors.push_back(detail::read_predictor(r, item, scenario_axes(s), base_directory));
   } else {
     // The honest yardsticks every run compares against.
     s.predictors = {{"persistence", "", {}}, {"cv-kalman", "", {}}, {"ca-kalman", "", {}}};

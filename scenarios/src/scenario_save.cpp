@@ -132,7 +132,12 @@ void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
       out << (*b ? "true" : "false");
     else if (const auto *t = std::get_if<std::string>(&value))
       out << YAML::DoubleQuoted << *t;
-    else {
+    else if (const auto *w = std::get_if<std::vector<std::string>>(&value)) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const auto &x : *w)
+        out << YAML::DoubleQuoted << x;
+      out << YAML::EndSeq;
+    } else {
       out << YAML::Flow << YAML::BeginSeq;
       for (double x : std::get<std::vector<double>>(value))
         out << num(x);

@@ -81,7 +81,8 @@ struct Setting {
 // A predictor entry; parameters written `sigma` follow the case's sigma (the
 // entry is checked with sigma = 1).
 // The node is changed in place (a clone would lose the marks errors point at).
-SweepPredictor read_sweep_predictor(const detail::YamlReader &r, YAML::Node item, int axes) {
+SweepPredictor read_sweep_predictor(const detail::YamlReader &r, YAML::Node item, int axes,
+                                    const std::filesystem::path &base) {
   SweepPredictor p;
   if (item.IsMap())
     for (const auto &kv : item)
@@ -89,7 +90,7 @@ SweepPredictor read_sweep_predictor(const detail::YamlReader &r, YAML::Node item
         p.follow_sigma.push_back(kv.first.Scalar());
   for (const auto &key : p.follow_sigma)
     item[key] = 1.0;
-  p.spec = detail::read_predictor(r, item, axes);
+  p.spec = detail::read_predictor(r, item, axes, base);
   for (const auto &key : p.follow_sigma)
     p.spec.parameters.set(key, 1.0);
   return p;
@@ -137,7 +138,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
     if (preds.size() == 0)
       r.fail(preds, "predictors is empty");
     for (const auto &item : preds)
-      s.predictors.push_back(read_sweep_predictor(r, item, axes));
+      s.predictors.push_back(read_sweep_predictor(r, item, axes, path.parent_path()));
   } else { // the first scenario's list, for every scenario
     for (const auto &spec : s.scenarios.front().predictors)
       s.predictors.push_back({spec, {}});
@@ -233,6 +234,9 @@ Sweep load_sweep(const std::filesystem::path &path) {
             if constexpr (std::is_same_v<T, std::vector<double>>) {
               for (double x : v)
                 f.add(fmt::format("{}", x));
+            } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+              for (const auto &x : v)
+                f.add(x);
             } else {
               f.add(fmt::format("{}", v));
             }

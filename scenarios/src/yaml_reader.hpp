@@ -60,6 +60,10 @@ YAML::Node load_yaml_map(const YamlReader &r, const std::filesystem::path &path,
 
 // One entry of a predictors list ({type: ..., label: ..., parameters}),
 // checked against the factory for a source of `axes` axes.
-predictor::PredictorSpec read_predictor(const YamlReader &r, const YAML::Node &item, int axes);
+// `base`: the file's directory, where an external predictor's relative paths
+// resolve (written into its `directory`). A `parameters:` map becomes keys
+// `parameters.KEY` (passed through to a type that takes them).
+predictor::PredictorSpec read_predictor(const YamlReader &r, const YAML::Node &item, int axes,
+                                        const std::filesystem::path &base = ".");
 
 } // namespace chaostrack::scenarios::detail

@@ -124,16 +124,15 @@ TEST_P(Conformance, ABadValueOfEachNumericParameterIsRefusedNamingIt) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryType, Conformance,
-    ::testing::ValuesIn([] {
-      const auto names = predictor::builtin_predictors().names();
-      return std::vector<std::string>(names.begin(), names.end());
-    }()),
-    [](const auto &info) {
-      std::string name = info.param;
-      for (auto &c : name)
-        if (c == '-')
-          c = '_';
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(EveryType, Conformance, ::testing::ValuesIn([] {
+                           auto names = predictor::builtin_predictors().names();
+                           names.erase("external"); // needs a command: tests/external
+                           return std::vector<std::string>(names.begin(), names.end());
+                         }()),
+                         [](const auto &info) {
+                           std::string name = info.param;
+                           for (auto &c : name)
+                             if (c == '-')
+                               c = '_';
+                           return name;
+                         });

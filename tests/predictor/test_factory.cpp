@@ -22,6 +22,10 @@ std::string error_of(const PredictorSpec &spec, int dim = 3) {
 TEST(Factory, BuildsEveryTypeForAnyDimension) {
   for (const auto &type : predictor_types())
     for (int d : {1, 3}) {
+      if (type == "external") { // a child process: tests/external
+        EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError); // no command
+        continue;
+      }
       if (type == "imm" && d != 3) { // the IMM's models are 3-D; other sizes are refused
         EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError);
         continue;

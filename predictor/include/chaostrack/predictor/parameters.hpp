@@ -21,7 +21,9 @@ private:
   std::string key_;
 };
 
-using ParameterValue = std::variant<double, bool, std::string, std::vector<double>>;
+// A list of words (an external predictor's command) is the last kind.
+using ParameterValue =
+    std::variant<double, bool, std::string, std::vector<double>, std::vector<std::string>>;
 
 class Parameters {
 public:
@@ -40,6 +42,9 @@ public:
   std::string text(const std::string &key, const std::string &fallback) const;
   // A scalar (the same on every axis) or a list of exactly `axes` numbers.
   std::vector<double> per_axis(const std::string &key, double fallback, int axes) const;
+  // A list of words, or `fallback` where absent.
+  std::vector<std::string> words(const std::string &key,
+                                 const std::vector<std::string> &fallback) const;
 
 private:
   std::map<std::string, ParameterValue> values_;

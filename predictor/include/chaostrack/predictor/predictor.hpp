@@ -49,9 +49,18 @@ public:
   virtual bool forecast(const std::vector<double> &times, ScalarForecast &out);
 };
 
+// What a run tells its predictors before the first step.
+struct RunInfo {
+  double interval = 0;             // s between samples
+  std::vector<int> horizons = {1}; // samples ahead the run scores, ascending, 1 first
+  std::vector<std::string> axes;   // e.g. x, y, z
+};
+
 class Predictor {
 public:
   virtual ~Predictor() = default;
+  // Called once before the first step (an external process starts here).
+  virtual void prepare(const RunInfo &) {}
   virtual int dimension() const = 0;
   virtual Counters counters() const { return {}; }
   // `observation` holds dimension() values, meaningful only if `valid`.

@@ -37,6 +37,9 @@ struct PredictorType {
   std::vector<ParameterInfo> parameters;
   // From parameters with known keys; throws ParameterError naming the key.
   std::function<BuiltPredictor(const Parameters &, int dimension)> build;
+  // Keys with this prefix (e.g. "parameters.") are accepted as given, besides
+  // the declared ones; empty: none.
+  std::string passthrough_prefix;
   bool seeded() const;
 };
 
@@ -70,7 +73,7 @@ template <class Options, class Make>
 PredictorType per_axis_type(std::string name, std::string summary,
                             const ParameterTable<Options> &table, Make make,
                             void (*seed_into)(Options &, std::uint64_t) = nullptr) {
-  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr};
+  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}};
   if (seed_into)
     t.parameters.push_back(seed_parameter());
   t.build = [&table, make, seed_into](const Parameters &p, int dimension) {
@@ -99,7 +102,7 @@ PredictorType per_axis_type(std::string name, std::string summary,
 template <class Options, class Make>
 PredictorType whole_type(std::string name, std::string summary,
                          const ParameterTable<Options> &table, Make make) {
-  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr};
+  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}};
   t.build = [&table, make](const Parameters &p, int dimension) {
     std::vector<Options> o(1);
     table.read(p, 0, dimension, o[0]);
