@@ -1,6 +1,7 @@
 if(CHAOSTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   include(GoogleTest)
+  set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python that python3-numpy serves")
   # One test file per module, in folders that follow the rooms.
   add_executable(
     chaostrack_tests
@@ -19,13 +20,15 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
-    render/test_render.cpp)
+    render/test_render.cpp external/test_external.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
-                                                 chaostrack::learners GTest::gtest_main Boost::headers)
+                                                 chaostrack::learners chaostrack::external GTest::gtest_main
+                                                 Boost::headers)
   target_compile_definitions(
     chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"
+                             CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}"
                              CHAOSTRACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   chaostrack_configure_target(chaostrack_tests)
   gtest_discover_tests(chaostrack_tests DISCOVERY_TIMEOUT 60)
@@ -37,7 +40,6 @@ if(CHAOSTRACK_BUILD_TESTS)
 
   # Independent references in NumPy (Debian's python3-numpy, so Debian's own
   # interpreter, whatever python3 is first on PATH).
-  set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python that python3-numpy serves")
   add_test(NAME reference.filters
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh
                    $<TARGET_FILE:chaostrack> ${PROJECT_SOURCE_DIR}/scenarios/shipped

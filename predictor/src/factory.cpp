@@ -100,6 +100,8 @@ std::unique_ptr<Predictor> make_predictor(const PredictorSpec &spec, int dimensi
 
 namespace {
 std::string show(const ParameterInfo &p) {
+  if (p.kind == ParameterKind::any)
+    return "";
   const auto &v = p.default_value;
   if (const auto *b = std::get_if<bool>(&v))
     return *b ? "true" : "false";

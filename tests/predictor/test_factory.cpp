@@ -39,7 +39,7 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
 TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
   EXPECT_EQ(error_of({"cv-kalmn", "", {}}),
             "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
-            "cv-kalman, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
+            "cv-kalman, external, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
   Parameters p;
   p.set("proces_noise", 1.0);
   EXPECT_EQ(error_of({"cv-kalman", "", p}),

@@ -155,10 +155,10 @@ TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalman, proces_noise: 1}\n"),
             "s.yaml:7:23: predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
             "'process_noise'?); known: measurement_noise, process_noise");
-  EXPECT_EQ(
-      error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
-      "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
-      "ca-kalman, cv-kalman, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
+  EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
+            "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
+            "ca-kalman, cv-kalman, external, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, "
+            "persistence, svr");
   EXPECT_NE(error_of(R"(source:
   type: uav3dof
   maneuvers:
