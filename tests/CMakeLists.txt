@@ -77,6 +77,18 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
                                                             chaostrack::otp_ssct chaostrack::sim
                                                             benchmark::benchmark fmt::fmt)
   chaostrack_configure_target(chaostrack_bench_predictors)
+  # The protocol's cost per step, with the C++ example as the child.
+  add_executable(chaostrack_external_cv ${PROJECT_SOURCE_DIR}/examples/external/cv_extrapolator.cpp)
+  target_link_libraries(chaostrack_external_cv PRIVATE nlohmann_json::nlohmann_json)
+  add_executable(chaostrack_bench_external bench_external.cpp)
+  target_link_libraries(chaostrack_bench_external PRIVATE chaostrack::external benchmark::benchmark)
+  target_compile_definitions(
+    chaostrack_bench_external
+    PRIVATE CHAOSTRACK_EXTERNAL_CV="$<TARGET_FILE:chaostrack_external_cv>"
+            CHAOSTRACK_EXTERNAL_PY="${PROJECT_SOURCE_DIR}/examples/external/cv_extrapolator.py"
+            CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}")
+  add_dependencies(chaostrack_bench_external chaostrack_external_cv)
+  chaostrack_configure_target(chaostrack_bench_external)
   add_executable(chaostrack_bench_sweep bench_sweep.cpp)
   target_link_libraries(chaostrack_bench_sweep PRIVATE chaostrack::scenarios benchmark::benchmark)
   target_compile_definitions(
