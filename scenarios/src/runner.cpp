@@ -32,14 +32,19 @@ sim::IntegratorOptions integrator_options(const IntegratorSpec &spec, double int
   return o;
 }
 
-int sample_count(const Sampling &s, double interval, double default_duration,
-                 std::optional<int> default_samples) {
+int sample_count(const std::string &scenario, const Sampling &s, double interval,
+                 double default_duration, std::optional<int> default_samples) {
   if (s.samples)
     return *s.samples;
   if (!s.duration && default_samples)
     return *default_samples;
   const double duration = s.duration ? *s.duration : default_duration;
-  return static_cast<int>(std::floor(duration / interval + 1e-9)) + 1;
+  // In floating point first: a tiny interval must not overflow the int.
+  const double count = std::floor(duration / interval + 1e-9) + 1.0;
+  if (!(count <= kMaxSamples))
+    throw ScenarioError(fmt::format("{}: {} s sampled every {} s makes {} samples, more than {}",
+                                    scenario, duration, interval, count, kMaxSamples));
+  return static_cast<int>(count);
 }
 
 double median_step(const std::vector<double> &t) {
@@ -93,7 +98,8 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   if (const auto *u = std::get_if<UavSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.2);
     const auto schedule = sim::build_schedule(u->maneuvers, u->guidance);
-    const int n = limit(sample_count(sc.sampling, interval, schedule.duration(), std::nullopt));
+    const int n =
+        limit(sample_count(sc.name, sc.sampling, interval, schedule.duration(), std::nullopt));
     if (sc.sampling.duration && *sc.sampling.duration > schedule.duration() + 1e-9)
       throw ScenarioError(fmt::format("{}: sampling duration {} s exceeds the maneuvers' {} s",
                                       sc.name, *sc.sampling.duration, schedule.duration()));
@@ -106,7 +112,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
     truth_valid.assign(truth.size(), true);
   } else if (const auto *kin = std::get_if<KinematicSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.2);
-    const int n = limit(sample_count(sc.sampling, interval, 0.0, 301));
+    const int n = limit(sample_count(sc.name, sc.sampling, interval, 0.0, 301));
     sim::KinematicModel model;
     model.order = kin->model == "ca" ? 3 : 2;
     model.process_noise = kin->process_noise;
@@ -124,7 +130,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
     truth_valid.assign(truth.size(), true);
   } else if (const auto *l = std::get_if<LorenzSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.02);
-    const int n = limit(sample_count(sc.sampling, interval, 0.0, 700));
+    const int n = limit(sample_count(sc.name, sc.sampling, interval, 0.0, 700));
     truth = sim::simulate_lorenz(sim::Lorenz(l->sigma, l->r, l->b),
                                  Eigen::Vector3d(l->initial[0], l->initial[1], l->initial[2]),
                                  sim::SampleGrid{0.0, interval, n},

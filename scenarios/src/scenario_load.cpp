@@ -1,5 +1,6 @@
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/models.hpp"
 #include "yaml_reader.hpp"
 
@@ -72,6 +73,7 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
   std::set<std::string> kind_names;
   for (const auto &[k, v] : kinds)
     kind_names.insert(k);
+  double total = 0.0;
   for (const auto &item : list) {
     if (!item.IsMap() || !item["maneuver"])
       r.fail(item, "each maneuver is a map with 'maneuver' and 'duration', e.g. "
@@ -83,7 +85,12 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
     r.expect_map(item, fmt::format("maneuver '{}'", seg.kind), allowed);
     if (!item["duration"])
       r.fail(item, fmt::format("maneuver '{}' needs a duration (s)", seg.kind));
-    seg.duration = r.bounded(item, "duration", 0, 0, kInf, true);
+    seg.duration = r.bounded(item, "duration", 0, 0, sim::kMaxFlightDuration, true);
+    total += seg.duration;
+    if (total > sim::kMaxFlightDuration)
+      r.fail(item, fmt::format("the maneuvers up to here last {} s, longer than the longest "
+                               "flight, {} s",
+                               total, sim::kMaxFlightDuration));
     for (const auto &kv : item) {
       const std::string key = kv.first.Scalar();
       if (key != "maneuver" && key != "duration")
@@ -159,9 +166,9 @@ Sampling read_sampling(const YamlReader &r, const YAML::Node &node) {
   if (node["interval"])
     s.interval = r.bounded(node, "interval", 0, 0, kInf, true);
   if (node["duration"])
-    s.duration = r.bounded(node, "duration", 0, 0, kInf, true);
+    s.duration = r.bounded(node, "duration", 0, 0, sim::kMaxFlightDuration, true);
   if (node["samples"])
-    s.samples = r.whole(node, "samples", 0, 2, 100000000);
+    s.samples = r.whole(node, "samples", 0, 2, kMaxSamples);
   if (s.duration && s.samples)
     r.fail(node, "give sampling duration or samples, not both");
   return s;

@@ -23,6 +23,10 @@ void validate_segment(const ManeuverSegment &s, std::size_t index) {
   if (!std::isfinite(s.duration) || !(s.duration > 0.0))
     throw std::invalid_argument(fmt::format(
         "maneuver segment {}: duration must be positive and finite, got {} s", index, s.duration));
+  if (s.duration > kMaxFlightDuration)
+    throw std::invalid_argument(fmt::format("maneuver segment {}: duration {} s exceeds the "
+                                            "longest flight, {} s",
+                                            index, s.duration, kMaxFlightDuration));
   if (const auto *raw = std::get_if<RawControls>(&s.action)) {
     try {
       Uav3Dof::check_control(raw->control);
@@ -100,6 +104,13 @@ ControlSchedule::ControlSchedule(std::vector<ManeuverSegment> segments, Guidance
 
 void ControlSchedule::append(ManeuverSegment segment) {
   validate_segment(segment, segments_.size());
+  if (segments_.size() >= kMaxSegments)
+    throw std::invalid_argument(
+        fmt::format("a schedule has at most {} maneuver segments", kMaxSegments));
+  if (duration() + segment.duration > kMaxFlightDuration)
+    throw std::invalid_argument(fmt::format(
+        "maneuver segment {}: the flight would last {} s, longer than the longest flight, {} s",
+        segments_.size(), duration() + segment.duration, kMaxFlightDuration));
   ends_.push_back(duration() + segment.duration);
   segments_.push_back(std::move(segment));
 }
@@ -144,6 +155,15 @@ void RandomManeuverOptions::validate() const {
   if (min_segment > max_segment)
     throw std::invalid_argument(fmt::format(
         "random maneuvers: min_segment {} exceeds max_segment {}", min_segment, max_segment));
+  if (duration > kMaxFlightDuration)
+    throw std::invalid_argument(
+        fmt::format("random maneuvers: duration {} s exceeds the longest flight, {} s", duration,
+                    kMaxFlightDuration));
+  if (duration / min_segment > static_cast<double>(kMaxSegments))
+    throw std::invalid_argument(
+        fmt::format("random maneuvers: duration {} s in segments of at least {} s makes more "
+                    "than {} segments",
+                    duration, min_segment, kMaxSegments));
   if (min_speed > max_speed)
     throw std::invalid_argument(
         fmt::format("random maneuvers: min_speed {} exceeds max_speed {}", min_speed, max_speed));

@@ -101,7 +101,7 @@ TEST(ParticleSwarm, BadParametersThrowNamingTheValue) {
     return std::string("(no error)");
   };
   EXPECT_EQ(message([](PsoOptions &o) { o.population = 1; }),
-            "parameter 'population' must be >= 2, got 1");
+            "parameter 'population' must be in [2, 10000], got 1");
   EXPECT_EQ(message([](PsoOptions &o) { o.lower = 3; }),
             "PSO: search bounds inverted: lower 3 >= upper 2");
   EXPECT_NE(message([](PsoOptions &o) { o.inertia = std::nan(""); }).find("finite"),

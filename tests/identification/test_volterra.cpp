@@ -27,6 +27,24 @@ TEST(Volterra, KernelCountIsTheSumOfBinomials) {
     }
 }
 
+TEST(Volterra, TheClosedFormCountIsTheEnumeratedOne) {
+  for (int m = 1; m <= 12; ++m)
+    for (int p = 1; p <= 5; ++p)
+      for (bool constant : {false, true})
+        EXPECT_EQ(VolterraStructure::count_kernels(m, p, constant),
+                  VolterraStructure(m, 1, p, constant).kernel_count())
+            << "m " << m << " p " << p;
+  // Beyond the limit the count is not enumerated: C(70, 6) - 1 kernels.
+  EXPECT_EQ(VolterraStructure::count_kernels(64, 6, false), 131115984.0);
+  try {
+    VolterraStructure(64, 1, 6);
+    FAIL();
+  } catch (const std::invalid_argument &e) {
+    EXPECT_STREQ(e.what(),
+                 "Volterra order 6 with memory 64 has 131115984 kernels, more than 10000");
+  }
+}
+
 TEST(Volterra, KernelNamesFollowTable1) {
   const std::vector<std::string> table1 = {
       "h1(0)",     "h1(1)",     "h1(2)",     "h2(0,0)",   "h2(0,1)",   "h2(0,2)",   "h2(1,1)",

@@ -289,7 +289,7 @@ TEST(Learners, BadParametersThrowNamingTheValue) {
   WindowedRegressionOptions w;
   w.window = 2;
   EXPECT_EQ(message_of([&] { WindowedRegressionPredictor(w, std::make_unique<Klms>()); }),
-            "parameter 'window' must be >= 3, got 2");
+            "parameter 'window' must be in [3, 100000], got 2");
   // Through the factory, the error names the parameter.
   Parameters p;
   p.set("kernel_width", -1.0);

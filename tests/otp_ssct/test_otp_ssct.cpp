@@ -4,6 +4,7 @@
 #include "chaostrack/predictor/otp_ssct/residual_compensator.hpp"
 
 #include "eigen_test_helpers.hpp"
+#include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -356,6 +357,34 @@ TEST(OtpSsct, FactoryParametersAndBadValues) {
   o = {};
   o.pso.population = 1;
   EXPECT_THROW(OtpSsctPredictor{o}, std::invalid_argument);
+}
+
+// What the largest model the settings allow would hold is checked when the
+// predictor is made, before anything is allocated (hand counts: C(m + p, p) - 1
+// kernels, rows + 4 x population doubles each).
+TEST(OtpSsct, SettingsWhoseModelWouldNotFitAreRefusedNamingTheKey) {
+  const auto message = [](const OtpSsctOptions &o) {
+    return chaostrack::test::message_of([&] { OtpSsctPredictor{o}; });
+  };
+  OtpSsctOptions o;
+  o.order = 6;
+  o.max_memory = 20; // C(26, 6) - 1 = 230229 kernels
+  EXPECT_EQ(message(o), "order 6 with max_m = 20 makes 230229 Volterra kernels, more than 10000: "
+                        "lower order or max_m");
+  o.max_memory = 10; // 8007 kernels x (4 x 20 rows + 4 x 100 particles) = 3.8e6 doubles: fits
+  EXPECT_EQ(message(o), "");
+  o.window = 20000; // 8007 x (80000 + 400) = 6.4e8 doubles = 4.8 GiB
+  EXPECT_EQ(message(o), "order 6 with max_m = 10 makes 8007 Volterra kernels; with windows of up "
+                        "to 80000 rows and 100 particles they need 4.8 GiB, more than 1 GiB: "
+                        "lower order, max_m, max_window or population");
+  o.memory = 2; // a fixed m replaces max_m: 27 kernels
+  EXPECT_EQ(message(o), "");
+  Parameters params;
+  params.set("max_window", 1e8);
+  EXPECT_EQ(chaostrack::test::message_of([&] {
+              make_predictor({"otp-ssct-wls", "", params}, 3);
+            }),
+            "parameter 'max_window' must be in [0, 100000], got 100000000");
 }
 
 } // namespace

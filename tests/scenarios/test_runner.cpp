@@ -64,3 +64,18 @@ TEST(Runner, PersistenceUnderSensorNoiseCarriesTheNoise) {
   const double sd = std::sqrt((2 * std::pow(sigma, 4) + 4 * 36 * sigma * sigma) / n);
   EXPECT_NEAR(m.axes[0].rmse * m.axes[0].rmse, mse_x, 4 * sd);
 }
+
+// The sample count is computed in floating point and bounded before it becomes
+// an int: 60 s every 1e-9 s is 6e10 samples, not an overflowed negative count.
+TEST(Runner, ASampleCountBeyondTheLimitIsRefusedBeforeItOverflows) {
+  auto s = straight_level(0.0);
+  s.sampling.interval = 1e-9;
+  try {
+    run_scenario(s);
+    FAIL();
+  } catch (const ScenarioError &e) {
+    EXPECT_STREQ(e.what(),
+                 "straight: 60 s sampled every 1e-09 s makes 60000000001 samples, more than "
+                 "100000000");
+  }
+}

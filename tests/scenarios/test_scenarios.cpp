@@ -188,7 +188,14 @@ TEST(ScenarioErrors, WrongTypesAndRanges) {
             "s.yaml:4:16: initial speed v = 0 m/s must be positive");
   EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers: [{maneuver: level, "
                      "duration: -1}]\n"),
-            "s.yaml:4:43: duration = -1 is out of range (0, inf]");
+            "s.yaml:4:43: duration = -1 is out of range (0, 86400]");
+  EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers:\n    - {maneuver: level, "
+                     "duration: 50000}\n    - {maneuver: turn, duration: 40000, bank: 30}\n"),
+            "s.yaml:6:7: the maneuvers up to here last 90000 s, longer than the longest flight, "
+            "86400 s");
+  EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers: [{maneuver: random, "
+                     "duration: 3.3e20, seed: 1}]\n"),
+            "s.yaml:4:44: duration = 3.3e+20 is out of range (0, 86400]");
   EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, observe: w}\n"),
             "s.yaml:2:33: observe 'w' is not one of x, xyz, y, z (did you mean 'x'?)");
   EXPECT_EQ(error_of("name: a/b\n" + kMinimal.substr(8)).substr(0, 21), "s.yaml:1:7: name 'a/b");

@@ -138,4 +138,33 @@ TEST(RandomManeuvers, BadOptionsThrow) {
   EXPECT_THROW(random_maneuvers(o), std::invalid_argument);
 }
 
+// The flight's limits are checked before any segment is made: a typo of 1e20 s
+// or a tiny min_segment would otherwise fill the memory.
+TEST(RandomManeuvers, TooLongOrTooManySegmentsAreRefusedFirst) {
+  RandomManeuverOptions o;
+  o.duration = 1e20;
+  EXPECT_THROW(random_maneuvers(o), std::invalid_argument);
+  o = {};
+  o.duration = kMaxFlightDuration;
+  o.min_segment = 0.5; // 172800 segments
+  o.max_segment = 1.0;
+  EXPECT_THROW(random_maneuvers(o), std::invalid_argument);
+  o.min_segment = 1.0; // 86400 at most
+  o.max_segment = 2.0;
+  EXPECT_NEAR(random_maneuvers(o).duration(), kMaxFlightDuration, 1e-6);
+}
+
+TEST(ControlSchedule, AFlightLastsAtMostADay) {
+  EXPECT_THROW(ControlSchedule({{kMaxFlightDuration + 1, level_flight()}}), std::invalid_argument);
+  ControlSchedule s({{kMaxFlightDuration - 1, level_flight()}});
+  try {
+    s.append({2.0, level_flight()});
+    FAIL();
+  } catch (const std::invalid_argument &e) {
+    EXPECT_STREQ(e.what(), "maneuver segment 1: the flight would last 86401 s, longer than the "
+                           "longest flight, 86400 s");
+  }
+  EXPECT_DOUBLE_EQ(s.duration(), kMaxFlightDuration - 1); // unchanged
+}
+
 } // namespace

@@ -38,11 +38,11 @@ const ParameterTable<PsoOptions> &PsoOptions::parameters() {
   static const auto table =
       ParameterTable<P>()
           .add(
-              "population", [](P &p) -> int & { return p.population; }, Range::at_least(2), "",
-              "particles N (Table 2)")
+              "population", [](P &p) -> int & { return p.population; }, Range::between(2, 10000),
+              "", "particles N (Table 2)")
           .add(
-              "iterations", [](P &p) -> int & { return p.iterations; }, Range::at_least(0), "",
-              "velocity updates of the first identification")
+              "iterations", [](P &p) -> int & { return p.iterations; },
+              Range::between(0, kMaxIterations), "", "velocity updates of the first identification")
           .add(
               "inertia", [](P &p) -> double & { return p.inertia; }, Range::at_least(0), "",
               "w (Eq. 19, Table 2)")
@@ -62,10 +62,10 @@ const ParameterTable<PsoOptions> &PsoOptions::parameters() {
               "velocity_clamp", [](P &p) -> double & { return p.velocity_clamp; }, Range::above(0),
               "", "|v| <= velocity_clamp (upper - lower) (the paper gives none)")
           .add(
-              "Q", [](P &p) -> int & { return p.paper.intervals; }, Range::at_least(2), "",
+              "Q", [](P &p) -> int & { return p.paper.intervals; }, Range::between(2, 10000), "",
               "intervals per dimension of the paper's C3 (Table 2)")
           .add(
-              "M", [](P &p) -> int & { return p.paper.compensation; }, Range::at_least(1), "",
+              "M", [](P &p) -> int & { return p.paper.compensation; }, Range::between(1, 10000), "",
               "compensation points of C3, < Q")
           .add(
               "nu", [](P &p) -> double & { return p.paper.tent_nu; }, Range::open(0, 1), "",

@@ -2,10 +2,18 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <map>
 #include <stdexcept>
 
 namespace chaostrack::predictor {
+
+double VolterraStructure::count_kernels(int memory, int order, bool constant) {
+  double c = 1.0; // C(m + p, p), built as prod_{k=1..p} (m + k) / k
+  for (int k = 1; k <= order; ++k)
+    c = c * (memory + k) / k;
+  return std::round(c) - 1.0 + (constant ? 1.0 : 0.0);
+}
 
 VolterraStructure::VolterraStructure(int memory, int delay, int order, bool constant)
     : m_(memory), tau_(delay), p_(order), constant_(constant) {
@@ -15,9 +23,10 @@ VolterraStructure::VolterraStructure(int memory, int delay, int order, bool cons
     throw std::invalid_argument(fmt::format("Volterra delay tau must be >= 1, got {}", delay));
   if (order < 1)
     throw std::invalid_argument(fmt::format("Volterra order p must be >= 1, got {}", order));
-  if (order > 6 || memory > 64)
-    throw std::invalid_argument(fmt::format(
-        "Volterra order {} with memory {} is too large (p <= 6, m <= 64)", order, memory));
+  if (count_kernels(memory, order, constant) > kMaxKernels)
+    throw std::invalid_argument(
+        fmt::format("Volterra order {} with memory {} has {} kernels, more than {}", order, memory,
+                    count_kernels(memory, order, constant), kMaxKernels));
   // Order by order, tuples in lexicographic order: h1(0..m-1), h2(0,0), h2(0,1), ...
   std::map<std::vector<int>, int> index;
   std::vector<std::vector<int>> previous = {{}};

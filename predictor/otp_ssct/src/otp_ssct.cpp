@@ -3,6 +3,7 @@
 #include "chaostrack/predictor/identification/beetle_antennae_search.hpp"
 #include "chaostrack/predictor/identification/genetic_algorithm.hpp"
 #include "chaostrack/predictor/identification/improved_particle_swarm.hpp"
+#include "chaostrack/predictor/identification/volterra.hpp"
 #include "chaostrack/predictor/otp_ssct/embedding.hpp"
 #include "chaostrack/predictor/otp_ssct/spatiotemporal.hpp"
 #include "chaostrack/predictor/otp_ssct/window_support.hpp"
@@ -33,8 +34,8 @@ const ParameterTable<OtpSsctOptions> &OtpSsctOptions::parameters() {
               "spatiotemporal_weights", [](O &o) -> bool & { return o.spatiotemporal_weights; },
               Range::any(), "", "weights beta of Eq. 22 (false: all 1)")
           .add(
-              "sigma", [](O &o) -> int & { return o.sigma; }, Range::at_least(1), "samples",
-              "sigma of the significant points (Eq. 15)")
+              "sigma", [](O &o) -> int & { return o.sigma; }, Range::between(1, kMaxWindow),
+              "samples", "sigma of the significant points (Eq. 15)")
           .add(
               "rho", [](O &o) -> double & { return o.rho; }, Range::at_least(0), "",
               "rho of Eq. 16; 0 = the window's median relative change over sigma samples")
@@ -51,10 +52,11 @@ const ParameterTable<OtpSsctOptions> &OtpSsctOptions::parameters() {
               "the search (experiment 2); otp-ssct-wls solves the fitness exactly")
           .add(
               "warm_iterations", [](O &o) -> int & { return o.warm_iterations; },
-              Range::at_least(0), "", "iterations of each later, warm-started identification")
+              Range::between(0, kMaxIterations), "",
+              "iterations of each later, warm-started identification")
           .add(
               "stall_iterations", [](O &o) -> int & { return o.stall_iterations; },
-              Range::at_least(0), "",
+              Range::between(0, kMaxIterations), "",
               "a warm search stops once this many iterations improved by < 1e-6 relative")
           .include(PsoOptions::parameters(), [](O &o) -> PsoOptions & { return o.pso; });
   return table;
@@ -64,6 +66,27 @@ void OtpSsctOptions::validate() const {
   parameters().check(*this);
   WindowSettings::validate();
   pso.validate();
+  // The largest model these settings can choose, and what its windows and
+  // swarm hold (features of every window row, 4 vectors per particle).
+  const int m = memory > 0 ? memory : max_memory;
+  const double kernels = VolterraStructure::count_kernels(m, order, constant);
+  const char *key = memory > 0 ? "m" : "max_m";
+  if (kernels > VolterraStructure::kMaxKernels)
+    throw ParameterError(key,
+                         fmt::format("order {} with {} = {} makes {} Volterra kernels, more "
+                                     "than {}: lower order or {}",
+                                     order, key, m, kernels, VolterraStructure::kMaxKernels, key));
+  const double rows = std::max(max_window > 0 ? max_window : 4.0 * window, 1.0 * window);
+  const double doubles = kernels * (rows + (exact ? 0.0 : 4.0 * pso.population));
+  constexpr double kMaxDoubles = 1 << 27; // 1 GiB
+  if (doubles > kMaxDoubles)
+    throw ParameterError(key,
+                         fmt::format("order {} with {} = {} makes {} Volterra kernels; with "
+                                     "windows of up to {} rows{} they need {:.1f} GiB, more "
+                                     "than 1 GiB: lower order, {}, max_window{}",
+                                     order, key, m, kernels, rows,
+                                     exact ? "" : fmt::format(" and {} particles", pso.population),
+                                     doubles * 8 / (1 << 30), key, exact ? "" : " or population"));
 }
 
 OtpSsctPredictor::OtpSsctPredictor(OtpSsctOptions options) : o_(std::move(options)) {

@@ -15,26 +15,27 @@ const ParameterTable<WindowSettings> &WindowSettings::parameters() {
   static const auto table =
       ParameterTable<W>()
           .add(
-              "tau", [](W &w) -> int & { return w.delay; }, Range::at_least(0), "samples",
+              "tau", [](W &w) -> int & { return w.delay; }, Range::between(0, 1000), "samples",
               "delay tau (Eq. 4); 0 = the first minimum of the average mutual information", true)
           .add(
-              "m", [](W &w) -> int & { return w.memory; }, Range::at_least(0), "",
+              "m", [](W &w) -> int & { return w.memory; }, Range::between(0, 64), "",
               "embedding dimension m (Eq. 4); 0 = Cao's E1", true)
           .add(
-              "max_tau", [](W &w) -> int & { return w.max_delay; }, Range::at_least(1), "samples",
-              "largest tau the automatic choice tries")
+              "max_tau", [](W &w) -> int & { return w.max_delay; }, Range::between(1, 1000),
+              "samples", "largest tau the automatic choice tries")
           .add(
-              "max_m", [](W &w) -> int & { return w.max_memory; }, Range::at_least(1), "",
+              "max_m", [](W &w) -> int & { return w.max_memory; }, Range::between(1, 64), "",
               "largest m the automatic choice tries")
           .add(
-              "window", [](W &w) -> int & { return w.window; }, Range::at_least(3), "samples",
-              "base window w (Eq. 13)")
+              "window", [](W &w) -> int & { return w.window; }, Range::between(3, kMaxWindow),
+              "samples", "base window w (Eq. 13)")
           .add(
-              "min_window", [](W &w) -> int & { return w.min_window; }, Range::at_least(0),
-              "samples", "smallest window; 0 = the fewest rows that determine the model")
+              "min_window", [](W &w) -> int & { return w.min_window; },
+              Range::between(0, kMaxWindow), "samples",
+              "smallest window; 0 = the fewest rows that determine the model")
           .add(
-              "max_window", [](W &w) -> int & { return w.max_window; }, Range::at_least(0),
-              "samples", "largest window; 0 = 4 w")
+              "max_window", [](W &w) -> int & { return w.max_window; },
+              Range::between(0, kMaxWindow), "samples", "largest window; 0 = 4 w")
           .add(
               "dtw_threshold", [](W &w) -> double & { return w.dtw_threshold; }, Range::at_least(0),
               "as the data",

@@ -22,6 +22,9 @@ const char *to_string(ParameterKind kind);
 
 // Seeds are whole numbers below 2^53, so YAML, JSON and doubles carry them exactly.
 constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 53) - 1;
+// Upper bounds of sizes and counts, checked before anything is allocated.
+constexpr int kMaxWindow = 100000;      // samples in a window, sigma
+constexpr int kMaxIterations = 1000000; // iterations of a search
 
 struct Range {
   double min = -std::numeric_limits<double>::infinity();

@@ -66,6 +66,9 @@ struct KinematicSource {
 
 using Source = std::variant<UavSource, LorenzSource, CsvSource, KinematicSource>;
 
+// The most samples a run takes, given or made by duration / interval.
+inline constexpr int kMaxSamples = 100000000;
+
 struct Sampling {
   std::optional<double> interval; // s; default 0.2 (uav), 0.02 (lorenz), median step (csv)
   std::optional<double> duration; // s; default the script (uav) or the recording (csv)

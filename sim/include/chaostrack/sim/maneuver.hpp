@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -36,6 +37,11 @@ GuidedManeuver level_flight();
 GuidedManeuver level_turn(double bank_deg);
 GuidedManeuver climb(double flight_path_angle_deg); // negative: dive
 GuidedManeuver speed_change(double target_speed);
+
+// A schedule flies at most one day in at most 100000 segments: longer ones are
+// refused before any work (a typo of 1e9 s would otherwise exhaust memory).
+inline constexpr double kMaxFlightDuration = 86400.0; // s
+inline constexpr std::size_t kMaxSegments = 100000;
 
 struct ManeuverSegment {
   double duration = 0.0; // s, > 0

@@ -14,7 +14,12 @@ namespace chaostrack::predictor {
 
 class VolterraStructure {
 public:
-  // Throws std::invalid_argument for m < 1, tau < 1, p < 1 (naming the value).
+  // The most kernels a model has: each is a column of every window's features.
+  static constexpr double kMaxKernels = 10000;
+  // D of memory m and order p, C(m + p, p) - 1 [+ 1], in floating point (no overflow).
+  static double count_kernels(int memory, int order, bool constant);
+  // Throws std::invalid_argument for m < 1, tau < 1, p < 1 or D > kMaxKernels
+  // (naming the value).
   VolterraStructure(int memory, int delay, int order, bool constant = false);
 
   int memory() const { return m_; }
