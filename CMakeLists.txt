@@ -69,6 +69,7 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(chaostrackPlugin) # chaostrack_add_plugin, for the tests and users alike
 find_package(dlib 19.24 REQUIRED CONFIG) # KRLS
 find_package(LIBSVM 3.24 REQUIRED)       # epsilon-SVR; cmake/FindLIBSVM.cmake
 find_package(TBB 2021 REQUIRED CONFIG)   # runs and sweep cases in parallel
@@ -110,6 +111,7 @@ find_package(dlib 19.24 CONFIG QUIET)
 find_package(LIBSVM 3.24 QUIET)
 find_dependency(TBB 2021 CONFIG)
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackTargets.cmake")
+include("${CMAKE_CURRENT_LIST_DIR}/chaostrackPlugin.cmake") # chaostrack_add_plugin
 check_required_components(chaostrack)
 ]=])
 configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfig.cmake.in
@@ -120,4 +122,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfigVersion.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindLIBSVM.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/chaostrackPlugin.cmake
         DESTINATION ${CHAOSTRACK_CMAKE_DIR})

@@ -13,10 +13,23 @@ add_subdirectory(learners)       # chaostrack::learners (dlib, libsvm)
 add_subdirectory(external)       # chaostrack::external (a child process)
 
 # Every built-in type in one registry: chaostrack::factory.
+# Every built-in type in one registry, and run-time plugins (dlopen) adding to it.
 chaostrack_add_library(
   factory
-  SOURCES src/factory.cpp
+  SOURCES src/factory.cpp src/plugins.cpp
   PUBLIC_DEPS chaostrack::predictor
   PRIVATE_DEPS chaostrack::filters chaostrack::otp_ssct chaostrack::learners chaostrack::external
-               fmt::fmt
+               fmt::fmt ${CMAKE_DL_LIBS}
   NO_HEADERS)
+
+# What a run-time plugin compiles against: the headers, no library. The
+# program that loads it (chaostrack, built with ENABLE_EXPORTS) has the code.
+add_library(chaostrack_plugin INTERFACE)
+add_library(chaostrack::plugin ALIAS chaostrack_plugin)
+set_target_properties(chaostrack_plugin PROPERTIES EXPORT_NAME plugin)
+target_include_directories(
+  chaostrack_plugin INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(chaostrack_plugin INTERFACE Eigen3::Eigen)
+target_compile_features(chaostrack_plugin INTERFACE cxx_std_17)
+install(TARGETS chaostrack_plugin EXPORT chaostrackTargets)

@@ -20,7 +20,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
-    render/test_render.cpp external/test_external.cpp)
+    render/test_render.cpp external/test_external.cpp plugins/test_plugins.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
@@ -32,6 +32,28 @@ if(CHAOSTRACK_BUILD_TESTS)
                              CHAOSTRACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
   chaostrack_configure_target(chaostrack_tests)
   gtest_discover_tests(chaostrack_tests DISCOVERY_TIMEOUT 60)
+
+  # Plugins load into the test program as into chaostrack: its symbols exported.
+  # The example plugin and one per way a plugin can be wrong (tests/plugins/).
+  set_target_properties(chaostrack_tests PROPERTIES ENABLE_EXPORTS ON)
+  chaostrack_add_plugin(line_fit ${PROJECT_SOURCE_DIR}/examples/plugin/line_fit.cpp)
+  set(test_plugins line_fit)
+  foreach(name abi_mismatch not_a_plugin undefined_symbol taken_name)
+    chaostrack_add_plugin(${name} plugins/${name}.cpp)
+    set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                                             ${CMAKE_CURRENT_BINARY_DIR}/test-plugins)
+    list(APPEND test_plugins ${name})
+  endforeach()
+  foreach(name ${test_plugins})
+    chaostrack_configure_target(${name}) # the same sanitizers as the program loading it
+  endforeach()
+  add_dependencies(chaostrack_tests ${test_plugins})
+  target_compile_definitions(
+    chaostrack_tests PRIVATE CHAOSTRACK_PLUGIN_LINE_FIT="$<TARGET_FILE:line_fit>"
+                             CHAOSTRACK_TEST_PLUGINS="${CMAKE_CURRENT_BINARY_DIR}/test-plugins")
+  add_test(NAME cli.plugin COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugin_test.sh
+                                   $<TARGET_FILE:chaostrack> $<TARGET_FILE:line_fit>
+                                   ${PROJECT_SOURCE_DIR}/examples/plugin/line-fit.yaml)
 
   add_test(NAME cli.simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
                                      $<TARGET_FILE:chaostrack>)

@@ -2,6 +2,7 @@
 // ScenarioError; anything else (a crash, another exception, a sanitizer
 // report) is a bug. Whatever parses must save and load back to the same
 // scenario (its saved form a fixed point): otherwise the fuzzer aborts.
+#include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <cstddef>
@@ -16,6 +17,11 @@ namespace {
   std::abort();
 }
 } // namespace
+
+extern "C" int LLVMFuzzerInitialize(int *, char ***) {
+  chaostrack::predictor::allow_plugins(false); // never dlopen a generated path
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
   using namespace chaostrack::scenarios;

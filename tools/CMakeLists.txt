@@ -13,4 +13,7 @@ if(CHAOSTRACK_WITH_MPI AND MPI_CXX_FOUND)
   target_compile_definitions(chaostrack PRIVATE CHAOSTRACK_HAVE_MPI)
 endif()
 chaostrack_configure_target(chaostrack)
+# Plugins (chaostrack::plugin) use the predictor interface and registry of this
+# executable: its symbols are exported (-rdynamic).
+set_target_properties(chaostrack PROPERTIES ENABLE_EXPORTS ON)
 install(TARGETS chaostrack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,6 +21,12 @@ std::vector<double> parse_numbers(const std::string &option, const std::string &
 // kExitBadInput, any other failure one line and kExitFailure.
 int report_errors(const std::string &command, const std::function<int()> &body);
 
+// --plugin PATH (repeatable) of run, sweep, experiment and predictors.
+constexpr const char *kPluginHelp =
+    "load predictor types from a plugin (a shared library); repeatable";
+// Loads each plugin; a PluginError (bad input) names the file and the reason.
+void load_plugins(const std::vector<std::string> &paths);
+
 int simulate_command(const std::vector<std::string> &args);
 int run_command(const std::vector<std::string> &args);
 int experiment_command(const std::vector<std::string> &args);

@@ -18,6 +18,7 @@ namespace chaostrack::cli {
 
 int experiment_command(const std::vector<std::string> &args) {
   std::string which, file, out;
+  std::vector<std::string> plugins;
   int runs = 0, jobs = 0;
   std::uint64_t seed = 0;
   po::options_description d(
@@ -34,7 +35,8 @@ int experiment_command(const std::vector<std::string> &args) {
       "out", po::value(&out), "output directory (default results/<experiment name>)")(
       "runs", po::value(&runs), "runs (default: the file's)")("seed", po::value(&seed),
                                                               "master seed (default: the file's)")(
-      "jobs", po::value(&jobs), "comparison runs at a time (default: one per core)");
+      "jobs", po::value(&jobs), "comparison runs at a time (default: one per core)")(
+      "plugin", po::value(&plugins)->composing(), kPluginHelp);
   po::options_description hidden;
   hidden.add_options()("which", po::value(&which))("file", po::value(&file));
   po::options_description all;
@@ -57,6 +59,9 @@ int experiment_command(const std::vector<std::string> &args) {
     std::cout << d << '\n';
     return kExitOk;
   }
+  if (const int status =
+          report_errors("experiment", [&] { return load_plugins(plugins), kExitOk; }))
+    return status;
   const std::filesystem::path shipped =
       std::filesystem::path(CHAOSTRACK_SOURCE_SCENARIOS) / "experiments";
   if (which == "table3" || which == "table4" || which == "comparison") {

@@ -2,6 +2,8 @@
 // over the libraries.
 #include "cli_common.hpp"
 
+#include "chaostrack/predictor/plugin.hpp"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -45,6 +47,11 @@ int report_errors(const std::string &command, const std::function<int()> &body) 
     std::cerr << "chaostrack " << command << ": " << e.what() << '\n';
     return kExitFailure;
   }
+}
+
+void load_plugins(const std::vector<std::string> &paths) {
+  for (const auto &p : paths)
+    predictor::load_plugin(p);
 }
 
 } // namespace chaostrack::cli

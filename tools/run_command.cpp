@@ -50,7 +50,7 @@ std::vector<fs::path> shipped_scenarios() {
 }
 
 struct Options {
-  std::vector<std::string> scenarios;
+  std::vector<std::string> scenarios, plugins;
   std::string out;
   std::uint64_t seed = 0;
   int samples = 0;
@@ -74,6 +74,7 @@ int run_command(const std::vector<std::string> &args) {
       "samples", po::value(&o.samples),
       "shorten each run to at most N samples")("list", "list the shipped scenarios and exit")(
       "list-predictors", "list the predictor types (built-in and registered) and exit")(
+      "plugin", po::value(&o.plugins)->composing(), kPluginHelp)(
       "no-video", "write no video")("no-plots", "write no plots")(
       "video-size", po::value(&o.video_size)->default_value(o.video_size), "video WIDTHxHEIGHT")(
       "fps", po::value(&o.fps)->default_value(o.fps), "video frames per second")(
@@ -113,6 +114,8 @@ int run_command(const std::vector<std::string> &args) {
     std::cout << d << '\n';
     return kExitOk;
   }
+  if (const int status = report_errors("run", [&] { return load_plugins(o.plugins), kExitOk; }))
+    return status;
   if (vm.count("list-predictors")) {
     const auto &registry = predictor::predictor_registry();
     for (const auto &name : registry.names())

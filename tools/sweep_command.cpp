@@ -214,6 +214,7 @@ int run_mpi(const Settings &s) {
 
 int sweep_command(const std::vector<std::string> &args) {
   Settings s;
+  std::vector<std::string> plugins;
   po::options_description d(
       "chaostrack sweep SWEEP.yaml [options]\n"
       "chaostrack sweep merge SWEEP.yaml [--out DIR]\n\n"
@@ -230,7 +231,8 @@ int sweep_command(const std::vector<std::string> &args) {
       "threads", po::value(&s.threads), "cases at a time (default: one per core)")(
       "shard", po::value(&s.shard), "run slice i of N (0 <= i < N), e.g. 3/8")(
       "limit", po::value(&s.limit),
-      "stop after this many new cases (a rerun continues)")("no-plots", "no PNG plots");
+      "stop after this many new cases (a rerun continues)")("no-plots", "no PNG plots")(
+      "plugin", po::value(&plugins)->composing(), kPluginHelp);
   std::vector<std::string> positional_args;
   po::options_description hidden;
   hidden.add_options()("args", po::value(&positional_args));
@@ -272,6 +274,9 @@ int sweep_command(const std::vector<std::string> &args) {
     std::cerr << "chaostrack sweep: " << e.what() << " (see --help)\n";
     return kExitBadInput;
   }
+  // Every rank loads them (under mpirun each rank is this process).
+  if (const int status = report_errors("sweep", [&] { return load_plugins(plugins), kExitOk; }))
+    return status;
 #ifdef CHAOSTRACK_HAVE_MPI
   if (!s.merge && mpi_size_from_environment() > 1)
     return run_mpi(s);

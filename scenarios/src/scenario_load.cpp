@@ -1,5 +1,6 @@
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/models.hpp"
 #include "yaml_reader.hpp"
@@ -334,6 +335,23 @@ int scenario_axes(const Scenario &s) {
   return lorenz && lorenz->observe != "xyz" ? 1 : 3;
 }
 
+std::vector<std::string> detail::read_plugins(const YamlReader &r, const YAML::Node &node,
+                                              const std::filesystem::path &base) {
+  std::vector<std::string> paths;
+  if (!node)
+    return paths;
+  r.expect_sequence(node, "plugins");
+  for (const auto &item : node) {
+    const auto path = std::filesystem::absolute(base / r.text(item, "a plugin")).lexically_normal();
+    try {
+      paths.push_back(predictor::load_plugin(path.string()).path);
+    } catch (const predictor::PluginError &e) {
+      r.fail(item, e.what());
+    }
+  }
+  return paths;
+}
+
 Scenario parse_scenario(const std::string &text, const std::string &file,
                         const std::filesystem::path &base_directory) {
   const YamlReader r(file);
@@ -341,10 +359,11 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   if (!root || root.IsNull())
     throw ScenarioError(fmt::format("{}: the scenario is empty", file));
   r.expect_map(root, "the scenario",
-               {"name", "description", "seed", "source", "sampling", "sensor", "predictors",
-                "metrics", "outputs"});
+               {"name", "description", "seed", "plugins", "source", "sampling", "sensor",
+                "predictors", "metrics", "outputs"});
   Scenario s;
   s.base_directory = base_directory;
+  s.plugins = detail::read_plugins(r, root["plugins"], base_directory);
   s.name = r.text(root, "name", std::filesystem::path(file).stem().string());
   if (s.name.empty() ||
       s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"

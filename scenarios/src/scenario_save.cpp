@@ -155,6 +155,12 @@ std::string save_scenario(const Scenario &s) {
   out << YAML::Key << "name" << YAML::Value << s.name;
   out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
+  if (!s.plugins.empty()) { // absolute: the saved file may live elsewhere
+    out << YAML::Key << "plugins" << YAML::Value << YAML::BeginSeq;
+    for (const auto &p : s.plugins)
+      out << YAML::DoubleQuoted << p;
+    out << YAML::EndSeq;
+  }
   emit_source(out, s.source);
   out << YAML::Key << "sampling" << YAML::Value << YAML::BeginMap;
   if (s.sampling.interval)

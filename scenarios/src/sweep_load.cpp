@@ -103,8 +103,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
   const detail::YamlReader r(file);
   const YAML::Node root = detail::load_yaml_map(r, path, "sweep");
   r.expect_map(root, "the sweep",
-               {"experiment", "name", "description", "scenarios", "predictors", "grid", "list",
-                "seeds", "noise", "breakdown_factor"});
+               {"experiment", "name", "description", "plugins", "scenarios", "predictors", "grid",
+                "list", "seeds", "noise", "breakdown_factor"});
   if (r.text(root, "experiment", "") != "sweep")
     r.fail(root, "this file is not a sweep (experiment: sweep)");
   Sweep s;
@@ -113,6 +113,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
     r.fail(root["name"] ? root["name"] : root,
            "name must be non-empty, without '/' (it names the output folder)");
   s.description = r.text(root, "description", "");
+  s.plugins = detail::read_plugins(r, root["plugins"], path.parent_path());
   const auto list = root["scenarios"];
   if (!list)
     r.fail(root, "the sweep needs scenarios: a list of scenario files (relative to this file)");
@@ -246,6 +247,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
     for (const auto &k : p.follow_sigma)
       f.add("follow:" + k);
   }
+  for (const auto &p : s.plugins)
+    f.add("plugin:" + p);
   f.add(fmt::format("{} {} {}", s.outlier_scale, s.dropout_burst, s.sigma_floor));
   for (const auto &c : s.cases)
     f.add(fmt::format("{} {} {} {} {} {} {}", c.id, c.scenario, c.predictor, c.sigma,

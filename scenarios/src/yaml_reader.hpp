@@ -66,4 +66,10 @@ YAML::Node load_yaml_map(const YamlReader &r, const std::filesystem::path &path,
 predictor::PredictorSpec read_predictor(const YamlReader &r, const YAML::Node &item, int axes,
                                         const std::filesystem::path &base = ".");
 
+// A `plugins:` list (paths relative to `base`): each is loaded now, so the
+// predictors after it may use its types. Returns the absolute paths; a plugin
+// that cannot be loaded fails at its entry.
+std::vector<std::string> read_plugins(const YamlReader &r, const YAML::Node &node,
+                                      const std::filesystem::path &base);
+
 } // namespace chaostrack::scenarios::detail

@@ -113,6 +113,7 @@ struct Scenario {
   std::string name;
   std::string description;
   std::uint64_t seed = 1;
+  std::vector<std::string> plugins; // absolute paths, loaded by parse_scenario
   Source source;
   Sampling sampling;
   SensorSpec sensor;

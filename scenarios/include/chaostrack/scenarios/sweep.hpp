@@ -37,6 +37,7 @@ struct SweepPredictor {
 
 struct Sweep {
   std::string name, description;
+  std::vector<std::string> plugins; // absolute paths, loaded by load_sweep
   std::vector<Scenario> scenarios;
   std::vector<SweepPredictor> predictors;
   std::vector<SweepCase> cases;
