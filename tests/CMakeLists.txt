@@ -70,19 +70,12 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_test(NAME cli.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh
                                   $<TARGET_FILE:chaostrack>)
 
-  # find_package(chaostrack) from an installed tree, as another project would.
-  set(prefix ${CMAKE_BINARY_DIR}/consumer-install)
-  add_test(NAME install.install COMMAND ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix
-                                        ${prefix})
-  add_test(NAME install.consumer
-           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                   ${CMAKE_BINARY_DIR}/consumer-build --build-generator ${CMAKE_GENERATOR}
-                   --build-options -DCMAKE_PREFIX_PATH=${prefix}
-                   -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE} --test-command consumer
-                   ${prefix}/${CMAKE_INSTALL_DATADIR}/chaostrack/scenarios
-                   ${CMAKE_BINARY_DIR}/consumer-out)
-  set_tests_properties(install.install PROPERTIES FIXTURES_SETUP installed)
-  set_tests_properties(install.consumer PROPERTIES FIXTURES_REQUIRED installed)
+  # The README's "Testing your own predictor" blocks as written: an external
+  # predictor in Python and in C++, a plugin and the consumer program built
+  # against an installed tree (find_package(chaostrack)), run through it.
+  add_test(NAME readme.snippets COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets_test.sh
+                                        ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(readme.snippets PROPERTIES TIMEOUT 900)
 endif()
 
 if(CHAOSTRACK_BUILD_BENCHMARKS)

@@ -1,5 +1,6 @@
 # A predictor in Python (examples/external/cv_extrapolator.py) beside the
 # built-in filters on a noisy 30-degree turn: `chaostrack run` on this file.
+# The interpreter is named explicitly (Debian's own), not whatever python3 is on PATH.
 name: external-cv-extrapolator
 description: "The shipped turn-30-noisy with a constant-velocity extrapolator in another process."
 seed: 1
@@ -15,7 +16,7 @@ sensor:
   outliers: {model: contamination, rate: 0.02, scale: 10}
   dropout: {probability: 0.02, burst: 3}
 predictors:
-  - {type: external, label: cv-extrapolator.py, command: [python3, cv_extrapolator.py], parameters: {sigma: 1.0}}
+  - {type: external, label: cv-extrapolator.py, command: [/usr/bin/python3, cv_extrapolator.py], parameters: {sigma: 1.0}}
   - {type: cv-kalman, process_noise: 3.0, measurement_noise: 1.0}
   - {type: persistence}
 metrics: {warmup: 20, horizons: [1, 5, 25]}

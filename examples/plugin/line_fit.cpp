@@ -70,10 +70,10 @@ private:
 };
 
 void register_line_fit() {
-  predictor_registry().add(per_axis_type(
-      "line-fit", "least-squares line through the last n samples (a plugin)",
-      LineFitOptions::parameters(),
-      [](const LineFitOptions &o) { return std::make_unique<LineFit>(o); }));
+  predictor_registry().add(
+      per_axis_type("line-fit", "least-squares line through the last n samples (a plugin)",
+                    LineFitOptions::parameters(),
+                    [](const LineFitOptions &o) { return std::make_unique<LineFit>(o); }));
 }
 
 } // namespace

@@ -60,8 +60,11 @@ TEST(Plugins, TheExamplePluginRegistersItsTypeWithItsDeclaredParameters) {
   EXPECT_EQ(loaded_plugins().size(), 1u);
   Parameters p;
   p.set("sample", 3.0);
-  EXPECT_EQ(message_of([&] { make_predictor({"line-fit", "", p}, 1); }),
-            "predictor 'line-fit': unknown parameter 'sample' (did you mean 'samples'?); known: samples");
+  EXPECT_EQ(
+      message_of([&] {
+        make_predictor({"line-fit", "", p}, 1);
+      }),
+      "predictor 'line-fit': unknown parameter 'sample' (did you mean 'samples'?); known: samples");
 }
 
 // The plugin's line through z = 2 t + 1 is that line: it predicts every time exactly.
