@@ -32,4 +32,9 @@ target_include_directories(
                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(chaostrack_plugin INTERFACE Eigen3::Eigen)
 target_compile_features(chaostrack_plugin INTERFACE cxx_std_17)
+if(CHAOSTRACK_SANITIZE) # as the program (Eigen allocates differently under ASan)
+  target_compile_options(chaostrack_plugin INTERFACE -fsanitize=address,undefined
+                                                     -fno-sanitize-recover=all)
+  target_link_options(chaostrack_plugin INTERFACE -fsanitize=address,undefined)
+endif()
 install(TARGETS chaostrack_plugin EXPORT chaostrackTargets)
