@@ -13,6 +13,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 set(CMAKE_CXX_EXTENSIONS OFF)
+# The static libraries also go into the Python module, a shared library.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(GNUInstallDirs)
@@ -82,6 +84,12 @@ add_subdirectory(predictor)
 add_subdirectory(scenarios)
 add_subdirectory(render)
 add_subdirectory(tools)
+option(CHAOSTRACK_PYTHON_MODULE "Build the Python module (pybind11)" ON)
+set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH
+    "The Python the module is built for and the tests run (Debian's, which python3-numpy serves)")
+if(CHAOSTRACK_PYTHON_MODULE AND NOT CHAOSTRACK_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(CHAOSTRACK_BUILD_TESTS OR CHAOSTRACK_BUILD_BENCHMARKS OR CHAOSTRACK_FUZZ)
   enable_testing()

@@ -1,7 +1,6 @@
 if(CHAOSTRACK_BUILD_TESTS)
   find_package(GTest REQUIRED CONFIG)
   include(GoogleTest)
-  set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python that python3-numpy serves")
   # One test file per module, in folders that follow the rooms.
   add_executable(
     chaostrack_tests

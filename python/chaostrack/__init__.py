@@ -1,0 +1,70 @@
+"""chaostrack: online trajectory prediction of maneuvering targets.
+
+Scenarios as dicts or YAML (the format of scenarios/README.md), simulation
+and runs returning numpy arrays, and predictors written in Python. The C++
+underneath runs with the GIL released; a Python predictor takes it for each
+step, so Python predictors run one at a time.
+"""
+import json as _json
+
+from ._chaostrack import (HorizonRun, PredictorRun, RunResult, Scenario, ScenarioError, Series,
+                          load_plugin, load_scenario, predictor_types, simulate)
+from ._chaostrack import run as _run
+
+__all__ = ["Predictor", "Result", "Scenario", "ScenarioError", "Series", "load_plugin",
+           "load_scenario", "predictor_types", "run", "simulate"]
+
+
+class Predictor:
+    """A predictor of your own: override step(t, z, valid, t_next).
+
+    z is a numpy array of the sample's coordinates (meaningful only if valid);
+    return the prediction of the target at t_next as a sequence of numbers,
+    or None while it cannot predict."""
+
+    def step(self, t, z, valid, t_next):
+        raise NotImplementedError("a chaostrack.Predictor overrides step(t, z, valid, t_next)")
+
+
+class Result:
+    """A run: its series, each predictor's predictions per horizon, and its
+    metrics as a dict equal to the metrics.json `chaostrack run` writes."""
+
+    def __init__(self, raw):
+        self._raw = raw
+        self.series = raw.series
+        self.horizons = list(raw.horizons)
+        self.predictors = {p.name: p for p in raw.predictors}
+        self.metrics = _json.loads(raw.metrics_json())
+
+    def prediction(self, name, horizon=1):
+        """The predictions of `name` h samples ahead, row k for sample k (NaN where none)."""
+        import numpy as np
+        for h in self.predictors[name].horizons:
+            if h.horizon == horizon:
+                p = np.array(h.prediction, dtype=float)
+                p[~h.predicted] = np.nan
+                return p
+        raise KeyError(f"horizon {horizon} was not scored; scored: {self.horizons}")
+
+    def errors(self, name, horizon=1):
+        """prediction - truth, per sample and axis (NaN where either is missing)."""
+        import numpy as np
+        e = self.prediction(name, horizon) - self.series.truth
+        e[~self.series.truth_valid] = np.nan
+        return e
+
+    def write(self, directory, plots=True, video=True):
+        """metrics.json, metrics.csv, trajectory.csv (and plots, the video)."""
+        self._raw.write(str(directory), plots, video)
+
+
+def run(scenario, seed=None, predictors=None, samples=None):
+    """Runs `scenario` (a Scenario, a dict or a path); predictors= replaces
+    its list with dicts ({'type': 'cv-kalman', ...}) and Predictor objects."""
+    if isinstance(scenario, dict):
+        scenario = Scenario.from_dict(scenario)
+    elif not isinstance(scenario, Scenario):
+        scenario = load_scenario(str(scenario))
+    return Result(_run(scenario, seed, list(predictors) if predictors is not None else None,
+                       samples))

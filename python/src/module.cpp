@@ -1,0 +1,176 @@
+// The chaostrack Python module (_chaostrack; the package chaostrack wraps
+// it): scenarios as dicts and YAML, simulation and runs with numpy arrays,
+// predictors written in Python. The GIL is released while C++ runs.
+#include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/predictor/plugin.hpp"
+#include "chaostrack/render/run_render.hpp"
+#include "chaostrack/scenarios/run_outputs.hpp"
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/scenario.hpp"
+
+#include "python_predictor.hpp"
+#include "yaml_objects.hpp"
+
+#include <nlohmann/json.hpp>
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
+
+namespace py = pybind11;
+using namespace chaostrack;
+using scenarios::Scenario;
+
+namespace {
+
+py::array_t<bool> mask(const std::vector<bool> &v) {
+  py::array_t<bool> a(static_cast<py::ssize_t>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    a.mutable_at(i) = v[i];
+  return a;
+}
+
+scenarios::RunOptions options(std::optional<std::uint64_t> seed, std::optional<int> samples) {
+  scenarios::RunOptions o;
+  o.seed = seed;
+  o.max_samples = samples;
+  return o;
+}
+
+// predictors=: dicts as in a file's list, or chaostrack.Predictor objects.
+void replace_predictors(Scenario &s, const py::list &predictors) {
+  s.predictors.clear();
+  for (const auto &item : predictors) {
+    if (py::isinstance<py::dict>(item)) {
+      const std::string text =
+          "name: p\nsource: {type: lorenz}\npredictors: [" + python::python_to_yaml(item) + "]\n";
+      s.predictors.push_back(scenarios::parse_scenario(text, "<predictors>").predictors.at(0));
+    } else if (py::hasattr(item, "step")) {
+      predictor::PredictorSpec spec{"python", "", {}};
+      spec.label = py::str(py::hasattr(item, "name") ? item.attr("name")
+                                                     : item.get_type().attr("__name__"));
+      spec.parameters.set("handle",
+                          static_cast<double>(python::hold_python_object(
+                              py::reinterpret_borrow<py::object>(item))));
+      s.predictors.push_back(spec);
+    } else {
+      throw py::type_error("predictors= holds dicts ({'type': ...}) or chaostrack.Predictor "
+                           "objects, not " +
+                           py::repr(item).cast<std::string>());
+    }
+  }
+}
+
+} // namespace
+
+PYBIND11_MODULE(_chaostrack, m) {
+  m.doc() = "chaostrack: online trajectory prediction of maneuvering targets (C++ underneath)";
+  py::register_exception<scenarios::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  python::register_python_types();
+
+  py::class_<Scenario>(m, "Scenario", "A scenario: what flies, how it is sensed, what predicts")
+      .def_static(
+          "from_yaml",
+          [](const std::string &text, const std::filesystem::path &base) {
+            return scenarios::parse_scenario(text, "<yaml>", base);
+          },
+          py::arg("text"), py::arg("base_directory") = ".")
+      .def_static(
+          "from_dict",
+          [](const py::dict &d, const std::filesystem::path &base) {
+            return scenarios::parse_scenario(python::python_to_yaml(d), "dict", base);
+          },
+          py::arg("d"), py::arg("base_directory") = ".",
+          "The YAML format as a dict: same keys, defaults and checks (ScenarioError)")
+      .def("to_yaml", &scenarios::save_scenario, "Every default written out")
+      .def(
+          "to_dict",
+          [](const Scenario &s) { return python::yaml_to_python(scenarios::save_scenario(s)); })
+      .def_property_readonly("name", [](const Scenario &s) { return s.name; })
+      .def_property_readonly("seed", [](const Scenario &s) { return s.seed; })
+      .def_property_readonly("base_directory", [](const Scenario &s) { return s.base_directory; })
+      .def("__repr__", [](const Scenario &s) { return "<chaostrack.Scenario " + s.name + ">"; });
+
+  m.def("load_scenario", &scenarios::load_scenario, py::arg("path"));
+  m.def("load_plugin", [](const std::string &path) { return predictor::load_plugin(path).types; });
+  m.def("predictor_types", &predictor::predictor_types);
+
+  py::class_<scenarios::Series>(m, "Series", "A run's samples: times, truth, measurements")
+      .def_readonly("axes", &scenarios::Series::axes)
+      .def_property_readonly("t",
+                             [](const scenarios::Series &s) {
+                               return py::array_t<double>(static_cast<py::ssize_t>(s.t.size()),
+                                                          s.t.data());
+                             })
+      .def_readonly("truth", &scenarios::Series::truth)
+      .def_property_readonly("truth_valid",
+                             [](const scenarios::Series &s) { return mask(s.truth_valid); })
+      .def_readonly("measured", &scenarios::Series::measured)
+      .def_property_readonly("measured_valid",
+                             [](const scenarios::Series &s) { return mask(s.measured_valid); });
+
+  m.def(
+      "simulate",
+      [](const Scenario &s, std::optional<std::uint64_t> seed, std::optional<int> samples) {
+        py::gil_scoped_release release;
+        return scenarios::make_series(scenarios::resolve_seeds(s, options(seed, samples)),
+                                      options(seed, samples));
+      },
+      py::arg("scenario"), py::arg("seed") = py::none(), py::arg("samples") = py::none(),
+      "The truth and the sensor's measurements (missing ones: measured_valid false)");
+
+  py::class_<scenarios::HorizonRun>(m, "HorizonRun")
+      .def_readonly("horizon", &scenarios::HorizonRun::horizon)
+      .def_readonly("prediction", &scenarios::HorizonRun::prediction)
+      .def_property_readonly("predicted",
+                             [](const scenarios::HorizonRun &h) { return mask(h.predicted); });
+  py::class_<scenarios::PredictorRun>(m, "PredictorRun")
+      .def_readonly("name", &scenarios::PredictorRun::name)
+      .def_readonly("type", &scenarios::PredictorRun::type)
+      .def_readonly("horizons", &scenarios::PredictorRun::horizons);
+
+  py::class_<scenarios::RunResult>(m, "RunResult")
+      .def_readonly("series", &scenarios::RunResult::series)
+      .def_readonly("predictors", &scenarios::RunResult::predictors)
+      .def_readonly("horizons", &scenarios::RunResult::horizons)
+      .def_readonly("resolved", &scenarios::RunResult::resolved)
+      .def("metrics_json",
+           [](const scenarios::RunResult &r) {
+             return scenarios::metrics_json(r.resolved, r).dump();
+           })
+      .def(
+          "write",
+          [](const scenarios::RunResult &r, const std::filesystem::path &dir, bool plots,
+             bool video) {
+            py::gil_scoped_release release;
+            scenarios::write_run_outputs(r.resolved, r, dir);
+            if (plots)
+              render::write_run_plots(r, dir);
+            if (video)
+              render::write_run_video(r, dir / "video.mp4");
+          },
+          py::arg("directory"), py::arg("plots") = true, py::arg("video") = true);
+
+  m.def(
+      "run",
+      [](const Scenario &given, std::optional<std::uint64_t> seed,
+         std::optional<py::list> predictors, std::optional<int> samples) {
+        Scenario s = given;
+        if (predictors)
+          replace_predictors(s, *predictors);
+        scenarios::RunResult result;
+        try {
+          py::gil_scoped_release release;
+          result = scenarios::run_scenario(s, options(seed, samples));
+        } catch (...) {
+          python::release_python_objects();
+          throw;
+        }
+        python::release_python_objects();
+        return result;
+      },
+      py::arg("scenario"), py::arg("seed") = py::none(), py::arg("predictors") = py::none(),
+      py::arg("samples") = py::none());
+}

@@ -1,0 +1,103 @@
+"""Runs from Python: numpy arrays, metrics equal to the CLI's, Python predictors."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import chaostrack as ct
+
+TIMING = ("step_time_us", "forecast_time_us")
+
+
+def without_timing(obj):
+    if isinstance(obj, dict):
+        return {k: without_timing(v) for k, v in obj.items() if k not in TIMING}
+    if isinstance(obj, list):
+        return [without_timing(v) for v in obj]
+    return obj
+
+
+@pytest.mark.parametrize("name", ["turn-30-noisy.yaml", "paper-lorenz-x.yaml"])
+def test_run_metrics_equal_the_clis_metrics_json(name, shipped, chaostrack_bin, tmp_path):
+    subprocess.run([chaostrack_bin, "run", str(shipped / name), "--out", str(tmp_path),
+                    "--samples", "200", "--no-video", "--no-plots"], check=True,
+                   capture_output=True)
+    cli = json.loads((tmp_path / "metrics.json").read_text())
+    result = ct.run(ct.load_scenario(str(shipped / name)), samples=200)
+    assert without_timing(result.metrics) == without_timing(cli)
+
+
+def test_simulate_gives_numpy_arrays_of_the_run(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    series = ct.simulate(s, samples=100)
+    assert series.t.dtype == np.float64 and series.t.shape == (100,)
+    assert series.truth.dtype == np.float64 and series.truth.shape == (100, 3)
+    assert series.measured.shape == (100, 3)
+    assert series.measured_valid.dtype == np.bool_ and series.measured_valid.shape == (100,)
+    assert not series.measured_valid.all()  # the scenario's dropouts
+    assert np.allclose(np.diff(series.t), 0.2)
+    run = ct.run(s, samples=100)
+    assert np.array_equal(run.series.truth, series.truth)
+    assert np.array_equal(run.series.measured_valid, series.measured_valid)
+
+
+class Hold(ct.Predictor):
+    """Persistence in Python: the last valid measurement."""
+
+    def __init__(self):
+        self.last = None
+
+    def step(self, t, z, valid, t_next):
+        if valid:
+            self.last = z.copy()
+        return None if self.last is None else self.last
+
+
+def test_a_python_persistence_equals_the_built_in_one_through_dropouts(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    r = ct.run(s, samples=150, predictors=[{"type": "persistence"}, Hold()])
+    assert set(r.predictors) == {"persistence", "Hold"}
+    built_in, ours = r.prediction("persistence"), r.prediction("Hold")
+    assert np.array_equal(np.isnan(built_in), np.isnan(ours))
+    assert np.array_equal(built_in[~np.isnan(built_in)], ours[~np.isnan(ours)])
+    m = {p["name"]: p for p in r.metrics["predictors"]}
+    assert m["Hold"]["rmse_3d"] == m["persistence"]["rmse_3d"]
+    assert np.nanmax(np.abs(r.errors("Hold"))) > 0
+
+
+class Raises(ct.Predictor):
+    def step(self, t, z, valid, t_next):
+        if t > 1.0:
+            raise ValueError("this predictor gives up")
+        return z
+
+
+class WrongLength(ct.Predictor):
+    def step(self, t, z, valid, t_next):
+        return [1.0, 2.0]
+
+
+class NotFinite(ct.Predictor):
+    def step(self, t, z, valid, t_next):
+        return [float("nan")] * 3
+
+
+@pytest.mark.parametrize("predictor, message", [
+    (Raises(), r"python predictor 'Raises' at sample 6 \(t = 1\.2\d*\): ValueError: this predictor "
+               r"gives up"),
+    (WrongLength(), r"python predictor 'WrongLength' at sample 0 \(t = 0\): step returned 2 "
+                    r"values, expected 3"),
+    (NotFinite(), r"step returned a non-finite value \(nan\) for axis 0"),
+])
+def test_a_python_predictor_that_fails_ends_the_run_with_its_message(predictor, message, shipped):
+    s = ct.load_scenario(str(shipped / "straight-level.yaml"))
+    with pytest.raises(RuntimeError, match=message):
+        ct.run(s, samples=50, predictors=[predictor])
+
+
+def test_result_write_writes_the_clis_files(shipped, tmp_path):
+    r = ct.run(ct.load_scenario(str(shipped / "straight-level.yaml")), samples=50)
+    r.write(tmp_path, plots=False, video=False)
+    assert json.loads((tmp_path / "metrics.json").read_text()) == r.metrics
+    assert (tmp_path / "trajectory.csv").exists() and (tmp_path / "metrics.csv").exists()
