@@ -7,12 +7,16 @@ step, so Python predictors run one at a time.
 """
 import json as _json
 
+import tempfile as _tempfile
+
 from ._chaostrack import (HorizonRun, PredictorRun, RunResult, Scenario, ScenarioError, Series,
-                          load_plugin, load_scenario, predictor_types, simulate)
+                          load_plugin, load_scenario, predictor_types, register_predictor,
+                          simulate)
 from ._chaostrack import run as _run
+from ._chaostrack import sweep as _sweep
 
 __all__ = ["Predictor", "Result", "Scenario", "ScenarioError", "Series", "load_plugin",
-           "load_scenario", "predictor_types", "run", "simulate"]
+           "load_scenario", "predictor_types", "register_predictor", "run", "simulate", "sweep"]
 
 
 class Predictor:
@@ -68,3 +72,12 @@ def run(scenario, seed=None, predictors=None, samples=None):
         scenario = load_scenario(str(scenario))
     return Result(_run(scenario, seed, list(predictors) if predictors is not None else None,
                        samples))
+
+
+def sweep(path, threads=0, out=None):
+    """Runs a sweep file (scenarios/README.md, "Noise sweeps") into `out`
+    (default: a new temporary folder; an earlier run there is resumed) and
+    returns its summary as a dict (per curve, the points by sigma). A Python
+    predictor in it takes the GIL per step, so those cases run one at a time."""
+    out = out if out is not None else _tempfile.mkdtemp(prefix="chaostrack-sweep-")
+    return _sweep(str(path), str(out), threads)

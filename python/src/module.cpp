@@ -7,10 +7,12 @@
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/sweep.hpp"
 
 #include "python_predictor.hpp"
 #include "yaml_objects.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -44,9 +46,15 @@ void replace_predictors(Scenario &s, const py::list &predictors) {
   s.predictors.clear();
   for (const auto &item : predictors) {
     if (py::isinstance<py::dict>(item)) {
-      const std::string text =
-          "name: p\nsource: {type: lorenz}\npredictors: [" + python::python_to_yaml(item) + "]\n";
-      s.predictors.push_back(scenarios::parse_scenario(text, "<predictors>").predictors.at(0));
+      // Read as a file's list entry, checked for this scenario's axes.
+      py::dict file;
+      file["name"] = "predictors";
+      file["source"] = py::dict(py::arg("type") = scenarios::scenario_axes(s) == 3 ? "kinematic"
+                                                                                    : "lorenz");
+      file["predictors"] = py::make_tuple(item);
+      s.predictors.push_back(scenarios::parse_scenario(python::python_to_yaml(file),
+                                                       "predictors=", s.base_directory)
+                                 .predictors.at(0));
     } else if (py::hasattr(item, "step")) {
       predictor::PredictorSpec spec{"python", "", {}};
       spec.label = py::str(py::hasattr(item, "name") ? item.attr("name")
@@ -61,6 +69,39 @@ void replace_predictors(Scenario &s, const py::list &predictors) {
                            py::repr(item).cast<std::string>());
     }
   }
+}
+
+py::object value(const predictor::ParameterValue &v) {
+  return std::visit([](const auto &x) -> py::object { return py::cast(x); }, v);
+}
+
+py::dict summary_dict(const scenarios::SweepSummary &s) {
+  py::list curves;
+  for (const auto &c : s.curves) {
+    py::list points;
+    for (const auto &p : c.points) {
+      py::list horizons;
+      for (const auto &h : p.horizons)
+        horizons.append(py::dict(
+            py::arg("horizon") = h.horizon, py::arg("rmse_median") = h.rmse_median,
+            py::arg("rmse_p10") = h.rmse_p10, py::arg("rmse_p90") = h.rmse_p90,
+            py::arg("max_median") = h.max_median, py::arg("nees_median") = h.nees_median,
+            py::arg("coverage_median") = h.coverage_median));
+      points.append(py::dict(py::arg("sigma") = p.sigma, py::arg("runs") = p.runs,
+                             py::arg("failed") = p.failed, py::arg("rmse_median") = p.rmse_median,
+                             py::arg("rmse_p10") = p.rmse_p10, py::arg("rmse_p90") = p.rmse_p90,
+                             py::arg("max_median") = p.max_median,
+                             py::arg("horizons") = horizons));
+    }
+    curves.append(py::dict(py::arg("scenario") = c.scenario, py::arg("predictor") = c.predictor,
+                           py::arg("outlier_rate") = c.outlier_rate,
+                           py::arg("dropout") = c.dropout,
+                           py::arg("breakdown_sigma") = c.breakdown_sigma,
+                           py::arg("points") = points));
+  }
+  return py::dict(py::arg("name") = s.name, py::arg("cases") = s.cases,
+                  py::arg("completed") = s.completed, py::arg("failed") = s.failed,
+                  py::arg("curves") = curves);
 }
 
 } // namespace
@@ -152,6 +193,50 @@ PYBIND11_MODULE(_chaostrack, m) {
               render::write_run_video(r, dir / "video.mp4");
           },
           py::arg("directory"), py::arg("plots") = true, py::arg("video") = true);
+
+  m.def(
+      "register_predictor",
+      [](const std::string &name, const py::object &cls, const std::vector<std::string> &keys,
+         const std::string &summary) {
+        auto *held = new py::object(cls); // as long as the registry: the process
+        predictor::register_predictor_type(
+            name, keys,
+            predictor::WholeFactory([held, name](const predictor::Parameters &p, int dimension) {
+              py::gil_scoped_acquire gil;
+              py::dict kwargs;
+              for (const auto &[key, v] : p.values())
+                kwargs[py::str(key)] = value(v);
+              try {
+                return std::make_unique<python::PythonPredictor>((*held)(**kwargs), dimension,
+                                                                 name);
+              } catch (const py::error_already_set &e) {
+                throw std::invalid_argument(python::python_error_line(e));
+              }
+            }),
+            summary.empty() ? "a Python predictor" : summary);
+      },
+      py::arg("name"), py::arg("cls"), py::arg("parameters") = std::vector<std::string>{},
+      py::arg("summary") = "",
+      "`type: NAME` in files and dicts makes cls(**parameters); parameters: the keys it takes");
+
+  m.def(
+      "sweep",
+      [](const std::filesystem::path &file, const std::filesystem::path &out, int threads) {
+        const auto sweep = scenarios::load_sweep(file);
+        scenarios::SweepSummary summary;
+        {
+          py::gil_scoped_release release;
+          std::filesystem::create_directories(out);
+          scenarios::SweepResults results(out / "results.jsonl", sweep);
+          scenarios::SweepRunOptions o;
+          o.threads = threads;
+          scenarios::run_sweep(sweep, results, o);
+          summary = scenarios::summarise_sweep(sweep, results.results());
+          scenarios::write_sweep_summary(summary, out);
+        }
+        return summary_dict(summary);
+      },
+      py::arg("path"), py::arg("out"), py::arg("threads") = 0);
 
   m.def(
       "run",

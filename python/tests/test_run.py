@@ -101,3 +101,46 @@ def test_result_write_writes_the_clis_files(shipped, tmp_path):
     r.write(tmp_path, plots=False, video=False)
     assert json.loads((tmp_path / "metrics.json").read_text()) == r.metrics
     assert (tmp_path / "trajectory.csv").exists() and (tmp_path / "metrics.csv").exists()
+
+
+class Scaled(ct.Predictor):
+    """The last valid measurement times `scale` (scale 1: persistence)."""
+
+    def __init__(self, scale=1.0):
+        if scale <= 0:
+            raise ValueError(f"scale must be > 0, got {scale}")
+        self.scale, self.last = scale, None
+
+    def step(self, t, z, valid, t_next):
+        if valid:
+            self.last = self.scale * z
+        return self.last
+
+
+ct.register_predictor("py-scaled", Scaled, parameters=["scale"], summary="persistence, scaled")
+
+
+def test_a_registered_python_type_is_named_in_files_and_swept(shipped, tmp_path):
+    assert "py-scaled" in ct.predictor_types()
+    s = ct.load_scenario(str(shipped / "straight-level-noisy.yaml"))
+    r = ct.run(s, samples=80, predictors=[{"type": "persistence"},
+                                          {"type": "py-scaled", "scale": 1.0}])
+    assert np.array_equal(r.prediction("persistence"), r.prediction("py-scaled"), equal_nan=True)
+    with pytest.raises(ct.ScenarioError, match=r"unknown parameter 'scal' \(did you mean "
+                                                r"'scale'\?\)"):
+        ct.Scenario.from_dict({"source": {"type": "lorenz"}, "name": "x",
+                               "predictors": [{"type": "py-scaled", "scal": 2}]})
+    with pytest.raises(ct.ScenarioError, match=r"predictor 'py-scaled': ValueError: scale must "
+                                                r"be > 0, got -1.0"):
+        ct.run(s, samples=20, predictors=[{"type": "py-scaled", "scale": -1}])
+    (tmp_path / "sweep.yaml").write_text(
+        f"experiment: sweep\nname: py\nscenarios: [{shipped / 'straight-level.yaml'}]\n"
+        "grid: {sigma: [0, 1]}\nseeds: [1, 2]\n"
+        "predictors: [{type: persistence}, {type: py-scaled, scale: 1}]\n")
+    summary = ct.sweep(tmp_path / "sweep.yaml", threads=2, out=tmp_path / "out")
+    assert summary["cases"] == summary["completed"] == 8 and summary["failed"] == 0
+    curves = {c["predictor"]: c for c in summary["curves"]}
+    assert set(curves) == {"persistence", "py-scaled"}
+    for a, b in zip(curves["persistence"]["points"], curves["py-scaled"]["points"]):
+        assert a["sigma"] == b["sigma"] and a["rmse_median"] == b["rmse_median"]
+    assert (tmp_path / "out" / "summary.csv").exists()
