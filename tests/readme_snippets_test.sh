@@ -24,8 +24,13 @@ ln -s "$build/tools/chaostrack" "$work/bin/chaostrack"
 export PATH="$work/bin:$PATH"
 
 # The blocks, one file each: the ```sh fence after each marker, up to its close.
-awk -v dir="$work" '
+# Blocks marked `<!-- ci: run (python) -->` need the Python module: skipped
+# in a build without it (the sanitizer build).
+python=1
+[ -d "$build/python/chaostrack" ] || python=0
+awk -v dir="$work" -v python="$python" '
   /^<!-- ci: run -->$/ { marked = 1; next }
+  /^<!-- ci: run \(python\) -->$/ { marked = python; if (!python) skipped++; next }
   marked && /^```sh$/ { n++; file = sprintf("%s/block-%02d.sh", dir, n); inside = 1; marked = 0; next }
   inside && /^```$/ { inside = 0; close(file); next }
   inside { print > file }
@@ -43,7 +48,10 @@ for block in "$work"/block-*.sh; do
     failures=$((failures + 1))
   fi
 done
-for out in out/external/metrics.json out/external-cpp/metrics.json out/plugin/metrics.json out/consumer/metrics.json; do
+outs="out/external/metrics.json out/external-cpp/metrics.json out/plugin/metrics.json"
+outs="$outs out/consumer/metrics.json"
+[ "$python" = 1 ] && outs="$outs out/python/metrics.json"
+for out in $outs; do
   [ -s "$work/$out" ] || { echo "FAIL: the blocks wrote no $out"; failures=$((failures + 1)); }
 done
 if [ "$failures" -eq 0 ]; then echo "README snippets: all $blocks blocks ran"; fi

@@ -1,6 +1,9 @@
 """Runs from Python: numpy arrays, metrics equal to the CLI's, Python predictors."""
 import json
+import os
+import pathlib
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -144,3 +147,18 @@ def test_a_registered_python_type_is_named_in_files_and_swept(shipped, tmp_path)
     for a, b in zip(curves["persistence"]["points"], curves["py-scaled"]["points"]):
         assert a["sigma"] == b["sigma"] and a["rmse_median"] == b["rmse_median"]
     assert (tmp_path / "out" / "summary.csv").exists()
+
+
+def test_the_examples_run(tmp_path):
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
+    env = dict(os.environ)
+    family = subprocess.run([sys.executable, str(examples / "turn_family.py"), str(tmp_path)],
+                            capture_output=True, text=True, env=env)
+    assert family.returncode == 0, family.stderr
+    assert (tmp_path / "turn_family.png").stat().st_size > 10000
+    imm, ca = (list(map(float, line.split()[1:])) for line in family.stdout.splitlines()[:2])
+    assert len(imm) == len(ca) == 6
+    mine = subprocess.run([sys.executable, str(examples / "my_predictor.py")],
+                          capture_output=True, text=True, env=env)
+    assert mine.returncode == 0, mine.stderr
+    assert "AlphaBeta" in mine.stdout and "imm" in mine.stdout
