@@ -11,12 +11,12 @@ import tempfile as _tempfile
 
 from ._chaostrack import (HorizonRun, PredictorRun, RunResult, Scenario, ScenarioError, Series,
                           load_plugin, load_scenario, predictor_types, register_predictor,
-                          simulate)
+                          sense, simulate)
 from ._chaostrack import run as _run
 from ._chaostrack import sweep as _sweep
 
 __all__ = ["Predictor", "Result", "Scenario", "ScenarioError", "Series", "load_plugin",
-           "load_scenario", "predictor_types", "register_predictor", "run", "simulate", "sweep"]
+           "load_scenario", "predictor_types", "register_predictor", "run", "sense", "simulate", "sweep"]
 
 
 class Predictor:

@@ -8,6 +8,7 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/sim/sensor.hpp"
 
 #include "python_predictor.hpp"
 #include "yaml_objects.hpp"
@@ -49,19 +50,18 @@ void replace_predictors(Scenario &s, const py::list &predictors) {
       // Read as a file's list entry, checked for this scenario's axes.
       py::dict file;
       file["name"] = "predictors";
-      file["source"] = py::dict(py::arg("type") = scenarios::scenario_axes(s) == 3 ? "kinematic"
-                                                                                    : "lorenz");
+      file["source"] =
+          py::dict(py::arg("type") = scenarios::scenario_axes(s) == 3 ? "kinematic" : "lorenz");
       file["predictors"] = py::make_tuple(item);
-      s.predictors.push_back(scenarios::parse_scenario(python::python_to_yaml(file),
-                                                       "predictors=", s.base_directory)
-                                 .predictors.at(0));
+      s.predictors.push_back(
+          scenarios::parse_scenario(python::python_to_yaml(file), "predictors=", s.base_directory)
+              .predictors.at(0));
     } else if (py::hasattr(item, "step")) {
       predictor::PredictorSpec spec{"python", "", {}};
-      spec.label = py::str(py::hasattr(item, "name") ? item.attr("name")
-                                                     : item.get_type().attr("__name__"));
-      spec.parameters.set("handle",
-                          static_cast<double>(python::hold_python_object(
-                              py::reinterpret_borrow<py::object>(item))));
+      spec.label =
+          py::str(py::hasattr(item, "name") ? item.attr("name") : item.get_type().attr("__name__"));
+      spec.parameters.set("handle", static_cast<double>(python::hold_python_object(
+                                        py::reinterpret_borrow<py::object>(item))));
       s.predictors.push_back(spec);
     } else {
       throw py::type_error("predictors= holds dicts ({'type': ...}) or chaostrack.Predictor "
@@ -82,20 +82,18 @@ py::dict summary_dict(const scenarios::SweepSummary &s) {
     for (const auto &p : c.points) {
       py::list horizons;
       for (const auto &h : p.horizons)
-        horizons.append(py::dict(
-            py::arg("horizon") = h.horizon, py::arg("rmse_median") = h.rmse_median,
-            py::arg("rmse_p10") = h.rmse_p10, py::arg("rmse_p90") = h.rmse_p90,
-            py::arg("max_median") = h.max_median, py::arg("nees_median") = h.nees_median,
-            py::arg("coverage_median") = h.coverage_median));
+        horizons.append(
+            py::dict(py::arg("horizon") = h.horizon, py::arg("rmse_median") = h.rmse_median,
+                     py::arg("rmse_p10") = h.rmse_p10, py::arg("rmse_p90") = h.rmse_p90,
+                     py::arg("max_median") = h.max_median, py::arg("nees_median") = h.nees_median,
+                     py::arg("coverage_median") = h.coverage_median));
       points.append(py::dict(py::arg("sigma") = p.sigma, py::arg("runs") = p.runs,
                              py::arg("failed") = p.failed, py::arg("rmse_median") = p.rmse_median,
                              py::arg("rmse_p10") = p.rmse_p10, py::arg("rmse_p90") = p.rmse_p90,
-                             py::arg("max_median") = p.max_median,
-                             py::arg("horizons") = horizons));
+                             py::arg("max_median") = p.max_median, py::arg("horizons") = horizons));
     }
     curves.append(py::dict(py::arg("scenario") = c.scenario, py::arg("predictor") = c.predictor,
-                           py::arg("outlier_rate") = c.outlier_rate,
-                           py::arg("dropout") = c.dropout,
+                           py::arg("outlier_rate") = c.outlier_rate, py::arg("dropout") = c.dropout,
                            py::arg("breakdown_sigma") = c.breakdown_sigma,
                            py::arg("points") = points));
   }
@@ -126,9 +124,8 @@ PYBIND11_MODULE(_chaostrack, m) {
           py::arg("d"), py::arg("base_directory") = ".",
           "The YAML format as a dict: same keys, defaults and checks (ScenarioError)")
       .def("to_yaml", &scenarios::save_scenario, "Every default written out")
-      .def(
-          "to_dict",
-          [](const Scenario &s) { return python::yaml_to_python(scenarios::save_scenario(s)); })
+      .def("to_dict",
+           [](const Scenario &s) { return python::yaml_to_python(scenarios::save_scenario(s)); })
       .def_property_readonly("name", [](const Scenario &s) { return s.name; })
       .def_property_readonly("seed", [](const Scenario &s) { return s.seed; })
       .def_property_readonly("base_directory", [](const Scenario &s) { return s.base_directory; })
@@ -161,6 +158,39 @@ PYBIND11_MODULE(_chaostrack, m) {
       },
       py::arg("scenario"), py::arg("seed") = py::none(), py::arg("samples") = py::none(),
       "The truth and the sensor's measurements (missing ones: measured_valid false)");
+
+  m.def(
+      "sense",
+      [](const Scenario &s, const std::vector<double> &t, const Eigen::MatrixXd &truth,
+         std::optional<std::uint64_t> seed) {
+        if (truth.cols() != 3 || truth.rows() != static_cast<Eigen::Index>(t.size()) ||
+            t.size() < 2)
+          throw std::invalid_argument(fmt::format(
+              "sense needs t (n >= 2) and truth positions n x 3, got {} times and {} x {}",
+              t.size(), truth.rows(), truth.cols()));
+        sim::Trajectory trajectory;
+        trajectory.t = t;
+        trajectory.states = truth;
+        py::gil_scoped_release release;
+        const auto model = scenarios::sensor_model(scenarios::resolve_seeds(s, options(seed, {})),
+                                                   t[1] - t[0], seed);
+        const auto measured = sim::sense(model, trajectory);
+        std::vector<double> times(measured.size());
+        Eigen::MatrixXd positions = Eigen::MatrixXd::Zero(measured.size(), 3);
+        std::vector<bool> valid(measured.size());
+        for (std::size_t k = 0; k < measured.size(); ++k) {
+          times[k] = measured[k].t;
+          valid[k] = measured[k].valid;
+          if (valid[k])
+            positions.row(k) = measured[k].position.transpose();
+        }
+        py::gil_scoped_acquire gil;
+        return py::make_tuple(py::array_t<double>(times.size(), times.data()), positions,
+                              mask(valid));
+      },
+      py::arg("scenario"), py::arg("t"), py::arg("truth"), py::arg("seed") = py::none(),
+      "The scenario's sensor applied to a truth of positions (n x 3): (t, measured, valid); "
+      "missing samples are zero with valid false");
 
   py::class_<scenarios::HorizonRun>(m, "HorizonRun")
       .def_readonly("horizon", &scenarios::HorizonRun::horizon)

@@ -46,7 +46,8 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
     if (answer.is_none())
       return nullptr;
     // Any sequence of numbers, numpy arrays included (forcecast: as doubles).
-    const auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(answer);
+    const auto values =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(answer);
     if (!values || values.ndim() != 1)
       throw fail("step must return None or a sequence of numbers");
     if (values.shape(0) != dimension_)

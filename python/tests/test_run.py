@@ -162,3 +162,17 @@ def test_the_examples_run(tmp_path):
                           capture_output=True, text=True, env=env)
     assert mine.returncode == 0, mine.stderr
     assert "AlphaBeta" in mine.stdout and "imm" in mine.stdout
+
+
+def test_sense_applies_the_scenarios_sensor_to_a_truth_as_the_run_does(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    series = ct.simulate(s, samples=120)
+    t, measured, valid = ct.sense(s, series.t, series.truth)
+    assert measured.shape == (120, 3) and valid.dtype == np.bool_
+    assert np.array_equal(valid, series.measured_valid)  # the same seeded streams
+    assert np.array_equal(measured[valid], series.measured[valid])
+    assert np.all(measured[~valid] == 0)
+    # Only the noise: 1 m Gaussian and 2 % outliers of 10 m.
+    assert 0.8 < np.median(np.abs(measured[valid] - series.truth[valid])) / 0.6745 < 1.3
+    with pytest.raises(ValueError, match=r"truth positions n x 3, got 120 times and 120 x 2"):
+        ct.sense(s, series.t, series.truth[:, :2])

@@ -48,19 +48,31 @@ with_py = best_of(3, lambda: ct.run(long_level, samples=samples,
 print(f"Python predictor: {(with_py - base) / samples * 1e6:.1f} us per 3-axis step "
       f"(run of {samples} samples: {with_py:.3f} s with it, {base:.3f} s without)")
 
+# Step times on this machine vary by 2-3x from run to run, so the CLI and
+# Python runs alternate and each side's median over the repetitions is compared.
+import statistics
+
 for name in ["turn-60-noisy.yaml", "paper-uav.yaml"]:
     path = ROOT / "scenarios/shipped" / name
     scenario = ct.load_scenario(str(path))
-    py_wall = best_of(3, lambda: ct.run(scenario))
-    py_metrics = ct.run(scenario).metrics
+    steps = {"python": {}, "cli": {}}
+    walls = {"python": [], "cli": []}
     with tempfile.TemporaryDirectory() as out:
-        cli_wall = best_of(3, lambda: subprocess.run(
-            [cli, "run", str(path), "--out", out, "--no-video", "--no-plots"], check=True,
-            capture_output=True))
-        cli_metrics = json.loads((pathlib.Path(out) / "metrics.json").read_text())
-    print(f"{name}: wall, best of 3: Python run() {py_wall:.3f} s, CLI (writing its files) "
-          f"{cli_wall:.3f} s")
-    for a, b in zip(py_metrics["predictors"], cli_metrics["predictors"]):
-        pa, pb = a["step_time_us"]["median"], b["step_time_us"]["median"]
-        print(f"  {a['name']:<14} median step {pa:9.3f} us from Python, {pb:9.3f} us from the "
-              f"CLI ({(pa / pb - 1) * 100:+.1f} %)")
+        for _ in range(7):
+            start = time.perf_counter()
+            subprocess.run([cli, "run", str(path), "--out", out, "--no-video", "--no-plots"],
+                           check=True, capture_output=True)
+            walls["cli"].append(time.perf_counter() - start)
+            cli_metrics = json.loads((pathlib.Path(out) / "metrics.json").read_text())
+            start = time.perf_counter()
+            py_metrics = ct.run(scenario).metrics
+            walls["python"].append(time.perf_counter() - start)
+            for side, m in (("python", py_metrics), ("cli", cli_metrics)):
+                for p in m["predictors"]:
+                    steps[side].setdefault(p["name"], []).append(p["step_time_us"]["mean"])
+    print(f"{name}: median wall of 7: Python run() {statistics.median(walls['python']):.3f} s, "
+          f"CLI {statistics.median(walls['cli']):.3f} s (with its process start and files)")
+    for predictor, values in steps["python"].items():
+        pa, pb = statistics.median(values), statistics.median(steps["cli"][predictor])
+        print(f"  {predictor:<14} mean step {pa:9.3f} us from Python, {pb:9.3f} us from the CLI "
+              f"({(pa / pb - 1) * 100:+.1f} %)")
