@@ -43,7 +43,7 @@ scenarios::RunOptions options(std::optional<std::uint64_t> seed, std::optional<i
 }
 
 // predictors=: dicts as in a file's list, or chaostrack.Predictor objects.
-void replace_predictors(Scenario &s, const py::list &predictors) {
+void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObjects &held) {
   s.predictors.clear();
   for (const auto &item : predictors) {
     if (py::isinstance<py::dict>(item)) {
@@ -60,8 +60,8 @@ void replace_predictors(Scenario &s, const py::list &predictors) {
       predictor::PredictorSpec spec{"python", "", {}};
       spec.label =
           py::str(py::hasattr(item, "name") ? item.attr("name") : item.get_type().attr("__name__"));
-      spec.parameters.set("handle", static_cast<double>(python::hold_python_object(
-                                        py::reinterpret_borrow<py::object>(item))));
+      spec.parameters.set("handle",
+                          static_cast<double>(held.hold(py::reinterpret_borrow<py::object>(item))));
       s.predictors.push_back(spec);
     } else {
       throw py::type_error("predictors= holds dicts ({'type': ...}) or chaostrack.Predictor "
@@ -273,17 +273,14 @@ PYBIND11_MODULE(_chaostrack, m) {
       [](const Scenario &given, std::optional<std::uint64_t> seed,
          std::optional<py::list> predictors, std::optional<int> samples) {
         Scenario s = given;
+        python::HeldObjects held; // released on return or throw, the GIL held again
         if (predictors)
-          replace_predictors(s, *predictors);
+          replace_predictors(s, *predictors, held);
         scenarios::RunResult result;
-        try {
+        {
           py::gil_scoped_release release;
           result = scenarios::run_scenario(s, options(seed, samples));
-        } catch (...) {
-          python::release_python_objects();
-          throw;
         }
-        python::release_python_objects();
         return result;
       },
       py::arg("scenario"), py::arg("seed") = py::none(), py::arg("predictors") = py::none(),

@@ -73,15 +73,17 @@ std::map<int, py::object> &objects() {
 int next_handle = 0;
 } // namespace
 
-int hold_python_object(py::object object) {
+int HeldObjects::hold(py::object object) {
   const std::lock_guard<std::mutex> lock(objects_mutex);
   objects()[next_handle] = std::move(object);
+  handles_.push_back(next_handle);
   return next_handle++;
 }
 
-void release_python_objects() {
+HeldObjects::~HeldObjects() {
   const std::lock_guard<std::mutex> lock(objects_mutex);
-  objects().clear();
+  for (int h : handles_)
+    objects().erase(h);
 }
 
 void register_python_types() {

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <vector>
 
 namespace chaostrack::python {
 
@@ -30,10 +31,19 @@ private:
 // "ValueError: bad value" from the Python error being handled: its last line.
 std::string python_error_line(const pybind11::error_already_set &e);
 
-// Type "python" (key "handle"): a run's Python objects, by handle. The
-// objects are held by `hold` and released by `release` (GIL held).
-int hold_python_object(pybind11::object object);
-void release_python_objects();
+// Type "python" (key "handle"): the Python objects of one run, by handle,
+// held until it ends (then released, the GIL held). Runs in several Python
+// threads each release only their own.
+class HeldObjects {
+public:
+  HeldObjects() = default;
+  HeldObjects(const HeldObjects &) = delete;
+  HeldObjects &operator=(const HeldObjects &) = delete;
+  ~HeldObjects();
+  int hold(pybind11::object object); // its handle
+private:
+  std::vector<int> handles_;
+};
 void register_python_types();
 
 } // namespace chaostrack::python

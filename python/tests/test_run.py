@@ -176,3 +176,24 @@ def test_sense_applies_the_scenarios_sensor_to_a_truth_as_the_run_does(shipped):
     assert 0.8 < np.median(np.abs(measured[valid] - series.truth[valid])) / 0.6745 < 1.3
     with pytest.raises(ValueError, match=r"truth positions n x 3, got 120 times and 120 x 2"):
         ct.sense(s, series.t, series.truth[:, :2])
+
+
+def test_runs_in_several_python_threads_keep_their_own_predictors(shipped):
+    import threading
+    s = ct.load_scenario(str(shipped / "straight-level-noisy.yaml"))
+    results, errors = [], []
+
+    def one():
+        try:
+            results.append(ct.run(s, samples=60, predictors=[Hold(), {"type": "persistence"}]))
+        except Exception as e:  # collected: a thread's exception would be lost
+            errors.append(e)
+
+    threads = [threading.Thread(target=one) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    for r in results:
+        assert np.array_equal(r.prediction("Hold"), r.prediction("persistence"), equal_nan=True)
