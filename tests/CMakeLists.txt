@@ -19,9 +19,10 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
+    scenarios/test_expectations.cpp report/test_report.cpp
     render/test_render.cpp external/test_external.cpp plugins/test_plugins.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::scenarios chaostrack::sim
+  target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
                                                  chaostrack::learners chaostrack::external GTest::gtest_main
                                                  Boost::headers)
@@ -65,6 +66,25 @@ if(CHAOSTRACK_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reference/run_reference.sh
                    $<TARGET_FILE:chaostrack> ${PROJECT_SOURCE_DIR}/scenarios/shipped
                    ${CHAOSTRACK_PYTHON})
+
+  # CI-grade results: expectations, exit 3, JUnit, summaries, compare, reports.
+  add_test(NAME cli.ci COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_ci_test.sh
+                               $<TARGET_FILE:chaostrack> ${CHAOSTRACK_PYTHON})
+  # The shipped suite meets its own expectations (exit 0), full length.
+  add_test(NAME suite.expectations
+           COMMAND bash -c "out=$(mktemp -d) && $<TARGET_FILE:chaostrack> run --no-video --no-plots --no-report --out $out >$out.log 2>&1; code=$?; tail -n 40 $out.log; rm -rf $out $out.log; exit $code")
+  set_tests_properties(suite.expectations PROPERTIES TIMEOUT 900)
+  # The reports in a real browser (Debian's chromium, chromium-driver, python3-selenium).
+  add_test(NAME report.browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh
+                   $<TARGET_FILE:chaostrack> ${CHAOSTRACK_PYTHON}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/report/check_in_browser.py
+                   ${PROJECT_SOURCE_DIR}/scenarios/shipped)
+  set_tests_properties(report.browser PROPERTIES TIMEOUT 300)
+  # examples/ci: the workflow parses and every command in it exists.
+  add_test(NAME examples.ci COMMAND ${CHAOSTRACK_PYTHON}
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/report/check_workflow.py
+                                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:chaostrack>)
 
   add_test(NAME cli.sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_test.sh
                                   $<TARGET_FILE:chaostrack>)

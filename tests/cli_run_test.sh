@@ -22,7 +22,7 @@ expect() {
   fi
 }
 
-expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/one" --samples 80 --video-size 320x240
+expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/one" --samples 80 --no-expect --video-size 320x240
 for f in metrics.json metrics.csv trajectory.csv trajectory_columns.csv trajectory.png errors.png \
   block_mae.png step_time.png video.mp4; do
   [ -s "$work/one/$f" ] || fail "run did not write $f"
@@ -55,9 +55,9 @@ cmp -s "$work/one/scenario.resolved.yaml" "$work/resolved/scenario.resolved.yaml
 [ $? -eq 2 ] && grep -q "unknown predictor type 'nope'" "$work/stderr" || fail "predictors nope: $(cat "$work/stderr")"
 
 # --seed changes the noise, not the flight; the same seed repeats bit for bit.
-expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/two" --samples 80
+expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/two" --samples 80 --no-expect
 cmp -s "$work/one/trajectory.csv" "$work/two/trajectory.csv" || fail "same seed, different trajectory.csv"
-expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/three" --samples 80 --seed 7
+expect 0 '' "$shipped/turn-30-noisy.yaml" --out "$work/three" --samples 80 --no-expect --seed 7
 cmp -s "$work/one/trajectory.csv" "$work/three/trajectory.csv" && fail "--seed did not change the noise"
 [ "$(cut -d, -f1-5 "$work/one/trajectory.csv")" = "$(cut -d, -f1-5 "$work/three/trajectory.csv")" ] ||
   fail "--seed changed the truth"
@@ -65,7 +65,7 @@ cmp -s "$work/one/trajectory.csv" "$work/three/trajectory.csv" && fail "--seed d
 # The default suite (shortened), each scenario in its folder, with a summary.
 n=$(ls "$shipped"/*.yaml | wc -l)
 # (CI produces every shipped scenario's plots and video this way.)
-(cd "$work" && "$bin" run --samples 240 --video-size 320x240 --video-codec mp4v >suite.out 2>suite.err) ||
+(cd "$work" && "$bin" run --samples 240 --no-expect --video-size 320x240 --video-codec mp4v >suite.out 2>suite.err) ||
   fail "suite run failed: $(cat "$work/suite.err")"
 [ "$(ls "$work"/results/*/video.mp4 | wc -l)" -eq "$n" ] || fail "not every scenario has a video"
 [ "$(ls "$work"/results/*/trajectory.png | wc -l)" -eq "$n" ] || fail "not every scenario has plots"
@@ -89,12 +89,12 @@ expect 2 'unrecognised option' --bogus
 expect 2 'samples must be >= 2' "$shipped/turn-30.yaml" --samples 1
 expect 2 'video-size must be WIDTHxHEIGHT' "$shipped/turn-30.yaml" --video-size 12x
 expect 2 'video size 322x100 must be even' "$shipped/turn-30.yaml" --video-size 322x100
-expect 0 '' "$shipped/turn-30.yaml" --out "$work/novideo" --samples 40 --no-video --no-plots
+expect 0 '' "$shipped/turn-30.yaml" --out "$work/novideo" --samples 40 --no-expect --no-video --no-plots
 [ -e "$work/novideo/video.mp4" ] || [ -e "$work/novideo/errors.png" ] && fail "--no-video/--no-plots still wrote them"
 # A video that cannot be finished still leaves the metrics, and says so.
 mkdir -p "$work/vfail/video.mp4/blocker"
 expect 1 'video failed \(metrics were written\): video: cannot rename' "$shipped/turn-30.yaml" \
-  --out "$work/vfail" --samples 40 --video-size 320x240
+  --out "$work/vfail" --samples 40 --no-expect --video-size 320x240
 [ -s "$work/vfail/metrics.json" ] && [ -s "$work/vfail/errors.png" ] || fail "a failed video lost the metrics"
 ls "$work/vfail" | grep -q partial && fail "a failed video left a partial file"
 expect 1 'cannot create output directory' "$shipped/turn-30.yaml" --out /proc/forbidden --samples 30

@@ -8,6 +8,8 @@
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
 
+#include <chrono>
+
 #include <filesystem>
 #include <iostream>
 
@@ -17,7 +19,7 @@ using namespace chaostrack::scenarios;
 namespace chaostrack::cli {
 
 int experiment_command(const std::vector<std::string> &args) {
-  std::string which, file, out;
+  std::string which, file, out, junit, summary_md;
   std::vector<std::string> plugins;
   int runs = 0, jobs = 0;
   std::uint64_t seed = 0;
@@ -30,13 +32,16 @@ int experiment_command(const std::vector<std::string> &args) {
       "  table4          experiment 3: the UAV run with OTP-SSCT, LSTM, KLMS, KRLS, SVR, WLS,\n"
       "                  the Kalman filters and the IMM\n"
       "  comparison      any comparison experiment file (FILE required)\n"
-      "Without FILE, the shipped file in scenarios/shipped/experiments/.\nOptions");
+      "Without FILE, the shipped file in scenarios/shipped/experiments/.\nA comparison "
+      "file's expectations are checked on the means over its runs.\n" +
+      std::string(kExitCodesHelp) + "\nOptions");
   d.add_options()("help,h", "show this help")(
       "out", po::value(&out), "output directory (default results/<experiment name>)")(
       "runs", po::value(&runs), "runs (default: the file's)")("seed", po::value(&seed),
                                                               "master seed (default: the file's)")(
       "jobs", po::value(&jobs), "comparison runs at a time (default: one per core)")(
-      "plugin", po::value(&plugins)->composing(), kPluginHelp);
+      "plugin", po::value(&plugins)->composing(), kPluginHelp)(
+      "junit", po::value(&junit), kJunitHelp)("summary-md", po::value(&summary_md), kSummaryHelp);
   po::options_description hidden;
   hidden.add_options()("which", po::value(&which))("file", po::value(&file));
   po::options_description all;
@@ -77,12 +82,28 @@ int experiment_command(const std::vector<std::string> &args) {
         experiment.runs = runs;
       if (vm.count("seed"))
         experiment.seed = seed;
+      const auto start = std::chrono::steady_clock::now();
       const auto report = run_comparison_experiment(experiment, jobs);
       const std::string dir = out.empty() ? "results/" + experiment.name : out;
       write_comparison_report(report, dir);
-      std::cout << comparison_markdown(report)
-                << fmt::format("\n-> {0}/table.md, {0}/table.csv, {0}/summary.csv\n", dir);
-      return kExitOk;
+      const std::string table = comparison_markdown(report);
+      std::cout << table
+                << fmt::format("\n-> {0}/table.md, {0}/table.csv, {0}/summary.csv, "
+                               "{0}/index.html\n",
+                               dir);
+      CiOutputs ci;
+      ci.title = report.name;
+      ci.description = report.description;
+      ci.folder = dir;
+      ci.tables = {"summary.csv", "horizons.csv", "table.csv"};
+      ci.table_markdown = table;
+      ci.outcomes = evaluate_expectations(experiment, report);
+      for (const auto &row : report.rows)
+        ci.runs.emplace_back(row.name, "");
+      ci.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ci.junit = junit;
+      ci.summary_md = summary_md;
+      return write_ci_outputs(ci);
     });
   }
   if (which != "identification") {

@@ -67,6 +67,7 @@ void usage(std::ostream &out) {
          "  sweep      noise sweeps over a grid of cases, parallel, resumable, shardable\n"
          "             (and across machines with mpirun); 'sweep merge' joins shards\n"
          "  predictors the predictor types and every parameter each declares\n"
+         "  compare    compare two results folders, flag regressions (exit 3)\n"
          "  simulate   simulate a model (UAV 3-DOF or Lorenz) and write truth and\n"
          "             measurement CSV; with no model options, the paper's cases\n\n"
          "Run 'chaostrack <command> --help' for the command's options.\n";
@@ -95,6 +96,8 @@ int main(int argc, char **argv) {
     return simulate_command(args);
   if (command == "sweep")
     return sweep_command(args);
+  if (command == "compare")
+    return compare_command(args);
   std::cerr << fmt::format("chaostrack: unknown command '{}'\n", command);
   usage(std::cerr);
   return kExitBadInput;

@@ -3,6 +3,8 @@
 
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/render/run_render.hpp"
+#include "chaostrack/report/html_report.hpp"
+#include "chaostrack/report/junit.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
@@ -12,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -51,7 +54,7 @@ std::vector<fs::path> shipped_scenarios() {
 
 struct Options {
   std::vector<std::string> scenarios, plugins;
-  std::string out;
+  std::string out, junit, summary_md;
   std::uint64_t seed = 0;
   int samples = 0;
   std::string video_size = "1280x720", codec = "auto";
@@ -63,9 +66,11 @@ struct Options {
 int run_command(const std::vector<std::string> &args) {
   Options o;
   po::options_description d("chaostrack run [SCENARIO.yaml ...] [options]\n\n"
-                            "Runs each scenario online and writes metrics.json, metrics.csv and "
-                            "trajectory.csv.\nWith no scenario, runs the shipped suite into "
-                            "./results/<name>/.\nOptions");
+                            "Runs each scenario online and writes metrics.json, metrics.csv, "
+                            "trajectory.csv, plots,\nthe error video and report.html; checks "
+                            "the scenario's expectations (PASS/FAIL).\nWith no scenario, runs "
+                            "the shipped suite into ./results/<name>/ (and index.html).\n" +
+                            std::string(kExitCodesHelp) + "\nOptions");
   d.add_options()("help,h", "show this help")(
       "out", po::value(&o.out),
       "output directory (one scenario: the files go here; several: DIR/<name>/; "
@@ -74,8 +79,11 @@ int run_command(const std::vector<std::string> &args) {
       "samples", po::value(&o.samples),
       "shorten each run to at most N samples")("list", "list the shipped scenarios and exit")(
       "list-predictors", "list the predictor types (built-in and registered) and exit")(
-      "plugin", po::value(&o.plugins)->composing(), kPluginHelp)(
-      "no-video", "write no video")("no-plots", "write no plots")(
+      "plugin", po::value(&o.plugins)->composing(), kPluginHelp)("no-video", "write no video")(
+      "no-plots", "write no plots")("no-report", "write no report.html / index.html")(
+      "no-expect", "check no expectation (they are of the full run, not of a --samples one)")(
+      "junit", po::value(&o.junit), kJunitHelp)("summary-md", po::value(&o.summary_md),
+                                                kSummaryHelp)(
       "video-size", po::value(&o.video_size)->default_value(o.video_size), "video WIDTHxHEIGHT")(
       "fps", po::value(&o.fps)->default_value(o.fps), "video frames per second")(
       "video-codec", po::value(&o.codec)->default_value(o.codec),
@@ -148,16 +156,39 @@ int run_command(const std::vector<std::string> &args) {
   if (vm.count("samples"))
     run_options.max_samples = o.samples;
   const bool many = scenarios.size() > 1;
+  const bool reports = !vm.count("no-report");
   const fs::path root = o.out.empty() ? fs::path("results") : fs::path(o.out);
   int failures = 0, bad_input = 0;
   std::vector<std::pair<fs::path, std::string>> written;
+  std::vector<report::RunRecord> records;
+  std::vector<report::FailedRun> failed_runs;
+  std::vector<report::TestSuite> suites;
+  std::vector<ExpectationOutcome> outcomes;
+  if (vm.count("no-expect"))
+    for (auto &sc : scenarios)
+      sc.expect.clear();
   for (const auto &sc : scenarios) {
     const fs::path dir = many || o.out.empty() ? root / sc.name : root;
+    const auto start = std::chrono::steady_clock::now();
+    auto seconds = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    auto failed = [&](const std::exception &e) {
+      std::cerr << fmt::format("chaostrack run: {}: {}\n", sc.name, e.what());
+      std::vector<std::string> names;
+      for (const auto &p : sc.predictors)
+        names.push_back(p.display_name());
+      failed_runs.push_back({sc.name, e.what()});
+      suites.push_back(report::failed_run_suite(sc.name, names, e.what(), seconds()));
+    };
     try {
       const auto result = run_scenario(sc, run_options);
       write_run_outputs(sc, result, dir);
       print_table(std::cout, result);
       written.emplace_back(dir, sc.name);
+      const auto run_outcomes = evaluate_expectations(sc, result);
+      outcomes.insert(outcomes.end(), run_outcomes.begin(), run_outcomes.end());
+      report::RunRecord record{sc.name, dir, metrics_json(sc, result)};
       // Plots and video come after the metrics: a failure here keeps them.
       if (sc.outputs.plots && !vm.count("no-plots"))
         render::write_run_plots(result, dir);
@@ -172,12 +203,16 @@ int run_command(const std::vector<std::string> &args) {
           ++failures;
         }
       }
+      if (reports)
+        report::write_run_report(record);
+      suites.push_back(report::run_suite(record.metrics, seconds()));
+      records.push_back(std::move(record));
       std::cout << fmt::format("  -> {}\n", dir.string());
     } catch (const std::invalid_argument &e) {
-      std::cerr << fmt::format("chaostrack run: {}: {}\n", sc.name, e.what());
+      failed(e);
       ++bad_input;
     } catch (const std::exception &e) {
-      std::cerr << fmt::format("chaostrack run: {}: {}\n", sc.name, e.what());
+      failed(e);
       ++failures;
     }
   }
@@ -202,9 +237,23 @@ int run_command(const std::vector<std::string> &args) {
       ++failures;
     }
   }
-  if (failures)
+  const int written_ci = report_errors("run", [&] {
+    if (many && reports && !records.empty())
+      report::write_suite_index(root, records, failed_runs, "chaostrack results");
+    if (!o.junit.empty())
+      report::write_junit(o.junit, suites);
+    if (!o.summary_md.empty())
+      report::write_text_file(o.summary_md,
+                              report::summary_markdown(records, failed_runs, o.summary_md));
+    return kExitOk;
+  });
+  if (!outcomes.empty())
+    std::cout << '\n' << expectations_table(outcomes);
+  if (failures || written_ci == kExitFailure)
     return kExitFailure;
-  return bad_input ? kExitBadInput : kExitOk;
+  if (bad_input || written_ci == kExitBadInput)
+    return kExitBadInput;
+  return all_passed(outcomes) ? kExitOk : kExitExpectationFailed;
 }
 
 } // namespace chaostrack::cli

@@ -100,9 +100,17 @@ bool is_shard_file(const std::string &name) {
          small_number(middle.substr(of + 4)) > 0;
 }
 
-// Summary, plots and the printed table from all results so far.
+struct Settings {
+  std::string file, out, shard, junit, summary_md;
+  int threads = 0, limit = 0;
+  bool merge = false, plots = true;
+};
+
+// Summary, plots and the printed table from all results so far; the
+// expectations once every case is done.
 int finish(const Sweep &sweep, const std::vector<CaseResult> &results, const fs::path &dir,
-           bool plots) {
+           const Settings &settings) {
+  const bool plots = settings.plots;
   const auto summary = summarise_sweep(sweep, results);
   write_sweep_summary(summary, dir);
   if (plots)
@@ -113,16 +121,36 @@ int finish(const Sweep &sweep, const std::vector<CaseResult> &results, const fs:
   if (summary.completed < summary.cases)
     std::cout << fmt::format("{} of {} cases done: run the same command again to continue\n",
                              summary.completed, summary.cases);
+  CiOutputs ci;
+  ci.title = sweep.name;
+  ci.description = sweep.description;
+  ci.folder = dir;
+  ci.tables = {"summary.csv"};
+  ci.table_markdown = sweep_summary_markdown(summary);
+  if (summary.completed == summary.cases)
+    ci.outcomes = evaluate_expectations(sweep, summary);
+  else if (!sweep.expect.empty())
+    std::cout << "expectations are checked once every case is done\n";
+  for (const auto &c : summary.curves) {
+    int runs = 0, failed = 0;
+    for (const auto &p : c.points)
+      runs += p.runs, failed += p.failed;
+    ci.runs.emplace_back(c.scenario + " " + c.predictor,
+                         failed ? fmt::format("{} of {} cases failed", failed, runs) : "");
+  }
+  ci.junit = settings.junit;
+  ci.summary_md = settings.summary_md;
+  const int expectations = write_ci_outputs(ci);
   if (summary.failed > 0) {
     std::cerr << fmt::format("chaostrack sweep: {} case(s) failed (their messages are in "
                              "{}/results.jsonl)\n",
                              summary.failed, dir.string());
     return kExitFailure;
   }
-  return kExitOk;
+  return expectations;
 }
 
-int merge(const Sweep &sweep, const fs::path &dir, bool plots) {
+int merge(const Sweep &sweep, const fs::path &dir, const Settings &settings) {
   std::vector<fs::path> files;
   if (fs::is_directory(dir))
     for (const auto &e : fs::directory_iterator(dir))
@@ -135,14 +163,8 @@ int merge(const Sweep &sweep, const fs::path &dir, bool plots) {
   const auto results = merge_sweep_results(sweep, files, dir / "results.jsonl");
   std::cout << fmt::format("merged {} shard file(s): {} of {} cases\n", files.size(),
                            results.size(), sweep.cases.size());
-  return finish(sweep, results, dir, plots);
+  return finish(sweep, results, dir, settings);
 }
-
-struct Settings {
-  std::string file, out, shard;
-  int threads = 0, limit = 0;
-  bool merge = false, plots = true;
-};
 
 int run_local(const Settings &s, const Sweep &sweep, const fs::path &dir, int shard_index,
               int shard_count, bool show_progress) {
@@ -168,7 +190,7 @@ int run_local(const Settings &s, const Sweep &sweep, const fs::path &dir, int sh
                              shard_file(dir, shard_index, shard_count).string());
     return failed ? kExitFailure : kExitOk;
   }
-  return finish(sweep, results.results(), dir, s.plots);
+  return finish(sweep, results.results(), dir, s);
 }
 
 #ifdef CHAOSTRACK_HAVE_MPI
@@ -203,7 +225,7 @@ int run_mpi(const Settings &s) {
   int worst = 0;
   MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   if (rank == 0 && worst != kExitBadInput && sweep)
-    worst = std::max(worst, report_errors("sweep", [&] { return merge(*sweep, dir, s.plots); }));
+    worst = std::max(worst, report_errors("sweep", [&] { return merge(*sweep, dir, s); }));
   MPI_Bcast(&worst, 1, MPI_INT, 0, MPI_COMM_WORLD);
   MPI_Finalize();
   return worst;
@@ -220,19 +242,21 @@ int sweep_command(const std::vector<std::string> &args) {
       "chaostrack sweep merge SWEEP.yaml [--out DIR]\n\n"
       "Runs every case of a noise sweep (format: scenarios/README.md) into DIR/results.jsonl,\n"
       "resuming what an earlier run (even one killed) left, then writes summary.md,\n"
-      "summary.csv and plots. With --shard i/N only the cases with id mod N = i run, into\n"
+      "summary.csv, plots and index.html, and checks the sweep's expectations. With --shard i/N "
+      "only the cases with id mod N = i run, into\n"
       "DIR/results.shard-i-of-N.jsonl; 'sweep merge' joins the shards and writes the summary.\n"
 #ifdef CHAOSTRACK_HAVE_MPI
       "Under mpirun each rank runs one shard and rank 0 merges.\n"
 #endif
-      "Options");
+      + std::string(kExitCodesHelp) + "\nOptions");
   d.add_options()("help,h", "show this help")("out", po::value(&s.out),
                                               "output directory (default results/<sweep name>)")(
       "threads", po::value(&s.threads), "cases at a time (default: one per core)")(
       "shard", po::value(&s.shard), "run slice i of N (0 <= i < N), e.g. 3/8")(
-      "limit", po::value(&s.limit),
-      "stop after this many new cases (a rerun continues)")("no-plots", "no PNG plots")(
-      "plugin", po::value(&plugins)->composing(), kPluginHelp);
+      "limit", po::value(&s.limit), "stop after this many new cases (a rerun continues)")(
+      "no-plots", "no PNG plots")("plugin", po::value(&plugins)->composing(), kPluginHelp)(
+      "junit", po::value(&s.junit), kJunitHelp)("summary-md", po::value(&s.summary_md),
+                                                kSummaryHelp);
   std::vector<std::string> positional_args;
   po::options_description hidden;
   hidden.add_options()("args", po::value(&positional_args));
@@ -285,7 +309,7 @@ int sweep_command(const std::vector<std::string> &args) {
     const Sweep sweep = load_sweep(s.file);
     const fs::path dir = s.out.empty() ? fs::path("results") / sweep.name : fs::path(s.out);
     if (s.merge)
-      return merge(sweep, dir, s.plots);
+      return merge(sweep, dir, s);
     return run_local(s, sweep, dir, shard_index, shard_count, true);
   });
 }

@@ -45,6 +45,7 @@ scenarios::RunOptions options(std::optional<std::uint64_t> seed, std::optional<i
 // predictors=: dicts as in a file's list, or chaostrack.Predictor objects.
 void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObjects &held) {
   s.predictors.clear();
+  s.expect.clear(); // the file's expectations name the file's predictors
   for (const auto &item : predictors) {
     if (py::isinstance<py::dict>(item)) {
       // Read as a file's list entry, checked for this scenario's axes.

@@ -48,10 +48,12 @@ Range merge(Range a, Range b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.h
 cv::Scalar truth_colour() { return {0, 0, 0}; }
 cv::Scalar measurement_colour() { return {150, 150, 150}; }
 cv::Scalar predictor_colour(std::size_t i) {
-  // Tableau-like palette, BGR.
-  static const cv::Scalar palette[] = {
-      {180, 119, 31}, {14, 127, 255},  {44, 160, 44},  {40, 39, 214},  {189, 103, 148},
-      {75, 86, 140},  {194, 119, 227}, {34, 189, 188}, {207, 190, 23}, {127, 127, 127}};
+  // Tableau 10 without its grey (the measurements' colour), then three dark
+  // tones: 12 predictors apart, BGR.
+  static const cv::Scalar palette[] = {{180, 119, 31},  {14, 127, 255},  {44, 160, 44},
+                                       {40, 39, 214},   {189, 103, 148}, {75, 86, 140},
+                                       {194, 119, 227}, {34, 189, 188},  {207, 190, 23},
+                                       {0, 0, 128},     {128, 0, 0},     {0, 100, 60}};
   return palette[i % (sizeof(palette) / sizeof(palette[0]))];
 }
 

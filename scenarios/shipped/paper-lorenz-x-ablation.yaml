@@ -21,3 +21,7 @@ predictors:
   - {type: otp-ssct-wls, label: wls-none, tau: 8, m: 5, window: 200, dynamic_window: false, spatiotemporal_weights: false, residual_compensation: false}
   - {type: otp-ssct-wls, label: wls-auto-embedding, window: 200}
 metrics: {warmup: 200, threshold: 0.2, block: 50}
+# What this scenario gives today (seed 1), with a 20 % margin: a change that
+# makes it worse fails `chaostrack run` (exit 3).
+expect:
+  - {predictor: pso-all, metric: rmse_3d, max: 0.64}   # 0.5274 m today

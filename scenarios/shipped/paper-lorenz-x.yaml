@@ -21,3 +21,7 @@ predictors:
   - {type: otp-ssct, tau: 8, m: 5, order: 3, window: 200}      # the paper's method (PSO)
   - {type: otp-ssct-wls, tau: 8, m: 5, order: 3, window: 200}  # the same fitness, solved exactly
 metrics: {warmup: 200, threshold: 0.2, block: 50}
+# What this scenario gives today (seed 1), with a 20 % margin: a change that
+# makes it worse fails `chaostrack run` (exit 3).
+expect:
+  - {predictor: otp-ssct, metric: rmse_3d, max: 0.46}   # 0.3812 m today

@@ -22,3 +22,7 @@ predictors:
   - {type: otp-ssct-wls, label: wls-none, tau: [5, 6, 6], m: 2, window: 20, dynamic_window: false, spatiotemporal_weights: false, residual_compensation: false}
   - {type: otp-ssct-wls, label: wls-auto-embedding, window: 20}
 metrics: {warmup: 20, threshold: 1.0, block: 20, horizons: [1, 5, 25]}  # horizons in samples: 0.2, 1 and 5 s
+# What this scenario gives today (seed 1), with a 20 % margin: a change that
+# makes it worse fails `chaostrack run` (exit 3).
+expect:
+  - {predictor: pso-all, metric: rmse_3d, max: 2.4}   # 1.968 m today

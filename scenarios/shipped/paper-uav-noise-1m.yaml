@@ -26,3 +26,8 @@ predictors:
   - {type: otp-ssct, tau: [5, 6, 6], m: 2, order: 3, window: 20}       # the paper's method (PSO)
   - {type: otp-ssct-wls, tau: [5, 6, 6], m: 2, order: 3, window: 20}   # the same fitness, exact
 metrics: {warmup: 20, threshold: 1.0, block: 20, horizons: [1, 5, 25]}  # horizons in samples: 0.2, 1 and 5 s
+# What this scenario gives today (seed 1), with a 20 % margin: a change that
+# makes it worse fails `chaostrack run` (exit 3).
+expect:
+  - {predictor: imm, metric: rmse_3d, max: 1.9}   # 1.541 m today
+  - {predictor: otp-ssct, metric: rmse_3d, max: 28}   # 23.32 m today

@@ -17,3 +17,7 @@ predictors:
   - {type: ca-kalman, label: ca-kalman, process_noise: 1.0, measurement_noise: 0.01}
   - {type: imm, measurement_noise: 0.01}  # CV + coordinated turn
 metrics: {warmup: 20, threshold: 1.0, block: 20, horizons: [1, 5, 25]}  # horizons in samples: 0.2, 1 and 5 s
+# What this scenario gives today (seed 1), with a 20 % margin: a change that
+# makes it worse fails `chaostrack run` (exit 3).
+expect:
+  - {predictor: imm, metric: rmse_3d, max: 0.093}   # 0.07691 m today

@@ -74,9 +74,9 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
   const std::string file = path.string();
   const detail::YamlReader r(file);
   const YAML::Node root = detail::load_yaml_map(r, path, "experiment");
-  r.expect_map(
-      root, "the experiment",
-      {"experiment", "name", "description", "scenario", "runs", "seed", "predictors", "paper"});
+  r.expect_map(root, "the experiment",
+               {"experiment", "name", "description", "scenario", "runs", "seed", "predictors",
+                "paper", "expect"});
   if (r.text(root, "experiment", "") != "comparison")
     r.fail(root, "this file is not a comparison experiment (experiment: comparison)");
   ComparisonExperiment e;
@@ -120,6 +120,12 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
       e.paper[label] = read_paper(r, kv.second, axis_names(e.scenario));
     }
   }
+  detail::ExpectationTargets targets{
+      ExpectationContext::comparison, e.scenario.predictors, axis_names(e.scenario), {}, {}};
+  if (e.scenario.metrics.horizons_s.empty())
+    targets.horizons = e.scenario.metrics.horizons;
+  e.expect = detail::read_expectations(r, root["expect"], targets);
+  e.scenario.expect.clear(); // the scenario's own are of one run, not of the means
   return e;
 }
 

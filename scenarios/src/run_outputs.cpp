@@ -71,6 +71,22 @@ std::string sd_cell(const HorizonRun &h, std::size_t k, std::size_t a, std::size
 
 } // namespace
 
+json expectations_json(const std::vector<ExpectationOutcome> &outcomes) {
+  json list = json::array();
+  for (const auto &o : outcomes)
+    list.push_back({{"scenario", o.scenario},
+                    {"predictor", o.predictor},
+                    {"metric", o.subject},
+                    {"unit", o.unit},
+                    {"value", optional_number(o.value)},
+                    {"min", optional_number(o.min)},
+                    {"max", optional_number(o.max)},
+                    {"passed", o.passed},
+                    {"line", o.line},
+                    {"message", o.message}});
+  return list;
+}
+
 json metrics_json(const Scenario &sc, const RunResult &r) {
   json j;
   j["schema"] = "chaostrack.metrics/2";
@@ -131,6 +147,7 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
                              {"max", p.forecast_time.max}};
     j["predictors"].push_back(e);
   }
+  j["expectations"] = expectations_json(evaluate_expectations(sc, r));
   return j;
 }
 

@@ -352,6 +352,17 @@ std::vector<std::string> detail::read_plugins(const YamlReader &r, const YAML::N
   return paths;
 }
 
+static detail::ExpectationTargets expectation_targets(const Scenario &s) {
+  detail::ExpectationTargets t;
+  t.predictors = s.predictors;
+  t.axes = {"x", "y", "z"};
+  if (const auto *l = std::get_if<LorenzSource>(&s.source); l && l->observe != "xyz")
+    t.axes = {l->observe};
+  if (s.metrics.horizons_s.empty()) // else known only once the interval is
+    t.horizons = s.metrics.horizons;
+  return t;
+}
+
 Scenario parse_scenario(const std::string &text, const std::string &file,
                         const std::filesystem::path &base_directory) {
   const YamlReader r(file);
@@ -360,7 +371,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     throw ScenarioError(fmt::format("{}: the scenario is empty", file));
   r.expect_map(root, "the scenario",
                {"name", "description", "seed", "plugins", "source", "sampling", "sensor",
-                "predictors", "metrics", "outputs"});
+                "predictors", "metrics", "outputs", "expect"});
   Scenario s;
   s.base_directory = base_directory;
   s.plugins = detail::read_plugins(r, root["plugins"], base_directory);
@@ -410,6 +421,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     s.outputs.trajectory_csv = r.boolean(out, "trajectory_csv", s.outputs.trajectory_csv);
     s.outputs.metrics_csv = r.boolean(out, "metrics_csv", s.outputs.metrics_csv);
   }
+  s.expect = detail::read_expectations(r, root["expect"], expectation_targets(s));
   return s;
 }
 

@@ -14,6 +14,26 @@ void emit_triple(YAML::Emitter &out, const std::array<double, 3> &v) {
   out << YAML::Flow << YAML::BeginSeq << num(v[0]) << num(v[1]) << num(v[2]) << YAML::EndSeq;
 }
 
+void emit_expectations(YAML::Emitter &out, const std::vector<Expectation> &list) {
+  if (list.empty())
+    return;
+  out << YAML::Key << "expect" << YAML::Value << YAML::BeginSeq;
+  for (const auto &e : list) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "predictor" << YAML::Value
+        << YAML::DoubleQuoted << e.predictor << YAML::Key << "metric" << YAML::Value << e.metric;
+    if (!e.axis.empty())
+      out << YAML::Key << "axis" << YAML::Value << e.axis;
+    if (e.horizon != 1)
+      out << YAML::Key << "horizon" << YAML::Value << e.horizon;
+    if (e.min)
+      out << YAML::Key << "min" << YAML::Value << num(*e.min);
+    if (e.max)
+      out << YAML::Key << "max" << YAML::Value << num(*e.max);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
 void emit_integrator(YAML::Emitter &out, const IntegratorSpec &i) {
   out << YAML::Key << "integrator" << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "method" << YAML::Value << i.method;
@@ -195,6 +215,7 @@ std::string save_scenario(const Scenario &s) {
       << YAML::Value << s.outputs.trajectory_csv << YAML::Key << "metrics_csv" << YAML::Value
       << s.outputs.metrics_csv << YAML::Key << "plots" << YAML::Value << s.outputs.plots
       << YAML::Key << "video" << YAML::Value << s.outputs.video << YAML::EndMap;
+  emit_expectations(out, s.expect);
   out << YAML::EndMap;
   if (!out.good())
     throw std::logic_error("YAML emitter: " + out.GetLastError());

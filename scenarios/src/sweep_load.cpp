@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -104,7 +106,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
   const YAML::Node root = detail::load_yaml_map(r, path, "sweep");
   r.expect_map(root, "the sweep",
                {"experiment", "name", "description", "plugins", "scenarios", "predictors", "grid",
-                "list", "seeds", "noise", "breakdown_factor"});
+                "list", "seeds", "noise", "breakdown_factor", "expect"});
   if (r.text(root, "experiment", "") != "sweep")
     r.fail(root, "this file is not a sweep (experiment: sweep)");
   Sweep s;
@@ -215,6 +217,20 @@ Sweep load_sweep(const std::filesystem::path &path) {
           c.seed = seed;
           s.cases.push_back(c);
         }
+  {
+    detail::ExpectationTargets targets{ExpectationContext::sweep, {}, {"x", "y", "z"}, {}, {}};
+    for (const auto &p : s.predictors)
+      targets.predictors.push_back(p.spec);
+    for (const auto &sc : s.scenarios)
+      targets.scenario_names.push_back(sc.name);
+    s.expect = detail::read_expectations(r, root["expect"], targets);
+    for (std::size_t i = 0; i < s.expect.size(); ++i)
+      if (const auto sg = s.expect[i].sigma;
+          sg && std::none_of(settings.begin(), settings.end(), [&](const Setting &st) {
+            return std::abs(st.sigma - *sg) <= 1e-12 * std::max(1.0, *sg);
+          }))
+        r.fail(root["expect"][i]["sigma"], fmt::format("expect: sigma {} is not swept here", *sg));
+  }
   if (s.cases.size() > 10000000)
     r.fail(root, fmt::format("{} cases is more than 10 million", s.cases.size()));
 
@@ -222,8 +238,10 @@ Sweep load_sweep(const std::filesystem::path &path) {
   f.add("chaostrack.sweep/1");
   f.add("seeds: std::seed_seq"); // predictor seeds derived (issue 12): older files do not mix in
   f.add(s.name);
-  for (const auto &sc : s.scenarios)
+  for (auto sc : s.scenarios) {
+    sc.expect.clear(); // bounds on results do not decide them
     f.add(save_scenario(sc));
+  }
   for (const auto &p : s.predictors) {
     f.add(p.spec.type);
     f.add(p.spec.display_name());

@@ -1,6 +1,7 @@
 #pragma once
 // Typed access to a yaml-cpp tree with one clear message per problem, naming
 // file, line and column (1-based).
+#include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -71,5 +72,19 @@ predictor::PredictorSpec read_predictor(const YamlReader &r, const YAML::Node &i
 // that cannot be loaded fails at its entry.
 std::vector<std::string> read_plugins(const YamlReader &r, const YAML::Node &node,
                                       const std::filesystem::path &base);
+
+// An `expect:` list, each entry checked now: its predictor among
+// `predictors` (or "*"), its metric known in `context`, its axis among
+// `axes`, its horizon among `horizons` (unchecked when empty) and, in a
+// sweep, its scenario among `scenario_names`.
+struct ExpectationTargets {
+  ExpectationContext context = ExpectationContext::run;
+  std::vector<predictor::PredictorSpec> predictors;
+  std::vector<std::string> axes;
+  std::vector<int> horizons;
+  std::vector<std::string> scenario_names; // sweeps
+};
+std::vector<Expectation> read_expectations(const YamlReader &r, const YAML::Node &node,
+                                           const ExpectationTargets &targets);
 
 } // namespace chaostrack::scenarios::detail

@@ -22,6 +22,7 @@ scenarios::Scenario scenario_with(const std::string &type) {
   auto s =
       scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/turn-30-noisy.yaml");
   s.predictors = {{type, "", {}}};
+  s.expect.clear(); // they name the shipped predictors
   s.outputs = {false, false, false, false};
   s.metrics.horizons = {1, 5};
   return s;

@@ -15,7 +15,7 @@ trap 'rm -rf "$work"' EXIT
 for s in turn-30-noisy speed-changes-noisy; do
   sed -E 's/measurement_noise: [0-9.]+/measurement_noise: 2.5/' "$shipped/$s.yaml" >"$work/$s.yaml"
   grep -q 'measurement_noise: 2.5' "$work/$s.yaml" || { echo "FAIL: $s has no measurement_noise"; exit 1; }
-  "$bin" run "$work/$s.yaml" --out "$work/$s" --samples 150 --no-plots --no-video >/dev/null ||
+  "$bin" run "$work/$s.yaml" --out "$work/$s" --samples 150 --no-expect --no-plots --no-video >/dev/null ||
     { echo "FAIL: chaostrack run $s"; exit 1; }
 done
 "$python" "$here/filters_reference.py" "$work/turn-30-noisy" "$work/speed-changes-noisy"

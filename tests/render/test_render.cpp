@@ -285,3 +285,16 @@ TEST(SweepPlots, OnePairOfPanelsPerSettingWithEveryPredictor) {
 }
 
 } // namespace
+
+// Up to 12 predictors each get a colour of their own, and none is the
+// measurements' grey or the truth's black (a distance in BGR of at least 60).
+TEST(Render, TwelvePredictorColoursAreDistinctFromEachOtherAndTheMeasurements) {
+  using chaostrack::render::predictor_colour;
+  auto distance = [](const cv::Scalar &a, const cv::Scalar &b) { return cv::norm(a - b); };
+  for (std::size_t i = 0; i < 12; ++i) {
+    EXPECT_GE(distance(predictor_colour(i), chaostrack::render::measurement_colour()), 60) << i;
+    EXPECT_GE(distance(predictor_colour(i), chaostrack::render::truth_colour()), 60) << i;
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE(distance(predictor_colour(i), predictor_colour(j)), 60) << i << " " << j;
+  }
+}

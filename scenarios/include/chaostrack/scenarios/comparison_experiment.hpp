@@ -33,6 +33,7 @@ struct ComparisonExperiment {
   int runs = 50;
   std::uint64_t seed = 1;
   std::map<std::string, PaperValues> paper; // by our predictor label
+  std::vector<Expectation> expect;          // on the means over the runs
 };
 
 // Throws ScenarioError (file:line:column) on bad input.

@@ -11,6 +11,9 @@
 
 namespace chaostrack::scenarios {
 
+// Expectation outcomes as a JSON array (metrics.json "expectations",
+// expectations.json of experiments and sweeps).
+nlohmann::json expectations_json(const std::vector<ExpectationOutcome> &outcomes);
 nlohmann::json metrics_json(const Scenario &scenario, const RunResult &result);
 void write_run_outputs(const Scenario &scenario, const RunResult &result,
                        const std::filesystem::path &directory);

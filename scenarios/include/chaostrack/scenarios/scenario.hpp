@@ -3,6 +3,7 @@
 // how they are scored. The YAML format is documented in scenarios/README.md.
 #include "chaostrack/metrics/metrics.hpp"
 #include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/schedule_spec.hpp"
 
@@ -120,6 +121,7 @@ struct Scenario {
   std::vector<predictor::PredictorSpec> predictors;
   MetricsSpec metrics;
   OutputsSpec outputs;
+  std::vector<Expectation> expect;      // bounds the run must meet (exit 3 otherwise)
   std::filesystem::path base_directory; // where relative paths resolve
 };
 

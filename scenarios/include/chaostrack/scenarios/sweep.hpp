@@ -44,8 +44,9 @@ struct Sweep {
   double outlier_scale = 10.0; // m, of the contamination outliers a swept rate adds
   int dropout_burst = 1;
   double sigma_floor = 0.01;
-  double breakdown_factor = 3.0; // see SweepCurve::breakdown_sigma
-  std::string fingerprint;       // of everything that decides the results
+  double breakdown_factor = 3.0;   // see SweepCurve::breakdown_sigma
+  std::vector<Expectation> expect; // on the summary's medians over seeds
+  std::string fingerprint;         // of everything that decides the results
 };
 
 // Throws ScenarioError (file:line:column) on bad input.

@@ -1,0 +1,49 @@
+#pragma once
+// Regression compare of two results folders: scenario x predictor x metric,
+// old beside new, flagged where the change is beyond the tolerance. Every
+// metric compared is "lower is better" (errors and step times).
+#include "chaostrack/report/results_folder.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace chaostrack::report {
+
+struct CompareOptions {
+  double tolerance = 0.05; // relative: a change beyond it is flagged
+  double absolute = 0.0;   // and beyond this many units, so a change of ~0 is not
+  std::vector<std::string> metrics{"rmse_3d"};
+  void validate() const; // throws std::invalid_argument naming the value
+};
+
+// Known metric names: rmse_3d, max_error_3d, fraction_above_threshold,
+// step_time_median_us, step_time_p95_us, rmse[AXIS], mae[AXIS], each with an
+// optional "@hN" (horizon N samples; error metrics only).
+bool is_compare_metric(const std::string &metric);
+const std::vector<std::string> &compare_metric_names();
+
+enum class ChangeStatus { same, improved, regressed, only_new, only_base, unmeasured };
+const char *status_name(ChangeStatus s);
+
+struct CompareRow {
+  std::string scenario, predictor, metric;
+  std::optional<double> base, now;
+  std::optional<double> change; // (now - base) / base
+  ChangeStatus status = ChangeStatus::same;
+};
+
+struct CompareReport {
+  std::vector<CompareRow> rows;
+  std::vector<std::string> only_new_scenarios, only_base_scenarios;
+  int regressions() const;
+};
+
+CompareReport compare_results(const std::vector<RunRecord> &now, const std::vector<RunRecord> &base,
+                              const CompareOptions &options);
+// Fixed-width text for the terminal; Markdown and CSV for files.
+std::string compare_text(const CompareReport &report, const CompareOptions &options);
+std::string compare_markdown(const CompareReport &report, const CompareOptions &options);
+std::string compare_csv(const CompareReport &report);
+
+} // namespace chaostrack::report

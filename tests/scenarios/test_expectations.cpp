@@ -1,0 +1,144 @@
+// Expectations: parsing with line:column errors, judging against hand
+// computations, and evaluation on a run whose errors are known in closed form.
+#include "chaostrack/scenarios/expectations.hpp"
+#include "chaostrack/scenarios/run_outputs.hpp"
+#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/scenario.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+using namespace chaostrack::scenarios;
+
+namespace {
+
+// Noise-free straight flight at 5 m/s sampled every 0.5 s: persistence is off
+// by 2.5 m h at horizon h, every sample (Horizons.PersistenceIsOffBySpeedTimesHorizon).
+std::string line_scenario(const std::string &expect) {
+  return R"(name: line
+source: {type: kinematic, model: cv, process_noise: 0, position: [0, 0, 0], velocity: [3, 4, 0]}
+sampling: {interval: 0.5, samples: 40}
+predictors: [{type: persistence}, {type: cv-kalman, label: cv}]
+metrics: {horizons: [2]}
+outputs: {plots: false, video: false}
+expect:
+)" + expect;
+}
+
+std::string error_of(const std::string &expect) {
+  try {
+    parse_scenario(line_scenario(expect), "e.yaml");
+  } catch (const ScenarioError &e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+} // namespace
+
+TEST(Expectations, BadEntriesAreErrorsAtTheirLine) {
+  // The expect list starts on line 8; each entry is on line 8.
+  EXPECT_EQ(error_of("  - {predictor: imm, metric: rmse_3d, max: 1}\n"),
+            "e.yaml:8:17: expect: no predictor 'imm' here; its predictors: cv, persistence (or "
+            "\"*\")");
+  EXPECT_EQ(error_of("  - {predictor: persistence, metric: rmse3d, max: 1}\n"),
+            "e.yaml:8:38: expect: unknown metric 'rmse3d' in a scenario (did you mean "
+            "'rmse_3d'?); expected one of: coverage_95, fraction_above_threshold, mae, "
+            "max_error_3d, mse, nees, r2, rmse, rmse_3d, step_time_mean_us, "
+            "step_time_median_us, step_time_p95_us");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse, max: 1}\n"),
+            "e.yaml:8:5: expect: metric rmse is per axis: give axis (x, y, z)");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse, axis: w, max: 1}\n"),
+            "e.yaml:8:41: expect: axis 'w' is not one of x, y, z");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, horizon: 5, max: 1}\n"),
+            "e.yaml:8:47: expect: horizon 5 is not scored here (metrics horizons: 2)");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d}\n"),
+            "e.yaml:8:5: an expectation needs a bound: max, min or both");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, min: 2, max: 1}\n"),
+            "e.yaml:8:43: expect: min 2 is above max 1");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, max: 1, sigma: 1}\n"),
+            "e.yaml:8:46: unknown key 'sigma' in an expectation; expected one of: axis, horizon, "
+            "max, metric, min, predictor");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: fraction_above_threshold, horizon: 2, max: 1}\n"),
+            "e.yaml:8:64: expect: metric fraction_above_threshold is scored at horizon 1 only");
+}
+
+TEST(Expectations, JudgeComparesWithTheBounds) {
+  Expectation e;
+  e.predictor = "imm";
+  e.metric = "rmse_3d";
+  e.max = 1.5;
+  auto o = judge(e, "s", "imm", 1.25);
+  EXPECT_TRUE(o.passed);
+  EXPECT_EQ(o.message, "1.25 m within max 1.5 m");
+  o = judge(e, "s", "imm", 1.75);
+  EXPECT_FALSE(o.passed);
+  EXPECT_EQ(o.message, "1.75 m > max 1.5 m");
+  e.min = 1.0;
+  o = judge(e, "s", "imm", 0.5);
+  EXPECT_FALSE(o.passed);
+  EXPECT_EQ(o.message, "0.5 m < min 1 m");
+  EXPECT_TRUE(judge(e, "s", "imm", 1.5).passed); // bounds are inclusive
+  EXPECT_TRUE(judge(e, "s", "imm", 1.0).passed);
+  o = judge(e, "s", "imm", std::nullopt); // nothing measured never passes
+  EXPECT_FALSE(o.passed);
+  EXPECT_EQ(o.message,
+            "not measured (nothing scored or no covariance); expected min 1 m, max 1.5 m");
+}
+
+TEST(Expectations, RunMetricsAreJudgedPerMatchingPredictor) {
+  // Persistence: 2.5 m at h 1, 5 m at h 2 (exactly, up to rounding); the CV
+  // filter converges on the line, so it stays far below.
+  const auto sc =
+      parse_scenario(line_scenario(R"(  - {predictor: persistence, metric: rmse_3d, max: 2.5000001}
+  - {predictor: persistence, metric: rmse_3d, horizon: 2, max: 4.9}
+  - {predictor: "*", metric: max_error_3d, max: 10}
+  - {predictor: persistence, metric: rmse, axis: y, min: 1.99999, max: 2.00001}
+  - {predictor: cv-kalman, metric: nees, max: 1000}
+  - {predictor: persistence, metric: coverage_95, min: 0.5}
+)"),
+                     "e.yaml");
+  ASSERT_EQ(sc.expect.size(), 6u);
+  const auto r = run_scenario(sc);
+  const auto out = evaluate_expectations(sc, r);
+  ASSERT_EQ(out.size(), 7u); // "*" matches both
+  EXPECT_TRUE(out[0].passed) << out[0].message;
+  EXPECT_NEAR(*out[0].value, 2.5, 1e-9);
+  // Digits enough to tell the value from the bound.
+  EXPECT_EQ(out[0].message.rfind(" within max 2.5000001 m"), out[0].message.size() - 23)
+      << out[0].message;
+  EXPECT_FALSE(out[1].passed);
+  EXPECT_EQ(out[1].subject, "rmse_3d @h2");
+  EXPECT_EQ(out[1].message, "5 m > max 4.9 m");
+  EXPECT_EQ(out[2].predictor, "persistence");
+  EXPECT_EQ(out[3].predictor, "cv");
+  EXPECT_TRUE(out[2].passed && out[3].passed);
+  EXPECT_TRUE(out[4].passed) << out[4].message; // y moves 4 m/s x 0.5 s
+  EXPECT_EQ(out[4].subject, "rmse[y]");
+  EXPECT_EQ(out[5].predictor, "cv"); // by type, through its label
+  EXPECT_TRUE(out[5].value.has_value());
+  EXPECT_FALSE(out[6].passed); // persistence states no covariance
+  EXPECT_FALSE(out[6].value.has_value());
+  EXPECT_FALSE(all_passed(out));
+  // metrics.json carries them, and the table counts them.
+  const auto j = metrics_json(sc, r)["expectations"];
+  ASSERT_EQ(j.size(), 7u);
+  EXPECT_EQ(j[1]["message"], "5 m > max 4.9 m");
+  EXPECT_EQ(j[1]["line"], 9);
+  EXPECT_TRUE(j[6]["value"].is_null());
+  EXPECT_NE(expectations_table(out).find("expectations: 5 passed, 2 failed of 7"),
+            std::string::npos)
+      << expectations_table(out);
+}
+
+TEST(Expectations, SaveAndParseGiveTheSameList) {
+  const auto sc = parse_scenario(
+      line_scenario(R"(  - {predictor: "*", metric: rmse_3d, horizon: 2, min: 0.5, max: 7.25}
+  - {predictor: cv, metric: r2, axis: x, min: 0.99}
+)"),
+      "e.yaml");
+  const auto again = parse_scenario(save_scenario(sc), "saved.yaml");
+  EXPECT_EQ(again.expect, sc.expect);
+  ASSERT_EQ(again.expect.size(), 2u);
+  EXPECT_EQ(*again.expect[0].max, 7.25);
+}

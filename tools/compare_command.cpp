@@ -1,0 +1,102 @@
+// chaostrack compare NEW BASE: the regression check of two results folders.
+#include "cli_common.hpp"
+
+#include "chaostrack/report/compare.hpp"
+
+#include <boost/program_options.hpp>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace chaostrack::cli {
+namespace {
+
+// "5%" -> 0.05, "0.05" -> 0.05.
+double parse_tolerance(const std::string &text) {
+  const bool percent = !text.empty() && text.back() == '%';
+  const std::string digits = percent ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(digits, &used);
+  } catch (const std::exception &) {
+    used = 0;
+  }
+  if (digits.empty() || used != digits.size() || !(v >= 0) || !std::isfinite(v))
+    throw std::invalid_argument(
+        fmt::format("--tolerance must be a number >= 0 or a percentage (5%), got '{}'", text));
+  return percent ? v / 100 : v;
+}
+
+} // namespace
+
+int compare_command(const std::vector<std::string> &args) {
+  std::vector<std::string> folders, metrics;
+  std::string tolerance = "5%", out;
+  double absolute = 0;
+  po::options_description d(
+      "chaostrack compare NEW_DIR BASE_DIR [options]\n\n"
+      "Matches scenario x predictor between two results folders (a run folder or a suite\n"
+      "folder of `chaostrack run`), prints old, new and the change of each metric, flags\n"
+      "each change beyond the tolerance (lower is better for every metric), and writes\n"
+      "compare.md and compare.csv. A scenario or predictor on one side only is listed.\n"
+      "exit codes: 0 no regression; 2 bad input (not a results folder, an option);\n"
+      "  3 a regression\nOptions");
+  d.add_options()("help,h", "show this help")("tolerance",
+                                              po::value(&tolerance)->default_value(tolerance),
+                                              "relative change flagged: 5% or 0.05")(
+      "absolute", po::value(&absolute)->default_value(absolute),
+      "and by more than this (the metric's unit), so a change of ~0 is not flagged")(
+      "metric", po::value(&metrics)->composing(),
+      "metric to compare, repeatable (default rmse_3d): rmse_3d, max_error_3d, "
+      "fraction_above_threshold, step_time_median_us, step_time_p95_us, rmse[x], mae[x]; "
+      "error metrics take @hN for N samples ahead, e.g. rmse_3d@h5")(
+      "out", po::value(&out), "where compare.md and compare.csv go (default NEW_DIR)");
+  po::options_description hidden;
+  hidden.add_options()("folder", po::value(&folders));
+  po::options_description all;
+  all.add(d).add(hidden);
+  po::positional_options_description positional;
+  positional.add("folder", -1);
+  po::variables_map vm;
+  report::CompareOptions options;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
+    po::notify(vm);
+    if (vm.count("help")) {
+      std::cout << d << '\n';
+      return kExitOk;
+    }
+    if (folders.size() != 2)
+      throw po::error(fmt::format("needs NEW_DIR and BASE_DIR, got {} folder(s)", folders.size()));
+    options.tolerance = parse_tolerance(tolerance);
+    options.absolute = absolute;
+    if (!metrics.empty())
+      options.metrics = metrics;
+    options.validate();
+  } catch (const std::exception &e) {
+    std::cerr << "chaostrack compare: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  int regressions = 0;
+  const int status = report_errors("compare", [&] {
+    const auto now = report::read_results_folder(folders[0]);
+    const auto base = report::read_results_folder(folders[1]);
+    const auto result = report::compare_results(now, base, options);
+    std::cout << report::compare_text(result, options);
+    const fs::path dir = out.empty() ? fs::path(folders[0]) : fs::path(out);
+    report::write_text_file(dir / "compare.md", report::compare_markdown(result, options));
+    report::write_text_file(dir / "compare.csv", report::compare_csv(result));
+    regressions = result.regressions();
+    return kExitOk;
+  });
+  if (status != kExitOk)
+    return status;
+  return regressions ? kExitExpectationFailed : kExitOk;
+}
+
+} // namespace chaostrack::cli
