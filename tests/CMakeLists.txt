@@ -24,7 +24,7 @@ if(CHAOSTRACK_BUILD_TESTS)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
-                                                 chaostrack::learners chaostrack::external GTest::gtest_main
+                                                 chaostrack::learners chaostrack::external GTest::gtest_main fmt::fmt
                                                  Boost::headers)
   target_compile_definitions(
     chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"

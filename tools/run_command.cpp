@@ -57,7 +57,7 @@ struct Options {
   std::string out, junit, summary_md;
   std::uint64_t seed = 0;
   int samples = 0;
-  std::string video_size = "1280x720", codec = "auto";
+  std::string video_size = "1280x720", codec = "auto", error_scale = "robust";
   double fps = 30.0;
 };
 
@@ -81,6 +81,9 @@ int run_command(const std::vector<std::string> &args) {
       "list-predictors", "list the predictor types (built-in and registered) and exit")(
       "plugin", po::value(&o.plugins)->composing(), kPluginHelp)("no-video", "write no video")(
       "no-plots", "write no plots")("no-report", "write no report.html / index.html")(
+      "error-scale", po::value(&o.error_scale)->default_value(o.error_scale),
+      "errors.png: robust (fit every predictor within 10x of the median one, clip and name "
+      "the others) or full (fit the worst)")(
       "no-expect", "check no expectation (they are of the full run, not of a --samples one)")(
       "junit", po::value(&o.junit), kJunitHelp)("summary-md", po::value(&o.summary_md),
                                                 kSummaryHelp)(
@@ -101,6 +104,8 @@ int run_command(const std::vector<std::string> &args) {
     po::notify(vm);
     if (vm.count("samples") && o.samples < 2)
       throw po::error(fmt::format("--samples must be >= 2, got {}", o.samples));
+    if (o.error_scale != "robust" && o.error_scale != "full")
+      throw po::error(fmt::format("--error-scale must be robust or full, got '{}'", o.error_scale));
     int w = 0, h = 0;
     char x = 0, rest = 0;
     if (std::sscanf(o.video_size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x')
@@ -191,7 +196,9 @@ int run_command(const std::vector<std::string> &args) {
       report::RunRecord record{sc.name, dir, metrics_json(sc, result)};
       // Plots and video come after the metrics: a failure here keeps them.
       if (sc.outputs.plots && !vm.count("no-plots"))
-        render::write_run_plots(result, dir);
+        render::write_run_plots(result, dir,
+                                o.error_scale == "full" ? render::ErrorScale::full
+                                                        : render::ErrorScale::robust);
       if (sc.outputs.video && !vm.count("no-video")) {
         try {
           const auto v = render::write_run_video(result, dir / "video.mp4", video);

@@ -47,7 +47,8 @@ cv::Mat horizon_error_plot(const RunResult &r, cv::Size size) {
   const Range xr = log_range(x), yr = log_range(all);
   const Axes axes({0, 0, size.width - 240, size.height}, xr, yr);
   axes.frame(image, fmt::format("{}: 3-D RMSE against horizon (log scales)", r.scenario),
-             "horizon (s)", "RMSE", log10_ticks(xr.lo, xr.hi), log10_ticks(yr.lo, yr.hi));
+             "horizon (s, log scale)", "3-D RMSE (m, log scale)", log10_ticks(xr.lo, xr.hi),
+             log10_ticks(yr.lo, yr.hi));
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t p = 0; p < r.predictors.size(); ++p) {
     std::vector<double> y;
@@ -113,7 +114,7 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
         i == 0 ? fmt::format("{}: NEES, mean of {} samples (log), h = {}; grey: its 95 % band",
                              r.scenario, block, horizon)
                : fmt::format("h = {} ({:.3g} s)", horizon, horizon * interval_of(r));
-    axes.frame(image, title, "t (s)", "NEES", xt, log10_ticks(yr.lo, yr.hi));
+    axes.frame(image, title, "t (s)", "NEES (log scale)", xt, log10_ticks(yr.lo, yr.hi));
     axes.band(image, {s.t.front(), s.t.back()}, {lg(band_lo), lg(band_lo)},
               {lg(band_hi), lg(band_hi)}, cv::Scalar(120, 120, 120), 0.25);
     for (std::size_t p = 0; p < r.predictors.size(); ++p) {

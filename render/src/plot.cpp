@@ -11,7 +11,54 @@ namespace chaostrack::render {
 namespace {
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 const cv::Scalar kInk(40, 40, 40), kGrid(225, 225, 225);
+thread_local TextBoxRecorder *recorder = nullptr;
 } // namespace
+
+TextBoxRecorder::TextBoxRecorder() : previous_(recorder) { recorder = this; }
+TextBoxRecorder::~TextBoxRecorder() { recorder = previous_; }
+
+cv::Rect draw_text(cv::Mat &image, const std::string &text, cv::Point origin, double scale,
+                   const cv::Scalar &colour, int thickness) {
+  int base = 0;
+  const auto size = cv::getTextSize(text, kFont, scale, thickness, &base);
+  cv::putText(image, text, origin, kFont, scale, colour, thickness, cv::LINE_AA);
+  const cv::Rect box(origin.x, origin.y - size.height, size.width, size.height + base);
+  if (recorder)
+    recorder->add(box, text);
+  return box;
+}
+
+cv::Rect draw_vertical_text(cv::Mat &image, const std::string &text, int x, int y_centre,
+                            double scale, const cv::Scalar &colour) {
+  int base = 0;
+  const auto size = cv::getTextSize(text, kFont, scale, 1, &base);
+  cv::Mat strip(size.height + base + 2, size.width + 2, image.type(), cv::Scalar::all(255));
+  cv::putText(strip, text, {1, size.height + 1}, kFont, scale, colour, 1, cv::LINE_AA);
+  cv::Mat turned;
+  cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+  cv::Rect box(x, y_centre - turned.rows / 2, turned.cols, turned.rows);
+  box &= cv::Rect(0, 0, image.cols, image.rows);
+  // Only the ink: where the strip is darker than white, keep the darker.
+  cv::Mat target = image(box), source = turned(cv::Rect(0, 0, box.width, box.height));
+  cv::min(target, source, target);
+  if (recorder)
+    recorder->add(box, text);
+  return box;
+}
+
+int text_width(const std::string &text, double scale, int thickness) {
+  int base = 0;
+  return cv::getTextSize(text, kFont, scale, thickness, &base).width;
+}
+
+std::string fit_text(const std::string &text, int width, double scale, int thickness) {
+  if (text_width(text, scale, thickness) <= width)
+    return text;
+  std::string t = text;
+  while (!t.empty() && text_width(t + "..", scale, thickness) > width)
+    t.pop_back();
+  return t.empty() ? std::string() : t + "..";
+}
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || target < 2)
@@ -94,28 +141,56 @@ void Axes::frame(cv::Mat &image, const std::string &title, const std::string &x_
 
 void Axes::frame(cv::Mat &image, const std::string &title, const std::string &x_label,
                  const std::string &y_label, const Ticks &xt, const Ticks &yt) const {
+  const cv::Scalar minor_grid(242, 242, 242);
+  cv::Rect last_label; // a label that would touch the previous one is left out
+  auto room = [&](const cv::Rect &r) {
+    const cv::Rect padded(r.x - 3, r.y - 2, r.width + 6, r.height + 4);
+    if ((padded & last_label).area() > 0)
+      return false;
+    last_label = r;
+    return true;
+  };
   for (const auto &[t, s] : xt) {
     const int px = static_cast<int>(std::lround(to_pixel(t, y_.lo).x));
+    if (s.empty()) { // a minor tick: a light line and a short mark
+      cv::line(image, {px, box_.y}, {px, box_.y + box_.height - 1}, minor_grid, 1);
+      cv::line(image, {px, box_.y + box_.height - 4}, {px, box_.y + box_.height - 1}, kInk, 1);
+      continue;
+    }
     cv::line(image, {px, box_.y}, {px, box_.y + box_.height - 1}, kGrid, 1);
-    int base = 0;
-    const auto size = cv::getTextSize(s, kFont, 0.4, 1, &base);
-    cv::putText(image, s, {px - size.width / 2, box_.y + box_.height + 16}, kFont, 0.4, kInk, 1,
-                cv::LINE_AA);
+    const cv::Point at(px - text_width(s, 0.4) / 2, box_.y + box_.height + 16);
+    if (room({at.x, at.y - 10, text_width(s, 0.4), 14}))
+      draw_text(image, s, at, 0.4, kInk);
   }
   for (const auto &[t, s] : yt) {
     const int py = static_cast<int>(std::lround(to_pixel(x_.lo, t).y));
+    if (s.empty()) {
+      cv::line(image, {box_.x, py}, {box_.x + box_.width - 1, py}, minor_grid, 1);
+      cv::line(image, {box_.x, py}, {box_.x + 3, py}, kInk, 1);
+      continue;
+    }
     cv::line(image, {box_.x, py}, {box_.x + box_.width - 1, py}, kGrid, 1);
-    int base = 0;
-    const auto size = cv::getTextSize(s, kFont, 0.4, 1, &base);
-    cv::putText(image, s, {box_.x - size.width - 6, py + 4}, kFont, 0.4, kInk, 1, cv::LINE_AA);
+    const cv::Point at(box_.x - text_width(s, 0.4) - 6, py + 4);
+    if (room({at.x, at.y - 10, text_width(s, 0.4), 14}))
+      draw_text(image, s, at, 0.4, kInk);
   }
   cv::rectangle(image, box_, kInk, 1);
-  cv::putText(image, title, {box_.x, area_.y + 20}, kFont, 0.55, kInk, 1, cv::LINE_AA);
-  int base = 0;
-  const auto xl = cv::getTextSize(x_label, kFont, 0.45, 1, &base);
-  cv::putText(image, x_label, {box_.x + box_.width / 2 - xl.width / 2, box_.y + box_.height + 36},
-              kFont, 0.45, kInk, 1, cv::LINE_AA);
-  cv::putText(image, y_label, {area_.x + 4, box_.y - 8}, kFont, 0.45, kInk, 1, cv::LINE_AA);
+  // The title above the box, the x label under the ticks, the y label turned
+  // along the left edge: none shares a line with another.
+  const std::string t = fit_text(title, area_.width - 8, 0.55);
+  const int tw = text_width(t, 0.55);
+  draw_text(
+      image, t,
+      {std::clamp(box_.x + box_.width / 2 - tw / 2, area_.x + 4, area_.x + area_.width - 4 - tw),
+       area_.y + 20},
+      0.55, kInk);
+  const std::string xl = fit_text(x_label, box_.width, 0.45);
+  draw_text(image, xl,
+            {box_.x + box_.width / 2 - text_width(xl, 0.45) / 2, box_.y + box_.height + 36}, 0.45,
+            kInk);
+  if (!y_label.empty())
+    draw_vertical_text(image, fit_text(y_label, box_.height, 0.45), area_.x + 3,
+                       box_.y + box_.height / 2, 0.45, kInk);
 }
 
 void Axes::band(cv::Mat &image, const std::vector<double> &x, const std::vector<double> &lo,
@@ -202,20 +277,44 @@ void legend(cv::Mat &image, cv::Point top_left,
                 {255, 255, 255}, cv::FILLED);
   for (const auto &[name, colour] : entries) {
     cv::line(image, {top_left.x, y - 4}, {top_left.x + 22, y - 4}, colour, 2, cv::LINE_AA);
-    cv::putText(image, name, {top_left.x + 28, y}, kFont, 0.42, kInk, 1, cv::LINE_AA);
+    draw_text(image, name, {top_left.x + 28, y}, 0.42, kInk);
     y += 18;
   }
 }
 
 Axes::Ticks log10_ticks(double lo, double hi) {
+  // Decades labelled (and 2 and 5 while under 3 decades), the rest minor.
   Axes::Ticks ticks;
-  for (int k = static_cast<int>(std::ceil(lo)) - 1; k <= static_cast<int>(std::floor(hi)); ++k)
-    for (double m : {1.0, 2.0, 5.0}) {
-      const double v = std::log10(m) + k;
-      if (v >= lo && v <= hi && (m == 1.0 || hi - lo < 3))
-        ticks.emplace_back(v, fmt::format("{:g}", m * std::pow(10.0, k)));
+  const bool minor = hi - lo < 6;
+  for (int k = static_cast<int>(std::floor(lo)) - 1; k <= static_cast<int>(std::floor(hi)); ++k)
+    for (int m = 1; m <= 9; ++m) {
+      const double v = std::log10(static_cast<double>(m)) + k;
+      if (v < lo || v > hi)
+        continue;
+      const bool labelled = m == 1 || (hi - lo < 3 && (m == 2 || m == 5));
+      if (!labelled && !minor)
+        continue;
+      std::string label;
+      if (labelled)
+        label = k >= -3 && k <= 4 ? fmt::format("{:g}", m * std::pow(10.0, k))
+                                  : fmt::format("{}e{}", m, k);
+      ticks.emplace_back(v, label);
     }
   return ticks;
+}
+
+cv::Rect legend_beside(cv::Mat &image, cv::Rect area,
+                       const std::vector<std::pair<std::string, cv::Scalar>> &entries) {
+  int width = 0;
+  for (const auto &e : entries)
+    width = std::max(width, text_width(e.first, 0.42));
+  width = std::min(width, area.width / 3);
+  std::vector<std::pair<std::string, cv::Scalar>> fitted;
+  for (const auto &e : entries)
+    fitted.emplace_back(fit_text(e.first, width, 0.42), e.second);
+  const int column = width + 48;
+  legend(image, {area.x + area.width - column + 10, area.y + 50}, fitted);
+  return {area.x, area.y, area.width - column, area.height};
 }
 
 } // namespace chaostrack::render

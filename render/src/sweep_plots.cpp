@@ -55,7 +55,8 @@ cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rms
   for (std::size_t i = 0; i < sigmas.size(); ++i)
     xt.emplace_back(static_cast<double>(i), fmt::format("{:g}", sigmas[i]));
   const Axes::Ticks yt = log10_ticks(lo, hi);
-  axes.frame(image, title, "sensor sigma, m (even spacing)", "", xt, yt);
+  axes.frame(image, title, "sensor sigma, m (even spacing)",
+             rmse ? "3-D RMSE (m, log scale)" : "max 3-D error (m, log scale)", xt, yt);
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     std::vector<double> x, mid, p10, p90;

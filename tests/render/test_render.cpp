@@ -2,9 +2,11 @@
 #include "chaostrack/render/plot.hpp"
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/render/sweep_plots.hpp"
+#include "chaostrack/render/video_frames.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -13,6 +15,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 
 using namespace chaostrack;
 namespace fs = std::filesystem;
@@ -198,27 +201,19 @@ TEST(RunVideo, DrawsThePredictedEllipseWhereACovarianceIsGiven) {
   auto r = short_run(40);
   ASSERT_EQ(r.predictors[1].type, "cv-kalman");
   r.predictors = {r.predictors[1]};
-  r.predictors[0].next().covariance *= 100; // sd 10 x larger
-  const auto last_frame = [&](const scenarios::RunResult &run, const std::string &name) {
-    const auto dir = temp_dir(name);
-    render::VideoOptions o;
-    o.width = 640;
-    o.height = 360;
-    render::write_run_video(run, dir / "v.mp4", o);
-    cv::VideoCapture in((dir / "v.mp4").string(), cv::CAP_FFMPEG);
-    cv::Mat frame, before_last, last; // the last frame has no next point to predict
-    while (in.read(frame)) {
-      before_last = last;
-      last = frame.clone();
-    }
-    return before_last;
+  // Its own covariance: the 95 % ellipse (about 2.5 sd) is inside the window.
+  const auto frame = [&](const scenarios::RunResult &run) {
+    render::VideoFrames frames(run, {640, 360});
+    cv::Mat m;
+    frames.draw(35, m);
+    return m;
   };
-  const cv::Mat with = last_frame(r, "ellipse");
+  const cv::Mat with = frame(r);
   r.predictors[0].next().covariance_valid.assign(r.series.size(), false);
-  const cv::Mat without = last_frame(r, "no-ellipse");
+  const cv::Mat without = frame(r);
   const int a = pixels_of(with, render::predictor_colour(0)),
             b = pixels_of(without, render::predictor_colour(0));
-  EXPECT_GT(a, b + 100) << a << " vs " << b;
+  EXPECT_GT(a, b + 40) << a << " vs " << b;
   RecordProperty("pixels", std::to_string(a) + " vs " + std::to_string(b));
 }
 
@@ -297,4 +292,180 @@ TEST(Render, TwelvePredictorColoursAreDistinctFromEachOtherAndTheMeasurements) {
     for (std::size_t j = 0; j < i; ++j)
       EXPECT_GE(distance(predictor_colour(i), predictor_colour(j)), 60) << i << " " << j;
   }
+}
+
+namespace {
+
+// Noise-free flight along x at 30 m/s, `count` predictors (labels of
+// various lengths), 60 samples of 0.2 s.
+scenarios::RunResult line_run(int count) {
+  std::string predictors;
+  for (int i = 0; i < count; ++i)
+    predictors += fmt::format("{}{{type: persistence, label: {}}}", i ? ", " : "",
+                              i % 3 ? fmt::format("p{}", i)
+                                    : fmt::format("a-rather-long-predictor-name-{}", i));
+  const auto sc = scenarios::parse_scenario(
+      "name: line\nsource: {type: kinematic, model: cv, process_noise: 0, position: [0, 0, "
+      "1000], velocity: [30, 0, 0]}\nsampling: {interval: 0.2, samples: 60}\npredictors: [" +
+          predictors + "]\noutputs: {plots: false, video: false}\n",
+      "line.yaml");
+  return scenarios::run_scenario(sc);
+}
+
+// Pixels within `radius` of `at` that have exactly `colour`, and their centroid.
+std::pair<int, cv::Point2d> blob(const cv::Mat &m, const cv::Scalar &colour, cv::Point2d at,
+                                 double radius) {
+  int n = 0;
+  cv::Point2d sum(0, 0);
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x) {
+      const auto &px = m.at<cv::Vec3b>(y, x);
+      if (std::hypot(x - at.x, y - at.y) <= radius && px[0] == colour[0] && px[1] == colour[1] &&
+          px[2] == colour[2]) {
+        ++n;
+        sum += cv::Point2d(x, y);
+      }
+    }
+  return {n, n ? sum / n : sum};
+}
+
+} // namespace
+
+// A predictor that misses by 2 m (south) and one by 1.5 m (east): the window
+// is 5 m to each edge (the 1-2-5 step at or above 2 m / 0.6), so 2 m is
+// 2 / 5 of half the box, and each point sits that many pixels from the truth
+// at the box's centre.
+TEST(VideoFrames, TheFollowViewShowsEachMissAtItsScale) {
+  auto r = line_run(2);
+  for (int k = 0; k < r.series.truth.rows(); ++k) {
+    r.predictors[0].next().prediction.row(k) = r.series.truth.row(k) + Eigen::RowVector3d(0, -2, 0);
+    r.predictors[1].next().prediction.row(k) =
+        r.series.truth.row(k) + Eigen::RowVector3d(1.5, 0, 0);
+  }
+  for (const cv::Size size : {cv::Size(1280, 720), cv::Size(640, 360)}) {
+    render::VideoFrames frames(r, size);
+    cv::Mat m;
+    frames.draw(30, m);
+    const auto f = frames.follow_window(30);
+    EXPECT_EQ(f.half_width, 5.0);
+    EXPECT_EQ(f.box.width, f.box.height);
+    EXPECT_TRUE((f.box & frames.layout().follow) == f.box);
+    const double ppm = 0.5 * (f.box.width - 1) / 5.0;
+    const cv::Point2d centre(f.box.x + 0.5 * (f.box.width - 1), f.box.y + 0.5 * (f.box.height - 1));
+    const auto [n0, c0] = blob(m, render::predictor_colour(0), centre + cv::Point2d(0, 2 * ppm), 7);
+    EXPECT_GT(n0, 50) << size; // a filled disk of radius 5
+    EXPECT_NEAR(c0.x, centre.x, 1.0) << size;
+    EXPECT_NEAR(c0.y, centre.y + 2 * ppm, 1.0) << size; // south is down
+    const auto [n1, c1] =
+        blob(m, render::predictor_colour(1), centre + cv::Point2d(1.5 * ppm, 0), 7);
+    EXPECT_GT(n1, 40) << size;
+    EXPECT_NEAR(c1.x, centre.x + 1.5 * ppm, 1.0) << size;
+    EXPECT_NEAR(c1.y, centre.y, 1.0) << size;
+    EXPECT_GT(2 * ppm, 0.19 * f.box.width) << "a 2 m miss is a sizeable part of the view";
+  }
+}
+
+TEST(VideoFrames, TheOverviewHasEqualAspect) {
+  const auto r = short_run(60);
+  render::VideoFrames frames(r, {1280, 720});
+  const auto &ax = frames.overview();
+  const auto o = ax.to_pixel(0, 0), east = ax.to_pixel(100, 0), north = ax.to_pixel(0, 100);
+  EXPECT_NEAR(east.x - o.x, o.y - north.y, 1e-9);
+}
+
+// With 12 predictors, at 1280x720 and at 640x360: every text inside the
+// frame, none overlapping another, and every predictor in the RMSE list.
+TEST(VideoFrames, TextFitsTheFrameWithTwelvePredictors) {
+  const auto r = line_run(12);
+  for (const cv::Size size : {cv::Size(1280, 720), cv::Size(640, 360)}) {
+    render::VideoFrames frames(r, size);
+    cv::Mat m;
+    render::TextBoxRecorder texts;
+    frames.draw(40, m);
+    const cv::Rect whole(0, 0, size.width, size.height);
+    const auto &boxes = texts.boxes();
+    ASSERT_GT(boxes.size(), 20u);
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      EXPECT_EQ(boxes[i].box & whole, boxes[i].box)
+          << size << " '" << boxes[i].text << "' at " << boxes[i].box;
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_EQ((boxes[i].box & boxes[j].box).area(), 0)
+            << size << " '" << boxes[i].text << "' " << boxes[i].box << " overlaps '"
+            << boxes[j].text << "' " << boxes[j].box;
+    }
+    for (std::size_t p = 0; p < 12; ++p) {
+      const std::string name = r.predictors[p].name;
+      const bool listed = std::any_of(boxes.begin(), boxes.end(), [&](const auto &b) {
+        const auto colon = b.text.find(':');
+        const std::string shown = b.text.substr(0, colon);
+        return colon != std::string::npos && b.text.find(" m", colon) != std::string::npos &&
+               (shown == name ||
+                (shown.size() > 2 && shown.compare(shown.size() - 2, 2, "..") == 0 &&
+                 name.rfind(shown.substr(0, shown.size() - 2), 0) == 0));
+      });
+      EXPECT_TRUE(listed) << size << ": " << name << " is not in the RMSE list";
+    }
+  }
+}
+
+// Every run plot with 12 predictors: every text inside the image and none
+// overlapping another (the y label turned along the axis, the legend beside
+// the data, the step-time names on their rows).
+TEST(Plot, TextOfEveryRunPlotFitsWithTwelvePredictors) {
+  auto r = line_run(12);
+  for (std::size_t p = 0; p < r.predictors.size(); ++p) // spread the step times over decades
+    r.predictors[p].step_time = {std::pow(10.0, p * 0.4), std::pow(10.0, p * 0.4 + 0.3), 1, 1};
+  const std::vector<std::pair<std::string, std::function<cv::Mat()>>> plots = {
+      {"trajectory", [&] { return render::trajectory_plot(r); }},
+      {"errors", [&] { return render::error_plot(r); }},
+      {"block_mae", [&] { return render::block_mae_plot(r); }},
+      {"step_time", [&] { return render::step_time_plot(r); }}};
+  for (const auto &[name, draw] : plots) {
+    render::TextBoxRecorder texts;
+    const cv::Mat m = draw();
+    const cv::Rect whole(0, 0, m.cols, m.rows);
+    ASSERT_GT(texts.boxes().size(), 5u) << name;
+    const auto &boxes = texts.boxes();
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      EXPECT_EQ(boxes[i].box & whole, boxes[i].box) << name << ": '" << boxes[i].text << "'";
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_EQ((boxes[i].box & boxes[j].box).area(), 0)
+            << name << ": '" << boxes[i].text << "' " << boxes[i].box << " overlaps '"
+            << boxes[j].text << "' " << boxes[j].box;
+    }
+  }
+}
+
+// A predictor 100x worse than the others does not flatten them: the robust
+// scale fits the others and names it; the full scale fits it.
+TEST(Plot, TheErrorPlotsRobustScaleClipsAnOutlierAndNamesIt) {
+  auto r = line_run(3);
+  for (int k = 0; k < r.series.truth.rows(); ++k) { // +-1 m, alternating
+    const double sign = k % 2 ? 1.0 : -1.0;
+    r.predictors[0].next().prediction.row(k) =
+        r.series.truth.row(k) + sign * Eigen::RowVector3d(1, 1, 1);
+    r.predictors[1].next().prediction.row(k) =
+        r.series.truth.row(k) - sign * Eigen::RowVector3d(1, 1, 1);
+    r.predictors[2].next().prediction.row(k) =
+        r.series.truth.row(k) + Eigen::RowVector3d(100, 100, 100);
+  }
+  const auto extent = [&](render::ErrorScale scale, std::vector<std::string> *titles) {
+    render::TextBoxRecorder texts;
+    const cv::Mat m = render::error_plot(r, {1400, 900}, scale);
+    for (const auto &b : texts.boxes())
+      titles->push_back(b.text);
+    cv::Mat data = m(cv::Rect(0, 0, 1000, m.rows)).clone(); // left of the legend
+    cv::Mat padded(m.rows, 1230, CV_8UC3, cv::Scalar(255, 255, 255));
+    data.copyTo(padded(cv::Rect(0, 0, 1000, m.rows)));
+    return extent_of(padded, render::predictor_colour(0), 0, 300) +
+           extent_of(padded, render::predictor_colour(1), 0, 300);
+  };
+  std::vector<std::string> robust_titles, full_titles;
+  const int robust = extent(render::ErrorScale::robust, &robust_titles);
+  const int full = extent(render::ErrorScale::full, &full_titles);
+  EXPECT_GT(robust, 100) << "the +-1 m errors span the panel";
+  EXPECT_LT(full, 20) << "the full scale fits the 100 m one";
+  EXPECT_TRUE(std::any_of(robust_titles.begin(), robust_titles.end(), [&](const auto &t) {
+    return t.find("clipped at the edge: " + r.predictors[2].name) != std::string::npos;
+  }));
 }

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <regex>
 #include <set>
 
 namespace chaostrack::report {
@@ -20,18 +19,38 @@ struct MetricName {
   int horizon = 1;
 };
 
+// NAME[AXIS]@hN, the [AXIS] and @hN optional. (By hand: std::regex trips
+// GCC 12's -Wmaybe-uninitialized under the sanitizers.)
 std::optional<MetricName> parse_metric(const std::string &text) {
-  static const std::regex re(R"(^([a-z0-9_]+)(?:\[([a-z]+)\])?(?:@h([0-9]{1,5}))?$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    return std::nullopt;
-  MetricName n{m[1], m[2], m[3].matched ? std::stoi(m[3]) : 1};
+  MetricName n;
+  std::string rest = text;
+  const auto at = rest.find("@h");
+  bool has_horizon = false;
+  if (at != std::string::npos) {
+    const std::string digits = rest.substr(at + 2);
+    if (digits.empty() || digits.size() > 5 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return std::nullopt;
+    n.horizon = std::stoi(digits);
+    has_horizon = true;
+    rest = rest.substr(0, at);
+  }
+  const auto open = rest.find('[');
+  if (open != std::string::npos) {
+    if (rest.back() != ']' || rest.size() < open + 3)
+      return std::nullopt;
+    n.axis = rest.substr(open + 1, rest.size() - open - 2);
+    if (n.axis.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos)
+      return std::nullopt;
+    rest = rest.substr(0, open);
+  }
+  n.base = rest;
   const auto &names = compare_metric_names();
   if (std::find(names.begin(), names.end(), n.base) == names.end() || n.horizon < 1)
     return std::nullopt;
   const bool per_axis = n.base == "rmse" || n.base == "mae";
   const bool timing = n.base.rfind("step_time", 0) == 0;
-  if (per_axis != !n.axis.empty() || (timing && m[3].matched))
+  if (per_axis != !n.axis.empty() || (timing && has_horizon))
     return std::nullopt;
   return n;
 }

@@ -58,10 +58,50 @@ private:
   Range x_, y_;
 };
 
-// Ticks of a log10 axis over [lo, hi] (in log10 units): 1, 2, 5 x 10^k while
-// the range spans under 3 decades, else the decades, labelled in data units.
+// Ticks of a log10 axis over [lo, hi] (in log10 units): labelled 1, 2, 5 x
+// 10^k while the range spans under 3 decades, else the decades, in data units
+// ("0.01", "1e-5"); the other 1..9 x 10^k as minor ticks (empty labels: a
+// light grid line and a short mark) while it spans under 6 decades.
 Axes::Ticks log10_ticks(double lo, double hi);
 
+// Draws the legend in a column at the right of `area` (outside the data) and
+// returns the rest of `area`, for the axes.
+cv::Rect legend_beside(cv::Mat &image, cv::Rect area,
+                       const std::vector<std::pair<std::string, cv::Scalar>> &entries);
+
+// Every text the render room draws goes through draw_text (the origin is the
+// baseline's left end, as for cv::putText); it returns the box it covers.
+cv::Rect draw_text(cv::Mat &image, const std::string &text, cv::Point origin, double scale,
+                   const cv::Scalar &colour, int thickness = 1);
+// Rotated a quarter turn (read bottom to top), its box's left edge at x and
+// its middle at y_centre.
+cv::Rect draw_vertical_text(cv::Mat &image, const std::string &text, int x, int y_centre,
+                            double scale, const cv::Scalar &colour);
+int text_width(const std::string &text, double scale, int thickness = 1);
+// `text`, shortened with ".." until it is at most `width` pixels wide.
+std::string fit_text(const std::string &text, int width, double scale, int thickness = 1);
+
+// While one exists, the boxes of the texts this thread draws are recorded
+// (tests check that they fit the image and do not overlap).
+class TextBoxRecorder {
+public:
+  TextBoxRecorder();
+  ~TextBoxRecorder();
+  TextBoxRecorder(const TextBoxRecorder &) = delete;
+  TextBoxRecorder &operator=(const TextBoxRecorder &) = delete;
+  struct Entry {
+    cv::Rect box;
+    std::string text;
+  };
+  const std::vector<Entry> &boxes() const { return boxes_; }
+  void add(const cv::Rect &box, const std::string &text) { boxes_.push_back({box, text}); }
+
+private:
+  std::vector<Entry> boxes_;
+  TextBoxRecorder *previous_;
+};
+
+// A legend box: a line of each colour and its name, one entry per row.
 void legend(cv::Mat &image, cv::Point top_left,
             const std::vector<std::pair<std::string, cv::Scalar>> &entries);
 std::string format_tick(double value, double step);

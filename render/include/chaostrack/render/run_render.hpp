@@ -17,12 +17,21 @@ namespace chaostrack::render {
 // 1, horizon_errors.png (3-D RMSE against horizon); with a predicted
 // covariance, nees.png (NEES against time with its 95 % band, per horizon).
 // Returns the files.
+enum class ErrorScale;
+std::vector<std::filesystem::path> write_run_plots(const scenarios::RunResult &result,
+                                                   const std::filesystem::path &directory,
+                                                   ErrorScale error_scale);
 std::vector<std::filesystem::path> write_run_plots(const scenarios::RunResult &result,
                                                    const std::filesystem::path &directory);
 
 // Single images, for tests and other layouts.
 cv::Mat trajectory_plot(const scenarios::RunResult &result, cv::Size size = {1400, 700});
 cv::Mat error_plot(const scenarios::RunResult &result, cv::Size size = {1400, 900});
+// errors.png's scale: robust (default) fits every predictor whose 99th
+// percentile error is within 10x of the median predictor's and clips the
+// others at the edge, naming them in the title; full fits the worst error.
+enum class ErrorScale { robust, full };
+cv::Mat error_plot(const scenarios::RunResult &result, cv::Size size, ErrorScale scale);
 cv::Mat block_mae_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
 cv::Mat step_time_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
 cv::Mat horizon_error_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});

@@ -1,0 +1,370 @@
+#include "chaostrack/render/video_frames.hpp"
+
+#include "series.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace chaostrack::render {
+namespace {
+
+using detail::column;
+const cv::Scalar kInk(40, 40, 40), kTrack(215, 215, 215), kWhite(255, 255, 255);
+constexpr double kPi = 3.14159265358979323846;
+
+// Widens the shorter range so one unit is as many pixels across as up.
+void equal_aspect(Range &x, Range &y, const cv::Rect &box) {
+  const double w = box.width - 1, h = box.height - 1; // as Axes::to_pixel spans them
+  const double sx = (x.hi - x.lo) / w, sy = (y.hi - y.lo) / h;
+  if (sx > sy) {
+    const double half = 0.5 * sx * h, mid = 0.5 * (y.lo + y.hi);
+    y = {mid - half, mid + half};
+  } else {
+    const double half = 0.5 * sy * w, mid = 0.5 * (x.lo + x.hi);
+    x = {mid - half, mid + half};
+  }
+}
+
+// The smallest 1, 2, 5 x 10^k at or above v.
+double nice_up(double v) {
+  const double m = std::pow(10.0, std::floor(std::log10(v)));
+  for (double f : {1.0, 2.0, 5.0, 10.0})
+    if (f * m >= v * (1 - 1e-12))
+      return f * m;
+  return 10 * m;
+}
+
+std::string metres(double v) {
+  if (v >= 1000)
+    return fmt::format("{:.3g} km", v / 1000);
+  if (v >= 1 || v == 0)
+    return fmt::format("{:.3g} m", v);
+  if (v >= 0.01)
+    return fmt::format("{:.3g} cm", v * 100);
+  return fmt::format("{:.3g} mm", v * 1000);
+}
+
+// The 95 % region of a prediction: the x-y marginal's ellipse (chi2_2(0.95)
+// = 5.991) mapped by `to_pixel`, or for one axis the interval +-1.96 sd.
+template <class ToPixel>
+void draw_ellipse(cv::Mat &frame, const ToPixel &to_pixel, double px, double py,
+                  const Eigen::RowVectorXd &covariance, bool planar, std::size_t d,
+                  const cv::Scalar &colour) {
+  if (!planar) {
+    const double r = 1.96 * std::sqrt(std::max(covariance[0], 0.0));
+    cv::line(frame, to_pixel(px, py - r), to_pixel(px, py + r), colour, 1, cv::LINE_AA);
+    return;
+  }
+  const double a = covariance[0], b = covariance[1], c = covariance[d + 1]; // P00, P10, P11
+  const double mean = (a + c) / 2, spread = std::hypot((a - c) / 2, b);
+  const double l1 = std::max(mean + spread, 0.0), l2 = std::max(mean - spread, 0.0);
+  const double angle = 0.5 * std::atan2(2 * b, a - c), k = std::sqrt(5.991464547107979);
+  std::vector<cv::Point> outline;
+  for (int i = 0; i < 48; ++i) {
+    const double th = 2 * kPi * i / 48;
+    const double u = k * std::sqrt(l1) * std::cos(th), v = k * std::sqrt(l2) * std::sin(th);
+    const cv::Point2d q = to_pixel(px + u * std::cos(angle) - v * std::sin(angle),
+                                   py + u * std::sin(angle) + v * std::cos(angle));
+    if (std::abs(q.x) > 1e6 || std::abs(q.y) > 1e6)
+      return; // far outside: nothing to see
+    outline.emplace_back(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y)));
+  }
+  cv::polylines(frame, outline, true, colour, 1, cv::LINE_AA);
+}
+
+cv::Point rounded(const cv::Point2d &p) {
+  return {static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+}
+
+} // namespace
+
+cv::Point2d VideoFrames::FollowWindow::to_pixel(double x, double y) const {
+  const double cx = box.x + 0.5 * (box.width - 1), cy = box.y + 0.5 * (box.height - 1);
+  return {cx + (x - centre_x) * pixels_per_metre, cy - (y - centre_y) * pixels_per_metre};
+}
+
+VideoFrames::VideoFrames(const scenarios::RunResult &r, cv::Size size)
+    : result_(r), size_(size), planar_(r.series.axes.size() >= 2) {
+  const auto &s = r.series;
+  const int w = size.width, h = size.height, top = h * 60 / 100;
+  text_scale_ = std::clamp(0.45 * h / 720.0, 0.33, 0.7);
+  layout_.overview = {0, 0, w / 2, top};
+  layout_.follow = {w / 2, 0, w - w / 2, top};
+  if (planar_) {
+    layout_.side = {0, top, w / 3, h - top};
+    layout_.trace = {w / 3, top, w / 3, h - top};
+    layout_.rmse = {2 * (w / 3), top, w - 2 * (w / 3), h - top};
+  } else {
+    layout_.trace = {0, top, w / 2, h - top};
+    layout_.rmse = {w / 2, top, w - w / 2, h - top};
+  }
+  // The overview: top view x-y at equal aspect (a circle is round), or x(t).
+  const auto xs = planar_ ? column(s.truth, 0) : s.t, ys = column(s.truth, planar_ ? 1 : 0);
+  Range xr = data_range(xs, &s.truth_valid), yr = data_range(ys, &s.truth_valid);
+  if (planar_) {
+    xr = merge(xr, data_range(column(s.measured, 0), &s.measured_valid));
+    yr = merge(yr, data_range(column(s.measured, 1), &s.measured_valid));
+    equal_aspect(xr, yr, Axes(layout_.overview, xr, yr).box());
+  }
+  overview_.emplace(layout_.overview, xr, yr);
+  background_ = cv::Mat(size, CV_8UC3, kWhite);
+  overview_->frame(background_, fmt::format("{}{}", r.scenario, planar_ ? ": top view" : ""),
+                   planar_ ? s.axes[0] + " (m)" : "t (s)",
+                   planar_ ? s.axes[1] + " (m)" : s.axes[0]);
+  overview_->line(background_, xs, ys, kTrack, 1, &s.truth_valid);
+  layer_ = background_.clone();
+
+  const std::size_t P = r.predictors.size();
+  error_.assign(P, std::vector<double>(s.size(), NAN));
+  running_rmse_.assign(P, std::vector<double>(s.size(), NAN));
+  std::vector<double> logs;
+  for (std::size_t p = 0; p < P; ++p) {
+    const auto &next = r.predictors[p].next();
+    double sum = 0;
+    long n = 0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      if (next.predicted[k] && s.truth_valid[k]) {
+        const double e = (next.prediction.row(k) - s.truth.row(k)).norm();
+        if (std::isfinite(e)) {
+          error_[p][k] = e;
+          logs.push_back(std::log10(std::max(e, 1e-9)));
+          sum += e * e;
+          ++n;
+        }
+      }
+      if (n)
+        running_rmse_[p][k] = std::sqrt(sum / n);
+    }
+  }
+  error_range_ = data_range(logs);
+}
+
+VideoFrames::FollowWindow VideoFrames::follow_window(std::size_t k) const {
+  const auto &s = result_.series;
+  const std::size_t n = target(k);
+  FollowWindow f;
+  f.centre_x = planar_ ? s.truth(n, 0) : s.t[n];
+  f.centre_y = s.truth(n, planar_ ? 1 : 0);
+  double miss = 0;
+  for (const auto &p : result_.predictors)
+    if (n == k + 1 && p.next().predicted[n]) {
+      const auto &row = p.next().prediction.row(n);
+      const double d = planar_ ? std::hypot(row[0] - s.truth(n, 0), row[1] - s.truth(n, 1))
+                               : std::abs(row[0] - s.truth(n, 0));
+      if (std::isfinite(d))
+        miss = std::max(miss, d);
+    }
+  f.half_width = nice_up(std::max(miss / 0.6, 0.05));
+  const Axes axes(layout_.follow, {0, 1}, {0, 1}); // its plot box
+  const int side = std::min(axes.box().width, axes.box().height);
+  f.box = {axes.box().x + (axes.box().width - side) / 2, axes.box().y, side, side};
+  f.pixels_per_metre = 0.5 * (side - 1) / f.half_width;
+  return f;
+}
+
+void VideoFrames::draw(std::size_t k, cv::Mat &frame) {
+  frame.create(size_, CV_8UC3);
+  draw_overview(frame, k);
+  draw_follow(frame, k);
+  if (planar_)
+    draw_side(frame, k);
+  draw_trace(frame, k);
+  draw_rmse(frame, k);
+}
+
+void VideoFrames::draw_overview(cv::Mat &frame, std::size_t k) {
+  const auto &s = result_.series;
+  const auto &ax = *overview_;
+  auto point = [&](std::size_t i) {
+    return ax.to_pixel(planar_ ? s.truth(i, 0) : s.t[i], s.truth(i, planar_ ? 1 : 0));
+  };
+  if (k < layer_upto_) { // drawn out of order (a test): start again
+    background_.copyTo(layer_);
+    layer_upto_ = 0;
+  }
+  for (; layer_upto_ < k; ++layer_upto_)
+    if (s.truth_valid[layer_upto_] && s.truth_valid[layer_upto_ + 1])
+      cv::line(layer_, point(layer_upto_), point(layer_upto_ + 1), truth_colour(), 2, cv::LINE_AA);
+  layer_.copyTo(frame);
+  cv::Mat panel = frame(ax.box());
+  const cv::Point2d origin(ax.box().x, ax.box().y);
+  const std::size_t first = k >= 30 ? k - 30 : 0; // the last 30 measurements
+  for (std::size_t i = first; i <= k; ++i)
+    if (s.measured_valid[i])
+      cv::circle(
+          panel,
+          rounded(ax.to_pixel(planar_ ? s.measured(i, 0) : s.t[i], s.measured(i, planar_ ? 1 : 0)) -
+                  origin),
+          2, measurement_colour(), cv::FILLED, cv::LINE_AA);
+  if (s.truth_valid[k])
+    cv::circle(panel, rounded(point(k) - origin), 6, truth_colour(), 2, cv::LINE_AA);
+  if (planar_) { // where the follow view looks
+    const auto f = follow_window(k);
+    const cv::Point2d a = ax.to_pixel(f.centre_x - f.half_width, f.centre_y + f.half_width),
+                      b = ax.to_pixel(f.centre_x + f.half_width, f.centre_y - f.half_width);
+    cv::rectangle(panel, rounded(a - origin) - cv::Point(2, 2),
+                  rounded(b - origin) + cv::Point(2, 2), cv::Scalar(0, 140, 255), 1);
+  }
+}
+
+void VideoFrames::draw_follow(cv::Mat &frame, std::size_t k) const {
+  const auto &s = result_.series;
+  const auto f = follow_window(k);
+  const std::size_t n = target(k);
+  const int w = planar_ ? 1 : 0; // the vertical axis's column
+  cv::rectangle(frame, layout_.follow, kWhite, cv::FILLED);
+  const std::string title =
+      fit_text(fmt::format("follow view: the next sample (t = {:.1f} s)", s.t[n]),
+               layout_.follow.width - 8, 0.55);
+  draw_text(frame, title,
+            {layout_.follow.x + layout_.follow.width / 2 - text_width(title, 0.55) / 2, 20}, 0.55,
+            kInk);
+  cv::Mat panel = frame(f.box);
+  const cv::Point2d origin(f.box.x, f.box.y);
+  auto at = [&](double x, double y) { return f.to_pixel(x, y) - origin; };
+  auto xy = [&](const Eigen::MatrixXd &m, std::size_t i) {
+    return planar_ ? std::pair<double, double>(m(i, 0), m(i, 1))
+                   : std::pair<double, double>(s.t[i], m(i, 0));
+  };
+  // Grid lines at the scale bar's step, then the truth's recent track.
+  const double step = nice_up(f.half_width / 2.5);
+  for (double g = -std::floor(f.half_width / step) * step; g <= f.half_width; g += step) {
+    const cv::Point2d gx = at(f.centre_x + g, f.centre_y), gy = at(f.centre_x, f.centre_y + g);
+    cv::line(panel, {static_cast<int>(gx.x), 0}, {static_cast<int>(gx.x), panel.rows}, kTrack, 1);
+    cv::line(panel, {0, static_cast<int>(gy.y)}, {panel.cols, static_cast<int>(gy.y)}, kTrack, 1);
+  }
+  const std::size_t first = k >= 30 ? k - 30 : 0;
+  for (std::size_t i = first; i < n; ++i)
+    if (s.truth_valid[i] && s.truth_valid[i + 1]) {
+      const auto [x0, y0] = xy(s.truth, i);
+      const auto [x1, y1] = xy(s.truth, i + 1);
+      const auto a = at(x0, y0), b = at(x1, y1);
+      if (std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)}) < 1e6)
+        cv::line(panel, rounded(a), rounded(b), truth_colour(), 1, cv::LINE_AA);
+    }
+  for (std::size_t i = first; i <= k; ++i)
+    if (s.measured_valid[i]) {
+      const auto [x, y] = xy(s.measured, i);
+      const auto q = at(x, y);
+      if (std::abs(q.x) < 1e6 && std::abs(q.y) < 1e6)
+        cv::circle(panel, rounded(q), 3, measurement_colour(), cv::FILLED, cv::LINE_AA);
+    }
+  const auto [tx, ty] = xy(s.truth, n);
+  const cv::Point truth = rounded(at(tx, ty));
+  for (std::size_t p = 0; p < result_.predictors.size() && n == k + 1; ++p) {
+    const auto &next = result_.predictors[p].next();
+    if (!next.predicted[n])
+      continue;
+    const double px = planar_ ? next.prediction(n, 0) : s.t[n], py = next.prediction(n, w);
+    if (!std::isfinite(px) || !std::isfinite(py))
+      continue;
+    const cv::Point q = rounded(at(px, py));
+    cv::line(panel, q, truth, predictor_colour(p), 1, cv::LINE_AA);
+    cv::circle(panel, q, 5, predictor_colour(p), cv::FILLED, cv::LINE_AA);
+    if (!next.covariance_valid.empty() && next.covariance_valid[n])
+      draw_ellipse(panel, at, px, py, next.covariance.row(n), planar_, s.axes.size(),
+                   predictor_colour(p));
+  }
+  cv::circle(panel, truth, 8, truth_colour(), 2, cv::LINE_AA);
+  cv::drawMarker(panel, truth, truth_colour(), cv::MARKER_CROSS, 10, 1, cv::LINE_AA);
+  cv::rectangle(frame, f.box, kInk, 1);
+  // The scale bar, bottom left inside the box.
+  const int bar = static_cast<int>(std::lround(step * f.pixels_per_metre));
+  const cv::Point b0(f.box.x + 12, f.box.y + f.box.height - 14);
+  cv::rectangle(frame, b0 - cv::Point(6, 22), b0 + cv::Point(bar + 8, 6), kWhite, cv::FILLED);
+  cv::line(frame, b0, b0 + cv::Point(bar, 0), kInk, 3);
+  draw_text(frame, metres(step), b0 + cv::Point(0, -8), text_scale_, kInk);
+  const std::string axes_text =
+      planar_ ? fmt::format("{} right, {} up; grid {}", s.axes[0], s.axes[1], metres(step))
+              : fmt::format("t across, {} up", s.axes[0]);
+  draw_text(
+      frame,
+      fit_text(axes_text, layout_.follow.width - (f.box.x - layout_.follow.x) - 8, text_scale_),
+      {f.box.x, f.box.y + f.box.height + 18}, text_scale_, kInk);
+}
+
+void VideoFrames::draw_side(cv::Mat &frame, std::size_t k) const {
+  const auto &s = result_.series;
+  cv::rectangle(frame, layout_.side, kWhite, cv::FILLED);
+  const auto z = column(s.truth, 2);
+  const Range zr =
+      merge(data_range(z, &s.truth_valid), data_range(column(s.measured, 2), &s.measured_valid));
+  const Axes ax(layout_.side, {s.t.front(), s.t.back()}, zr);
+  ax.frame(frame, "side view: altitude", "t (s)", s.axes[2] + " (m)");
+  ax.line(frame, s.t, z, kTrack, 1, &s.truth_valid);
+  ax.line(frame, s.t, z, truth_colour(), 2, &s.truth_valid, k + 1);
+  const std::size_t n = target(k);
+  if (s.truth_valid[k])
+    cv::circle(frame, rounded(ax.to_pixel(s.t[k], z[k])), 5, truth_colour(), 2, cv::LINE_AA);
+  for (std::size_t p = 0; p < result_.predictors.size() && n == k + 1; ++p) {
+    const auto &next = result_.predictors[p].next();
+    if (next.predicted[n] && std::isfinite(next.prediction(n, 2))) {
+      const auto q = ax.to_pixel(s.t[n], next.prediction(n, 2));
+      if (ax.box().contains(rounded(q)))
+        cv::circle(frame, rounded(q), 3, predictor_colour(p), cv::FILLED, cv::LINE_AA);
+    }
+  }
+}
+
+void VideoFrames::draw_trace(cv::Mat &frame, std::size_t k) const {
+  const auto &s = result_.series;
+  cv::rectangle(frame, layout_.trace, kWhite, cv::FILLED);
+  const int span = 100;
+  const double dt = s.size() > 1 ? (s.t.back() - s.t.front()) / (s.size() - 1) : 1.0;
+  const double t_hi = s.t[k], t_lo = t_hi - span * dt;
+  const Axes trace(layout_.trace, {t_lo, t_hi + 1e-9}, error_range_);
+  Axes::Ticks x_ticks;
+  const auto ticks = nice_ticks(t_lo, t_hi, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
+  for (double tt : ticks)
+    x_ticks.emplace_back(tt, format_tick(tt, step));
+  trace.frame(frame, "3-D error of the next sample", "t (s)", "error (m)", x_ticks,
+              log10_ticks(error_range_.lo, error_range_.hi));
+  const std::size_t from = k > static_cast<std::size_t>(span) ? k - span - 1 : 0;
+  std::vector<double> t(s.t.begin() + from, s.t.begin() + k + 1), e(t.size());
+  for (std::size_t p = 0; p < error_.size(); ++p) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double v = error_[p][from + i];
+      e[i] = std::isfinite(v) ? std::log10(std::max(v, 1e-9)) : NAN;
+    }
+    trace.line(frame, t, e, predictor_colour(p), 1);
+  }
+}
+
+void VideoFrames::draw_rmse(cv::Mat &frame, std::size_t k) const {
+  const cv::Rect &area = layout_.rmse;
+  cv::rectangle(frame, area, kWhite, cv::FILLED);
+  const double scale = text_scale_;
+  const int row = static_cast<int>(std::lround(28 * scale / 0.45 * 0.8));
+  const std::string head = fit_text(
+      fmt::format("running 3-D RMSE, t = {:.1f} s", result_.series.t[k]), area.width - 16, scale);
+  draw_text(frame, head, {area.x + 8, area.y + 20}, scale, kInk);
+  const std::size_t P = result_.predictors.size();
+  const int rows_fit = std::max(1, (area.height - 34) / row);
+  const int columns = static_cast<int>((P + rows_fit - 1) / rows_fit);
+  const int rows = static_cast<int>((P + columns - 1) / std::max(columns, 1));
+  const int column_width = (area.width - 8) / std::max(columns, 1);
+  for (std::size_t p = 0; p < P; ++p) {
+    const int c = static_cast<int>(p) / rows, r = static_cast<int>(p) % rows;
+    const int x = area.x + 8 + c * column_width, y = area.y + 24 + (r + 1) * row;
+    cv::line(frame, {x, y - 5}, {x + 16, y - 5}, predictor_colour(p), 3);
+    const double v = running_rmse_[p][k];
+    const std::string text =
+        result_.predictors[p].name + ": " + (std::isfinite(v) ? metres(v) : std::string("-"));
+    // The value matters more than the whole name: shorten the name first.
+    std::string shown = fit_text(text, column_width - 26, scale);
+    if (shown != text && std::isfinite(v)) {
+      const std::string value = ": " + metres(v);
+      shown = fit_text(result_.predictors[p].name, column_width - 26 - text_width(value, scale),
+                       scale) +
+              value;
+    }
+    draw_text(frame, shown, {x + 20, y}, scale, kInk);
+  }
+}
+
+} // namespace chaostrack::render
