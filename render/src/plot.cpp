@@ -92,6 +92,18 @@ Range data_range(const std::vector<double> &values, const std::vector<bool> *val
 
 Range merge(Range a, Range b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
 
+void equal_aspect(Range &x, Range &y, const cv::Rect &box) {
+  const double w = box.width - 1, h = box.height - 1; // as Axes::to_pixel spans them
+  const double sx = (x.hi - x.lo) / w, sy = (y.hi - y.lo) / h;
+  if (sx > sy) {
+    const double half = 0.5 * sx * h, mid = 0.5 * (y.lo + y.hi);
+    y = {mid - half, mid + half};
+  } else {
+    const double half = 0.5 * sy * w, mid = 0.5 * (x.lo + x.hi);
+    x = {mid - half, mid + half};
+  }
+}
+
 cv::Scalar truth_colour() { return {0, 0, 0}; }
 cv::Scalar measurement_colour() { return {150, 150, 150}; }
 cv::Scalar predictor_colour(std::size_t i) {

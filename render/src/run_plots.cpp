@@ -31,8 +31,8 @@ std::vector<std::pair<std::string, cv::Scalar>> legend_entries(const RunResult &
 }
 
 // One view: horizontal axis a (or time if a < 0) against axis b.
-void view(cv::Mat &image, cv::Rect area, const RunResult &r, int a, int b,
-          const std::string &title) {
+void view(cv::Mat &image, cv::Rect area, const RunResult &r, int a, int b, const std::string &title,
+          bool equal = false) {
   const auto &s = r.series;
   const auto xs = a < 0 ? s.t : column(s.truth, a);
   const auto ys = column(s.truth, b);
@@ -40,6 +40,8 @@ void view(cv::Mat &image, cv::Rect area, const RunResult &r, int a, int b,
   if (a >= 0)
     xr = merge(xr, data_range(column(s.measured, a), &s.measured_valid));
   yr = merge(yr, data_range(column(s.measured, b), &s.measured_valid));
+  if (equal) // the top view: a circle is round
+    equal_aspect(xr, yr, Axes(area, xr, yr).box());
   const Axes axes(area, xr, yr);
   axes.frame(image, title, a < 0 ? "t (s)" : s.axes[a] + " (m)",
              a < 0 ? s.axes[b] : s.axes[b] + " (m)");
@@ -79,7 +81,7 @@ cv::Mat trajectory_plot(const RunResult &r, cv::Size size) {
       legend_beside(image, {0, 0, size.width, size.height}, legend_entries(r, true));
   if (three) {
     view(image, {area.x, area.y, area.width / 2, area.height}, r, 0, 1,
-         fmt::format("{}: top view", r.scenario));
+         fmt::format("{}: top view", r.scenario), true);
     view(image, {area.x + area.width / 2, area.y, area.width - area.width / 2, area.height}, r, 0,
          2, "side view");
   } else {

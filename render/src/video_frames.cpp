@@ -16,19 +16,6 @@ using detail::column;
 const cv::Scalar kInk(40, 40, 40), kTrack(215, 215, 215), kWhite(255, 255, 255);
 constexpr double kPi = 3.14159265358979323846;
 
-// Widens the shorter range so one unit is as many pixels across as up.
-void equal_aspect(Range &x, Range &y, const cv::Rect &box) {
-  const double w = box.width - 1, h = box.height - 1; // as Axes::to_pixel spans them
-  const double sx = (x.hi - x.lo) / w, sy = (y.hi - y.lo) / h;
-  if (sx > sy) {
-    const double half = 0.5 * sx * h, mid = 0.5 * (y.lo + y.hi);
-    y = {mid - half, mid + half};
-  } else {
-    const double half = 0.5 * sy * w, mid = 0.5 * (x.lo + x.hi);
-    x = {mid - half, mid + half};
-  }
-}
-
 // The smallest 1, 2, 5 x 10^k at or above v.
 double nice_up(double v) {
   const double m = std::pow(10.0, std::floor(std::log10(v)));

@@ -415,7 +415,10 @@ TEST(Plot, TextOfEveryRunPlotFitsWithTwelvePredictors) {
   auto r = line_run(12);
   for (std::size_t p = 0; p < r.predictors.size(); ++p) // spread the step times over decades
     r.predictors[p].step_time = {std::pow(10.0, p * 0.4), std::pow(10.0, p * 0.4 + 0.3), 1, 1};
+  const auto filters = short_run(80); // horizons 1, 5, 25 and covariances
   const std::vector<std::pair<std::string, std::function<cv::Mat()>>> plots = {
+      {"horizon_errors", [&] { return render::horizon_error_plot(filters); }},
+      {"nees", [&] { return render::nees_plot(filters); }},
       {"trajectory", [&] { return render::trajectory_plot(r); }},
       {"errors", [&] { return render::error_plot(r); }},
       {"block_mae", [&] { return render::block_mae_plot(r); }},
@@ -468,4 +471,32 @@ TEST(Plot, TheErrorPlotsRobustScaleClipsAnOutlierAndNamesIt) {
   EXPECT_TRUE(std::any_of(robust_titles.begin(), robust_titles.end(), [&](const auto &t) {
     return t.find("clipped at the edge: " + r.predictors[2].name) != std::string::npos;
   }));
+}
+
+// trajectory.png's top view at equal aspect: the 60-degree turn's circle is
+// as wide as it is tall in pixels.
+TEST(Plot, TheTopViewOfTheTrajectoryPlotIsRound) {
+  const auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-60.yaml");
+  auto r = scenarios::run_scenario(sc);
+  r.predictors.clear(); // the truth alone, none drawn over it
+  const cv::Mat m = render::trajectory_plot(r);
+  // The straight leg is the lowest black row of the left half; the circle
+  // is every black pixel more than 10 rows above it.
+  int line = -1;
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 80; x < m.cols / 2 - 10; ++x)
+      if (m.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 0))
+        line = std::max(line, y);
+  ASSERT_GT(line, 0);
+  int left = m.cols, right = -1, top = m.rows;
+  for (int y = 0; y < line - 10; ++y)
+    for (int x = 80; x < m.cols / 2 - 10; ++x)
+      if (m.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 0)) {
+        left = std::min(left, x);
+        right = std::max(right, x);
+        top = std::min(top, y);
+      }
+  const double width = right - left, height = line - top;
+  ASSERT_GT(width, 50);
+  EXPECT_NEAR(width / height, 1.0, 0.04) << width << " x " << height;
 }

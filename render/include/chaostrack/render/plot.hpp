@@ -20,6 +20,10 @@ std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 Range data_range(const std::vector<double> &values, const std::vector<bool> *valid = nullptr);
 Range merge(Range a, Range b);
 
+// Widens the shorter of x and y so that, in `box` (an Axes' plot box), a unit
+// is as many pixels across as up: a circle is round.
+void equal_aspect(Range &x, Range &y, const cv::Rect &box);
+
 // BGR colours: truth black, measurements grey, predictor i a fixed palette entry.
 cv::Scalar truth_colour();
 cv::Scalar measurement_colour();
