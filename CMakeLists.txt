@@ -59,7 +59,8 @@ function(chaostrack_add_library name)
   endif()
 endfunction()
 
-# Every dependency is a Debian package found by its own CMake config.
+# Every dependency is a Debian package found by its own CMake config (or, for
+# libsvm and FFmpeg, which ship none, by a find module in cmake/).
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunlinsoldense
              sunmatrixdense sunnonlinsolfixedpoint)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -75,6 +76,7 @@ include(chaostrackPlugin) # chaostrack_add_plugin, for the tests and users alike
 find_package(dlib 19.24 REQUIRED CONFIG) # KRLS
 find_package(LIBSVM 3.24 REQUIRED)       # epsilon-SVR; cmake/FindLIBSVM.cmake
 find_package(TBB 2021 REQUIRED CONFIG)   # runs and sweep cases in parallel
+find_package(FFmpeg 59 REQUIRED)          # the video's encoder; cmake/FindFFmpeg.cmake
 if(CHAOSTRACK_WITH_MPI)
   find_package(MPI COMPONENTS CXX) # optional: sweeps across machines (the C API from C++)
 endif()
@@ -118,6 +120,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")
 find_package(dlib 19.24 CONFIG QUIET)
 find_package(LIBSVM 3.24 QUIET)
 find_dependency(TBB 2021 CONFIG)
+find_dependency(FFmpeg 59) # chaostrack::render's encoder
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackTargets.cmake")
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackPlugin.cmake") # chaostrack_add_plugin
 check_required_components(chaostrack)
@@ -130,5 +133,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/chaostrackConfigVersion.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindLIBSVM.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindFFmpeg.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/chaostrackPlugin.cmake
         DESTINATION ${CHAOSTRACK_CMAKE_DIR})

@@ -20,12 +20,12 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
     scenarios/test_expectations.cpp report/test_report.cpp
-    render/test_render.cpp external/test_external.cpp plugins/test_plugins.cpp)
+    render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp plugins/test_plugins.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
                                                  chaostrack::learners chaostrack::external GTest::gtest_main fmt::fmt
-                                                 Boost::headers)
+                                                 Boost::headers opencv_videoio FFmpeg::FFmpeg)
   target_compile_definitions(
     chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"
                              CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}"

@@ -89,6 +89,8 @@ expect 2 'unrecognised option' --bogus
 expect 2 'samples must be >= 2' "$shipped/turn-30.yaml" --samples 1
 expect 2 'video-size must be WIDTHxHEIGHT' "$shipped/turn-30.yaml" --video-size 12x
 expect 2 'video size 322x100 must be even' "$shipped/turn-30.yaml" --video-size 322x100
+expect 2 "video preset must be one of ultrafast, .*, got 'fast4'" "$shipped/turn-30.yaml" --video-preset fast4
+expect 2 'video crf must be in \[0, 51\], got 60' "$shipped/turn-30.yaml" --video-crf 60
 expect 0 '' "$shipped/turn-30.yaml" --out "$work/novideo" --samples 40 --no-expect --no-video --no-plots
 [ -e "$work/novideo/video.mp4" ] || [ -e "$work/novideo/errors.png" ] && fail "--no-video/--no-plots still wrote them"
 # A video that cannot be finished still leaves the metrics, and says so.

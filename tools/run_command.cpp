@@ -58,6 +58,8 @@ struct Options {
   std::uint64_t seed = 0;
   int samples = 0;
   std::string video_size = "1280x720", codec = "auto", error_scale = "robust";
+  std::string preset = render::VideoOptions{}.preset;
+  int crf = render::VideoOptions{}.crf;
   double fps = 30.0;
 };
 
@@ -90,7 +92,11 @@ int run_command(const std::vector<std::string> &args) {
       "video-size", po::value(&o.video_size)->default_value(o.video_size), "video WIDTHxHEIGHT")(
       "fps", po::value(&o.fps)->default_value(o.fps), "video frames per second")(
       "video-codec", po::value(&o.codec)->default_value(o.codec),
-      "auto (H.264 avc1 where FFmpeg has it, else mp4v), avc1 or mp4v (faster)");
+      "auto (H.264 avc1 where FFmpeg has libx264, else mp4v), avc1 or mp4v (browsers do not "
+      "play mp4v)")("video-preset", po::value(&o.preset)->default_value(o.preset),
+                    "H.264 speed preset, ultrafast ... veryslow (slower: smaller files)")(
+      "video-crf", po::value(&o.crf)->default_value(o.crf),
+      "H.264 constant rate factor, 0 (lossless) ... 51 (23: x264's default quality)");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value(&o.scenarios));
   po::options_description all;
@@ -114,10 +120,12 @@ int run_command(const std::vector<std::string> &args) {
     video.height = h;
     video.fps = o.fps;
     video.codec = o.codec;
+    video.preset = o.preset;
+    video.crf = o.crf;
     try {
       video.validate();
     } catch (const std::invalid_argument &e) {
-      throw po::error(std::string("--video-size/--fps: ") + e.what());
+      throw po::error(std::string("--video-*/--fps: ") + e.what());
     }
   } catch (const po::error &e) {
     std::cerr << "chaostrack run: " << e.what() << " (see --help)\n";
@@ -202,8 +210,8 @@ int run_command(const std::vector<std::string> &args) {
       if (sc.outputs.video && !vm.count("no-video")) {
         try {
           const auto v = render::write_run_video(result, dir / "video.mp4", video);
-          std::cout << fmt::format("  video: {} frames {}x{} {} -> {}\n", v.frames, video.width,
-                                   video.height, v.codec, v.path.string());
+          std::cout << fmt::format("  video: {} frames {}x{} {} ({}) -> {}\n", v.frames,
+                                   video.width, video.height, v.codec, v.encoder, v.path.string());
         } catch (const std::exception &e) {
           std::cerr << fmt::format("chaostrack run: {}: video failed (metrics were written): {}\n",
                                    sc.name, e.what());

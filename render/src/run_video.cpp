@@ -1,17 +1,18 @@
 #include "chaostrack/render/plot.hpp"
 #include "chaostrack/render/run_render.hpp"
+#include "chaostrack/render/video_encoder.hpp"
 #include "chaostrack/render/video_frames.hpp"
 #include "series.hpp"
 
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+
+#include <tbb/parallel_pipeline.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
-#include <functional>
-#include <future>
 #include <string>
 #include <system_error>
 #include <unistd.h>
@@ -34,6 +35,9 @@ struct PartialFile {
   }
 };
 
+constexpr const char *kPresets[] = {"ultrafast", "superfast", "veryfast", "faster",  "fast",
+                                    "medium",    "slow",      "slower",   "veryslow"};
+
 } // namespace
 
 void VideoOptions::validate() const {
@@ -45,6 +49,11 @@ void VideoOptions::validate() const {
   if (codec != "auto" && codec != "avc1" && codec != "mp4v")
     throw std::invalid_argument(
         fmt::format("video codec must be auto, avc1 or mp4v, got '{}'", codec));
+  if (std::find(std::begin(kPresets), std::end(kPresets), preset) == std::end(kPresets))
+    throw std::invalid_argument(
+        fmt::format("video preset must be one of {}, got '{}'", fmt::join(kPresets, ", "), preset));
+  if (crf < 0 || crf > 51)
+    throw std::invalid_argument(fmt::format("video crf must be in [0, 51], got {}", crf));
 }
 
 VideoReport write_run_video(const RunResult &r, const std::filesystem::path &path,
@@ -53,52 +62,53 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
   const auto &s = r.series;
   if (s.size() < 2)
     throw std::runtime_error("video: the run has fewer than 2 samples");
-  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   const cv::Size size(o.width, o.height);
+  EncoderSettings settings;
+  settings.codec = o.codec;
+  if (o.codec == "auto")
+    settings.codec = has_encoder("avc1") ? "avc1" : "mp4v";
+  settings.preset = o.preset;
+  settings.crf = o.crf;
+  settings.fps = o.fps;
+  // Declared first, destroyed last: the encoder closes the file before it goes.
   PartialFile partial{path.parent_path() /
                       fmt::format("{}.partial-{}.mp4", path.stem().string(), ::getpid())};
-  cv::VideoWriter writer;
-  std::string codec;
-  std::vector<std::string> codecs = {"avc1", "mp4v"};
-  if (o.codec != "auto")
-    codecs = {o.codec};
-  for (const auto &c : codecs) {
-    writer.open(partial.path.string(), cv::CAP_FFMPEG,
-                cv::VideoWriter::fourcc(c[0], c[1], c[2], c[3]), o.fps, size, true);
-    if (writer.isOpened()) {
-      codec = c;
-      break;
-    }
-  }
-  if (!writer.isOpened())
-    throw std::runtime_error(
-        fmt::format("video: cannot open '{}' for writing with {} (FFmpeg backend)",
-                    partial.path.string(), o.codec == "auto" ? "avc1 or mp4v" : o.codec));
+  VideoEncoder encoder(partial.path, size, settings);
 
+  // A pipeline of kSlots frames in flight: drawing (in order: the layer
+  // grows), conversion to I420 (any order) and encoding (in order) overlap.
+  // Slot k % kSlots is free again once frame k is encoded.
+  constexpr std::size_t kSlots = 4;
   VideoFrames frames_of(r, size);
-  const auto render = [&](std::size_t k, cv::Mat &frame) { frames_of.draw(k, frame); };
-  cv::Mat buffers[2] = {cv::Mat(size, CV_8UC3), cv::Mat(size, CV_8UC3)};
-  render(0, buffers[0]);
+  struct Slot {
+    cv::Mat drawn, converted;
+  };
+  std::vector<Slot> slots(kSlots);
+  std::size_t next = 0;
   int frames = 0;
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    std::future<void> next;
-    if (k + 1 < s.size()) // draw the next frame while this one is encoded
-      next = std::async(std::launch::async, render, k + 1, std::ref(buffers[(k + 1) % 2]));
-    const cv::Mat &frame = buffers[k % 2];
-    // OpenCV drops frames of the wrong size or type without a word: check.
-    if (frame.size() != size || frame.type() != CV_8UC3) {
-      if (next.valid())
-        next.wait();
-      throw std::runtime_error(
-          fmt::format("video: frame {} is {}x{} type {}, expected {}x{} CV_8UC3", k, frame.cols,
-                      frame.rows, frame.type(), o.width, o.height));
+  const auto draw = [&](tbb::flow_control &fc) -> std::size_t {
+    if (next == s.size()) {
+      fc.stop();
+      return 0;
     }
-    writer.write(frame);
+    frames_of.draw(next, slots[next % kSlots].drawn);
+    return next++;
+  };
+  const auto convert = [&](std::size_t k) {
+    auto &slot = slots[k % kSlots];
+    cv::cvtColor(slot.drawn, slot.converted, cv::COLOR_BGR2YUV_I420);
+    return k;
+  };
+  const auto encode = [&](std::size_t k) {
+    encoder.write_i420(slots[k % kSlots].converted);
     ++frames;
-    if (next.valid())
-      next.get(); // rethrows what the drawing threw
-  }
-  writer.release();
+  };
+  using tbb::filter_mode;
+  tbb::parallel_pipeline(
+      kSlots, tbb::make_filter<void, std::size_t>(filter_mode::serial_in_order, draw) &
+                  tbb::make_filter<std::size_t, std::size_t>(filter_mode::parallel, convert) &
+                  tbb::make_filter<std::size_t, void>(filter_mode::serial_in_order, encode));
+  encoder.finish();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(partial.path) ||
       std::filesystem::file_size(partial.path) == 0)
@@ -109,7 +119,7 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
     throw std::runtime_error(
         fmt::format("video: cannot rename '{}': {}", partial.path.string(), ec.message()));
   partial.keep = true;
-  return {path, codec, frames};
+  return {path, settings.codec, encoder.description(), frames};
 }
 
 } // namespace chaostrack::render

@@ -103,6 +103,14 @@ VideoFrames::VideoFrames(const scenarios::RunResult &r, cv::Size size)
                    planar_ ? s.axes[0] + " (m)" : "t (s)",
                    planar_ ? s.axes[1] + " (m)" : s.axes[0]);
   overview_->line(background_, xs, ys, kTrack, 1, &s.truth_valid);
+  if (planar_) { // the side view: altitude against time
+    const auto z = column(s.truth, 2);
+    side_.emplace(
+        layout_.side, Range{s.t.front(), s.t.back()},
+        merge(data_range(z, &s.truth_valid), data_range(column(s.measured, 2), &s.measured_valid)));
+    side_->frame(background_, "side view: altitude", "t (s)", s.axes[2] + " (m)");
+    side_->line(background_, s.t, z, kTrack, 1, &s.truth_valid);
+  }
   layer_ = background_.clone();
 
   const std::size_t P = r.predictors.size();
@@ -155,6 +163,8 @@ VideoFrames::FollowWindow VideoFrames::follow_window(std::size_t k) const {
 
 void VideoFrames::draw(std::size_t k, cv::Mat &frame) {
   frame.create(size_, CV_8UC3);
+  advance_layer(k);
+  layer_.copyTo(frame);
   draw_overview(frame, k);
   draw_follow(frame, k);
   if (planar_)
@@ -163,7 +173,8 @@ void VideoFrames::draw(std::size_t k, cv::Mat &frame) {
   draw_rmse(frame, k);
 }
 
-void VideoFrames::draw_overview(cv::Mat &frame, std::size_t k) {
+// The true track up to sample k, in the overview and the side view.
+void VideoFrames::advance_layer(std::size_t k) {
   const auto &s = result_.series;
   const auto &ax = *overview_;
   auto point = [&](std::size_t i) {
@@ -173,10 +184,23 @@ void VideoFrames::draw_overview(cv::Mat &frame, std::size_t k) {
     background_.copyTo(layer_);
     layer_upto_ = 0;
   }
-  for (; layer_upto_ < k; ++layer_upto_)
-    if (s.truth_valid[layer_upto_] && s.truth_valid[layer_upto_ + 1])
-      cv::line(layer_, point(layer_upto_), point(layer_upto_ + 1), truth_colour(), 2, cv::LINE_AA);
-  layer_.copyTo(frame);
+  for (; layer_upto_ < k; ++layer_upto_) {
+    const std::size_t i = layer_upto_;
+    if (!s.truth_valid[i] || !s.truth_valid[i + 1])
+      continue;
+    cv::line(layer_, point(i), point(i + 1), truth_colour(), 2, cv::LINE_AA);
+    if (side_)
+      side_->line(layer_, {s.t[i], s.t[i + 1]}, {s.truth(i, 2), s.truth(i + 1, 2)}, truth_colour(),
+                  2);
+  }
+}
+
+void VideoFrames::draw_overview(cv::Mat &frame, std::size_t k) const {
+  const auto &s = result_.series;
+  const auto &ax = *overview_;
+  auto point = [&](std::size_t i) {
+    return ax.to_pixel(planar_ ? s.truth(i, 0) : s.t[i], s.truth(i, planar_ ? 1 : 0));
+  };
   cv::Mat panel = frame(ax.box());
   const cv::Point2d origin(ax.box().x, ax.box().y);
   const std::size_t first = k >= 30 ? k - 30 : 0; // the last 30 measurements
@@ -276,17 +300,11 @@ void VideoFrames::draw_follow(cv::Mat &frame, std::size_t k) const {
 
 void VideoFrames::draw_side(cv::Mat &frame, std::size_t k) const {
   const auto &s = result_.series;
-  cv::rectangle(frame, layout_.side, kWhite, cv::FILLED);
-  const auto z = column(s.truth, 2);
-  const Range zr =
-      merge(data_range(z, &s.truth_valid), data_range(column(s.measured, 2), &s.measured_valid));
-  const Axes ax(layout_.side, {s.t.front(), s.t.back()}, zr);
-  ax.frame(frame, "side view: altitude", "t (s)", s.axes[2] + " (m)");
-  ax.line(frame, s.t, z, kTrack, 1, &s.truth_valid);
-  ax.line(frame, s.t, z, truth_colour(), 2, &s.truth_valid, k + 1);
+  const auto &ax = *side_; // its axes and the track so far are on the layer
   const std::size_t n = target(k);
   if (s.truth_valid[k])
-    cv::circle(frame, rounded(ax.to_pixel(s.t[k], z[k])), 5, truth_colour(), 2, cv::LINE_AA);
+    cv::circle(frame, rounded(ax.to_pixel(s.t[k], s.truth(k, 2))), 5, truth_colour(), 2,
+               cv::LINE_AA);
   for (std::size_t p = 0; p < result_.predictors.size() && n == k + 1; ++p) {
     const auto &next = result_.predictors[p].next();
     if (next.predicted[n] && std::isfinite(next.prediction(n, 2))) {

@@ -178,9 +178,26 @@ TEST(RunVideo, ReadsBackWithTheExpectedFrameCountAndSize) {
   ASSERT_TRUE(in.isOpened());
   cv::Mat frame, last;
   int frames = 0;
+  // Each decoded frame is the frame drawn for its sample (within the
+  // compression's few levels), and nearer to it than to its neighbours'.
+  render::VideoFrames drawn(r, {640, 360});
+  cv::Mat expected, neighbour;
+  const auto difference = [](const cv::Mat &a, const cv::Mat &b) {
+    const cv::Scalar d = cv::mean(cv::abs(a - b) + cv::abs(b - a));
+    return (d[0] + d[1] + d[2]) / 3;
+  };
   while (in.read(frame)) {
     EXPECT_EQ(frame.cols, 640);
     EXPECT_EQ(frame.rows, 360);
+    const auto k = static_cast<std::size_t>(frames);
+    drawn.draw(k, expected);
+    const double own = difference(frame, expected);
+    EXPECT_LT(own, 3.0) << "frame " << k;
+    for (std::size_t other : {k - 1, k + 1})
+      if (other < drawn.count()) {
+        drawn.draw(other, neighbour);
+        EXPECT_LT(own, difference(frame, neighbour)) << "frame " << k << " vs " << other;
+      }
     last = frame.clone();
     ++frames;
   }
@@ -225,6 +242,17 @@ TEST(RunVideo, BadOptionsAndAMissingDirectoryAreClearErrors) {
   o = {};
   o.fps = 0;
   EXPECT_THROW(render::write_run_video(r, "/tmp/x.mp4", o), std::invalid_argument);
+  o = {};
+  o.preset = "fastest";
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument &e) {
+    EXPECT_NE(std::string(e.what()).find("got 'fastest'"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.crf = 52;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
   try {
     render::write_run_video(r, "/nonexistent_chaostrack/v.mp4", {});
     FAIL();

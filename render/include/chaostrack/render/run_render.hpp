@@ -43,20 +43,28 @@ void write_png(const std::filesystem::path &path, const cv::Mat &image);
 struct VideoOptions {
   int width = 1280, height = 720;
   double fps = 30.0;
-  std::string codec = "auto"; // auto (avc1, else mp4v) | avc1 | mp4v
-  void validate() const;      // throws std::invalid_argument
+  std::string codec = "auto"; // auto (avc1 where FFmpeg has libx264, else mp4v) | avc1 | mp4v
+  // H.264 only: x264's speed preset (ultrafast ... veryslow) and constant
+  // rate factor (0 lossless ... 51; 23 is x264's default quality). ultrafast
+  // keeps a 720p video of 10 predictors above 100 frames/s on two cores;
+  // veryfast writes files about 4x smaller at half the speed (bench_render).
+  std::string preset = "ultrafast";
+  int crf = 23;
+  void validate() const; // throws std::invalid_argument naming the value
 };
 
 struct VideoReport {
   std::filesystem::path path;
-  std::string codec; // avc1 or mp4v
+  std::string codec;   // avc1 or mp4v
+  std::string encoder; // the encoder and its settings, e.g. "libx264 preset ultrafast crf 23"
   int frames = 0;
 };
 
 // The MP4: the target with its true track, the measurements and each
 // predictor's predicted next point, beside a scrolling error trace and the
-// running RMSE of each predictor; one frame per sample. Uses H.264 (avc1)
-// where the FFmpeg backend has it, else mp4v. Throws std::runtime_error
+// running RMSE of each predictor; one frame per sample. Encoded with FFmpeg's
+// libavcodec (H.264 through libx264, else MPEG-4 Part 2), the index at the
+// front so that browsers play it while it loads. Throws std::runtime_error
 // naming what failed (no half-written file is left).
 VideoReport write_run_video(const scenarios::RunResult &result, const std::filesystem::path &path,
                             const VideoOptions &options = {});

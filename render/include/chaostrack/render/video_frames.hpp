@@ -39,7 +39,8 @@ public:
   FollowWindow follow_window(std::size_t k) const;
 
 private:
-  void draw_overview(cv::Mat &frame, std::size_t k);
+  void advance_layer(std::size_t k);
+  void draw_overview(cv::Mat &frame, std::size_t k) const;
   void draw_follow(cv::Mat &frame, std::size_t k) const;
   void draw_side(cv::Mat &frame, std::size_t k) const;
   void draw_trace(cv::Mat &frame, std::size_t k) const;
@@ -50,8 +51,11 @@ private:
   cv::Size size_;
   bool planar_;
   Layout layout_;
-  std::optional<Axes> overview_;
-  cv::Mat background_, layer_; // the track so far, drawn incrementally
+  std::optional<Axes> overview_, side_;
+  // What changes only by growing (the overview's and the side view's true
+  // track so far) on what never changes (their axes and the whole track):
+  // kept between frames, so a frame draws only what is new.
+  cv::Mat background_, layer_;
   std::size_t layer_upto_ = 0;
   double text_scale_;
   std::vector<std::vector<double>> error_;        // [p][k] 3-D error of the next-sample prediction
