@@ -5,7 +5,7 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_executable(
     chaostrack_tests
     sim/test_cvode_integrator.cpp sim/test_simulator.cpp sim/test_maneuver.cpp sim/test_sensor.cpp
-    sim/test_schedule_spec.cpp sim/test_csv_output.cpp sim/test_kinematic.cpp
+    sim/test_schedule_spec.cpp sim/test_csv_output.cpp sim/test_kinematic.cpp sim/test_units.cpp
     predictor/test_parameter_table.cpp predictor/test_seeds.cpp predictor/test_factory.cpp
     predictor/test_conformance.cpp predictor/test_registry.cpp
     filters/test_kalman.cpp filters/test_imm.cpp
@@ -22,6 +22,11 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_expectations.cpp report/test_report.cpp
     render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp plugins/test_plugins.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # The tests' own code at -O1 (the libraries they test keep their build's
+  # flags): their Eigen- and gtest-heavy files compile a quarter faster.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(chaostrack_tests PRIVATE -O1)
+  endif()
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
                                                  chaostrack::learners chaostrack::external GTest::gtest_main fmt::fmt

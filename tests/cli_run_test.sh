@@ -86,6 +86,7 @@ printf 'name: t\nsource: {type: csv, file: bad.csv}\n' >"$work/csv.yaml"
 expect 2 'bad.csv:3:7: y is nan, not a finite number' "$work/csv.yaml" --out "$work/csvout"
 [ -e "$work/csvout/metrics.json" ] && fail "a failed run wrote metrics"
 expect 2 'unrecognised option' --bogus
+expect 2 "unrecognised option '--no-vido' \(did you mean '--no-video'\?\)" --no-vido
 expect 2 'samples must be >= 2' "$shipped/turn-30.yaml" --samples 1
 expect 2 'video-size must be WIDTHxHEIGHT' "$shipped/turn-30.yaml" --video-size 12x
 expect 2 'video size 322x100 must be even' "$shipped/turn-30.yaml" --video-size 322x100

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+namespace boost::program_options {
+class options_description;
+}
+
 namespace chaostrack::cli {
 
 constexpr int kExitOk = 0;
@@ -30,6 +34,11 @@ std::vector<double> parse_numbers(const std::string &option, const std::string &
 // Runs `body`; bad input (std::invalid_argument) prints one line and gives
 // kExitBadInput, any other failure one line and kExitFailure.
 int report_errors(const std::string &command, const std::function<int()> &body);
+
+// An option error's message; an unknown option gets the nearest known one
+// ("unrecognised option '--no-vido' (did you mean '--no-video'?)").
+std::string option_error(const std::exception &e,
+                         const boost::program_options::options_description &options);
 
 // --plugin PATH (repeatable) of run, sweep, experiment and predictors.
 constexpr const char *kPluginHelp =

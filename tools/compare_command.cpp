@@ -79,7 +79,7 @@ int compare_command(const std::vector<std::string> &args) {
       options.metrics = metrics;
     options.validate();
   } catch (const std::exception &e) {
-    std::cerr << "chaostrack compare: " << e.what() << " (see --help)\n";
+    std::cerr << "chaostrack compare: " << option_error(e, d) << " (see --help)\n";
     return kExitBadInput;
   }
   int regressions = 0;

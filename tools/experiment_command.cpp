@@ -57,7 +57,7 @@ int experiment_command(const std::vector<std::string> &args) {
     if (vm.count("jobs") && jobs < 1)
       throw po::error(fmt::format("--jobs must be >= 1, got {}", jobs));
   } catch (const po::error &e) {
-    std::cerr << "chaostrack experiment: " << e.what() << " (see --help)\n";
+    std::cerr << "chaostrack experiment: " << option_error(e, d) << " (see --help)\n";
     return kExitBadInput;
   }
   if (vm.count("help")) {

@@ -2,7 +2,10 @@
 // over the libraries.
 #include "cli_common.hpp"
 
+#include "chaostrack/predictor/parameters.hpp"
 #include "chaostrack/predictor/plugin.hpp"
+
+#include <boost/program_options.hpp>
 
 #include <fmt/format.h>
 
@@ -10,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <set>
 
 namespace chaostrack::cli {
 
@@ -47,6 +51,24 @@ int report_errors(const std::string &command, const std::function<int()> &body) 
     std::cerr << "chaostrack " << command << ": " << e.what() << '\n';
     return kExitFailure;
   }
+}
+
+std::string option_error(const std::exception &e,
+                         const boost::program_options::options_description &options) {
+  const auto *unknown = dynamic_cast<const boost::program_options::unknown_option *>(&e);
+  if (!unknown)
+    return e.what();
+  std::string name = unknown->get_option_name();
+  name.erase(0, name.find_first_not_of('-'));
+  std::set<std::string> known;
+  for (const auto &o : options.options())
+    if (!o->long_name().empty())
+      known.insert(o->long_name());
+  const std::string hint = predictor::did_you_mean(name, known);
+  return hint.empty() ? e.what()
+                      : fmt::format("{} (did you mean '--{}'?)", e.what(),
+                                    hint.substr(hint.find('\'') + 1,
+                                                hint.rfind('\'') - hint.find('\'') - 1));
 }
 
 void load_plugins(const std::vector<std::string> &paths) {

@@ -128,7 +128,7 @@ int run_command(const std::vector<std::string> &args) {
       throw po::error(std::string("--video-*/--fps: ") + e.what());
     }
   } catch (const po::error &e) {
-    std::cerr << "chaostrack run: " << e.what() << " (see --help)\n";
+    std::cerr << "chaostrack run: " << option_error(e, d) << " (see --help)\n";
     return kExitBadInput;
   }
   if (vm.count("help")) {
@@ -156,8 +156,11 @@ int run_command(const std::vector<std::string> &args) {
     std::vector<fs::path> files(o.scenarios.begin(), o.scenarios.end());
     if (suite)
       files = shipped_scenarios();
-    for (const auto &f : files) // every scenario is checked before any runs
+    for (const auto &f : files) { // every scenario is checked before any runs
       scenarios.push_back(load_scenario(f));
+      for (const auto &w : scenarios.back().warnings)
+        std::cerr << w << '\n';
+    }
     return kLoaded;
   });
   if (loaded != kLoaded)
@@ -196,6 +199,8 @@ int run_command(const std::vector<std::string> &args) {
     };
     try {
       const auto result = run_scenario(sc, run_options);
+      for (const auto &w : result.series.warnings)
+        std::cerr << fmt::format("chaostrack run: {}: warning: {}\n", sc.name, w);
       write_run_outputs(sc, result, dir);
       print_table(std::cout, result);
       written.emplace_back(dir, sc.name);

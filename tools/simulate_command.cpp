@@ -213,7 +213,7 @@ int simulate_command(const std::vector<std::string> &args) {
     po::store(po::command_line_parser(args).options(description).run(), vm);
     po::notify(vm);
   } catch (const po::error &e) {
-    std::cerr << "chaostrack simulate: " << e.what() << " (see --help)\n";
+    std::cerr << "chaostrack simulate: " << option_error(e, description) << " (see --help)\n";
     return kExitBadInput;
   }
   if (vm.count("help")) {

@@ -295,7 +295,7 @@ int sweep_command(const std::vector<std::string> &args) {
     }
     s.plots = !vm.count("no-plots");
   } catch (const po::error &e) {
-    std::cerr << "chaostrack sweep: " << e.what() << " (see --help)\n";
+    std::cerr << "chaostrack sweep: " << option_error(e, d) << " (see --help)\n";
     return kExitBadInput;
   }
   // Every rank loads them (under mpirun each rank is this process).

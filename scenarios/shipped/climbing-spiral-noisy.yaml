@@ -1,6 +1,6 @@
 # Climbing spiral: 30-degree banked turn while climbing at 8 degrees.
 name: climbing-spiral-noisy
-description: "Climbing spiral: 30-degree banked turn while climbing at 8 degrees. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "Climbing spiral: 30-degree banked turn while climbing at 8 degrees. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

@@ -1,6 +1,6 @@
 # Dive at 20 degrees, then pull up into a 15-degree climb and level off.
 name: dive-pullup-noisy
-description: "Dive at 20 degrees, then pull up into a 15-degree climb and level off. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "Dive at 20 degrees, then pull up into a 15-degree climb and level off. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

@@ -1,6 +1,6 @@
 # Seeded random maneuvers (turns, climbs, dives, speed changes, climbing turns).
 name: random-maneuvers-noisy
-description: "Seeded random maneuvers (turns, climbs, dives, speed changes, climbing turns). Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "Seeded random maneuvers (turns, climbs, dives, speed changes, climbing turns). Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

@@ -1,6 +1,6 @@
 # S-turns: alternating 45-degree banked turns, 10 s each.
 name: s-turns-noisy
-description: "S-turns: alternating 45-degree banked turns, 10 s each. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "S-turns: alternating 45-degree banked turns, 10 s each. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

@@ -1,6 +1,6 @@
 # Straight and level flight at 30 m/s.
 name: straight-level-noisy
-description: "Straight and level flight at 30 m/s. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "Straight and level flight at 30 m/s. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

@@ -1,6 +1,6 @@
 # Coordinated level turn at 60 degrees of bank (2 g) after 10 s of level flight.
 name: turn-60-noisy
-description: "Coordinated level turn at 60 degrees of bank (2 g) after 10 s of level flight. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, 2 % dropout bursts of 3."
+description: "Coordinated level turn at 60 degrees of bank (2 g) after 10 s of level flight. Noisy sensor: 1 m Gaussian, 2 % outliers of 10 m, dropout bursts of 3 starting at 2 % of the samples (5.8 % missing)."
 seed: 1
 source:
   type: uav3dof

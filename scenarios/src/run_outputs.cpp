@@ -94,6 +94,9 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
   j["description"] = sc.description;
   j["seed"] = r.seed;
   j["samples"] = r.series.size();
+  j["warnings"] = sc.warnings;
+  for (const auto &w : r.series.warnings)
+    j["warnings"].push_back(w);
   j["axes"] = r.series.axes;
   j["warmup"] = sc.metrics.options.warmup;
   j["block"] = sc.metrics.options.block;

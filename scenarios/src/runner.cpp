@@ -78,9 +78,13 @@ sim::SensorModel sensor_model(const Scenario &sc, double interval,
   else if (s.outlier_model == "student-t")
     m.outliers = sim::OutlierNoise{sim::OutlierNoise::Kind::student_t, 0.0, s.outlier_scale,
                                    s.outlier_dof, seed(s.outlier_seed, sim::kOutlierStream)};
-  if (s.dropout_probability > 0)
-    m.dropout = sim::DropoutModel{s.dropout_probability, s.dropout_burst,
-                                  seed(s.dropout_seed, sim::kDropoutStream)};
+  const double dropout =
+      s.dropout_missing_fraction
+          ? sim::DropoutModel::probability_for(*s.dropout_missing_fraction, s.dropout_burst)
+          : s.dropout_probability;
+  if (dropout > 0)
+    m.dropout =
+        sim::DropoutModel{dropout, s.dropout_burst, seed(s.dropout_seed, sim::kDropoutStream)};
   m.validate();
   return m;
 }
@@ -91,6 +95,8 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   double interval = 0;
   std::vector<int> axes = {0, 1, 2};
   std::vector<std::string> names = {"x", "y", "z"};
+  std::vector<std::string> warnings;
+  bool every_sample = false;
   const auto limit = [&](int n) {
     return options.max_samples ? std::min(n, *options.max_samples) : n;
   };
@@ -98,9 +104,17 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   if (const auto *u = std::get_if<UavSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.2);
     const auto schedule = sim::build_schedule(u->maneuvers, u->guidance);
-    const int n =
-        limit(sample_count(sc.name, sc.sampling, interval, schedule.duration(), std::nullopt));
-    if (sc.sampling.duration && *sc.sampling.duration > schedule.duration() + 1e-9)
+    // With goals the flight's length is known once flown: at most a day, or
+    // the sampling's length, ending where the last maneuver ends.
+    const bool sampled = sc.sampling.duration || sc.sampling.samples;
+    const double longest =
+        schedule.has_goals() && !sampled
+            ? std::min(sim::kMaxFlightDuration, (static_cast<double>(kMaxSamples) - 1) * interval)
+            : schedule.duration();
+    const int full = sample_count(sc.name, sc.sampling, interval, longest, std::nullopt);
+    const int n = limit(full);
+    if (!schedule.has_goals() && sc.sampling.duration &&
+        *sc.sampling.duration > schedule.duration() + 1e-9)
       throw ScenarioError(fmt::format("{}: sampling duration {} s exceeds the maneuvers' {} s",
                                       sc.name, *sc.sampling.duration, schedule.duration()));
     Eigen::VectorXd x0(6);
@@ -108,7 +122,14 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
         u->initial[5] * kDeg;
     truth =
         sim::simulate_uav(sim::Uav3Dof(u->gravity), x0, schedule, sim::SampleGrid{0.0, interval, n},
-                          integrator_options(u->integrator, interval));
+                          integrator_options(u->integrator, interval), schedule.has_goals());
+    if (schedule.has_goals() && sampled && static_cast<int>(truth.size()) < n)
+      throw ScenarioError(fmt::format("{}: the maneuvers end at t = {} s, before the sampling's "
+                                      "{} samples ({} s)",
+                                      sc.name, truth.t.back(), n, (n - 1) * interval));
+    warnings = truth.warnings;
+    if (truth.unfinished_goal && n == full) // not when --samples shortened the flight
+      warnings.push_back(*truth.unfinished_goal);
     truth_valid.assign(truth.size(), true);
   } else if (const auto *kin = std::get_if<KinematicSource>(&sc.source)) {
     interval = sc.sampling.interval.value_or(0.2);
@@ -142,29 +163,57 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
     }
   } else {
     const auto &c = std::get<CsvSource>(sc.source);
-    const auto track = load_track_csv(sc.base_directory / c.file, c.columns, c.origin);
+    const auto track = load_track_csv(sc.base_directory / c.file,
+                                      {c.columns, c.column_map, c.time_unit}, c.origin);
     interval = sc.sampling.interval.value_or(median_step(track.t));
-    std::optional<int> n = sc.sampling.samples;
-    if (sc.sampling.duration)
-      n = static_cast<int>(std::floor(*sc.sampling.duration / interval + 1e-9)) + 1;
-    if (options.max_samples) {
-      const int full = n.value_or(
-          static_cast<int>(std::floor((track.t.back() - track.t.front()) / interval + 1e-9)) + 1);
-      n = std::min(full, *options.max_samples);
+    if (c.resample == "none") { // the recorded times: predictors take the true elapsed time
+      if (sc.sampling.interval || sc.sensor.interval)
+        throw ScenarioError(fmt::format("{}: resample: none keeps the recorded times and measures "
+                                        "each; give no sampling or sensor interval",
+                                        sc.name));
+      every_sample = true;
+      std::size_t n = track.t.size();
+      if (sc.sampling.samples)
+        n = std::min<std::size_t>(n, static_cast<std::size_t>(*sc.sampling.samples));
+      if (sc.sampling.duration)
+        n = static_cast<std::size_t>(
+            std::upper_bound(track.t.begin(), track.t.end(),
+                             track.t.front() + *sc.sampling.duration + 1e-9) -
+            track.t.begin());
+      if (options.max_samples)
+        n = std::min<std::size_t>(n, static_cast<std::size_t>(*options.max_samples));
+      truth.state_names = {"x", "y", "z"};
+      truth.t.assign(track.t.begin(), track.t.begin() + static_cast<long>(n));
+      truth.states.resize(static_cast<Eigen::Index>(n), 3);
+      for (std::size_t k = 0; k < n; ++k)
+        truth.states.row(static_cast<Eigen::Index>(k)) = track.position[k].transpose();
+      truth_valid.assign(n, true);
+    } else {
+      std::optional<int> n = sc.sampling.samples;
+      if (sc.sampling.duration)
+        n = static_cast<int>(std::floor(*sc.sampling.duration / interval + 1e-9)) + 1;
+      if (options.max_samples) {
+        const int full = n.value_or(
+            static_cast<int>(std::floor((track.t.back() - track.t.front()) / interval + 1e-9)) + 1);
+        n = std::min(full, *options.max_samples);
+      }
+      const auto r = resample(track, interval, c.max_gap.value_or(1.5 * interval), n);
+      truth.state_names = {"x", "y", "z"};
+      truth.t = r.t;
+      truth.states = r.position;
+      truth_valid = r.valid;
     }
-    const auto r = resample(track, interval, c.max_gap.value_or(1.5 * interval), n);
-    truth.state_names = {"x", "y", "z"};
-    truth.t = r.t;
-    truth.states = r.position;
-    truth_valid = r.valid;
   }
 
-  const auto sensor = sensor_model(sc, interval, options.seed);
+  // Recorded times kept as they are: the sensor measures each of them.
+  const auto sensor =
+      sensor_model(sc, every_sample ? truth.t[1] - truth.t[0] : interval, options.seed);
   const auto measured = sim::sense(sensor, truth);
-  const int stride = static_cast<int>(std::lround(sensor.interval / interval));
+  const int stride = every_sample ? 1 : static_cast<int>(std::lround(sensor.interval / interval));
   Series s;
   s.axes = names;
   s.source_samples = static_cast<int>(truth.size());
+  s.warnings = std::move(warnings);
   const auto n = measured.size(), d = axes.size();
   s.t.resize(n);
   s.truth.resize(n, d);

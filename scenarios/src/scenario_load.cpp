@@ -37,8 +37,11 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
   if (const auto init = node["initial"]) {
     r.expect_map(init, "initial", {"x", "y", "z", "v", "theta", "psi"});
     const char *names[] = {"x", "y", "z", "v", "theta", "psi"};
+    const sim::Quantity units[] = {sim::Quantity::length, sim::Quantity::length,
+                                   sim::Quantity::length, sim::Quantity::speed,
+                                   sim::Quantity::angle,  sim::Quantity::angle};
     for (int i = 0; i < 6; ++i)
-      s.initial[i] = r.number(init, names[i], s.initial[i]);
+      s.initial[i] = r.number(init, names[i], s.initial[i], units[i]);
     if (!(s.initial[3] > 0))
       r.fail(init["v"] ? init["v"] : init,
              fmt::format("initial speed v = {} m/s must be positive", s.initial[3]));
@@ -84,9 +87,9 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
     std::set<std::string> allowed = kinds.at(seg.kind);
     allowed.insert({"maneuver", "duration"});
     r.expect_map(item, fmt::format("maneuver '{}'", seg.kind), allowed);
-    if (!item["duration"])
-      r.fail(item, fmt::format("maneuver '{}' needs a duration (s)", seg.kind));
-    seg.duration = r.bounded(item, "duration", 0, 0, sim::kMaxFlightDuration, true);
+    if (item["duration"])
+      seg.duration =
+          r.bounded(item, "duration", 0, 0, sim::kMaxFlightDuration, sim::Quantity::time, true);
     total += seg.duration;
     if (total > sim::kMaxFlightDuration)
       r.fail(item, fmt::format("the maneuvers up to here last {} s, longer than the longest "
@@ -94,8 +97,18 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
                                total, sim::kMaxFlightDuration));
     for (const auto &kv : item) {
       const std::string key = kv.first.Scalar();
-      if (key != "maneuver" && key != "duration")
-        seg.values[key] = r.number(kv.second, key);
+      if (key == "maneuver" || key == "duration")
+        continue;
+      const auto q = sim::script_key_quantity(key);
+      seg.values[key] = q ? r.number(kv.second, key, *q) : r.number(kv.second, key);
+      // Radians written where degrees are meant fly almost straight: say so.
+      double bare = 0;
+      const bool plain = kv.second.IsScalar() && YAML::convert<double>::decode(kv.second, bare);
+      if (plain && (key == "bank" || key == "gamma") && bare != 0 && std::abs(bare) < 2)
+        r.warn(kv.second,
+               fmt::format("{} {} deg is below 2 deg: did you mean degrees? ({} rad = {:.4g} deg; "
+                           "write '{} rad' to mean radians)",
+                           key, bare, bare, bare * 180 / 3.14159265358979323846, bare));
     }
     try {
       sim::build_schedule({seg}, s.guidance);
@@ -139,7 +152,8 @@ KinematicSource read_kinematic(const YamlReader &r, const YAML::Node &node) {
 }
 
 CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::filesystem::path &base) {
-  r.expect_map(node, "source (csv)", {"type", "file", "columns", "origin", "max_gap"});
+  r.expect_map(node, "source (csv)",
+               {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap"});
   CsvSource s;
   if (!node["file"])
     r.fail(node, "source (csv) needs file: path/to/track.csv");
@@ -147,7 +161,29 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   const auto path = base / s.file;
   if (!std::filesystem::is_regular_file(path))
     r.fail(node["file"], fmt::format("track file '{}' does not exist", path.string()));
-  s.columns = r.choice(node, "columns", s.columns, {"auto", "xyz", "geodetic"});
+  if (const auto c = node["columns"]; c && c.IsMap()) {
+    // A column map: {t: time, x: X, y: Y, z: Z} (or lat, lon, alt), by name or number.
+    r.expect_map(c, "columns", {"t", "x", "y", "z", "lat", "lon", "alt"});
+    for (const auto &kv : c) {
+      const std::string role = kv.first.Scalar();
+      double number = 0;
+      if (kv.second.IsScalar() && YAML::convert<double>::decode(kv.second, number))
+        s.column_map[role] = fmt::format("#{}", r.integer(kv.second, role));
+      else
+        s.column_map[role] = r.text(kv.second, role);
+      if (s.column_map[role] == "#0" || s.column_map[role][0] == '-')
+        r.fail(kv.second, fmt::format("column numbers count from 1, got {}", kv.second.Scalar()));
+    }
+    const bool xyz = c["x"] && c["y"] && c["z"], geo = c["lat"] && c["lon"] && c["alt"];
+    if (!c["t"] || xyz == geo || s.column_map.size() != 4)
+      r.fail(c, "columns needs t and either x, y, z or lat, lon, alt, e.g. {t: time, x: X, y: Y, "
+                "z: Z} (names in any case, or numbers from 1)");
+    s.columns = "map";
+  } else {
+    s.columns = r.choice(node, "columns", s.columns, {"auto", "xyz", "geodetic"});
+  }
+  s.time_unit = r.choice(node, "time_unit", s.time_unit, {"s", "ms", "iso8601"});
+  s.resample = r.choice(node, "resample", s.resample, {"linear", "none"});
   if (const auto o = node["origin"]) {
     r.expect_map(o, "origin", {"lat", "lon", "alt"});
     std::array<double, 3> origin{r.bounded(o, "lat", 0, -90, 90), r.bounded(o, "lon", 0, -180, 180),
@@ -155,7 +191,7 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
     s.origin = origin;
   }
   if (node["max_gap"])
-    s.max_gap = r.bounded(node, "max_gap", 0, 0, kInf, true);
+    s.max_gap = r.bounded(node, "max_gap", 0, 0, kInf, sim::Quantity::time, true);
   return s;
 }
 
@@ -165,9 +201,10 @@ Sampling read_sampling(const YamlReader &r, const YAML::Node &node) {
     return s;
   r.expect_map(node, "sampling", {"interval", "duration", "samples"});
   if (node["interval"])
-    s.interval = r.bounded(node, "interval", 0, 0, kInf, true);
+    s.interval = r.bounded(node, "interval", 0, 0, kInf, sim::Quantity::time, true);
   if (node["duration"])
-    s.duration = r.bounded(node, "duration", 0, 0, sim::kMaxFlightDuration, true);
+    s.duration =
+        r.bounded(node, "duration", 0, 0, sim::kMaxFlightDuration, sim::Quantity::time, true);
   if (node["samples"])
     s.samples = r.whole(node, "samples", 0, 2, kMaxSamples);
   if (s.duration && s.samples)
@@ -182,10 +219,10 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
   r.expect_map(node, "sensor",
                {"interval", "gaussian", "outliers", "dropout", "bias", "quantization"});
   if (node["interval"])
-    s.interval = r.bounded(node, "interval", 0, 0, kInf, true);
+    s.interval = r.bounded(node, "interval", 0, 0, kInf, sim::Quantity::time, true);
   if (const auto g = node["gaussian"]) {
     r.expect_map(g, "gaussian", {"sigma", "seed"});
-    s.sigma = r.triple(g, "sigma", s.sigma);
+    s.sigma = r.triple(g, "sigma", s.sigma, sim::Quantity::length);
     for (double v : s.sigma)
       if (v < 0)
         r.fail(g["sigma"], fmt::format("gaussian sigma must be >= 0, got {}", v));
@@ -200,13 +237,19 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
     s.outlier_seed = r.optional_seed(o, "seed");
   }
   if (const auto d = node["dropout"]) {
-    r.expect_map(d, "dropout", {"probability", "burst", "seed"});
-    s.dropout_probability = r.bounded(d, "probability", 0, 0, 1, false, true);
+    r.expect_map(d, "dropout", {"probability", "missing_fraction", "burst", "seed"});
+    if (d["probability"] && d["missing_fraction"])
+      r.fail(d, "give dropout probability (of a burst starting) or missing_fraction (of the "
+                "samples), not both");
     s.dropout_burst = r.whole(d, "burst", s.dropout_burst, 1, 1000000);
+    if (d["missing_fraction"])
+      s.dropout_missing_fraction = r.bounded(d, "missing_fraction", 0, 0, 1, false, true);
+    else
+      s.dropout_probability = r.bounded(d, "probability", 0, 0, 1, false, true);
     s.dropout_seed = r.optional_seed(d, "seed");
   }
-  s.bias = r.triple(node, "bias", s.bias);
-  s.quantization = r.bounded(node, "quantization", s.quantization, 0, kInf);
+  s.bias = r.triple(node, "bias", s.bias, sim::Quantity::length);
+  s.quantization = r.bounded(node, "quantization", s.quantization, 0, kInf, sim::Quantity::length);
   return s;
 }
 
@@ -422,6 +465,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     s.outputs.metrics_csv = r.boolean(out, "metrics_csv", s.outputs.metrics_csv);
   }
   s.expect = detail::read_expectations(r, root["expect"], expectation_targets(s));
+  s.warnings = r.warnings();
   return s;
 }
 

@@ -65,8 +65,9 @@ void emit_source(YAML::Emitter &out, const Source &source) {
     emit_integrator(out, u->integrator);
     out << YAML::Key << "maneuvers" << YAML::Value << YAML::BeginSeq;
     for (const auto &m : u->maneuvers) {
-      out << YAML::Flow << YAML::BeginMap << YAML::Key << "maneuver" << YAML::Value << m.kind
-          << YAML::Key << "duration" << YAML::Value << num(m.duration);
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "maneuver" << YAML::Value << m.kind;
+      if (m.duration > 0) // none: a goal ends it
+        out << YAML::Key << "duration" << YAML::Value << num(m.duration);
       for (const auto &[k, v] : m.values)
         out << YAML::Key << k << YAML::Value << num(v);
       out << YAML::EndMap;
@@ -99,7 +100,21 @@ void emit_source(YAML::Emitter &out, const Source &source) {
     const auto &c = std::get<CsvSource>(source);
     out << YAML::Key << "type" << YAML::Value << "csv";
     out << YAML::Key << "file" << YAML::Value << c.file;
-    out << YAML::Key << "columns" << YAML::Value << c.columns;
+    if (c.columns == "map") {
+      out << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const auto &[role, column] : c.column_map) {
+        out << YAML::Key << role << YAML::Value;
+        if (column[0] == '#')
+          out << std::stoi(column.substr(1));
+        else
+          out << YAML::DoubleQuoted << column;
+      }
+      out << YAML::EndMap;
+    } else {
+      out << YAML::Key << "columns" << YAML::Value << c.columns;
+    }
+    out << YAML::Key << "time_unit" << YAML::Value << c.time_unit;
+    out << YAML::Key << "resample" << YAML::Value << c.resample;
     if (c.origin)
       out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
           << "lat" << YAML::Value << num((*c.origin)[0]) << YAML::Key << "lon" << YAML::Value
@@ -128,9 +143,12 @@ void emit_sensor(YAML::Emitter &out, const SensorSpec &s) {
   if (s.outlier_seed)
     out << YAML::Key << "seed" << YAML::Value << *s.outlier_seed;
   out << YAML::EndMap;
-  out << YAML::Key << "dropout" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-      << "probability" << YAML::Value << num(s.dropout_probability) << YAML::Key << "burst"
-      << YAML::Value << s.dropout_burst;
+  out << YAML::Key << "dropout" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  if (s.dropout_missing_fraction)
+    out << YAML::Key << "missing_fraction" << YAML::Value << num(*s.dropout_missing_fraction);
+  else
+    out << YAML::Key << "probability" << YAML::Value << num(s.dropout_probability);
+  out << YAML::Key << "burst" << YAML::Value << s.dropout_burst;
   if (s.dropout_seed)
     out << YAML::Key << "seed" << YAML::Value << *s.dropout_seed;
   out << YAML::EndMap;

@@ -33,7 +33,8 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
     s.sensor.outlier_scale = sweep.outlier_scale;
   }
   if (c.dropout) {
-    s.sensor.dropout_probability = *c.dropout;
+    s.sensor.dropout_probability = *c.dropout; // the grid sweeps the start probability
+    s.sensor.dropout_missing_fraction.reset();
     s.sensor.dropout_burst = sweep.dropout_burst;
   }
   s.outputs = {false, false, false, false};

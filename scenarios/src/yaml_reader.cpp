@@ -8,6 +8,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace chaostrack::scenarios::detail {
 
@@ -43,6 +45,54 @@ std::size_t utf8_length(const std::string &text, std::size_t i) {
 }
 } // namespace
 
+namespace {
+// What yaml-cpp's syntax messages leave out: where an unclosed bracket
+// opened, and that a tab cannot indent.
+std::string syntax_hint(const std::string &text, const std::string &message) {
+  std::vector<std::pair<char, YAML::Mark>> open; // unmatched { and [
+  YAML::Mark at;
+  int tab_line = 0;
+  bool indent = true;
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++at.line;
+      at.column = 0;
+      indent = true;
+      quote = 0;
+      continue;
+    }
+    if (indent && c == '\t' && !tab_line)
+      tab_line = at.line + 1;
+    if (c != ' ' && c != '\t')
+      indent = false;
+    if (quote) {
+      if (c == quote)
+        quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n')
+        ++i;
+    } else if (c == '{' || c == '[') {
+      open.emplace_back(c, at);
+    } else if ((c == '}' || c == ']') && !open.empty()) {
+      open.pop_back();
+    }
+    ++at.column;
+  }
+  std::string hint;
+  if (message.find("flow not found") != std::string::npos && !open.empty())
+    hint += fmt::format("; the '{}' opened at line {}, column {} is not closed", open.back().first,
+                        open.back().second.line + 1, open.back().second.column + 1);
+  if (tab_line)
+    hint += fmt::format("; line {} indents with a tab: YAML does not allow tabs for indentation",
+                        tab_line);
+  return hint;
+}
+} // namespace
+
 YAML::Node YamlReader::load(const std::string &text) const {
   YAML::Mark at;
   for (std::size_t i = 0; i < text.size();) {
@@ -61,7 +111,7 @@ YAML::Node YamlReader::load(const std::string &text) const {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception &e) {
-    fail(e.mark, e.msg);
+    fail(e.mark, e.msg + syntax_hint(text, e.msg));
   }
 }
 
@@ -92,20 +142,42 @@ void YamlReader::expect_sequence(const YAML::Node &node, const std::string &what
     fail(node, fmt::format("{} must be a list", what));
 }
 
-double YamlReader::number(const YAML::Node &node, const std::string &what) const {
+double YamlReader::read_number(const YAML::Node &node, const std::string &what,
+                               std::optional<sim::Quantity> q) const {
   if (!node.IsScalar())
     fail(node, fmt::format("{} must be a number", what));
   double v = 0;
-  if (!YAML::convert<double>::decode(node, v))
-    fail(node, fmt::format("{} must be a number, got '{}'", what, node.Scalar()));
+  if (!YAML::convert<double>::decode(node, v)) {
+    if (!q)
+      fail(node, fmt::format("{} must be a number, got '{}'", what, node.Scalar()));
+    try {
+      v = sim::parse_quantity(node.Scalar(), *q);
+    } catch (const std::invalid_argument &e) {
+      fail(node, fmt::format("{}: {}", what, e.what()));
+    }
+  }
   if (!std::isfinite(v))
     fail(node, fmt::format("{} must be finite, got '{}'", what, node.Scalar()));
   return v;
 }
 
+double YamlReader::number(const YAML::Node &node, const std::string &what) const {
+  return read_number(node, what, std::nullopt);
+}
+
+double YamlReader::number(const YAML::Node &node, const std::string &what, sim::Quantity q) const {
+  return read_number(node, what, q);
+}
+
 double YamlReader::number(const YAML::Node &map, const std::string &key, double fallback) const {
   const auto node = map[key];
   return node ? number(node, key) : fallback;
+}
+
+double YamlReader::number(const YAML::Node &map, const std::string &key, double fallback,
+                          sim::Quantity q) const {
+  const auto node = map[key];
+  return node ? number(node, key, q) : fallback;
 }
 
 std::optional<double> YamlReader::optional_number(const YAML::Node &map,
@@ -118,19 +190,39 @@ std::optional<double> YamlReader::optional_number(const YAML::Node &map,
 
 double YamlReader::bounded(const YAML::Node &map, const std::string &key, double fallback,
                            double lo, double hi, bool lo_open, bool hi_open) const {
+  return read_bounded(map, key, fallback, lo, hi, lo_open, hi_open, std::nullopt);
+}
+
+double YamlReader::bounded(const YAML::Node &map, const std::string &key, double fallback,
+                           double lo, double hi, sim::Quantity q, bool lo_open,
+                           bool hi_open) const {
+  return read_bounded(map, key, fallback, lo, hi, lo_open, hi_open, q);
+}
+
+double YamlReader::read_bounded(const YAML::Node &map, const std::string &key, double fallback,
+                                double lo, double hi, bool lo_open, bool hi_open,
+                                std::optional<sim::Quantity> q) const {
   const auto node = map[key];
   if (!node)
     return fallback;
-  const double v = number(node, key);
+  const double v = read_number(node, key, q);
   const bool ok = (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
     const auto bound = [](double b) {
       return std::isinf(b) ? std::string(b > 0 ? "inf" : "-inf") : fmt::format("{}", b);
     };
-    fail(node, fmt::format("{} = {} is out of range {}{}, {}{}", key, v, lo_open ? '(' : '[',
+    fail(node, fmt::format("{} = {}{} is out of range {}{}, {}{}", key, v,
+                           q ? std::string(" ") + sim::default_unit(*q) : "", lo_open ? '(' : '[',
                            bound(lo), bound(hi), hi_open ? ')' : ']'));
   }
   return v;
+}
+
+void YamlReader::warn(const YAML::Node &at, const std::string &message) const {
+  const auto mark = at.Mark();
+  warnings_.push_back(mark.is_null() ? fmt::format("{}: warning: {}", file_, message)
+                                     : fmt::format("{}:{}:{}: warning: {}", file_, mark.line + 1,
+                                                   mark.column + 1, message));
 }
 
 long long YamlReader::integer(const YAML::Node &node, const std::string &what) const {
@@ -202,17 +294,18 @@ std::string YamlReader::choice(const YAML::Node &map, const std::string &key,
 }
 
 std::array<double, 3> YamlReader::triple(const YAML::Node &map, const std::string &key,
-                                         std::array<double, 3> fallback) const {
+                                         std::array<double, 3> fallback,
+                                         std::optional<sim::Quantity> q) const {
   const auto node = map[key];
   if (!node)
     return fallback;
   if (node.IsScalar()) {
-    const double v = number(node, key);
+    const double v = read_number(node, key, q);
     return {v, v, v};
   }
   if (!node.IsSequence() || node.size() != 3)
     fail(node, fmt::format("{} must be a number or a list of three numbers", key));
-  return {number(node[0], key), number(node[1], key), number(node[2], key)};
+  return {read_number(node[0], key, q), read_number(node[1], key, q), read_number(node[2], key, q)};
 }
 
 YAML::Node load_yaml_map(const YamlReader &r, const std::filesystem::path &path,

@@ -3,6 +3,7 @@
 // file, line and column (1-based).
 #include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/sim/units.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace chaostrack::scenarios::detail {
 
@@ -36,6 +38,17 @@ public:
   // A number in [lo, hi] (inclusive unless the flags say otherwise).
   double bounded(const YAML::Node &map, const std::string &key, double fallback, double lo,
                  double hi, bool lo_open = false, bool hi_open = false) const;
+  // The same for a quantity: a number in its default unit or a string with
+  // its unit ("35 deg", "2 km"), returned in the default unit.
+  double number(const YAML::Node &node, const std::string &what, sim::Quantity q) const;
+  double number(const YAML::Node &map, const std::string &key, double fallback,
+                sim::Quantity q) const;
+  double bounded(const YAML::Node &map, const std::string &key, double fallback, double lo,
+                 double hi, sim::Quantity q, bool lo_open = false, bool hi_open = false) const;
+
+  // A warning at `at` ("file:line:column: warning: ..."), kept for the caller.
+  void warn(const YAML::Node &at, const std::string &message) const;
+  const std::vector<std::string> &warnings() const { return warnings_; }
   long long integer(const YAML::Node &node, const std::string &what) const;
   // A whole number in [lo, hi] under `key` of `map`, or `fallback` if absent.
   int whole(const YAML::Node &map, const std::string &key, int fallback, int lo, int hi) const;
@@ -48,10 +61,16 @@ public:
                      const std::set<std::string> &choices) const;
   // A scalar (for all three) or a list of three numbers.
   std::array<double, 3> triple(const YAML::Node &map, const std::string &key,
-                               std::array<double, 3> fallback) const;
+                               std::array<double, 3> fallback,
+                               std::optional<sim::Quantity> q = std::nullopt) const;
 
 private:
+  double read_number(const YAML::Node &node, const std::string &what,
+                     std::optional<sim::Quantity> q) const;
+  double read_bounded(const YAML::Node &map, const std::string &key, double fallback, double lo,
+                      double hi, bool lo_open, bool hi_open, std::optional<sim::Quantity> q) const;
   std::string file_;
+  mutable std::vector<std::string> warnings_;
 };
 
 // The YAML tree of a file (an experiment or a sweep): ScenarioError naming

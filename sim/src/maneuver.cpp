@@ -19,8 +19,37 @@ void require_finite(double value, const char *what) {
     throw std::invalid_argument(fmt::format("{} must be finite, got {}", what, value));
 }
 
+void validate_goal(const ManeuverGoal &g, const GuidedManeuver &m, std::size_t index) {
+  const auto fail = [&](const std::string &what) {
+    throw std::invalid_argument(fmt::format("maneuver segment {} ({}): {}", index, m.name, what));
+  };
+  if (!std::isfinite(g.value))
+    fail(fmt::format("the goal must be finite, got {}", g.value));
+  switch (g.kind) {
+  case ManeuverGoal::heading_change:
+    if (!(g.value > 0.0))
+      fail(fmt::format("heading_change {} deg must be positive (the bank's sign gives the "
+                       "direction)",
+                       g.value / kDegToRad));
+    [[fallthrough]];
+  case ManeuverGoal::heading:
+    if (m.bank == 0.0)
+      fail("a turn to a heading needs a bank (positive: counterclockwise seen from above)");
+    break;
+  case ManeuverGoal::altitude:
+    if (!m.flight_path_angle || *m.flight_path_angle == 0.0)
+      fail("a climb or descent to an altitude needs a non-zero flight-path angle");
+    break;
+  case ManeuverGoal::speed:
+    if (!m.speed || *m.speed != g.value)
+      fail("a speed goal must be the maneuver's target speed");
+    break;
+  }
+}
+
 void validate_segment(const ManeuverSegment &s, std::size_t index) {
-  if (!std::isfinite(s.duration) || !(s.duration > 0.0))
+  const bool open = s.goal && s.duration == 0.0; // until the goal
+  if (!open && (!std::isfinite(s.duration) || !(s.duration > 0.0)))
     throw std::invalid_argument(fmt::format(
         "maneuver segment {}: duration must be positive and finite, got {} s", index, s.duration));
   if (s.duration > kMaxFlightDuration)
@@ -28,6 +57,9 @@ void validate_segment(const ManeuverSegment &s, std::size_t index) {
                                             "longest flight, {} s",
                                             index, s.duration, kMaxFlightDuration));
   if (const auto *raw = std::get_if<RawControls>(&s.action)) {
+    if (s.goal)
+      throw std::invalid_argument(
+          fmt::format("maneuver segment {}: raw controls cannot fly to a goal", index));
     try {
       Uav3Dof::check_control(raw->control);
     } catch (const std::invalid_argument &e) {
@@ -49,6 +81,8 @@ void validate_segment(const ManeuverSegment &s, std::size_t index) {
     throw std::invalid_argument(
         fmt::format("maneuver segment {} ({}): target speed must be positive, got {} m/s", index,
                     m.name, *m.speed));
+  if (s.goal)
+    validate_goal(*s.goal, m, index);
 }
 } // namespace
 
@@ -112,6 +146,7 @@ void ControlSchedule::append(ManeuverSegment segment) {
         "maneuver segment {}: the flight would last {} s, longer than the longest flight, {} s",
         segments_.size(), duration() + segment.duration, kMaxFlightDuration));
   ends_.push_back(duration() + segment.duration);
+  goals_ += segment.goal ? 1 : 0;
   segments_.push_back(std::move(segment));
 }
 
@@ -125,6 +160,8 @@ double ControlSchedule::duration() const { return ends_.empty() ? 0.0 : ends_.ba
 std::size_t ControlSchedule::segment_at(double t) const {
   if (segments_.empty())
     throw std::logic_error("control schedule is empty");
+  if (has_goals())
+    throw std::logic_error("a schedule with goals is flown by a ScheduleCursor");
   // A sample within rounding of a boundary belongs to the next segment.
   const double eps = 1e-9 * std::max(1.0, duration());
   const auto it = std::upper_bound(ends_.begin(), ends_.end(), t + eps);
@@ -137,6 +174,114 @@ UavControl ControlSchedule::control_at(double t, const Eigen::Ref<const Eigen::V
   if (const auto *raw = std::get_if<RawControls>(&action))
     return raw->control;
   return law_.control(std::get<GuidedManeuver>(action), x, gravity);
+}
+
+ScheduleCursor::ScheduleCursor(const ControlSchedule &schedule) : schedule_(schedule) {
+  if (schedule.empty())
+    throw std::logic_error("control schedule is empty");
+}
+
+std::string ScheduleCursor::describe(std::size_t index) const {
+  const auto &action = schedule_.segments()[index].action;
+  const auto *m = std::get_if<GuidedManeuver>(&action);
+  return fmt::format("maneuver {} ({})", index + 1, m ? m->name : "raw");
+}
+
+void ScheduleCursor::start(std::size_t index, double t,
+                           const Eigen::Ref<const Eigen::VectorXd> &x) {
+  index_ = index;
+  start_ = t;
+  const auto &seg = schedule_.segments()[index];
+  if (!seg.goal)
+    return;
+  const auto &m = std::get<GuidedManeuver>(seg.action);
+  const auto &g = *seg.goal;
+  switch (g.kind) {
+  case ManeuverGoal::heading_change:
+    direction_ = m.bank > 0 ? 1.0 : -1.0; // psi' has the sign of the bank (Eq. 38)
+    target_ = x[5] + direction_ * g.value;
+    break;
+  case ManeuverGoal::heading: {
+    direction_ = m.bank > 0 ? 1.0 : -1.0;
+    double turn = direction_ * (g.value - x[5]); // what is left to turn, in [0, 2 pi)
+    turn -= 2 * kPi * std::floor(turn / (2 * kPi));
+    target_ = x[5] + direction_ * turn;
+    break;
+  }
+  case ManeuverGoal::altitude:
+    direction_ = g.value >= x[2] ? 1.0 : -1.0;
+    if (direction_ * *m.flight_path_angle < 0)
+      throw std::invalid_argument(fmt::format(
+          "{} starts at z = {:.6g} m, {} its target {:.6g} m, but its flight-path angle {:.6g} deg "
+          "flies away from it",
+          describe(index), x[2], direction_ > 0 ? "below" : "above", g.value,
+          *m.flight_path_angle / kDegToRad));
+    target_ = g.value;
+    break;
+  case ManeuverGoal::speed:
+    target_ = g.value;
+    break;
+  }
+}
+
+bool ScheduleCursor::time_up(double t) const {
+  const auto &seg = schedule_.segments()[index_];
+  // As segment_at: a sample within rounding of a boundary belongs to the next.
+  const double eps = 1e-9 * std::max(1.0, schedule_.duration());
+  return (seg.duration > 0 && t + eps >= start_ + seg.duration) ||
+         (seg.goal && t + eps >= start_ + kMaxGoalDuration);
+}
+
+bool ScheduleCursor::goal_reached(const Eigen::Ref<const Eigen::VectorXd> &x) const {
+  const auto &goal = schedule_.segments()[index_].goal;
+  if (!goal)
+    return false;
+  switch (goal->kind) {
+  case ManeuverGoal::heading_change:
+  case ManeuverGoal::heading:
+    return direction_ * (x[5] - target_) >= 0;
+  case ManeuverGoal::altitude:
+    return direction_ * (x[2] - target_) >= 0;
+  case ManeuverGoal::speed:
+    break;
+  }
+  return std::abs(x[3] - target_) <= ManeuverGoal::speed_tolerance;
+}
+
+UavControl ScheduleCursor::control(double t, const Eigen::Ref<const Eigen::VectorXd> &x,
+                                   double gravity) {
+  if (!started_) {
+    started_ = true;
+    start(0, t, x);
+  }
+  const auto &segments = schedule_.segments();
+  while (!finished_) {
+    const auto &seg = segments[index_];
+    const bool reached = goal_reached(x), by_time = time_up(t);
+    if (!reached && !by_time)
+      break;
+    if (seg.goal && !reached)
+      warnings_.push_back(
+          fmt::format("{} did not reach its goal: it ended by its {} at t = {:.6g} s",
+                      describe(index_), seg.duration > 0 ? "duration" : "time limit of 3600 s", t));
+    if (index_ + 1 == segments.size()) {
+      finished_ = true;
+      break;
+    }
+    // A duration ends at the exact sum of the durations (no drift to the samples).
+    start(index_ + 1, seg.goal ? t : start_ + seg.duration, x);
+  }
+  const auto &action = segments[index_].action;
+  if (const auto *raw = std::get_if<RawControls>(&action))
+    return raw->control;
+  return schedule_.guidance().control(std::get<GuidedManeuver>(action), x, gravity);
+}
+
+std::optional<std::string> ScheduleCursor::unfinished(double t) const {
+  if (finished_ || !started_ || !schedule_.segments()[index_].goal)
+    return std::nullopt;
+  return fmt::format("{} had not reached its goal when the flight ended at t = {:.6g} s",
+                     describe(index_), t);
 }
 
 void RandomManeuverOptions::validate() const {

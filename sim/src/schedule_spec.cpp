@@ -5,7 +5,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 namespace chaostrack::sim {
 namespace {
@@ -80,18 +82,39 @@ void append(ControlSchedule &schedule, const ScriptSegment &s) {
     if (!std::isfinite(value))
       throw std::invalid_argument(fmt::format("{} must be finite, got {}", key, value));
   }
-  if (!std::isfinite(s.duration) || !(s.duration > 0.0))
-    throw std::invalid_argument(fmt::format("duration must be positive, got {} s", s.duration));
+  // At most one goal; a goal makes the duration optional (0: until the goal).
+  std::optional<ManeuverGoal> goal;
+  for (const auto &[key, kind] :
+       {std::pair{"heading_change", ManeuverGoal::heading_change},
+        std::pair{"heading", ManeuverGoal::heading}, std::pair{"altitude", ManeuverGoal::altitude}})
+    if (s.values.count(key)) {
+      if (goal)
+        throw std::invalid_argument("give one goal: heading_change, heading or altitude");
+      const double v = s.values.at(key);
+      goal = ManeuverGoal{kind, kind == ManeuverGoal::altitude ? v : v * kDegToRad};
+    }
+  const bool speed_goal = !goal && s.duration == 0.0 && s.values.count("v") &&
+                          (s.kind == "speed" || s.kind == "maneuver");
+  if (speed_goal)
+    goal = ManeuverGoal{ManeuverGoal::speed, s.values.at("v")};
+  if (!std::isfinite(s.duration) || s.duration < 0.0 || (s.duration == 0.0 && !goal))
+    throw std::invalid_argument(
+        s.duration == 0.0 ? fmt::format("{} needs a duration (s){}", s.kind,
+                                        s.kind == "turn" ? " or a heading_change or heading"
+                                        : s.kind == "climb" || s.kind == "dive" ? " or an altitude"
+                                        : s.kind == "speed" || s.kind == "maneuver" ? " or a goal"
+                                                                                    : "")
+                          : fmt::format("duration must be positive, got {} s", s.duration));
   const double d = s.duration;
   if (s.kind == "level") {
     schedule.append({d, level_flight()});
   } else if (s.kind == "turn") {
-    schedule.append({d, level_turn(get(s, "bank"))});
+    schedule.append({d, level_turn(get(s, "bank")), goal});
   } else if (s.kind == "climb" || s.kind == "dive") {
     const double gamma = std::abs(get(s, "gamma"));
-    schedule.append({d, climb(s.kind == "climb" ? gamma : -gamma)});
+    schedule.append({d, climb(s.kind == "climb" ? gamma : -gamma), goal});
   } else if (s.kind == "speed") {
-    schedule.append({d, speed_change(get(s, "v"))});
+    schedule.append({d, speed_change(get(s, "v")), goal});
   } else if (s.kind == "maneuver") {
     GuidedManeuver m;
     m.bank = get(s, "bank", 0.0) * kDegToRad;
@@ -99,7 +122,7 @@ void append(ControlSchedule &schedule, const ScriptSegment &s) {
       m.flight_path_angle = get(s, "gamma") * kDegToRad;
     if (s.values.count("v"))
       m.speed = get(s, "v");
-    schedule.append({d, m});
+    schedule.append({d, m, goal});
   } else if (s.kind == "raw") {
     schedule.append({d, RawControls{{get(s, "F"), get(s, "T"), get(s, "phi", 0.0) * kDegToRad}}});
   } else { // random
@@ -119,14 +142,30 @@ void append(ControlSchedule &schedule, const ScriptSegment &s) {
 
 } // namespace
 
+std::optional<Quantity> script_key_quantity(const std::string &key) {
+  static const std::map<std::string, Quantity> quantities = {{"bank", Quantity::angle},
+                                                             {"gamma", Quantity::angle},
+                                                             {"phi", Quantity::angle},
+                                                             {"heading", Quantity::angle},
+                                                             {"heading_change", Quantity::angle},
+                                                             {"max_bank", Quantity::angle},
+                                                             {"max_gamma", Quantity::angle},
+                                                             {"altitude", Quantity::length},
+                                                             {"v", Quantity::speed},
+                                                             {"min_speed", Quantity::speed},
+                                                             {"max_speed", Quantity::speed}};
+  const auto it = quantities.find(key);
+  return it == quantities.end() ? std::nullopt : std::optional<Quantity>(it->second);
+}
+
 const std::map<std::string, std::set<std::string>> &script_keys() {
   static const std::map<std::string, std::set<std::string>> keys = {
       {"level", {}},
-      {"turn", {"bank"}},
-      {"climb", {"gamma"}},
-      {"dive", {"gamma"}},
+      {"turn", {"bank", "heading_change", "heading"}},
+      {"climb", {"gamma", "altitude"}},
+      {"dive", {"gamma", "altitude"}},
       {"speed", {"v"}},
-      {"maneuver", {"bank", "gamma", "v"}},
+      {"maneuver", {"bank", "gamma", "v", "heading_change", "heading", "altitude"}},
       {"raw", {"F", "T", "phi"}},
       {"random", {"seed", "max_bank", "max_gamma", "min_speed", "max_speed"}}};
   return keys;
@@ -162,11 +201,14 @@ std::vector<ScriptSegment> parse_script(const std::string &text) {
     ++index;
     const auto fields = split(segment, ',');
     const auto head = split(fields[0], ':');
-    if (head.size() != 2 || head[0].empty())
-      fail(index, segment, "expected kind:duration, e.g. turn:20,bank=30");
+    if (head.size() > 2 || head[0].empty())
+      fail(index, segment,
+           "expected kind:duration or, with a goal, kind alone, e.g. turn:20,bank=30 or "
+           "turn,bank=30,heading_change=360");
     ScriptSegment s;
     s.kind = head[0];
-    s.duration = number(head[1], "duration", index, segment);
+    if (head.size() == 2)
+      s.duration = number(head[1], "duration", index, segment);
     for (std::size_t i = 1; i < fields.size(); ++i) {
       const auto kv = split(fields[i], '=');
       if (kv.size() != 2 || kv[0].empty())
@@ -191,7 +233,8 @@ std::vector<ScriptSegment> parse_script(const std::string &text) {
 std::string format_script(const std::vector<ScriptSegment> &script) {
   std::string out;
   for (const auto &s : script) {
-    out += (out.empty() ? "" : "; ") + fmt::format("{}:{}", s.kind, s.duration);
+    out += (out.empty() ? "" : "; ") +
+           (s.duration > 0 ? fmt::format("{}:{}", s.kind, s.duration) : s.kind);
     for (const auto &[k, v] : s.values)
       out += fmt::format(",{}={}", k, v);
   }

@@ -7,6 +7,18 @@
 #include <stdexcept>
 
 namespace chaostrack::sim {
+
+double DropoutModel::probability_for(double f, int burst) {
+  if (!(f >= 0.0 && f < 1.0) || burst < 1)
+    throw std::invalid_argument(fmt::format(
+        "dropout missing fraction must be in [0, 1) and burst >= 1, got {} and {}", f, burst));
+  return f / (burst * (1.0 - f) + f);
+}
+
+double DropoutModel::missing_fraction() const {
+  const double pl = probability * burst_length;
+  return pl / (1.0 - probability + pl);
+}
 namespace {
 
 void require(bool ok, const std::string &message) {

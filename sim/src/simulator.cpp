@@ -23,17 +23,26 @@ int rk4_steps_per_interval(double interval, double step) {
 
 // Drives either integrator through the sample grid. `rhs` is autonomous within
 // an interval (the controls are frozen there), `before_interval` is called at
-// each sample and returns true when the right-hand side changed. With
-// `controlled`, every sample is a CVODE stop time so no step crosses a
-// control change; otherwise CVODE interpolates to the sample times.
-template <class Rhs, class BeforeInterval, class CheckState>
+// each sample and returns true when the right-hand side changed; after it,
+// `done()` true ends the grid at that sample. With `controlled`, every sample
+// is a CVODE stop time so no step crosses a control change; otherwise CVODE
+// interpolates to the sample times. The rows grow as they are filled, so an
+// open-ended grid costs only the samples flown.
+template <class Rhs, class BeforeInterval, class CheckState, class Done>
 Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &grid,
                           const IntegratorOptions &options, bool controlled, Rhs rhs,
-                          BeforeInterval before_interval, CheckState check_state) {
-  Eigen::MatrixXd states(grid.count, dim);
+                          BeforeInterval before_interval, CheckState check_state, Done done) {
+  Eigen::MatrixXd states(std::min(grid.count, 4096), dim);
+  int rows = 1;
+  const auto store = [&](int k, const Eigen::VectorXd &x) {
+    if (k >= states.rows())
+      states.conservativeResize(std::min<Eigen::Index>(grid.count, 2 * states.rows()), dim);
+    states.row(k) = x.transpose();
+    rows = k + 1;
+  };
   Eigen::VectorXd x = x0;
   check_state(grid.time(0), x);
-  states.row(0) = x.transpose();
+  store(0, x);
   if (options.kind == IntegratorKind::rk4) {
     const int n = rk4_steps_per_interval(grid.interval, options.rk4_step);
     const double h = grid.interval / n;
@@ -45,29 +54,35 @@ Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &
     };
     for (int k = 1; k < grid.count; ++k) {
       before_interval(k - 1, x);
+      if (done())
+        break;
       for (int i = 0; i < n; ++i) {
         t_step = grid.time(k - 1) + i * h;
         x = rk4_step(f, x, h);
       }
       check_state(grid.time(k), x);
-      states.row(k) = x.transpose();
+      store(k, x);
     }
-    return states;
+  } else {
+    CvodeIntegrator integrator(
+        dim,
+        [&](double t, const Eigen::Ref<const Eigen::VectorXd> &s, Eigen::Ref<Eigen::VectorXd> dx) {
+          rhs(t, s, dx);
+        },
+        options.cvode);
+    integrator.reset(grid.time(0), x);
+    for (int k = 1; k < grid.count; ++k) {
+      const bool changed = before_interval(k - 1, x);
+      if (done())
+        break;
+      if (changed)
+        integrator.reset(grid.time(k - 1), x); // no step reuses history across a control change
+      x = integrator.advance_to(grid.time(k), controlled);
+      check_state(grid.time(k), x);
+      store(k, x);
+    }
   }
-  CvodeIntegrator integrator(
-      dim,
-      [&](double t, const Eigen::Ref<const Eigen::VectorXd> &s, Eigen::Ref<Eigen::VectorXd> dx) {
-        rhs(t, s, dx);
-      },
-      options.cvode);
-  integrator.reset(grid.time(0), x);
-  for (int k = 1; k < grid.count; ++k) {
-    if (before_interval(k - 1, x))
-      integrator.reset(grid.time(k - 1), x); // no step reuses history across a control change
-    x = integrator.advance_to(grid.time(k), controlled);
-    check_state(grid.time(k), x);
-    states.row(k) = x.transpose();
-  }
+  states.conservativeResize(rows, dim);
   return states;
 }
 
@@ -95,7 +110,7 @@ void SampleGrid::validate() const {
 
 Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_state,
                         const ControlSchedule &schedule, const SampleGrid &grid,
-                        const IntegratorOptions &options) {
+                        const IntegratorOptions &options, bool until_schedule_ends) {
   grid.validate();
   options.validate(grid.interval);
   if (schedule.empty())
@@ -109,16 +124,15 @@ Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_sta
   Trajectory out;
   out.state_names = {"x", "y", "z", "v", "theta", "psi"};
   out.control_names = {"F", "T", "phi"};
-  out.controls.setZero(grid.count, 3);
+  std::vector<UavControl> controls;
+  ScheduleCursor cursor(schedule);
   UavControl u{};
-  bool have_control = false;
   const auto before = [&](int k, const Eigen::VectorXd &x) {
-    const UavControl next = schedule.control_at(grid.time(k) - grid.t0, x, g);
+    const UavControl next = cursor.control(grid.time(k) - grid.t0, x, g);
     Uav3Dof::check_control(next);
-    const bool changed = !have_control || next.F != u.F || next.T != u.T || next.phi != u.phi;
+    const bool changed = controls.empty() || next.F != u.F || next.T != u.T || next.phi != u.phi;
     u = next;
-    have_control = true;
-    out.controls.row(k) << u.F, u.T, u.phi;
+    controls.push_back(u);
     return changed;
   };
   const auto rhs = [&](double t, const Eigen::Ref<const Eigen::VectorXd> &x,
@@ -129,15 +143,30 @@ Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_sta
     model.derivative(x, u, dx);
   };
   const auto check = [&](double t, const Eigen::VectorXd &x) { model.check_state(t, x); };
+  // The flight ends at the sample where the last maneuver ends.
+  const auto done = [&] { return until_schedule_ends && cursor.finished(); };
   out.states =
-      integrate(Uav3Dof::kStateSize, initial_state, grid, options, true, rhs, before, check);
-  if (grid.count > 1)
-    out.controls.row(grid.count - 1) = out.controls.row(grid.count - 2);
-  else
-    before(0, initial_state);
-  out.t.resize(grid.count);
-  for (int k = 0; k < grid.count; ++k)
+      integrate(Uav3Dof::kStateSize, initial_state, grid, options, true, rhs, before, check, done);
+  const auto n = static_cast<int>(out.states.rows());
+  // The last sample: nothing follows it, so it repeats the control before
+  // (its goals still count: the cursor sees its state).
+  if (static_cast<int>(controls.size()) < n)
+    cursor.control(grid.time(n - 1) - grid.t0, out.states.row(n - 1).transpose(), g);
+  if (n == 1) {
+    controls.clear();
+    before(0, out.states.row(0).transpose());
+  }
+  controls.resize(n);
+  if (n > 1)
+    controls[n - 1] = controls[n - 2];
+  out.controls.resize(n, 3);
+  for (int k = 0; k < n; ++k)
+    out.controls.row(k) << controls[k].F, controls[k].T, controls[k].phi;
+  out.t.resize(n);
+  for (int k = 0; k < n; ++k)
     out.t[k] = grid.time(k);
+  out.warnings = cursor.warnings();
+  out.unfinished_goal = cursor.unfinished(out.t.back() - grid.t0);
   return out;
 }
 
@@ -153,8 +182,8 @@ Trajectory simulate_lorenz(const Lorenz &model, const Eigen::Vector3d &initial_s
                        Eigen::Ref<Eigen::VectorXd> dx) { model.derivative(x, dx); };
   const auto before = [](int, const Eigen::VectorXd &) { return false; };
   const auto check = [&](double t, const Eigen::VectorXd &x) { model.check_state(t, x); };
-  out.states =
-      integrate(Lorenz::kStateSize, initial_state, grid, options, false, rhs, before, check);
+  out.states = integrate(Lorenz::kStateSize, initial_state, grid, options, false, rhs, before,
+                         check, [] { return false; });
   out.t.resize(grid.count);
   for (int k = 0; k < grid.count; ++k)
     out.t[k] = grid.time(k);

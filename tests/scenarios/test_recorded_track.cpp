@@ -1,5 +1,6 @@
 // Recorded CSV tracks: parsing, bad input, geodetic conversion, resampling.
 #include "chaostrack/scenarios/recorded_track.hpp"
+#include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include "eigen_test_helpers.hpp"
@@ -25,7 +26,7 @@ fs::path write(const std::string &name, const std::string &text) {
 std::string error_of(const std::string &text, const std::string &columns = "auto") {
   const auto path = write("bad.csv", text);
   try {
-    load_track_csv(path, columns, std::nullopt);
+    load_track_csv(path, TrackFormat{columns, {}, "s"}, std::nullopt);
   } catch (const ScenarioError &e) {
     const std::string what = e.what();
     return what.substr(path.string().size()); // from the ':' after the file name
@@ -35,7 +36,7 @@ std::string error_of(const std::string &text, const std::string &columns = "auto
 
 TEST(RecordedTrack, ReadsXyz) {
   const auto t = load_track_csv(write("ok.csv", "t,x,y,z\n0,1,2,3\n0.5,1.5,2,3\n\n1.25,2,2,3\n"),
-                                "auto", std::nullopt);
+                                TrackFormat{}, std::nullopt);
   ASSERT_EQ(t.t.size(), 3u);
   EXPECT_EQ(t.t[2], 1.25);
   EXPECT_EIGEN_NEAR(t.position[1], Eigen::Vector3d(1.5, 2, 3), 0.0);
@@ -49,13 +50,17 @@ TEST(RecordedTrack, BadInputNamesLineAndColumn) {
   EXPECT_EQ(error_of("t,x,y,z\n0,1,2,3\n2,1,2,3\n1,1,2,3\n"),
             ":4:1: timestamp 1 is before the previous one (2): timestamps must increase");
   EXPECT_EQ(error_of("t,x,y\n0,1,2\n"),
-            ":1:1: header 't,x,y' must be t,x,y,z or t,lat,lon,alt (columns: auto)");
+            ":1:1: header 't,x,y' lacks one of x, y, z (columns: auto; names are found in any "
+            "case and order: t, time or timestamp; x, y, z; or lat, lon, alt; else give columns: "
+            "{t: time, x: X, y: Y, z: Z})");
   EXPECT_EQ(error_of("t,x,y,z\n0,1,2,3\n"), ": needs at least 2 samples, has 1");
-  EXPECT_EQ(error_of("t,x,y,z\n0,1,2\n"), ":2: expected 4 fields (0,1,2), got 3");
+  EXPECT_EQ(error_of("t,x,y,z\n0,1,2\n"), ":2: 3 fields, the header has 4");
   EXPECT_EQ(error_of("t,x,y,z\n0,1,2,3\n"
                      "1,2,3,4\n",
                      "geodetic"),
-            ":1:1: header 't,x,y,z' must be t,lat,lon,alt (columns: geodetic)");
+            ":1:1: header 't,x,y,z' lacks one of lat, lon, alt (columns: geodetic; names are found "
+            "in any case and order: t, time or timestamp; x, y, z; or lat, lon, alt; else give "
+            "columns: {t: time, x: X, y: Y, z: Z})");
 }
 
 TEST(RecordedTrack, GeodeticToEnuClosedForms) {
@@ -79,7 +84,7 @@ TEST(RecordedTrack, GeodeticToEnuClosedForms) {
 
 TEST(RecordedTrack, GeodeticFileUsesTheFirstSampleAsOrigin) {
   const auto t = load_track_csv(write("geo.csv", "t,lat,lon,alt\n0,47.3,8.5,400\n1,47.3,8.5,450\n"),
-                                "auto", std::nullopt);
+                                TrackFormat{}, std::nullopt);
   EXPECT_EIGEN_NEAR(t.position[0], Eigen::Vector3d::Zero(), 1e-9);
   EXPECT_EIGEN_NEAR(t.position[1], Eigen::Vector3d(0, 0, 50), 1e-6);
 }
@@ -107,3 +112,89 @@ TEST(RecordedTrack, ResamplingInterpolatesAndGapsBecomeMissing) {
 }
 
 } // namespace
+
+// Track files as they come: every way of naming the columns reads the same track.
+TEST(RecordedTrack, EveryColumnFormReadsTheSameTrack) {
+  const auto reference = load_track_csv(
+      write("ref.csv", "t,x,y,z\n0,1,2,3\n0.5,1.5,2.5,3\n2,4,5,6\n"), TrackFormat{}, std::nullopt);
+  const auto same = [&](const std::string &name, const std::string &text, const TrackFormat &f) {
+    const auto t = load_track_csv(write(name, text), f, std::nullopt);
+    ASSERT_EQ(t.t.size(), 3u) << name;
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(t.t[k] - t.t[0], reference.t[k]) << name << " sample " << k;
+      EXPECT_EQ(t.position[k], reference.position[k]) << name << " sample " << k;
+    }
+  };
+  same("case.csv", "Time,X,Y,Z\n0,1,2,3\n0.5,1.5,2.5,3\n2,4,5,6\n", {});
+  same("order.csv", "z,x,note,timestamp,y\n3,1,a,0,2\n3,1.5,b,0.5,2.5\n6,4,c,2,5\n", {});
+  same("names.csv", "time_s,east,north,up,speed\n0,1,2,3,9\n0.5,1.5,2.5,3,9\n2,4,5,6,9\n",
+       {"map", {{"t", "TIME_S"}, {"x", "east"}, {"y", "North"}, {"z", "up"}}, "s"});
+  same("numbers.csv", "a,b,c,d,e\n9,0,1,2,3\n9,0.5,1.5,2.5,3\n9,2,4,5,6\n",
+       {"map", {{"t", "#2"}, {"x", "#3"}, {"y", "#4"}, {"z", "#5"}}, "s"});
+  same("ms.csv", "t,x,y,z\n0,1,2,3\n500,1.5,2.5,3\n2000,4,5,6\n", {"auto", {}, "ms"});
+  same("iso.csv",
+       "time,x,y,z\n2024-05-01T12:00:00Z,1,2,3\n2024-05-01 12:00:00.5Z,1.5,2.5,3\n"
+       "2024-05-01T14:00:02+02:00,4,5,6\n",
+       {"auto", {}, "iso8601"});
+}
+
+TEST(RecordedTrack, ColumnMapsAndTimesNameWhatIsWrong) {
+  const auto error = [](const std::string &text, const TrackFormat &f) {
+    const auto path = write("bad-map.csv", text);
+    try {
+      load_track_csv(path, f, std::nullopt);
+    } catch (const ScenarioError &e) {
+      return std::string(e.what()).substr(path.string().size());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error("a,b,c,d\n0,1,2,3\n1,1,2,3\n",
+                  {"map", {{"t", "a"}, {"x", "b"}, {"y", "c"}, {"z", "height"}}, "s"}),
+            ":1:1: column 'height' (for z) is not in the header 'a,b,c,d'");
+  EXPECT_EQ(error("a,b,c,d\n0,1,2,3\n1,1,2,3\n",
+                  {"map", {{"t", "#1"}, {"x", "#2"}, {"y", "#3"}, {"z", "#7"}}, "s"}),
+            ":1:1: column #7 (for z) is not among the header's 4 columns");
+  EXPECT_EQ(error("t,time,x,y,z\n0,0,1,2,3\n", {}),
+            ":1:1: header 't,time,x,y,z' has two t columns ('t' and 'time'): give columns: {t: "
+            "...}");
+  EXPECT_EQ(error("time,x,y,z\n2024-05-01T12:00:00Z,1,2,3\n2024-05-01T12,1,2,3\n",
+                  {"auto", {}, "iso8601"}),
+            ":3:1: '2024-05-01T12' is not an ISO 8601 time (expected YYYY-MM-DDThh:mm:ss; "
+            "e.g. 2024-05-01T12:00:00.25Z)");
+}
+
+TEST(Iso8601, SecondsSinceTheEpochByHand) {
+  EXPECT_EQ(iso8601_seconds("1970-01-01T00:00:00Z"), 0.0);
+  EXPECT_EQ(iso8601_seconds("1969-12-31T23:59:59Z"), -1.0);
+  EXPECT_EQ(iso8601_seconds("2000-03-01T00:00:00"), 951868800.0); // after a leap day of a /400 year
+  EXPECT_EQ(iso8601_seconds("2024-05-01T12:00:00.25+02:00"), 1714557600.25);
+  EXPECT_EQ(iso8601_seconds("2024-05-01 07:30:00.25-0230"), 1714557600.25);
+  EXPECT_THROW(iso8601_seconds("2023-02-29T00:00:00Z"), std::invalid_argument);
+  EXPECT_THROW(iso8601_seconds("2024-13-01T00:00:00Z"), std::invalid_argument);
+  EXPECT_THROW(iso8601_seconds("2024-05-01T12:00:00 CET"), std::invalid_argument);
+  EXPECT_THROW(iso8601_seconds("yesterday"), std::invalid_argument);
+}
+
+// In a scenario: a column map by name, and the recorded times kept as they are.
+TEST(RecordedTrack, AScenarioKeepsRecordedTimesWithResampleNone) {
+  const auto csv = write("irregular.csv", "Time,East,North,Up\n0,0,0,100\n0.2,1,0,100\n"
+                                          "0.5,2.5,0,100\n0.6,3,0,100\n0.8,4,0,100\n1.0,5,0,100\n");
+  const std::string head = "name: t\nsource: {type: csv, file: irregular.csv, columns: {t: time, "
+                           "x: east, y: north, z: up}";
+  const auto kept = parse_scenario(head + ", resample: none}\npredictors: [{type: persistence}]\n",
+                                   "s.yaml", csv.parent_path());
+  const auto series = make_series(kept);
+  EXPECT_EQ(series.t, (std::vector<double>{0, 0.2, 0.5, 0.6, 0.8, 1.0}));
+  EXPECT_EQ(series.truth(2, 0), 2.5);
+  // Linear (the default) puts it on the median step's grid, 0.2 s: 6 samples.
+  const auto grid = make_series(
+      parse_scenario(head + "}\npredictors: [{type: persistence}]\n", "s.yaml", csv.parent_path()));
+  ASSERT_EQ(grid.size(), 6u);
+  EXPECT_DOUBLE_EQ(grid.truth(2, 0), 2.0); // 0.4 s, between 1 m at 0.2 s and 2.5 m at 0.5 s
+  // The saved scenario keeps the map and the choice.
+  const auto saved = parse_scenario(save_scenario(kept), "saved.yaml", csv.parent_path());
+  const auto &c = std::get<CsvSource>(saved.source);
+  EXPECT_EQ(c.columns, "map");
+  EXPECT_EQ(c.column_map.at("x"), "east");
+  EXPECT_EQ(c.resample, "none");
+}

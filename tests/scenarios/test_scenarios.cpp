@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -171,9 +172,10 @@ TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
 
 TEST(ScenarioErrors, WrongTypesAndRanges) {
   EXPECT_EQ(error_of(kMinimal + "sampling: {interval: fast}\n"),
-            "s.yaml:6:22: interval must be a number, got 'fast'");
+            "s.yaml:6:22: interval: 'fast' is not a time: expected a number and a unit, e.g. "
+            "'35 s' (units: s, ms, min, h)");
   EXPECT_EQ(error_of(kMinimal + "sampling: {interval: -0.2}\n"),
-            "s.yaml:6:22: interval = -0.2 is out of range (0, inf]");
+            "s.yaml:6:22: interval = -0.2 s is out of range (0, inf]");
   EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 1.5}}\n"),
             "s.yaml:6:33: probability = 1.5 is out of range [0, 1)");
   EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: [1, 2]}}\n"),
@@ -189,18 +191,20 @@ TEST(ScenarioErrors, WrongTypesAndRanges) {
             "s.yaml:4:16: initial speed v = 0 m/s must be positive");
   EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers: [{maneuver: level, "
                      "duration: -1}]\n"),
-            "s.yaml:4:43: duration = -1 is out of range (0, 86400]");
+            "s.yaml:4:43: duration = -1 s is out of range (0, 86400]");
   EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers:\n    - {maneuver: level, "
                      "duration: 50000}\n    - {maneuver: turn, duration: 40000, bank: 30}\n"),
             "s.yaml:6:7: the maneuvers up to here last 90000 s, longer than the longest flight, "
             "86400 s");
   EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers: [{maneuver: random, "
                      "duration: 3.3e20, seed: 1}]\n"),
-            "s.yaml:4:44: duration = 3.3e+20 is out of range (0, 86400]");
+            "s.yaml:4:44: duration = 3.3e+20 s is out of range (0, 86400]");
   EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, observe: w}\n"),
             "s.yaml:2:33: observe 'w' is not one of x, xyz, y, z (did you mean 'x'?)");
   EXPECT_EQ(error_of("name: a/b\n" + kMinimal.substr(8)).substr(0, 21), "s.yaml:1:7: name 'a/b");
-  EXPECT_EQ(error_of("name: t\nsource: [1, 2\n"), "s.yaml:3:1: end of sequence flow not found");
+  EXPECT_EQ(error_of("name: t\nsource: [1, 2\n"),
+            "s.yaml:3:1: end of sequence flow not found; "
+            "the '[' opened at line 2, column 9 is not closed");
   EXPECT_EQ(error_of(""), "s.yaml: the scenario is empty");
 }
 
@@ -231,3 +235,83 @@ TEST(ScenarioErrors, MissingFiles) {
 }
 
 } // namespace
+
+// Units, goals and what users mean by a dropout.
+TEST(ScenarioUnits, StringsWithUnitsReadAsTheDefaultUnitAndRadiansGetAWarning) {
+  const auto sc = parse_scenario(R"(name: t
+source:
+  type: uav3dof
+  initial: {z: "1 km", v: "60 kt", psi: "0.5 rad"}
+  maneuvers:
+    - {maneuver: level, duration: "1.5 min"}
+    - {maneuver: turn, bank: 0.61, heading_change: "3.14159265358979323846 rad"}
+    - {maneuver: turn, bank: "1 deg", duration: 5}
+    - {maneuver: climb, gamma: 30, altitude: "3300 ft"}
+sampling: {interval: "200 ms"}
+sensor: {gaussian: {sigma: "50 cm"}}
+)",
+                                 "s.yaml");
+  const auto &u = std::get<UavSource>(sc.source);
+  EXPECT_EQ(u.initial[2], 1000.0);
+  EXPECT_EQ(u.initial[3], 60 * 1852.0 / 3600.0);
+  EXPECT_EQ(u.initial[5], 0.5 * 180.0 / 3.14159265358979323846);
+  EXPECT_EQ(u.maneuvers[0].duration, 90.0);
+  EXPECT_EQ(u.maneuvers[1].duration, 0.0); // the goal ends it
+  EXPECT_DOUBLE_EQ(u.maneuvers[1].values.at("heading_change"), 180.0);
+  EXPECT_EQ(u.maneuvers[3].values.at("altitude"), 3300 * 0.3048);
+  EXPECT_EQ(*sc.sampling.interval, 0.2);
+  // A bare 0.61 in a turn: radians meant? "1 deg" says degrees: no warning.
+  ASSERT_EQ(sc.warnings.size(), 1u);
+  EXPECT_EQ(sc.warnings[0], "s.yaml:7:30: warning: bank 0.61 deg is below 2 deg: did you mean "
+                            "degrees? (0.61 rad = 34.95 deg; write '0.61 rad' to mean radians)");
+  EXPECT_TRUE(
+      parse_scenario(kMinimal + "sensor: {gaussian: {sigma: 0.5}}\n", "s.yaml").warnings.empty());
+}
+
+TEST(ScenarioUnits, WrongUnitsAndMissingGoalsAreLoadErrors) {
+  const std::string head = "name: t\nsource:\n  type: uav3dof\n  maneuvers:\n    - ";
+  EXPECT_EQ(error_of(head + "{maneuver: turn, bank: \"30 m\", duration: 5}\n"),
+            "s.yaml:5:30: bank: '30 m' is a length, expected an angle (units: deg, degree, "
+            "degrees, rad)");
+  EXPECT_EQ(error_of(head + "{maneuver: turn, bank: 30}\n"),
+            "s.yaml:5:7: turn needs a duration (s) or a heading_change or heading");
+  EXPECT_EQ(error_of(head + "{maneuver: level, duration: \"2 parsecs\"}\n"),
+            "s.yaml:5:35: duration: unknown unit 'parsecs' in '2 parsecs' for a time (units: s, "
+            "ms, min, h)");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 0.1, missing_fraction: 0.1}}\n"),
+            "s.yaml:6:19: give dropout probability (of a burst starting) or missing_fraction (of "
+            "the samples), not both");
+}
+
+TEST(ScenarioUnits, GoalFlightsEndWhereTheirLastManeuverEnds) {
+  const auto sc = parse_scenario(R"(name: t
+source:
+  type: uav3dof
+  maneuvers:
+    - {maneuver: turn, bank: 35, heading_change: 360}
+    - {maneuver: level, duration: 2}
+sensor: {dropout: {missing_fraction: 0.05, burst: 3}}
+predictors: [{type: persistence}]
+)",
+                                 "s.yaml");
+  const auto series = make_series(sc);
+  // One turn of 2 pi at g tan(35 deg) / 30 rad/s, to the sample, then 2 s.
+  const double turn =
+      2 * 3.14159265358979323846 * 30 / (9.80665 * std::tan(35 * 3.14159265358979323846 / 180));
+  EXPECT_NEAR(series.t.back(), turn + 2.0, 0.2 + 1e-9);
+  EXPECT_TRUE(series.warnings.empty());
+  // The resolved scenario keeps the goal and the missing fraction.
+  const auto saved = parse_scenario(save_scenario(sc), "saved.yaml");
+  EXPECT_EQ(std::get<UavSource>(saved.source).maneuvers, std::get<UavSource>(sc.source).maneuvers);
+  EXPECT_EQ(saved.sensor.dropout_missing_fraction, 0.05);
+}
+
+TEST(ScenarioErrors, SyntaxErrorsSayWhereABracketOpenedAndThatTabsCannotIndent) {
+  EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, sigma: 10\nsampling: {interval: 0.02}\n"),
+            "s.yaml:3:9: end of map flow not found; the '{' opened at line 2, column 9 is not "
+            "closed");
+  const std::string tab = error_of("name: t\nsource:\n\ttype: lorenz\n");
+  EXPECT_NE(tab.find("; line 3 indents with a tab: YAML does not allow tabs for indentation"),
+            std::string::npos)
+      << tab;
+}

@@ -168,3 +168,125 @@ TEST(ControlSchedule, AFlightLastsAtMostADay) {
 }
 
 } // namespace
+
+// Goals: a segment ends at the first sample that crosses its goal.
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The sample at which segment `index`'s controls first apply: where phi,
+// the only control that differs between the test's segments, changes.
+std::size_t first_sample_of_phi(const Trajectory &t, double phi, std::size_t from = 0) {
+  for (std::size_t k = from; k < t.size(); ++k)
+    if (t.controls(k, 2) == phi)
+      return k;
+  return t.size();
+}
+
+Trajectory fly(const ControlSchedule &s, double v = 30.0, int max_samples = 20000) {
+  Eigen::VectorXd x0(6);
+  x0 << 0, 0, 1000, v, 0, 0;
+  return simulate_uav(Uav3Dof(), x0, s, SampleGrid{0.0, 0.2, max_samples}, {}, true);
+}
+
+} // namespace
+
+TEST(ManeuverGoals, ATurnByHeadingChangeEndsWithinOneSampleOfTurn) {
+  for (double bank : {35.0, -35.0}) {
+    ControlSchedule s;
+    s.append({2.0, level_flight()});
+    s.append({0.0, level_turn(bank), ManeuverGoal{ManeuverGoal::heading_change, 2 * kPi}});
+    s.append({3.0, level_flight()});
+    const auto t = fly(s);
+    const std::size_t start = first_sample_of_phi(t, bank * kDeg);
+    const std::size_t end = first_sample_of_phi(t, 0.0, start);
+    ASSERT_LT(end, t.size());
+    EXPECT_EQ(start, 10u); // 2 s at 0.2 s
+    // In a level coordinated turn psi' = g tan(phi) / v: one sample turns this much.
+    const double per_sample = g * std::tan(std::abs(bank) * kDeg) / 30.0 * 0.2;
+    const double turned = std::abs(t.states(end, 5) - t.states(start, 5));
+    EXPECT_GE(turned, 2 * kPi);
+    EXPECT_LT(turned, 2 * kPi + per_sample * 1.01) << "bank " << bank;
+    EXPECT_LT(std::abs(t.states(end - 1, 5) - t.states(start, 5)), 2 * kPi);
+    // The turn is counterclockwise seen from above for a positive bank.
+    EXPECT_EQ(t.states(start + 5, 5) > 0, bank > 0);
+    // The flight ends where the last segment does: 3 s after the turn.
+    EXPECT_EQ(t.size(), end + 16);
+    EXPECT_TRUE(t.warnings.empty());
+    EXPECT_FALSE(t.unfinished_goal);
+  }
+}
+
+TEST(ManeuverGoals, ATurnToAHeadingTurnsTheBanksWay) {
+  // From psi = 0, a right (negative) bank reaches 90 deg after 270 deg of turn.
+  ControlSchedule s;
+  s.append({0.0, level_turn(-30), ManeuverGoal{ManeuverGoal::heading, 90 * kDeg}});
+  s.append({1.0, level_flight()});
+  const auto t = fly(s);
+  const std::size_t end = first_sample_of_phi(t, 0.0);
+  const double per_sample = g * std::tan(30 * kDeg) / 30.0 * 0.2;
+  EXPECT_LE(t.states(end, 5), -270 * kDeg);
+  EXPECT_GT(t.states(end, 5), -270 * kDeg - per_sample * 1.01);
+}
+
+TEST(ManeuverGoals, AClimbToAnAltitudeEndsAtTheSampleThatCrossesIt) {
+  ControlSchedule s;
+  s.append({0.0, climb(10), ManeuverGoal{ManeuverGoal::altitude, 1100.0}});
+  s.append({0.0, speed_change(36.0), ManeuverGoal{ManeuverGoal::speed, 36.0}});
+  const auto t = fly(s);
+  std::size_t end = 0; // the climb's end: the first sample at or above 1100 m
+  while (end < t.size() && t.states(end, 2) < 1100.0)
+    ++end;
+  ASSERT_LT(end, t.size());
+  // The next segment (speed) takes over there: its F holds theta' = 0 no more,
+  // so the flight-path target is released; T stops steering up.
+  EXPECT_NE(t.controls(end, 1), t.controls(end - 1, 1));
+  EXPECT_LT(t.states(end - 1, 2), 1100.0);
+  // The speed goal: the flight ends at the first sample within 0.1 m/s of 36.
+  EXPECT_LE(std::abs(t.states(t.size() - 1, 3) - 36.0), ManeuverGoal::speed_tolerance);
+  EXPECT_GT(std::abs(t.states(t.size() - 2, 3) - 36.0), ManeuverGoal::speed_tolerance);
+}
+
+TEST(ManeuverGoals, GoalsNotReachedAreReportedAndImpossibleOnesRefused) {
+  ControlSchedule short_turn;
+  short_turn.append({5.0, level_turn(30), ManeuverGoal{ManeuverGoal::heading_change, kPi}});
+  const auto t = fly(short_turn);
+  ASSERT_EQ(t.warnings.size(), 1u);
+  EXPECT_EQ(t.warnings[0], "maneuver 1 (turn) did not reach its goal: it ended by its duration "
+                           "at t = 5 s");
+  ControlSchedule endless;
+  endless.append({0.0, level_turn(30), ManeuverGoal{ManeuverGoal::heading_change, 100.0}});
+  const auto cut = fly(endless, 30.0, 51);
+  EXPECT_EQ(cut.size(), 51u);
+  EXPECT_EQ(cut.unfinished_goal.value_or(""),
+            "maneuver 1 (turn) had not reached its goal when the flight ended at t = 10 s");
+  ControlSchedule down;
+  down.append({0.0, climb(5), ManeuverGoal{ManeuverGoal::altitude, 900.0}});
+  try {
+    fly(down);
+    FAIL();
+  } catch (const std::invalid_argument &e) {
+    EXPECT_EQ(std::string(e.what()), "maneuver 1 (climb) starts at z = 1000 m, above its target "
+                                     "900 m, but its flight-path angle 5 deg flies away from it");
+  }
+  EXPECT_THROW(ControlSchedule({{0.0, level_turn(0), ManeuverGoal{ManeuverGoal::heading, 1.0}}}),
+               std::invalid_argument);
+  EXPECT_THROW(ControlSchedule({{0.0, level_flight()}}), std::invalid_argument);
+  EXPECT_THROW(
+      ControlSchedule({{0.0, level_turn(20), ManeuverGoal{ManeuverGoal::heading_change, -1.0}}}),
+      std::invalid_argument);
+  EXPECT_THROW(ControlSchedule({{1.0, RawControls{{0, 1, 0}},
+                                 ManeuverGoal{ManeuverGoal::heading_change, 1.0}}}),
+               std::invalid_argument);
+}
+
+TEST(ManeuverGoals, ATimedScheduleFliesTheSameBitsEitherWay) {
+  const ControlSchedule s({{3.0, level_flight()}, {7.4, level_turn(30)}, {2.0, climb(5)}});
+  Eigen::VectorXd x0(6);
+  x0 << 0, 0, 1000, 30, 0, 0;
+  const auto fixed = simulate_uav(Uav3Dof(), x0, s, SampleGrid{0.0, 0.2, 63});
+  const auto open = fly(s);
+  ASSERT_EQ(open.size(), 63u); // 12.4 s: samples 0 .. 62
+  EXPECT_EQ(open.states, fixed.states);
+  EXPECT_EQ(open.controls, fixed.controls);
+}

@@ -54,7 +54,8 @@ std::string error_of(const std::string &spec) {
 
 TEST(ScheduleSpec, ErrorsNameTheSegmentAndToken) {
   EXPECT_EQ(error_of("level:10; turn:20,bnk=30"),
-            "schedule segment 2 'turn:20,bnk=30': unknown key 'bnk' for turn (allowed: bank)");
+            "schedule segment 2 'turn:20,bnk=30': unknown key 'bnk' for turn (allowed: bank, "
+            "heading, heading_change)");
   EXPECT_EQ(error_of("level:-5"),
             "schedule segment 1 'level:-5': duration must be positive, got -5 s");
   EXPECT_EQ(error_of("turn:10"), "schedule segment 1 'turn:10': turn needs bank");
@@ -65,7 +66,34 @@ TEST(ScheduleSpec, ErrorsNameTheSegmentAndToken) {
   EXPECT_NE(error_of("turn:5,bank=10,bank=20").find("given twice"), std::string::npos);
   EXPECT_NE(error_of("random:5,seed=-1").find("seed"), std::string::npos);
   EXPECT_NE(error_of("").find("empty"), std::string::npos);
-  EXPECT_NE(error_of("level").find("kind:duration"), std::string::npos);
+  EXPECT_EQ(error_of("level"), "schedule segment 1 'level': level needs a duration (s)");
+  EXPECT_NE(error_of("a:b:c").find("expected kind:duration or"), std::string::npos);
+  // Goals: a duration or a goal, one goal, and what each kind takes.
+  EXPECT_EQ(error_of("turn,bank=30"),
+            "schedule segment 1 'turn,bank=30': turn needs a duration (s) or a heading_change or "
+            "heading");
+  EXPECT_EQ(error_of("turn,bank=30,heading=10,heading_change=90"),
+            "schedule segment 1 'turn,bank=30,heading=10,heading_change=90': give one goal: "
+            "heading_change, heading or altitude");
+  EXPECT_NE(error_of("climb,gamma=5,heading=3").find("unknown key 'heading'"), std::string::npos);
+}
+
+TEST(ScheduleSpec, GoalsWithoutDurationsBuildGoalSegments) {
+  const auto script =
+      parse_script("turn,bank=-30,heading_change=360; climb,gamma=5,altitude=1200; speed,v=40; "
+                   "speed:10,v=30");
+  EXPECT_EQ(script[0].duration, 0.0);
+  const auto s = build_schedule(script);
+  ASSERT_EQ(s.segments().size(), 4u);
+  EXPECT_TRUE(s.has_goals());
+  EXPECT_EQ(s.segments()[0].goal->kind, ManeuverGoal::heading_change);
+  EXPECT_DOUBLE_EQ(s.segments()[0].goal->value, 2 * 3.14159265358979323846);
+  EXPECT_EQ(s.segments()[1].goal->kind, ManeuverGoal::altitude);
+  EXPECT_EQ(s.segments()[1].goal->value, 1200.0);
+  EXPECT_EQ(s.segments()[2].goal->kind, ManeuverGoal::speed); // no duration: v is the goal
+  EXPECT_FALSE(s.segments()[3].goal);                         // a duration: v is held to
+  EXPECT_EQ(parse_script(format_script(script)), script);
+  EXPECT_EQ(format_script(script).substr(0, 34), "turn,bank=-30,heading_change=360; ");
 }
 
 TEST(ScheduleSpec, FormatParsesBackToTheSameScript) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 using namespace chaostrack::sim;
@@ -222,3 +223,42 @@ TEST(Sensor, BadParametersThrow) {
 }
 
 } // namespace
+
+// A missing fraction asked for is the fraction missing: burst starts are a
+// Bernoulli trial at each valid sample with p = f / (L (1 - f) + f), so the
+// starts among the trials stay within a binomial bound and the fraction
+// missing (L per start, up to the last burst's cut) within L times it.
+TEST(Sensor, AMissingFractionGivesThatFractionMissing) {
+  const auto truth = line(kN);
+  for (const auto &[f, L] : {std::pair{0.05, 3}, std::pair{0.2, 1}, std::pair{0.0577, 3}}) {
+    const double p = DropoutModel::probability_for(f, L);
+    const DropoutModel d{p, L, 21};
+    EXPECT_NEAR(d.missing_fraction(), f, 1e-15);
+    SensorModel model;
+    model.interval = 0.1;
+    model.dropout = d;
+    const auto m = sense(model, truth);
+    int missing = 0, starts = 0, trials = 0;
+    for (const auto &s : m)
+      missing += !s.valid;
+    // Count starts: runs of missing samples are whole bursts (the last may be cut).
+    int run = 0;
+    for (std::size_t k = 0; k <= m.size(); ++k) {
+      if (k < m.size() && !m[k].valid) {
+        ++run;
+        continue;
+      }
+      starts += (run + L - 1) / L;
+      run = 0;
+    }
+    trials = kN - missing + starts; // each start is a trial at a sample that then goes missing
+    const double sd = std::sqrt(trials * p * (1 - p));
+    EXPECT_NEAR(starts, trials * p, 4 * sd) << "f " << f << " L " << L;
+    EXPECT_NEAR(static_cast<double>(missing) / kN, f, 4 * L * sd / kN + static_cast<double>(L) / kN)
+        << "f " << f << " L " << L;
+  }
+  // The shipped "2 % in bursts of 3" removes 5.77 %, as the issue measured.
+  EXPECT_NEAR((DropoutModel{0.02, 3, 1}.missing_fraction()), 0.0577, 1e-4);
+  EXPECT_THROW(DropoutModel::probability_for(1.0, 3), std::invalid_argument);
+  EXPECT_THROW(DropoutModel::probability_for(0.1, 0), std::invalid_argument);
+}

@@ -22,7 +22,8 @@ struct Series {
   std::vector<bool> truth_valid; // false where a recording has a gap
   Eigen::MatrixXd measured;      // zero where missing
   std::vector<bool> measured_valid;
-  int source_samples = 0; // samples of the simulated or resampled truth
+  int source_samples = 0;            // samples of the simulated or resampled truth
+  std::vector<std::string> warnings; // of the source, e.g. a maneuver's goal not reached
   std::size_t size() const { return t.size(); }
 };
 

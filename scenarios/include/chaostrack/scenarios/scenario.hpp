@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -47,8 +48,14 @@ struct LorenzSource {
 };
 
 struct CsvSource {
-  std::string file;                            // as written, relative to the scenario file
-  std::string columns = "auto";                // auto | xyz (t,x,y,z) | geodetic (t,lat,lon,alt)
+  std::string file; // as written, relative to the scenario file
+  // auto | xyz | geodetic | map (column_map: role -> header name or "#N"); see TrackFormat
+  std::string columns = "auto";
+  std::map<std::string, std::string> column_map;
+  std::string time_unit = "s"; // s | ms | iso8601
+  // linear: onto the grid t0 + k dt by linear interpolation (dt: the sampling
+  // interval, default the median step); none: the recorded times as they are.
+  std::string resample = "linear";
   std::optional<std::array<double, 3>> origin; // lat, lon (deg), alt (m); default: first sample
   // Recorded samples further apart than this are a gap (missing grid samples);
   // default 1.5 sampling intervals, so timestamp jitter is not a gap.
@@ -83,7 +90,11 @@ struct SensorSpec {
   std::string outlier_model = "none"; // none | contamination | student-t
   double outlier_rate = 0.0, outlier_scale = 0.0, outlier_dof = 3.0;
   std::optional<std::uint64_t> outlier_seed;
+  // Dropouts in bursts of dropout_burst samples: given as the probability a
+  // burst starts at a valid sample, or as the expected missing fraction
+  // (sim::DropoutModel::for_missing_fraction turns one into the other).
   double dropout_probability = 0.0;
+  std::optional<double> dropout_missing_fraction;
   int dropout_burst = 1;
   std::optional<std::uint64_t> dropout_seed;
   std::array<double, 3> bias{0.0, 0.0, 0.0};
@@ -123,6 +134,9 @@ struct Scenario {
   OutputsSpec outputs;
   std::vector<Expectation> expect;      // bounds the run must meet (exit 3 otherwise)
   std::filesystem::path base_directory; // where relative paths resolve
+  // Load warnings, "file:line:column: warning: ..." (e.g. a bank of 0.61
+  // deg: radians meant?); not saved.
+  std::vector<std::string> warnings;
 };
 
 // Number of observed axes: 1 for a Lorenz source observing one coordinate, else 3.

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -43,9 +44,30 @@ GuidedManeuver speed_change(double target_speed);
 inline constexpr double kMaxFlightDuration = 86400.0; // s
 inline constexpr std::size_t kMaxSegments = 100000;
 
+// What ends a guided segment besides its duration: the first sample at which
+// the goal is crossed (the next segment's controls apply from that sample).
+// heading_change: |psi - psi_start| turned in the bank's direction (rad, > 0);
+// heading: psi reached modulo 2 pi, turning the bank's way; altitude: z
+// reached (climbing if above the start, else descending; the flight-path
+// target's sign must agree); speed: |v - target| <= speed_tolerance.
+struct ManeuverGoal {
+  enum Kind { heading_change, heading, altitude, speed } kind = heading_change;
+  double value = 0.0;                            // rad, rad, m or m/s
+  static constexpr double speed_tolerance = 0.1; // m/s
+};
+
+// A segment without a duration ends at its goal; one with both ends at the
+// first of the two. A goal not reached within kMaxGoalDuration ends there.
+inline constexpr double kMaxGoalDuration = 3600.0; // s
+
 struct ManeuverSegment {
-  double duration = 0.0; // s, > 0
+  ManeuverSegment() = default;
+  ManeuverSegment(double d, std::variant<RawControls, GuidedManeuver> a,
+                  std::optional<ManeuverGoal> g = std::nullopt)
+      : duration(d), action(std::move(a)), goal(g) {}
+  double duration = 0.0; // s, > 0; 0 with a goal: until the goal
   std::variant<RawControls, GuidedManeuver> action;
+  std::optional<ManeuverGoal> goal; // guided segments only
 };
 
 // Gains and limits of the guidance law. First-order loops: theta' = k_theta
@@ -71,7 +93,10 @@ public:
   void append(const ControlSchedule &other);
   const std::vector<ManeuverSegment> &segments() const { return segments_; }
   const GuidanceLaw &guidance() const { return law_; }
+  // The sum of the durations; with goals, their flight time is known only
+  // once flown (ScheduleCursor).
   double duration() const;
+  bool has_goals() const { return goals_ > 0; }
   bool empty() const { return segments_.empty(); }
   // Index of the segment in force at time t (t >= 0; the last one at the end).
   std::size_t segment_at(double t) const;
@@ -81,6 +106,37 @@ private:
   std::vector<ManeuverSegment> segments_;
   std::vector<double> ends_; // cumulative end times
   GuidanceLaw law_;
+  std::size_t goals_ = 0;
+};
+
+// Flies a schedule sample by sample: a segment ends at its duration (at the
+// exact sum of the durations, as ControlSchedule::segment_at) or at the first
+// sample that crosses its goal, and the next starts there.
+class ScheduleCursor {
+public:
+  explicit ScheduleCursor(const ControlSchedule &schedule);
+  // The control at sample time t (non-decreasing over calls) from state x.
+  // Throws std::invalid_argument where a goal cannot be flown from where its
+  // segment starts (an altitude goal behind the flight-path angle's sign).
+  UavControl control(double t, const Eigen::Ref<const Eigen::VectorXd> &x, double gravity);
+  bool finished() const { return finished_; } // the last segment has ended
+  // A note per goal not reached because its duration or kMaxGoalDuration
+  // ended it first.
+  const std::vector<std::string> &warnings() const { return warnings_; }
+  // A note if the flight ends at t while a segment still flies to its goal.
+  std::optional<std::string> unfinished(double t) const;
+
+private:
+  bool time_up(double t) const;
+  bool goal_reached(const Eigen::Ref<const Eigen::VectorXd> &x) const;
+  void start(std::size_t index, double t, const Eigen::Ref<const Eigen::VectorXd> &x);
+  std::string describe(std::size_t index) const;
+  const ControlSchedule &schedule_;
+  std::size_t index_ = 0;
+  double start_ = 0.0, target_ = 0.0; // goal target in the state's terms
+  double direction_ = 1.0;            // +1 / -1: the goal is crossed increasing / decreasing
+  bool started_ = false, finished_ = false;
+  std::vector<std::string> warnings_;
 };
 
 // The paper's "randomly generated maneuvering trajectory": a seeded sequence of

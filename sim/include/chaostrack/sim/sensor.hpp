@@ -43,6 +43,10 @@ struct DropoutModel {
   double probability = 0.0; // in [0, 1)
   int burst_length = 1;     // samples, >= 1
   std::uint64_t seed = 3;
+  // The start probability whose expected missing fraction is f (in [0, 1)):
+  // f = p L / (1 - p + p L)  <=>  p = f / (L (1 - f) + f).
+  static double probability_for(double missing_fraction, int burst_length);
+  double missing_fraction() const;
 };
 
 struct SensorModel {

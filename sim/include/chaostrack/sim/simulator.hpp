@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,18 +37,23 @@ struct Trajectory {
   std::vector<std::string> state_names;   // columns of `states`
   std::vector<std::string> control_names; // columns of `controls` (empty for Lorenz)
   std::vector<double> t;
-  Eigen::MatrixXd states;   // one row per sample
-  Eigen::MatrixXd controls; // controls applied from t_k to t_{k+1}
+  Eigen::MatrixXd states;                     // one row per sample
+  Eigen::MatrixXd controls;                   // controls applied from t_k to t_{k+1}
+  std::vector<std::string> warnings;          // a maneuver's goal not reached in its time
+  std::optional<std::string> unfinished_goal; // the flight ended flying to a goal
   std::size_t size() const { return t.size(); }
   Eigen::Vector3d position(std::size_t k) const { return states.row(k).head<3>().transpose(); }
 };
 
 // Integrates the UAV through the schedule; controls are computed at each
-// sample and held until the next. Throws InvalidStateError or SimulationError
-// naming the time if the flight leaves the model's domain.
+// sample (ScheduleCursor: durations and goals) and held until the next.
+// With `until_schedule_ends`, the flight stops at the sample where the last
+// maneuver ends (grid.count is then the most it may take). Throws
+// InvalidStateError or SimulationError naming the time if the flight leaves
+// the model's domain.
 Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_state,
                         const ControlSchedule &schedule, const SampleGrid &grid,
-                        const IntegratorOptions &options = {});
+                        const IntegratorOptions &options = {}, bool until_schedule_ends = false);
 
 Trajectory simulate_lorenz(const Lorenz &model, const Eigen::Vector3d &initial_state,
                            const SampleGrid &grid, const IntegratorOptions &options = {});
