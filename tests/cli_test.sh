@@ -53,6 +53,11 @@ grep -q ',,,,0$' "$last_out/lorenz_measurements.csv" || { echo "FAIL: no dropout
 expect 0 '' --model uav3dof --schedule 'level:5; turn:10,bank=30; climb:5,gamma=8' --name s \
   --noise-sigma 1,1,2 --outlier-rate 0.05 --outlier-scale 10 --bias 0,0,1 --quantization 0.1
 [ "$(wc -l <"$last_out/s_truth.csv")" -eq 102 ] || { echo "FAIL: scheduled UAV is not 101 samples"; failures=$((failures + 1)); }
+# A turn by heading change: 2 pi v / (g tan 35 deg) = 27.45 s at 30 m/s, so the
+# flight ends at sample 138, t = 27.6 s (at 27.4 s it is short of 360 degrees).
+expect 0 '' --model uav3dof --schedule 'turn,bank=35,heading_change=360' --name circle \
+  --initial 0,0,1000,30,0,0
+[ "$(wc -l <"$last_out/circle_truth.csv")" -eq 140 ] || { echo "FAIL: the 360-degree turn is not 139 samples"; failures=$((failures + 1)); }
 "$bin" simulate --help >/dev/null || { echo "FAIL: --help"; failures=$((failures + 1)); }
 
 expect 2 'speed v = -5 m/s is not positive' --model uav3dof --initial 0,0,1000,-5,0,0

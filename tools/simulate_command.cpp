@@ -143,9 +143,16 @@ Trajectory simulate_uav_from(const Options &o, double interval) {
   }
   if (!o.schedule.empty())
     c.schedule = parse_schedule(o.schedule);
-  const int count = static_cast<int>(std::floor(c.schedule.duration() / interval + 1e-9)) + 1;
-  return simulate_uav(model, c.initial_state, c.schedule, SampleGrid{0.0, interval, count},
-                      integrator_options(o, interval));
+  // With goals the length is known once flown: at most a day, ending where
+  // the last maneuver ends.
+  const double longest = c.schedule.has_goals() ? kMaxFlightDuration : c.schedule.duration();
+  const double samples = std::floor(longest / interval + 1e-9) + 1;
+  if (!(samples <= 1e8))
+    throw std::invalid_argument(fmt::format(
+        "{} s sampled every {} s makes {} samples, more than 1e8", longest, interval, samples));
+  return simulate_uav(model, c.initial_state, c.schedule,
+                      SampleGrid{0.0, interval, static_cast<int>(samples)},
+                      integrator_options(o, interval), c.schedule.has_goals());
 }
 
 Trajectory simulate_lorenz_from(const Options &o, double interval) {
