@@ -58,6 +58,14 @@ expect 0 '' --model uav3dof --schedule 'level:5; turn:10,bank=30; climb:5,gamma=
 expect 0 '' --model uav3dof --schedule 'turn,bank=35,heading_change=360' --name circle \
   --initial 0,0,1000,30,0,0
 [ "$(wc -l <"$last_out/circle_truth.csv")" -eq 140 ] || { echo "FAIL: the 360-degree turn is not 139 samples"; failures=$((failures + 1)); }
+# A waypoint 300 m ahead at 30 m/s with a 10 m capture radius: reached at the
+# first sample past x = 290 m, t = 9.8 s (x = 294); a climb of 200 m over
+# the 306 m left (33.2 deg) is steeper than max_gamma 15: a warning, exit 0.
+expect 0 '' --model uav3dof --schedule 'waypoints,to=300/0/1000,to=600/0/1200' --name wp
+grep -q '^waypoint 1 of maneuver 1 at (300, 0, 1000) m: reached at t = 9.8 s' "$work/stdout" || { echo "FAIL: waypoint 1 line: $(cat "$work/stdout")"; failures=$((failures + 1)); }
+grep -q 'warning: .*waypoint 2 at (600, 0, 1200) m missed: .*flight-path angle of 33.2 deg, max_gamma is 15 deg' "$work/stderr" || { echo "FAIL: waypoint 2 warning: $(cat "$work/stderr")"; failures=$((failures + 1)); }
+expect 2 "waypoint 1 needs z|expected to=x/y/z" --model uav3dof --schedule 'waypoints,to=300/0'
+
 "$bin" simulate --help >/dev/null || { echo "FAIL: --help"; failures=$((failures + 1)); }
 
 expect 2 'speed v = -5 m/s is not positive' --model uav3dof --initial 0,0,1000,-5,0,0

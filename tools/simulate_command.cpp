@@ -196,8 +196,14 @@ void run(const Options &o, const po::variables_map &vm) {
   }
   if (o.model == "uav3dof") {
     const double interval = o.interval > 0.0 ? o.interval : 0.2;
-    write_pair(dir, o.name.empty() ? o.model : o.name, simulate_uav_from(o, interval),
-               sensor_model(o, interval));
+    const Trajectory truth = simulate_uav_from(o, interval);
+    write_pair(dir, o.name.empty() ? o.model : o.name, truth, sensor_model(o, interval));
+    for (const auto &pass : truth.waypoints)
+      std::cout << describe(pass) << '\n';
+    for (const auto &w : truth.warnings)
+      std::cerr << "chaostrack simulate: warning: " << w << '\n';
+    if (truth.unfinished_goal)
+      std::cerr << "chaostrack simulate: warning: " << *truth.unfinished_goal << '\n';
   } else if (o.model == "lorenz") {
     if (!o.schedule.empty())
       throw std::invalid_argument("--schedule applies to uav3dof only");

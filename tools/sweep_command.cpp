@@ -46,7 +46,7 @@ public:
     }
     const int now = p.done - start_done_;
     const double rate = p.elapsed_seconds > 0 ? now / p.elapsed_seconds : 0;
-    const double eta = rate > 0 ? (p.total - p.done) / rate : NAN;
+    const double eta = p.done == p.total ? 0.0 : p.eta_seconds.value_or(NAN);
     const double fraction = p.total ? static_cast<double>(p.done) / p.total : 1;
     const std::string failed = p.failed ? fmt::format(", {} failed", p.failed) : "";
     if (tty_) {

@@ -97,6 +97,20 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
   j["warnings"] = sc.warnings;
   for (const auto &w : r.series.warnings)
     j["warnings"].push_back(w);
+  if (!r.series.waypoints.empty()) {
+    j["waypoints"] = json::array();
+    for (const auto &w : r.series.waypoints) {
+      json e{{"maneuver", w.maneuver},
+             {"number", w.number},
+             {"position", {w.position.x(), w.position.y(), w.position.z()}},
+             {"reached", w.reached},
+             {"t", w.t},
+             {"closest_m", w.distance}};
+      if (w.time_error)
+        e["time_error_s"] = *w.time_error;
+      j["waypoints"].push_back(e);
+    }
+  }
   j["axes"] = r.series.axes;
   j["warmup"] = sc.metrics.options.warmup;
   j["block"] = sc.metrics.options.block;

@@ -96,6 +96,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   std::vector<int> axes = {0, 1, 2};
   std::vector<std::string> names = {"x", "y", "z"};
   std::vector<std::string> warnings;
+  std::vector<sim::WaypointPass> waypoints;
   bool every_sample = false;
   const auto limit = [&](int n) {
     return options.max_samples ? std::min(n, *options.max_samples) : n;
@@ -128,6 +129,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
                                       "{} samples ({} s)",
                                       sc.name, truth.t.back(), n, (n - 1) * interval));
     warnings = truth.warnings;
+    waypoints = truth.waypoints;
     if (truth.unfinished_goal && n == full) // not when --samples shortened the flight
       warnings.push_back(*truth.unfinished_goal);
     truth_valid.assign(truth.size(), true);
@@ -214,6 +216,7 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   s.axes = names;
   s.source_samples = static_cast<int>(truth.size());
   s.warnings = std::move(warnings);
+  s.waypoints = std::move(waypoints);
   const auto n = measured.size(), d = axes.size();
   s.t.resize(n);
   s.truth.resize(n, d);

@@ -30,9 +30,87 @@ IntegratorSpec read_integrator(const YamlReader &r, const YAML::Node &map, Integ
   return spec;
 }
 
-UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
-  r.expect_map(node, "source (uav3dof)",
-               {"type", "initial", "gravity", "guidance", "integrator", "maneuvers"});
+// A waypoint: {x, y, z} with optional v or t (units allowed), or [x, y, z].
+std::map<std::string, double> read_waypoint(const YamlReader &r, const YAML::Node &item) {
+  std::map<std::string, double> point;
+  if (item.IsSequence()) {
+    if (item.size() != 3)
+      r.fail(item,
+             fmt::format("a waypoint as a list is [x, y, z] (m), got {} entries", item.size()));
+    for (std::size_t a = 0; a < 3; ++a)
+      point[std::string(1, "xyz"[a])] =
+          r.number(item[a], "waypoint coordinate", sim::Quantity::length);
+    return point;
+  }
+  if (!item.IsMap())
+    r.fail(item, "a waypoint is {x: ..., y: ..., z: ...} (optionally v or t) or [x, y, z]");
+  r.expect_map(item, "waypoint", sim::waypoint_keys());
+  for (const auto &kv : item) {
+    const std::string key = kv.first.Scalar();
+    point[key] = r.number(kv.second, key, *sim::script_key_quantity(key));
+  }
+  for (const char *axis : {"x", "y", "z"})
+    if (!point.count(axis))
+      r.fail(item, fmt::format("a waypoint needs x, y and z (m); {} is missing", axis));
+  if (point.count("v") && point.count("t"))
+    r.fail(item, "a waypoint takes a speed v or a time t, not both");
+  return point;
+}
+
+std::vector<std::map<std::string, double>> read_waypoints(const YamlReader &r,
+                                                          const YAML::Node &list) {
+  if (!list)
+    return {};
+  r.expect_sequence(list, "points");
+  std::vector<std::map<std::string, double>> points;
+  for (const auto &item : list)
+    points.push_back(read_waypoint(r, item));
+  if (points.empty())
+    r.fail(list, "points is empty: give at least one waypoint, e.g. [{x: 500, y: 0, z: 1000}]");
+  return points;
+}
+
+// The numeric keys of a maneuver (units allowed) and the radians warning.
+void read_maneuver_values(const YamlReader &r, const YAML::Node &item,
+                          const std::set<std::string> &skip, sim::ScriptSegment &seg) {
+  for (const auto &kv : item) {
+    const std::string key = kv.first.Scalar();
+    if (skip.count(key))
+      continue;
+    const auto q = sim::script_key_quantity(key);
+    seg.values[key] = q ? r.number(kv.second, key, *q) : r.number(kv.second, key);
+    // Radians written where degrees are meant fly almost straight: say so.
+    double bare = 0;
+    const bool plain = kv.second.IsScalar() && YAML::convert<double>::decode(kv.second, bare);
+    if (plain && (key == "bank" || key == "gamma") && bare != 0 && std::abs(bare) < 2)
+      r.warn(kv.second,
+             fmt::format("{} {} deg is below 2 deg: did you mean degrees? ({} rad = {:.4g} deg; "
+                         "write '{} rad' to mean radians)",
+                         key, bare, bare, bare * 180 / 3.14159265358979323846, bare));
+  }
+}
+
+void check_maneuver(const YamlReader &r, const YAML::Node &item, const sim::ScriptSegment &seg,
+                    const sim::GuidanceLaw &guidance) {
+  try {
+    sim::build_schedule({seg}, guidance);
+  } catch (const std::invalid_argument &e) {
+    const std::string what = e.what();
+    r.fail(item, what.substr(what.find("): ") + 3));
+  }
+}
+
+// `type: waypoints` is a uav3dof source flying one waypoints maneuver.
+UavSource read_uav(const YamlReader &r, const YAML::Node &node, bool waypoints) {
+  std::set<std::string> keys = {"type", "initial", "gravity", "guidance", "integrator"};
+  if (waypoints) {
+    keys.insert("points");
+    for (const auto &k : sim::script_keys().at("waypoints"))
+      keys.insert(k);
+  } else {
+    keys.insert("maneuvers");
+  }
+  r.expect_map(node, waypoints ? "source (waypoints)" : "source (uav3dof)", keys);
   UavSource s;
   if (const auto init = node["initial"]) {
     r.expect_map(init, "initial", {"x", "y", "z", "v", "theta", "psi"});
@@ -69,6 +147,18 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
     }
   }
   s.integrator = read_integrator(r, node, s.integrator);
+  if (waypoints) {
+    sim::ScriptSegment seg;
+    seg.kind = "waypoints";
+    if (!node["points"])
+      r.fail(node, "source (waypoints) needs points, e.g. [{x: 500, y: 0, z: 1000}]");
+    seg.points = read_waypoints(r, node["points"]);
+    read_maneuver_values(r, node,
+                         {"type", "initial", "gravity", "guidance", "integrator", "points"}, seg);
+    check_maneuver(r, node, seg, s.guidance);
+    s.maneuvers.push_back(std::move(seg));
+    return s;
+  }
   const auto list = node["maneuvers"];
   if (!list)
     r.fail(node, "source (uav3dof) needs a maneuvers list, e.g. [{maneuver: level, duration: 60}]");
@@ -86,6 +176,12 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
     seg.kind = r.choice(item, "maneuver", "", kind_names);
     std::set<std::string> allowed = kinds.at(seg.kind);
     allowed.insert({"maneuver", "duration"});
+    if (seg.kind == "waypoints") {
+      allowed.insert("points");
+      if (!item["points"])
+        r.fail(item, "waypoints needs points, e.g. points: [{x: 500, y: 0, z: 1000}]");
+      seg.points = read_waypoints(r, item["points"]);
+    }
     r.expect_map(item, fmt::format("maneuver '{}'", seg.kind), allowed);
     if (item["duration"])
       seg.duration =
@@ -95,27 +191,8 @@ UavSource read_uav(const YamlReader &r, const YAML::Node &node) {
       r.fail(item, fmt::format("the maneuvers up to here last {} s, longer than the longest "
                                "flight, {} s",
                                total, sim::kMaxFlightDuration));
-    for (const auto &kv : item) {
-      const std::string key = kv.first.Scalar();
-      if (key == "maneuver" || key == "duration")
-        continue;
-      const auto q = sim::script_key_quantity(key);
-      seg.values[key] = q ? r.number(kv.second, key, *q) : r.number(kv.second, key);
-      // Radians written where degrees are meant fly almost straight: say so.
-      double bare = 0;
-      const bool plain = kv.second.IsScalar() && YAML::convert<double>::decode(kv.second, bare);
-      if (plain && (key == "bank" || key == "gamma") && bare != 0 && std::abs(bare) < 2)
-        r.warn(kv.second,
-               fmt::format("{} {} deg is below 2 deg: did you mean degrees? ({} rad = {:.4g} deg; "
-                           "write '{} rad' to mean radians)",
-                           key, bare, bare, bare * 180 / 3.14159265358979323846, bare));
-    }
-    try {
-      sim::build_schedule({seg}, s.guidance);
-    } catch (const std::invalid_argument &e) {
-      const std::string what = e.what();
-      r.fail(item, what.substr(what.find("): ") + 3));
-    }
+    read_maneuver_values(r, item, {"maneuver", "duration", "points"}, seg);
+    check_maneuver(r, item, seg, s.guidance);
     s.maneuvers.push_back(std::move(seg));
   }
   if (s.maneuvers.empty())
@@ -432,12 +509,14 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     s.seed = *seed;
   const auto source = root["source"];
   if (!source)
-    r.fail(root, "the scenario needs a source (type: uav3dof, lorenz, csv or kinematic)");
+    r.fail(root,
+           "the scenario needs a source (type: uav3dof, waypoints, lorenz, csv or kinematic)");
   if (!source.IsMap() || !source["type"])
-    r.fail(source, "source needs a type: uav3dof, lorenz, csv or kinematic");
-  const std::string type = r.choice(source, "type", "", {"uav3dof", "lorenz", "csv", "kinematic"});
-  if (type == "uav3dof")
-    s.source = read_uav(r, source);
+    r.fail(source, "source needs a type: uav3dof, waypoints, lorenz, csv or kinematic");
+  const std::string type =
+      r.choice(source, "type", "", {"uav3dof", "waypoints", "lorenz", "csv", "kinematic"});
+  if (type == "uav3dof" || type == "waypoints")
+    s.source = read_uav(r, source, type == "waypoints");
   else if (type == "lorenz")
     s.source = read_lorenz(r, source);
   else if (type == "kinematic")

@@ -70,6 +70,16 @@ void emit_source(YAML::Emitter &out, const Source &source) {
         out << YAML::Key << "duration" << YAML::Value << num(m.duration);
       for (const auto &[k, v] : m.values)
         out << YAML::Key << k << YAML::Value << num(v);
+      if (!m.points.empty()) {
+        out << YAML::Key << "points" << YAML::Value << YAML::BeginSeq;
+        for (const auto &point : m.points) {
+          out << YAML::BeginMap;
+          for (const auto &[k, v] : point)
+            out << YAML::Key << k << YAML::Value << num(v);
+          out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+      }
       out << YAML::EndMap;
     }
     out << YAML::EndSeq;

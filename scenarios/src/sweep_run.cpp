@@ -113,23 +113,39 @@ int run_sweep(const Sweep &sweep, SweepResults &results, const SweepRunOptions &
     progress.done += results.done(id) ? 1 : 0;
   for (const auto &r : results.results())
     progress.failed += r.ok ? 0 : 1;
+  tbb::task_arena arena(o.threads == 0 ? tbb::task_arena::automatic : o.threads);
+  arena.initialize();
+  SweepEta eta(sweep, arena.max_concurrency());
+  for (const auto &r : results.results())
+    eta.finished(r);
+  for (int id : pending)
+    eta.pending(id);
   std::mutex mutex;
   const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const auto work = [&](int k) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      eta.started(pending[k], elapsed());
+    }
     const CaseResult r = run_case(sweep, sweep.cases[pending[k]]);
     results.append(r);
+    std::lock_guard<std::mutex> lock(mutex);
+    eta.finished(r);
+    eta.ended(r.id);
     if (o.progress) {
-      std::lock_guard<std::mutex> lock(mutex);
       ++progress.done;
       progress.failed += r.ok ? 0 : 1;
-      progress.elapsed_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress.elapsed_seconds = elapsed();
+      progress.eta_seconds = eta.seconds_left(progress.elapsed_seconds);
       o.progress(progress);
     }
   };
+  progress.eta_seconds = eta.seconds_left(0.0);
   if (o.progress)
     o.progress(progress);
-  tbb::task_arena arena(o.threads == 0 ? tbb::task_arena::automatic : o.threads);
   arena.execute([&] {
     // Grain 1: cases differ in cost by 1000x (a Kalman filter against an LSTM).
     tbb::parallel_for(

@@ -48,7 +48,8 @@ void validate_goal(const ManeuverGoal &g, const GuidedManeuver &m, std::size_t i
 }
 
 void validate_segment(const ManeuverSegment &s, std::size_t index) {
-  const bool open = s.goal && s.duration == 0.0; // until the goal
+  const auto *route = std::get_if<WaypointRoute>(&s.action);
+  const bool open = (s.goal || route) && s.duration == 0.0; // until the goal or last waypoint
   if (!open && (!std::isfinite(s.duration) || !(s.duration > 0.0)))
     throw std::invalid_argument(fmt::format(
         "maneuver segment {}: duration must be positive and finite, got {} s", index, s.duration));
@@ -62,6 +63,19 @@ void validate_segment(const ManeuverSegment &s, std::size_t index) {
           fmt::format("maneuver segment {}: raw controls cannot fly to a goal", index));
     try {
       Uav3Dof::check_control(raw->control);
+    } catch (const std::invalid_argument &e) {
+      throw std::invalid_argument(fmt::format("maneuver segment {}: {}", index, e.what()));
+    }
+    return;
+  }
+  if (route) {
+    if (s.goal)
+      throw std::invalid_argument(
+          fmt::format("maneuver segment {}: a waypoint route ends at its last waypoint; it takes "
+                      "no other goal",
+                      index));
+    try {
+      route->validate();
     } catch (const std::invalid_argument &e) {
       throw std::invalid_argument(fmt::format("maneuver segment {}: {}", index, e.what()));
     }
@@ -146,7 +160,7 @@ void ControlSchedule::append(ManeuverSegment segment) {
         "maneuver segment {}: the flight would last {} s, longer than the longest flight, {} s",
         segments_.size(), duration() + segment.duration, kMaxFlightDuration));
   ends_.push_back(duration() + segment.duration);
-  goals_ += segment.goal ? 1 : 0;
+  goals_ += segment.goal || std::holds_alternative<WaypointRoute>(segment.action) ? 1 : 0;
   segments_.push_back(std::move(segment));
 }
 
@@ -184,7 +198,32 @@ ScheduleCursor::ScheduleCursor(const ControlSchedule &schedule) : schedule_(sche
 std::string ScheduleCursor::describe(std::size_t index) const {
   const auto &action = schedule_.segments()[index].action;
   const auto *m = std::get_if<GuidedManeuver>(&action);
-  return fmt::format("maneuver {} ({})", index + 1, m ? m->name : "raw");
+  return fmt::format("maneuver {} ({})", index + 1,
+                     m                                               ? m->name
+                     : std::holds_alternative<WaypointRoute>(action) ? "waypoints"
+                                                                     : "raw");
+}
+
+void ScheduleCursor::end_route() {
+  if (!in_route_)
+    return;
+  in_route_ = false;
+  warnings_.insert(warnings_.end(), route_.warnings().begin(), route_.warnings().end());
+  passes_.insert(passes_.end(), route_.passes().begin(), route_.passes().end());
+}
+
+std::vector<std::string> ScheduleCursor::warnings() const {
+  auto out = warnings_;
+  if (in_route_)
+    out.insert(out.end(), route_.warnings().begin(), route_.warnings().end());
+  return out;
+}
+
+std::vector<WaypointPass> ScheduleCursor::waypoint_passes() const {
+  auto out = passes_;
+  if (in_route_)
+    out.insert(out.end(), route_.passes().begin(), route_.passes().end());
+  return out;
 }
 
 void ScheduleCursor::start(std::size_t index, double t,
@@ -192,6 +231,10 @@ void ScheduleCursor::start(std::size_t index, double t,
   index_ = index;
   start_ = t;
   const auto &seg = schedule_.segments()[index];
+  if (const auto *route = std::get_if<WaypointRoute>(&seg.action)) {
+    route_.start(*route, index + 1, t, x);
+    in_route_ = true;
+  }
   if (!seg.goal)
     return;
   const auto &m = std::get<GuidedManeuver>(seg.action);
@@ -257,9 +300,14 @@ UavControl ScheduleCursor::control(double t, const Eigen::Ref<const Eigen::Vecto
   const auto &segments = schedule_.segments();
   while (!finished_) {
     const auto &seg = segments[index_];
-    const bool reached = goal_reached(x), by_time = time_up(t);
+    const bool reached = in_route_ ? route_.advance(t, x) : goal_reached(x);
+    const bool by_time = time_up(t);
     if (!reached && !by_time)
       break;
+    if (in_route_) {
+      route_.abandon(t, "ended by its duration");
+      end_route();
+    }
     if (seg.goal && !reached)
       warnings_.push_back(
           fmt::format("{} did not reach its goal: it ended by its {} at t = {:.6g} s",
@@ -269,15 +317,24 @@ UavControl ScheduleCursor::control(double t, const Eigen::Ref<const Eigen::Vecto
       break;
     }
     // A duration ends at the exact sum of the durations (no drift to the samples).
-    start(index_ + 1, seg.goal ? t : start_ + seg.duration, x);
+    const bool route_ended = reached && std::holds_alternative<WaypointRoute>(seg.action);
+    start(index_ + 1, seg.goal || route_ended ? t : start_ + seg.duration, x);
   }
   const auto &action = segments[index_].action;
   if (const auto *raw = std::get_if<RawControls>(&action))
     return raw->control;
+  if (std::holds_alternative<WaypointRoute>(action)) // after the last waypoint: wings level
+    return in_route_ ? route_.control(schedule_.guidance(), t, x, gravity)
+                     : schedule_.guidance().control({"waypoints", 0.0, {}, {}}, x, gravity);
   return schedule_.guidance().control(std::get<GuidedManeuver>(action), x, gravity);
 }
 
 std::optional<std::string> ScheduleCursor::unfinished(double t) const {
+  if (!finished_ && in_route_)
+    return fmt::format("{} had not reached waypoint {} of {} when the flight ended at t = {:.6g} s",
+                       describe(index_), route_.leg() + 1,
+                       std::get<WaypointRoute>(schedule_.segments()[index_].action).points.size(),
+                       t);
   if (finished_ || !started_ || !schedule_.segments()[index_].goal)
     return std::nullopt;
   return fmt::format("{} had not reached its goal when the flight ended at t = {:.6g} s",

@@ -66,6 +66,42 @@ double get(const ScriptSegment &s, const std::string &key, double fallback) {
   return it == s.values.end() ? fallback : it->second;
 }
 
+WaypointRoute route(const ScriptSegment &s) {
+  WaypointRoute r;
+  r.max_bank = get(s, "max_bank", r.max_bank / kDegToRad) * kDegToRad;
+  r.max_flight_path = get(s, "max_gamma", r.max_flight_path / kDegToRad) * kDegToRad;
+  r.min_speed = get(s, "min_speed", r.min_speed);
+  r.max_speed = get(s, "max_speed", r.max_speed);
+  r.capture_radius = get(s, "capture_radius", r.capture_radius);
+  r.time_tolerance = get(s, "time_tolerance", r.time_tolerance);
+  if (s.points.empty())
+    throw std::invalid_argument("waypoints needs points, e.g. points: [{x: 500, y: 0, z: 1000}]");
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    const auto &p = s.points[i];
+    for (const auto &[key, value] : p) {
+      if (!waypoint_keys().count(key))
+        throw std::invalid_argument(fmt::format("waypoint {}: unknown key '{}' (allowed: {})",
+                                                i + 1, key, list(waypoint_keys())));
+      if (!std::isfinite(value))
+        throw std::invalid_argument(
+            fmt::format("waypoint {}: {} must be finite, got {}", i + 1, key, value));
+    }
+    Waypoint w;
+    for (int a = 0; a < 3; ++a) {
+      const std::string axis(1, "xyz"[a]);
+      if (!p.count(axis))
+        throw std::invalid_argument(fmt::format("waypoint {} needs {} (m)", i + 1, axis));
+      w.position[a] = p.at(axis);
+    }
+    if (p.count("v"))
+      w.speed = p.at("v");
+    if (p.count("t"))
+      w.time = p.at("t");
+    r.points.push_back(w);
+  }
+  return r;
+}
+
 void append(ControlSchedule &schedule, const ScriptSegment &s) {
   const auto &keys = script_keys();
   const auto kind = keys.find(s.kind);
@@ -75,6 +111,8 @@ void append(ControlSchedule &schedule, const ScriptSegment &s) {
       kinds += (kinds.empty() ? "" : ", ") + k;
     throw std::invalid_argument(fmt::format("unknown maneuver '{}' (expected {})", s.kind, kinds));
   }
+  if (!s.points.empty() && s.kind != "waypoints")
+    throw std::invalid_argument(fmt::format("{} takes no points (only waypoints does)", s.kind));
   for (const auto &[key, value] : s.values) {
     if (!kind->second.count(key))
       throw std::invalid_argument(
@@ -97,6 +135,12 @@ void append(ControlSchedule &schedule, const ScriptSegment &s) {
                           (s.kind == "speed" || s.kind == "maneuver");
   if (speed_goal)
     goal = ManeuverGoal{ManeuverGoal::speed, s.values.at("v")};
+  if (s.kind == "waypoints") {
+    if (!std::isfinite(s.duration) || s.duration < 0.0)
+      throw std::invalid_argument(fmt::format("duration must be positive, got {} s", s.duration));
+    schedule.append({s.duration, route(s)});
+    return;
+  }
   if (!std::isfinite(s.duration) || s.duration < 0.0 || (s.duration == 0.0 && !goal))
     throw std::invalid_argument(
         s.duration == 0.0 ? fmt::format("{} needs a duration (s){}", s.kind,
@@ -151,6 +195,12 @@ std::optional<Quantity> script_key_quantity(const std::string &key) {
                                                              {"max_bank", Quantity::angle},
                                                              {"max_gamma", Quantity::angle},
                                                              {"altitude", Quantity::length},
+                                                             {"capture_radius", Quantity::length},
+                                                             {"x", Quantity::length},
+                                                             {"y", Quantity::length},
+                                                             {"z", Quantity::length},
+                                                             {"t", Quantity::time},
+                                                             {"time_tolerance", Quantity::time},
                                                              {"v", Quantity::speed},
                                                              {"min_speed", Quantity::speed},
                                                              {"max_speed", Quantity::speed}};
@@ -167,7 +217,14 @@ const std::map<std::string, std::set<std::string>> &script_keys() {
       {"speed", {"v"}},
       {"maneuver", {"bank", "gamma", "v", "heading_change", "heading", "altitude"}},
       {"raw", {"F", "T", "phi"}},
-      {"random", {"seed", "max_bank", "max_gamma", "min_speed", "max_speed"}}};
+      {"random", {"seed", "max_bank", "max_gamma", "min_speed", "max_speed"}},
+      {"waypoints",
+       {"max_bank", "max_gamma", "min_speed", "max_speed", "capture_radius", "time_tolerance"}}};
+  return keys;
+}
+
+const std::set<std::string> &waypoint_keys() {
+  static const std::set<std::string> keys = {"x", "y", "z", "v", "t"};
   return keys;
 }
 
@@ -210,11 +267,34 @@ std::vector<ScriptSegment> parse_script(const std::string &text) {
     if (head.size() == 2)
       s.duration = number(head[1], "duration", index, segment);
     for (std::size_t i = 1; i < fields.size(); ++i) {
-      const auto kv = split(fields[i], '=');
-      if (kv.size() != 2 || kv[0].empty())
+      const auto eq = fields[i].find('=');
+      const std::string key = trim(fields[i].substr(0, eq));
+      const std::string value = eq == std::string::npos ? "" : trim(fields[i].substr(eq + 1));
+      if (eq == std::string::npos || key.empty())
         fail(index, segment, fmt::format("expected key=value, got '{}'", fields[i]));
-      if (!s.values.emplace(kv[0], number(kv[1], kv[0], index, segment)).second)
-        fail(index, segment, fmt::format("key '{}' given twice", kv[0]));
+      if (key == "to") { // a waypoint: x/y/z, then optionally /v=... or /t=...
+        const auto parts = split(value, '/');
+        if (parts.size() < 3 || parts.size() > 4)
+          fail(index, segment,
+               fmt::format("expected to=x/y/z or to=x/y/z/v=speed or to=x/y/z/t=time, got "
+                           "'{}'",
+                           fields[i]));
+        std::map<std::string, double> point;
+        for (int a = 0; a < 3; ++a)
+          point[std::string(1, "xyz"[a])] = number(parts[a], "waypoint coordinate", index, segment);
+        if (parts.size() == 4) {
+          const auto kv = split(parts[3], '=');
+          if (kv.size() != 2 || (kv[0] != "v" && kv[0] != "t"))
+            fail(index, segment, fmt::format("expected v=speed or t=time, got '{}'", parts[3]));
+          point[kv[0]] = number(kv[1], kv[0], index, segment);
+        }
+        s.points.push_back(std::move(point));
+        continue;
+      }
+      if (value.find('=') != std::string::npos)
+        fail(index, segment, fmt::format("expected key=value, got '{}'", fields[i]));
+      if (!s.values.emplace(key, number(value, key, index, segment)).second)
+        fail(index, segment, fmt::format("key '{}' given twice", key));
     }
     // Check kind and keys now, so the message can quote the text.
     try {
@@ -237,6 +317,12 @@ std::string format_script(const std::vector<ScriptSegment> &script) {
            (s.duration > 0 ? fmt::format("{}:{}", s.kind, s.duration) : s.kind);
     for (const auto &[k, v] : s.values)
       out += fmt::format(",{}={}", k, v);
+    for (const auto &p : s.points) {
+      out += fmt::format(",to={}/{}/{}", p.at("x"), p.at("y"), p.at("z"));
+      for (const char *k : {"v", "t"})
+        if (p.count(k))
+          out += fmt::format("/{}={}", k, p.at(k));
+    }
   }
   return out;
 }

@@ -167,6 +167,9 @@ Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_sta
     out.t[k] = grid.time(k);
   out.warnings = cursor.warnings();
   out.unfinished_goal = cursor.unfinished(out.t.back() - grid.t0);
+  out.waypoints = cursor.waypoint_passes();
+  for (auto &pass : out.waypoints)
+    pass.t += grid.t0;
   return out;
 }
 

@@ -306,6 +306,56 @@ predictors: [{type: persistence}]
   EXPECT_EQ(saved.sensor.dropout_missing_fraction, 0.05);
 }
 
+TEST(ScenarioWaypoints, ASourceOfWaypointsIsAManeuverListOfOneRouteAndRoundTrips) {
+  const std::string points = R"(
+    - {x: "1 km", y: 0, z: 1000}
+    - [1000, 400, 1000]
+    - {x: 0, y: 400, z: 1000, v: "70 kt"}
+    - {x: 0, y: 0, z: 1000, t: "1.75 min"})";
+  const auto by_source = parse_scenario(
+      "name: t\nsource:\n  type: waypoints\n  max_bank: 40\n  points:" + points + "\n", "s.yaml");
+  const auto by_maneuver = parse_scenario(
+      "name: t\nsource:\n  type: uav3dof\n  maneuvers:\n  - maneuver: waypoints\n    max_bank: "
+      "40\n    points:" +
+          points + "\n",
+      "s.yaml");
+  const auto &u = std::get<UavSource>(by_source.source);
+  EXPECT_EQ(u.maneuvers, std::get<UavSource>(by_maneuver.source).maneuvers);
+  ASSERT_EQ(u.maneuvers.size(), 1u);
+  ASSERT_EQ(u.maneuvers[0].points.size(), 4u);
+  EXPECT_EQ(u.maneuvers[0].points[0].at("x"), 1000.0);
+  EXPECT_EQ(u.maneuvers[0].points[1].at("y"), 400.0);
+  EXPECT_EQ(u.maneuvers[0].points[2].at("v"), 70 * 1852.0 / 3600.0);
+  EXPECT_EQ(u.maneuvers[0].points[3].at("t"), 105.0);
+  const auto saved = parse_scenario(save_scenario(by_source), "saved.yaml");
+  EXPECT_EQ(std::get<UavSource>(saved.source).maneuvers, u.maneuvers);
+  // Flown: the route ends the flight at its last waypoint, reached at its time.
+  const auto series = make_series(by_source);
+  ASSERT_EQ(series.waypoints.size(), 4u);
+  for (const auto &w : series.waypoints)
+    EXPECT_TRUE(w.reached) << w.number;
+  EXPECT_NEAR(series.t.back(), 105.0, 1.0);
+  EXPECT_TRUE(series.warnings.empty()) << series.warnings.at(0);
+}
+
+TEST(ScenarioWaypoints, BadWaypointsAreLoadErrorsAtTheirLine) {
+  const std::string head = "name: t\nsource:\n  type: waypoints\n";
+  const std::string point = head + "  points:\n    - ";
+  const std::pair<std::string, std::string> cases[] = {
+      {point + "{x: 1, y: 2}\n", "5:7: a waypoint needs x, y and z (m); z is missing"},
+      {point + "{x: 1, y: 2, z: 3, v: 30, t: 9}\n",
+       "5:7: a waypoint takes a speed v or a time t, not both"},
+      {point + "[1, 2]\n", "5:7: a waypoint as a list is [x, y, z] (m), got 2 entries"},
+      {point + "{x: \"1 s\", y: 2, z: 3}\n",
+       "5:11: x: '1 s' is a time, expected a length (units: m, km, cm, mm, ft, nmi)"},
+      {head + "  max_bank: 90\n  points: [[1, 2, 3]]\n",
+       "3:3: waypoints: max_bank 90 deg must be in (0, 85] deg"},
+      {head, "3:3: source (waypoints) needs points, e.g. [{x: 500, y: 0, z: 1000}]"}};
+  for (const auto &[yaml, message] : cases)
+    EXPECT_EQ(error_of(yaml), "s.yaml:" + message) << yaml;
+  EXPECT_NE(error_of(point + "{x: 1, y: 2, z: 3, speed: 9}\n").find("speed"), std::string::npos);
+}
+
 TEST(ScenarioErrors, SyntaxErrorsSayWhereABracketOpenedAndThatTabsCannotIndent) {
   EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, sigma: 10\nsampling: {interval: 0.02}\n"),
             "s.yaml:3:9: end of map flow not found; the '{' opened at line 2, column 9 is not "

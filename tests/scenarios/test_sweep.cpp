@@ -438,3 +438,72 @@ TEST_F(SweepTest, BadSweepFilesNameTheProblem) {
 }
 
 } // namespace
+
+namespace {
+
+// Two scenarios x two predictors, 4 cases each; class k = scenario * 2 + predictor.
+Sweep eta_sweep() {
+  Sweep s;
+  s.scenarios.resize(2);
+  s.predictors.resize(2);
+  for (int id = 0; id < 16; ++id) {
+    SweepCase c;
+    c.id = id;
+    c.scenario = id / 8;
+    c.predictor = id / 4 % 2;
+    s.cases.push_back(c);
+  }
+  return s;
+}
+
+CaseResult took(int id, double seconds) {
+  CaseResult r;
+  r.id = id;
+  r.ok = true;
+  r.seconds = seconds;
+  return r;
+}
+
+TEST(SweepEta, CostsTheCasesLeftByTheirScenarioAndPredictor) {
+  const auto sweep = eta_sweep();
+  SweepEta eta(sweep, 1);
+  EXPECT_FALSE(eta.seconds_left(0.0)); // nothing finished: no estimate
+  // Predictor 0 of scenario 0 costs 1 s (cases 0-3 done); predictor 1 costs
+  // 10 s (case 4 done, 5-7 left). A mean rate over the 5 cases done (14 s)
+  // would say 3 x 2.8 = 8.4 s; the cost per class says 30 s.
+  for (int id = 0; id < 4; ++id)
+    eta.finished(took(id, 1.0));
+  eta.finished(took(4, 10.0));
+  for (int id = 5; id < 8; ++id)
+    eta.pending(id);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(14.0), 30.0);
+  // Case 5 has run 4 s of its 10: 6 + 10 + 10 left.
+  eta.started(5, 10.0);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(14.0), 26.0);
+  eta.finished(took(5, 12.0)); // the class's mean is now 11 s
+  eta.ended(5);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(22.0), 22.0);
+}
+
+TEST(SweepEta, AClassNotYetFinishedCostsAtLeastWhatItsRunningCasesHaveTaken) {
+  const auto sweep = eta_sweep();
+  SweepEta eta(sweep, 2);
+  eta.finished(took(0, 1.0));
+  eta.finished(took(1, 3.0)); // the mean over all finished: 2 s
+  for (int id : {8, 9, 10})
+    eta.pending(id);                             // class 2: none finished
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0.0), 3.0); // 3 x 2 s over 2 threads
+  eta.started(8, 0.0);
+  // At t = 20 s case 8 has taken 20 s: the others of its class cost 20 s each,
+  // 40 s over 2 threads; case 8 itself: nothing known to be left.
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(20.0), 20.0);
+  // With 4 threads the sweep still lasts its longest case left.
+  SweepEta wide(sweep, 4);
+  wide.finished(took(0, 1.0));
+  wide.finished(took(4, 50.0));
+  wide.pending(5);
+  wide.pending(1);
+  EXPECT_DOUBLE_EQ(*wide.seconds_left(0.0), 50.0);
+}
+
+} // namespace

@@ -102,7 +102,7 @@ TEST(ScheduleSpec, FormatParsesBackToTheSameScript) {
 }
 
 TEST(ScheduleSpec, BuildScheduleNamesTheScriptSegment) {
-  std::vector<ScriptSegment> script = {{"level", 5, {}}, {"turn", 5, {{"bank", 95}}}};
+  std::vector<ScriptSegment> script = {{"level", 5, {}, {}}, {"turn", 5, {{"bank", 95}}, {}}};
   try {
     build_schedule(script);
     FAIL();
@@ -110,7 +110,7 @@ TEST(ScheduleSpec, BuildScheduleNamesTheScriptSegment) {
     EXPECT_EQ(std::string(e.what()), "maneuver 2 (turn): bank 95 deg must be within +-85 deg");
   }
   EXPECT_THROW(build_schedule({}), std::invalid_argument);
-  EXPECT_THROW(build_schedule({{"speed", 5, {{"v", std::nan("")}}}}), std::invalid_argument);
+  EXPECT_THROW(build_schedule({{"speed", 5, {{"v", std::nan("")}}, {}}}), std::invalid_argument);
 }
 
 } // namespace

@@ -5,6 +5,7 @@
 #include "chaostrack/metrics/metrics.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/sim/sensor.hpp"
+#include "chaostrack/sim/waypoints.hpp"
 
 #include <Eigen/Core>
 
@@ -22,8 +23,9 @@ struct Series {
   std::vector<bool> truth_valid; // false where a recording has a gap
   Eigen::MatrixXd measured;      // zero where missing
   std::vector<bool> measured_valid;
-  int source_samples = 0;            // samples of the simulated or resampled truth
-  std::vector<std::string> warnings; // of the source, e.g. a maneuver's goal not reached
+  int source_samples = 0;                   // samples of the simulated or resampled truth
+  std::vector<std::string> warnings;        // of the source, e.g. a maneuver's goal not reached
+  std::vector<sim::WaypointPass> waypoints; // how a uav3dof source's waypoints were flown
   std::size_t size() const { return t.size(); }
 };
 

@@ -106,6 +106,33 @@ std::vector<CaseResult> read_sweep_results(const std::filesystem::path &path, co
 struct SweepProgress {
   int done = 0, total = 0, failed = 0;
   double elapsed_seconds = 0;
+  std::optional<double> eta_seconds; // SweepEta's; none before any case has finished
+};
+
+// Time left from the cost of finished cases per scenario and predictor: the
+// cases left are often the expensive ones (an LSTM after the Kalman filters),
+// so a mean rate over all cases reads "0s" with most of the time to go.
+// A case left costs its class's mean; a class not yet finished costs the
+// mean over all finished cases, or what its running cases have taken so far
+// if more. A running case costs what is left of that. The total is shared
+// among the threads, but the sweep lasts at least its longest case left.
+class SweepEta {
+public:
+  SweepEta(const Sweep &sweep, int threads);
+  void finished(const CaseResult &r); // also results resumed from a file
+  void started(int id, double at);    // at: seconds since the start of the run
+  void ended(int id);                 // a started case finished (after finished())
+  void pending(int id);               // a case still to run
+  std::optional<double> seconds_left(double now) const;
+
+private:
+  int class_of(int id) const;
+  const Sweep &sweep_;
+  int threads_;
+  std::vector<double> cost_sum_;
+  std::vector<int> cost_count_;
+  std::vector<int> left_;       // per class: cases not yet started
+  std::vector<double> running_; // per case id: start time, or < 0
 };
 
 struct SweepRunOptions {

@@ -5,6 +5,7 @@
 // (zero-order hold), so a segment boundary takes effect at the first sample at
 // or after it.
 #include "chaostrack/sim/models.hpp"
+#include "chaostrack/sim/waypoints.hpp"
 
 #include <Eigen/Core>
 
@@ -62,11 +63,12 @@ inline constexpr double kMaxGoalDuration = 3600.0; // s
 
 struct ManeuverSegment {
   ManeuverSegment() = default;
-  ManeuverSegment(double d, std::variant<RawControls, GuidedManeuver> a,
+  ManeuverSegment(double d, std::variant<RawControls, GuidedManeuver, WaypointRoute> a,
                   std::optional<ManeuverGoal> g = std::nullopt)
       : duration(d), action(std::move(a)), goal(g) {}
-  double duration = 0.0; // s, > 0; 0 with a goal: until the goal
-  std::variant<RawControls, GuidedManeuver> action;
+  double duration = 0.0; // s, > 0; 0 with a goal or route: until the goal or last waypoint
+  // A route ends at its last waypoint (waypoints.hpp); each leg at most kMaxGoalDuration.
+  std::variant<RawControls, GuidedManeuver, WaypointRoute> action;
   std::optional<ManeuverGoal> goal; // guided segments only
 };
 
@@ -96,7 +98,7 @@ public:
   // The sum of the durations; with goals, their flight time is known only
   // once flown (ScheduleCursor).
   double duration() const;
-  bool has_goals() const { return goals_ > 0; }
+  bool has_goals() const { return goals_ > 0; } // goals or waypoint routes
   bool empty() const { return segments_.empty(); }
   // Index of the segment in force at time t (t >= 0; the last one at the end).
   std::size_t segment_at(double t) const;
@@ -121,8 +123,10 @@ public:
   UavControl control(double t, const Eigen::Ref<const Eigen::VectorXd> &x, double gravity);
   bool finished() const { return finished_; } // the last segment has ended
   // A note per goal not reached because its duration or kMaxGoalDuration
-  // ended it first.
-  const std::vector<std::string> &warnings() const { return warnings_; }
+  // ended it first, and per waypoint missed or off its time.
+  std::vector<std::string> warnings() const;
+  // How each waypoint of the routes flown so far was flown.
+  std::vector<WaypointPass> waypoint_passes() const;
   // A note if the flight ends at t while a segment still flies to its goal.
   std::optional<std::string> unfinished(double t) const;
 
@@ -130,6 +134,7 @@ private:
   bool time_up(double t) const;
   bool goal_reached(const Eigen::Ref<const Eigen::VectorXd> &x) const;
   void start(std::size_t index, double t, const Eigen::Ref<const Eigen::VectorXd> &x);
+  void end_route();
   std::string describe(std::size_t index) const;
   const ControlSchedule &schedule_;
   std::size_t index_ = 0;
@@ -137,6 +142,9 @@ private:
   double direction_ = 1.0;            // +1 / -1: the goal is crossed increasing / decreasing
   bool started_ = false, finished_ = false;
   std::vector<std::string> warnings_;
+  RouteFollower route_; // the route in force, if the segment is one
+  bool in_route_ = false;
+  std::vector<WaypointPass> passes_;
 };
 
 // The paper's "randomly generated maneuvering trajectory": a seeded sequence of

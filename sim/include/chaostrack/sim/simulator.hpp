@@ -41,6 +41,7 @@ struct Trajectory {
   Eigen::MatrixXd controls;                   // controls applied from t_k to t_{k+1}
   std::vector<std::string> warnings;          // a maneuver's goal not reached in its time
   std::optional<std::string> unfinished_goal; // the flight ended flying to a goal
+  std::vector<WaypointPass> waypoints;        // how each waypoint of a route was flown
   std::size_t size() const { return t.size(); }
   Eigen::Vector3d position(std::size_t k) const { return states.row(k).head<3>().transpose(); }
 };
