@@ -1,6 +1,8 @@
 // Predictor factory and parameters.
 #include "chaostrack/predictor/factory.hpp"
 
+#include "test_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,12 +13,7 @@ using namespace chaostrack::predictor;
 namespace {
 
 std::string error_of(const PredictorSpec &spec, int dim = 3) {
-  try {
-    make_predictor(spec, dim);
-  } catch (const std::invalid_argument &e) {
-    return e.what();
-  }
-  return "(no error)";
+  return chaostrack::test::message_of([&] { make_predictor(spec, dim); });
 }
 
 TEST(Factory, BuildsEveryTypeForAnyDimension) {

@@ -56,8 +56,8 @@ void write_clip(const fs::path &path, const render::EncoderSettings &s, int fram
 
 TEST(VideoEncoder, FramesReadBackInOrderAndInColour) {
   for (const std::string codec : {"avc1", "mp4v"}) {
-    if (!render::has_encoder(codec))
-      GTEST_SKIP() << "this FFmpeg has no " << codec << " encoder";
+    // Debian's libavcodec has both (quickstart installs it).
+    ASSERT_TRUE(render::has_encoder(codec)) << "this FFmpeg has no " << codec << " encoder";
     render::EncoderSettings s;
     s.codec = codec;
     s.crf = 0; // lossless in YUV: only the colour conversion rounds
@@ -87,8 +87,7 @@ TEST(VideoEncoder, FramesReadBackInOrderAndInColour) {
 }
 
 TEST(VideoEncoder, TagsBt601AndPutsTheIndexFirst) {
-  if (!render::has_encoder("avc1"))
-    GTEST_SKIP() << "this FFmpeg has no H.264 encoder";
+  ASSERT_TRUE(render::has_encoder("avc1")) << "this FFmpeg has no H.264 encoder";
   const auto path = temp_file("tags.mp4");
   write_clip(path, {});
   AVFormatContext *format = nullptr;
@@ -111,8 +110,7 @@ TEST(VideoEncoder, TagsBt601AndPutsTheIndexFirst) {
 }
 
 TEST(VideoEncoder, TheSameFramesGiveTheSameBytes) {
-  if (!render::has_encoder("avc1"))
-    GTEST_SKIP() << "this FFmpeg has no H.264 encoder";
+  ASSERT_TRUE(render::has_encoder("avc1")) << "this FFmpeg has no H.264 encoder";
   render::EncoderSettings s;
   write_clip(temp_file("same-a.mp4"), s, 40);
   write_clip(temp_file("same-b.mp4"), s, 40);

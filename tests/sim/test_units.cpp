@@ -2,6 +2,8 @@
 // numbers are in the default unit, wrong units are named.
 #include "chaostrack/sim/units.hpp"
 
+#include "test_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -12,12 +14,7 @@ using namespace chaostrack::sim;
 namespace {
 
 std::string error_of(const std::string &text, Quantity q) {
-  try {
-    parse_quantity(text, q);
-  } catch (const std::invalid_argument &e) {
-    return e.what();
-  }
-  return "no error";
+  return chaostrack::test::message_of([&] { parse_quantity(text, q); });
 }
 
 TEST(Units, EachUnitConvertsByItsDefinition) {

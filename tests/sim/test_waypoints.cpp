@@ -4,6 +4,8 @@
 #include "chaostrack/sim/simulator.hpp"
 #include "chaostrack/sim/waypoints.hpp"
 
+#include "test_helpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -194,18 +196,13 @@ TEST(Waypoints, AFlightEndingMidRouteSaysWhichWaypointWasNext) {
 }
 
 TEST(Waypoints, BadRoutesAreRefusedNamingTheValue) {
-  const auto message = [](WaypointRoute r) {
-    try {
-      r.validate();
-    } catch (const std::invalid_argument &e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+  const auto message = [](const WaypointRoute &r) {
+    return chaostrack::test::message_of([&] { r.validate(); });
   };
   WaypointRoute r;
   EXPECT_NE(message(r).find("give at least one waypoint"), std::string::npos);
   r.points = {at(1, 2, 3)};
-  EXPECT_EQ(message(r), "accepted");
+  EXPECT_EQ(message(r), ""); // accepted
   auto bank = r;
   bank.max_bank = 90 * kDeg;
   EXPECT_NE(message(bank).find("max_bank 90 deg must be in (0, 85] deg"), std::string::npos);
