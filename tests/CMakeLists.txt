@@ -141,17 +141,29 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
   chaostrack_configure_target(chaostrack_bench_render)
 endif()
 
-# libFuzzer on the scenario loader (clang only): -DCHAOSTRACK_FUZZ=ON.
+# libFuzzer on the scenario loader, the CSV track reader and sweep files
+# (clang only): -DCHAOSTRACK_FUZZ=ON.
 if(CHAOSTRACK_FUZZ)
-  add_executable(chaostrack_fuzz_scenario fuzz_scenario_loader.cpp)
-  target_link_libraries(chaostrack_fuzz_scenario PRIVATE chaostrack::scenarios)
-  target_link_options(chaostrack_fuzz_scenario PRIVATE -fsanitize=fuzzer)
-  chaostrack_configure_target(chaostrack_fuzz_scenario)
-  set(CHAOSTRACK_FUZZ_SECONDS 60 CACHE STRING "How long the fuzz test runs")
-  add_test(NAME fuzz.scenario_loader
-           COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:chaostrack_fuzz_scenario>
-                   -DSEEDS=${PROJECT_SOURCE_DIR}/scenarios/shipped
-                   -DCORPUS=${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus
-                   -DSECONDS=${CHAOSTRACK_FUZZ_SECONDS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-  set_tests_properties(fuzz.scenario_loader PROPERTIES TIMEOUT 600)
+  set(CHAOSTRACK_FUZZ_SECONDS 40 CACHE STRING "How long each fuzz test runs, s")
+  foreach(target scenario_loader track_reader sweep_loader)
+    add_executable(chaostrack_fuzz_${target} fuzz_${target}.cpp)
+    target_link_libraries(chaostrack_fuzz_${target} PRIVATE chaostrack::scenarios)
+    target_link_options(chaostrack_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(
+      chaostrack_fuzz_${target}
+      PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped")
+    chaostrack_configure_target(chaostrack_fuzz_${target})
+  endforeach()
+  set(seeds_scenario_loader ${PROJECT_SOURCE_DIR}/scenarios/shipped)
+  set(seeds_track_reader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz-seeds/track)
+  set(seeds_sweep_loader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz-seeds/sweep)
+  set(pattern_track_reader "*.csv")
+  foreach(target scenario_loader track_reader sweep_loader)
+    add_test(NAME fuzz.${target}
+             COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:chaostrack_fuzz_${target}>
+                     -DSEEDS=${seeds_${target}} "-DPATTERN=${pattern_${target}}"
+                     -DCORPUS=${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus-${target}
+                     -DSECONDS=${CHAOSTRACK_FUZZ_SECONDS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 600)
+  endforeach()
 endif()

@@ -1,7 +1,10 @@
-# Runs the scenario-loader fuzzer for SECONDS on a corpus seeded with the
-# shipped scenarios (copied, so the source tree is never written).
+# Runs a fuzzer for SECONDS on a corpus seeded with the files SEEDS/PATTERN
+# (default *.yaml), copied so the source tree is never written.
+if(NOT PATTERN)
+  set(PATTERN "*.yaml")
+endif()
 file(MAKE_DIRECTORY ${CORPUS})
-file(GLOB seeds ${SEEDS}/*.yaml)
+file(GLOB seeds ${SEEDS}/${PATTERN})
 file(COPY ${seeds} DESTINATION ${CORPUS})
 execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -max_len=8192 -timeout=10
                         -rss_limit_mb=4096 -print_final_stats=1 ${CORPUS}

@@ -165,6 +165,9 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     std::vector<double> rmse3, max3, above, step;
     for (const auto &result : results) {
       const auto &m = result.predictors[p].next().against_truth;
+      step.push_back(result.predictors[p].step_time.mean);
+      if (m.scored == 0) // a metric of nothing is no value, not a perfect 0
+        continue;
       for (std::size_t a = 0; a < A; ++a) {
         mse[a].push_back(m.axes[a].mse);
         rmse[a].push_back(m.axes[a].rmse);
@@ -177,7 +180,6 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       rmse3.push_back(m.rmse_3d);
       max3.push_back(m.max_error_3d);
       above.push_back(m.fraction_above);
-      step.push_back(result.predictors[p].step_time.mean);
     }
     for (std::size_t a = 0; a < A; ++a) {
       row.mse.push_back(spread(mse[a]));
@@ -196,8 +198,10 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       std::vector<double> r3, m3, nees, coverage;
       for (const auto &result : results) {
         const auto &hr = result.predictors[p].horizons[i];
-        r3.push_back(hr.against_truth.rmse_3d);
-        m3.push_back(hr.against_truth.max_error_3d);
+        if (hr.against_truth.scored > 0) {
+          r3.push_back(hr.against_truth.rmse_3d);
+          m3.push_back(hr.against_truth.max_error_3d);
+        }
         if (hr.consistency && hr.consistency->scored > 0) {
           nees.push_back(hr.consistency->nees);
           coverage.push_back(hr.consistency->coverage_95);

@@ -1,5 +1,7 @@
 #include "chaostrack/scenarios/recorded_track.hpp"
 
+#include "chaostrack/sim/units.hpp"
+
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <fmt/format.h>
@@ -248,9 +250,12 @@ RecordedTrack load_track_csv(const std::filesystem::path &path, const TrackForma
       errno = 0;
       char *end = nullptr;
       const double x = std::strtod(token.c_str(), &end);
-      if (token.empty() || *end != '\0' || errno == ERANGE)
+      if (token.empty() || *end != '\0')
         throw ScenarioError(fmt::format("{}:{}:{}: {} '{}' is not a number", file, line_no, at,
                                         layout.role[f], token));
+      if (errno == ERANGE && std::abs(x) > 1)
+        throw ScenarioError(fmt::format("{}:{}:{}: {} '{}' is beyond the range of a double", file,
+                                        line_no, at, layout.role[f], token));
       if (!std::isfinite(x))
         throw ScenarioError(fmt::format("{}:{}:{}: {} is {}, not a finite number", file, line_no,
                                         at, layout.role[f], token));
@@ -271,6 +276,12 @@ RecordedTrack load_track_csv(const std::filesystem::path &path, const TrackForma
     } else {
       track.position.emplace_back(v[1], v[2], v[3]);
     }
+    if (track.position.back().cwiseAbs().maxCoeff() > sim::kMaxLength)
+      throw ScenarioError(fmt::format(
+          "{}:{}: position ({:.6g}, {:.6g}, {:.6g}) m is beyond +-{:g} m, the largest coordinate "
+          "a track may hold",
+          file, line_no, track.position.back().x(), track.position.back().y(),
+          track.position.back().z(), sim::kMaxLength));
     track.t.push_back(v[0]);
   }
   if (track.t.size() < 2)
@@ -284,8 +295,14 @@ ResampledTrack resample(const RecordedTrack &track, double dt, double max_gap,
     throw std::invalid_argument(
         fmt::format("resampling interval {} and max gap {} must be positive", dt, max_gap));
   const double t0 = track.t.front();
-  const int n =
-      samples ? *samples : static_cast<int>(std::floor((track.t.back() - t0) / dt + 1e-9)) + 1;
+  // Counted in floating point and bounded before the conversion to int.
+  const double count = std::floor((track.t.back() - t0) / dt + 1e-9) + 1;
+  if (!samples && !(count <= kMaxSamples))
+    throw std::invalid_argument(
+        fmt::format("a track of {} s resampled every {} s makes {} samples, "
+                    "more than {}",
+                    track.t.back() - t0, dt, count, kMaxSamples));
+  const int n = samples ? *samples : static_cast<int>(count);
   ResampledTrack out;
   out.t.resize(n);
   out.position = Eigen::MatrixXd::Zero(n, 3);

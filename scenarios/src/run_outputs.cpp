@@ -6,6 +6,7 @@
 #include <fmt/ostream.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 
@@ -16,23 +17,37 @@ using nlohmann::json;
 
 json optional_number(const std::optional<double> &v) { return v ? json(*v) : json(nullptr); }
 
+// A metric of no scored sample is null, never a perfect 0.
+json scored_number(const metrics::PredictionMetrics &m, double v) {
+  return m.scored ? json(v) : json(nullptr);
+}
+std::string scored_cell(const metrics::PredictionMetrics &m, double v) {
+  return m.scored ? fmt::format("{}", v) : "";
+}
+std::string scored_column(const metrics::PredictionMetrics &m, double v, int width) {
+  return m.scored ? fmt::format(" {:>{}.4g}", v, width) : fmt::format(" {:>{}}", "-", width);
+}
+
+json axis_object(const metrics::PredictionMetrics &m, const metrics::AxisMetrics &am) {
+  return {{"mse", scored_number(m, am.mse)},
+          {"rmse", scored_number(m, am.rmse)},
+          {"mae", scored_number(m, am.mae)},
+          {"mape", optional_number(am.mape)},
+          {"r2", optional_number(am.r2)}};
+}
+
 json metrics_object(const metrics::PredictionMetrics &m, const std::vector<std::string> &axes,
                     double threshold) {
   json j;
   j["scored"] = m.scored;
   for (std::size_t a = 0; a < axes.size(); ++a) {
-    const auto &am = m.axes[a];
-    j["axes"][axes[a]] = {{"mse", am.mse},
-                          {"rmse", am.rmse},
-                          {"mae", am.mae},
-                          {"mape", optional_number(am.mape)},
-                          {"r2", optional_number(am.r2)},
-                          {"block_mae", m.block_mae_axis[a]}};
+    j["axes"][axes[a]] = axis_object(m, m.axes[a]);
+    j["axes"][axes[a]]["block_mae"] = m.block_mae_axis[a];
   }
-  j["rmse_3d"] = m.rmse_3d;
-  j["max_error_3d"] = m.max_error_3d;
+  j["rmse_3d"] = scored_number(m, m.rmse_3d);
+  j["max_error_3d"] = scored_number(m, m.max_error_3d);
   j["threshold"] = threshold;
-  j["fraction_above_threshold"] = m.fraction_above;
+  j["fraction_above_threshold"] = scored_number(m, m.fraction_above);
   j["block_mae_3d"] = m.block_mae_3d;
   return j;
 }
@@ -145,15 +160,12 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
       e["horizons"].push_back(eh);
     }
     // Flat copies of the headline numbers (the next sample, against the truth).
-    for (std::size_t a = 0; a < r.series.axes.size(); ++a) {
-      const auto &am = next.against_truth.axes[a];
-      e["axes"][r.series.axes[a]] = {{"mse", am.mse},
-                                     {"rmse", am.rmse},
-                                     {"mape", optional_number(am.mape)},
-                                     {"r2", optional_number(am.r2)}};
-    }
-    e["rmse_3d"] = next.against_truth.rmse_3d;
-    e["max_error_3d"] = next.against_truth.max_error_3d;
+    const auto &truth = next.against_truth;
+    for (std::size_t a = 0; a < r.series.axes.size(); ++a)
+      e["axes"][r.series.axes[a]] = axis_object(truth, truth.axes[a]);
+    e["scored"] = truth.scored;
+    e["rmse_3d"] = scored_number(truth, truth.rmse_3d);
+    e["max_error_3d"] = scored_number(truth, truth.max_error_3d);
     e["step_time_us"] = {{"median", p.step_time.median},
                          {"p95", p.step_time.p95},
                          {"mean", p.step_time.mean},
@@ -191,8 +203,11 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
   if (sc.outputs.metrics_csv) {
     sim::AtomicOutputFile f(dir / "metrics.csv");
     auto &out = f.stream();
+    // Fixed columns whatever the axes (a Lorenz-X run leaves y and z empty),
+    // so a suite's summary.csv has one header and every row its fields.
+    const std::vector<std::string> columns = {"x", "y", "z"};
     out << "scenario,predictor,type,scored";
-    for (const auto &a : axes)
+    for (const auto &a : columns)
       fmt::print(out, ",mse_{0},rmse_{0},mape_{0},r2_{0}", a);
     out << ",rmse_3d,max_error_3d,fraction_above_threshold,step_us_median,step_us_p95"
            ",horizon,horizon_s,nees,nees_lower,nees_upper,coverage_95,log_density\n";
@@ -200,9 +215,18 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
       for (const auto &h : p.horizons) {
         const auto &m = h.against_truth;
         fmt::print(out, "{},{},{},{}", r.scenario, p.name, p.type, m.scored);
-        for (const auto &am : m.axes)
-          fmt::print(out, ",{},{},{},{}", am.mse, am.rmse, cell(am.mape), cell(am.r2));
-        fmt::print(out, ",{},{},{},{},{},{},{}", m.rmse_3d, m.max_error_3d, m.fraction_above,
+        for (const auto &column : columns) {
+          const auto a = std::find(axes.begin(), axes.end(), column) - axes.begin();
+          if (a == static_cast<long>(axes.size())) {
+            out << ",,,,";
+            continue;
+          }
+          const auto &am = m.axes[a];
+          fmt::print(out, ",{},{},{},{}", scored_cell(m, am.mse), scored_cell(m, am.rmse),
+                     cell(am.mape), cell(am.r2));
+        }
+        fmt::print(out, ",{},{},{},{},{},{},{}", scored_cell(m, m.rmse_3d),
+                   scored_cell(m, m.max_error_3d), scored_cell(m, m.fraction_above),
                    p.step_time.median, p.step_time.p95, h.horizon,
                    h.horizon * interval_of(r.series));
         const auto &c = h.consistency;
@@ -289,9 +313,9 @@ void print_table(std::ostream &out, const RunResult &r) {
     const auto &m = p.next().against_truth;
     std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
     for (const auto &am : m.axes)
-      row += fmt::format(" {:>10.4g}", am.rmse);
-    row += fmt::format(" {:>10.4g} {:>10.4g} {:>9.3g} {:>9.3g}", m.rmse_3d, m.max_error_3d,
-                       p.step_time.median, p.step_time.p95);
+      row += scored_column(m, am.rmse, 10);
+    row += scored_column(m, m.rmse_3d, 10) + scored_column(m, m.max_error_3d, 10) +
+           fmt::format(" {:>9.3g} {:>9.3g}", p.step_time.median, p.step_time.p95);
     fmt::print(out, "{}\n", row);
   }
   if (r.horizons.size() > 1) {

@@ -40,17 +40,23 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
                       {"seed", c.seed},
                       {"status", r.ok ? "ok" : "failed"}};
   if (r.ok) {
-    j["rmse_3d"] = r.rmse_3d;
-    j["max_3d"] = r.max_3d;
-    j["fraction_above"] = r.fraction_above;
-    j["rmse"] = r.rmse;
+    // Metrics of no scored sample are null, never a perfect 0.
+    const auto scored = [](std::size_t n, double v) {
+      return n ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    j["rmse_3d"] = scored(r.scored, r.rmse_3d);
+    j["max_3d"] = scored(r.scored, r.max_3d);
+    j["fraction_above"] = scored(r.scored, r.fraction_above);
+    j["rmse"] = nlohmann::json::array();
+    for (double v : r.rmse)
+      j["rmse"].push_back(scored(r.scored, v));
     j["scored"] = r.scored;
     j["horizons"] = nlohmann::json::array();
     for (const auto &h : r.horizons)
       j["horizons"].push_back(
           {{"horizon", h.horizon},
-           {"rmse_3d", h.rmse_3d},
-           {"max_3d", h.max_3d},
+           {"rmse_3d", scored(h.scored, h.rmse_3d)},
+           {"max_3d", scored(h.scored, h.max_3d)},
            {"scored", h.scored},
            {"nees", h.nees ? nlohmann::json(*h.nees) : nullptr},
            {"coverage_95", h.coverage_95 ? nlohmann::json(*h.coverage_95) : nullptr}});

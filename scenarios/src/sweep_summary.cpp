@@ -64,6 +64,8 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
     p.horizon = horizon;
     std::vector<double> rmse, max, nees, coverage;
     for (const auto *h : hs) {
+      if (h->scored == 0) // a metric of nothing is no value, not a perfect 0
+        continue;
       rmse.push_back(h->rmse_3d);
       max.push_back(h->max_3d);
       if (h->nees)
@@ -123,6 +125,8 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
           continue;
         }
         ++p.runs;
+        if (r->scored == 0)
+          continue;
         rmse.push_back(r->rmse_3d);
         max.push_back(r->max_3d);
       }

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -108,10 +110,45 @@ YAML::Node YamlReader::load(const std::string &text) const {
     }
     i += n;
   }
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception &e) {
     fail(e.mark, e.msg + syntax_hint(text, e.msg));
+  }
+  check_unique_keys(root);
+  return root;
+}
+
+// YAML requires the keys of a map to be unique; yaml-cpp keeps both and
+// answers lookups with the first. Walked with an explicit stack and a node
+// budget: aliases can make a small text a huge tree.
+void YamlReader::check_unique_keys(const YAML::Node &root) const {
+  constexpr std::size_t kMaxNodes = 1000000;
+  std::vector<YAML::Node> stack{root};
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (++visited > kMaxNodes)
+      fail(node, fmt::format("the document has more than {} nodes (aliases expanded)", kMaxNodes));
+    if (node.IsSequence()) {
+      for (const auto &item : node)
+        stack.push_back(item);
+    } else if (node.IsMap()) {
+      std::map<std::string, YAML::Mark> seen;
+      for (const auto &kv : node) {
+        if (kv.first.IsScalar()) {
+          const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark());
+          if (!fresh)
+            fail(kv.first,
+                 fmt::format("duplicate key '{}' (first at line {}, column {}): keys "
+                             "must be unique in a map",
+                             kv.first.Scalar(), it->second.line + 1, it->second.column + 1));
+        }
+        stack.push_back(kv.second);
+      }
+    }
   }
 }
 
@@ -158,6 +195,9 @@ double YamlReader::read_number(const YAML::Node &node, const std::string &what,
   }
   if (!std::isfinite(v))
     fail(node, fmt::format("{} must be finite, got '{}'", what, node.Scalar()));
+  if (q == sim::Quantity::length && std::abs(v) > sim::kMaxLength)
+    fail(node, fmt::format("{} = {:.6g} m is beyond +-{:g} m, the largest length a scenario takes",
+                           what, v, sim::kMaxLength));
   return v;
 }
 

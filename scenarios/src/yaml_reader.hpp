@@ -24,7 +24,7 @@ public:
   [[noreturn]] void fail(const YAML::Mark &at, const std::string &message) const;
   // YAML text to a node: refuses text that is not UTF-8 (yaml-cpp would
   // replace the bytes, so a saved copy would differ) and syntax errors, at
-  // their line and column.
+  // their line and column, and duplicate keys in a map (both places named).
   YAML::Node load(const std::string &text) const;
 
   // `node` must be a map whose keys are all in `allowed` (a typo gets a suggestion).
@@ -49,6 +49,7 @@ public:
   // A warning at `at` ("file:line:column: warning: ..."), kept for the caller.
   void warn(const YAML::Node &at, const std::string &message) const;
   const std::vector<std::string> &warnings() const { return warnings_; }
+  void check_unique_keys(const YAML::Node &root) const;
   long long integer(const YAML::Node &node, const std::string &what) const;
   // A whole number in [lo, hi] under `key` of `map`, or `fallback` if absent.
   int whole(const YAML::Node &map, const std::string &key, int fallback, int lo, int hi) const;

@@ -94,6 +94,16 @@ TEST(Metrics, BadInputThrows) {
   MetricOptions o;
   o.block = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  // Finite values whose squared errors overflow: an error, not an infinite RMSE.
+  Eigen::MatrixXd huge = Eigen::MatrixXd::Zero(3, 1);
+  huge(2, 0) = 1e200;
+  try {
+    evaluate(huge, {true, true, true}, Eigen::MatrixXd::Zero(3, 1), {true, true, true}, {});
+    FAIL() << "no error";
+  } catch (const std::invalid_argument &e) {
+    EXPECT_EQ(std::string(e.what()).substr(0, 63),
+              "metrics: the squared errors overflow (largest error 1e+200 m): ");
+  }
 }
 
 TEST(Metrics, TimingPercentiles) {

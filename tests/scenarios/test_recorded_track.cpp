@@ -61,6 +61,12 @@ TEST(RecordedTrack, BadInputNamesLineAndColumn) {
             ":1:1: header 't,x,y,z' lacks one of lat, lon, alt (columns: geodetic; names are found "
             "in any case and order: t, time or timestamp; x, y, z; or lat, lon, alt; else give "
             "columns: {t: time, x: X, y: Y, z: Z})");
+  // Extreme values: refused at their line, before their squares overflow the metrics.
+  EXPECT_EQ(error_of("t,x,y,z\n0,1,2,3\n0.5,1e308,2,3\n"),
+            ":3: position (1e+308, 2, 3) m is beyond +-1e+09 m, the largest coordinate a track "
+            "may hold");
+  EXPECT_EQ(error_of("t,x,y,z\n0,1,2,3\n0.5,2e308,2,3\n"),
+            ":3:5: x '2e308' is beyond the range of a double");
 }
 
 TEST(RecordedTrack, GeodeticToEnuClosedForms) {

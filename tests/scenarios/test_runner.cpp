@@ -1,12 +1,17 @@
 // The run loop, pinned end to end: whole runs whose metrics follow from a
 // derivation (given in each test), so that a loop that fed the truth instead
 // of the measurement, scored the wrong sample or dropped a rule would fail.
+#include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace chaostrack::scenarios;
 
@@ -78,4 +83,39 @@ TEST(Runner, ASampleCountBeyondTheLimitIsRefusedBeforeItOverflows) {
                  "straight: 60 s sampled every 1e-09 s makes 60000000001 samples, more than "
                  "100000000");
   }
+}
+
+TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
+  // 4 samples, 10 of warmup: no prediction is scored.
+  auto sc = straight_level(0.0);
+  sc.metrics.options.warmup = 10;
+  sc.sampling.samples = 4;
+  const auto r = run_scenario(sc);
+  ASSERT_EQ(r.predictors[0].next().against_truth.scored, 0u);
+  const auto j = metrics_json(sc, r);
+  for (const auto &p : j["predictors"]) {
+    EXPECT_EQ(p["scored"], 0);
+    EXPECT_TRUE(p["rmse_3d"].is_null()) << p["rmse_3d"];
+    EXPECT_TRUE(p["max_error_3d"].is_null());
+    EXPECT_TRUE(p["axes"]["x"]["rmse"].is_null());
+    for (const auto &h : p["horizons"]) {
+      EXPECT_TRUE(h["against_truth"]["rmse_3d"].is_null());
+      EXPECT_TRUE(h["against_truth"]["fraction_above_threshold"].is_null());
+    }
+  }
+  std::ostringstream table;
+  print_table(table, r);
+  EXPECT_NE(table.str().find("persistence                     -          -          -"),
+            std::string::npos)
+      << table.str();
+  // metrics.csv: the scored count 0 and empty metric cells.
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack_nothing_scored";
+  sc.outputs = {false, true, false, false};
+  write_run_outputs(sc, r, dir);
+  std::ifstream csv(dir / "metrics.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  EXPECT_EQ(row.substr(0, 47), "straight,persistence,persistence,0,,,,,,,,,,,,,") << row;
+  std::filesystem::remove_all(dir);
 }

@@ -356,6 +356,37 @@ TEST(ScenarioWaypoints, BadWaypointsAreLoadErrorsAtTheirLine) {
   EXPECT_NE(error_of(point + "{x: 1, y: 2, z: 3, speed: 9}\n").find("speed"), std::string::npos);
 }
 
+TEST(ScenarioErrors, DuplicateKeysAreErrorsNamingBothLines) {
+  EXPECT_EQ(error_of("name: t\nseed: 1\nseed: 2\n"),
+            "s.yaml:3:1: duplicate key 'seed' (first at line 2, column 1): keys must be unique in "
+            "a map");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: 1, sigma: 2}}\n"),
+            "s.yaml:6:31: duplicate key 'sigma' (first at line 6, column 21): keys must be unique "
+            "in a map");
+  // In a list's maps too, and however deep.
+  EXPECT_NE(error_of("name: t\nsource:\n  type: uav3dof\n  maneuvers:\n    - {maneuver: level, "
+                     "duration: 5, duration: 6}\n")
+                .find("s.yaml:5:38: duplicate key 'duration' (first at line 5, column 25)"),
+            std::string::npos);
+  // Aliases that expand a small text into a huge tree are refused, not walked.
+  std::string bomb = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 9; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 10; ++k)
+      bomb += ", " + prev;
+    bomb += "]\n";
+  }
+  EXPECT_NE(error_of(bomb).find("more than 1000000 nodes"), std::string::npos);
+}
+
+TEST(ScenarioErrors, LengthsBeyondTheLargestAreRefused) {
+  EXPECT_EQ(error_of("name: t\nsource:\n  type: uav3dof\n  initial: {x: 1e300}\n"),
+            "s.yaml:4:16: x = 1e+300 m is beyond +-1e+09 m, the largest length a scenario takes");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: \"2e6 km\"}}\n").substr(0, 40),
+            "s.yaml:6:28: sigma = 2e+09 m is beyond +");
+}
+
 TEST(ScenarioErrors, SyntaxErrorsSayWhereABracketOpenedAndThatTabsCannotIndent) {
   EXPECT_EQ(error_of("name: t\nsource: {type: lorenz, sigma: 10\nsampling: {interval: 0.02}\n"),
             "s.yaml:3:9: end of map flow not found; the '{' opened at line 2, column 9 is not "

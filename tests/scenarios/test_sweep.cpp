@@ -345,6 +345,7 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
     r.ok = true;
     r.rmse_3d = id + 1;
     r.max_3d = 10 * (id + 1);
+    r.scored = 50;
     fake.push_back(r);
   }
   const auto summary = summarise_sweep(s, fake);
@@ -394,6 +395,7 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
       r.id = id;
       r.ok = true;
       r.rmse_3d = rmse[id];
+      r.scored = 50;
       rs.push_back(r);
     }
     return summarise_sweep(t, rs).curves.at(0).breakdown_sigma;
@@ -435,6 +437,9 @@ TEST_F(SweepTest, BadSweepFilesNameTheProblem) {
             ":4:1: unknown key 'sead' ");
   EXPECT_EQ(load_error(dir_, "experiment: comparison\n"),
             ":1:1: this file is not a sweep (experiment: sweep)");
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0], sigma: [1]}\n"),
+            ":3:20: duplicate key 'sigma' (first at line 3, column 8): keys must be unique in a "
+            "map");
 }
 
 } // namespace
@@ -462,6 +467,26 @@ CaseResult took(int id, double seconds) {
   r.ok = true;
   r.seconds = seconds;
   return r;
+}
+
+TEST(SweepSummary, CasesThatScoredNothingGiveNoValueNotAPerfectZero) {
+  auto sweep = eta_sweep();
+  for (auto &c : sweep.cases)
+    c.sigma = c.id % 2; // per class: sigma 0 (ids 0, 2), sigma 1 (ids 1, 3)
+  std::vector<CaseResult> results = {took(0, 1), took(2, 1), took(1, 1), took(3, 1)};
+  results[0].scored = 0; // rmse_3d stays 0
+  results[1].scored = 10;
+  results[1].rmse_3d = 2.0;
+  results[1].max_3d = 3.0;
+  results[2].scored = results[3].scored = 0;
+  const auto summary = summarise_sweep(sweep, results);
+  const auto &points = summary.curves.at(0).points;
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].runs, 2);
+  EXPECT_EQ(points[0].rmse_median, 2.0);          // not (0 + 2) / 2
+  EXPECT_TRUE(std::isnan(points[1].rmse_median)); // "-" in summary.md, empty in summary.csv
+  EXPECT_NE(sweep_summary_markdown(summary).find("| - |"), std::string::npos)
+      << sweep_summary_markdown(summary);
 }
 
 TEST(SweepEta, CostsTheCasesLeftByTheirScenarioAndPredictor) {

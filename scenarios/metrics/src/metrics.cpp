@@ -63,7 +63,8 @@ PredictionMetrics evaluate(const Eigen::MatrixXd &prediction, const std::vector<
   int in_block = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Eigen::VectorXd e = (prediction.row(rows[i]) - reference.row(rows[i])).transpose();
-    const double norm = e.norm();
+    const double plain = e.norm();
+    const double norm = std::isfinite(plain) ? plain : e.stableNorm(); // where squares overflow
     sum_sq_3d += e.squaredNorm();
     m.max_error_3d = std::max(m.max_error_3d, norm);
     above += norm > options.threshold;
@@ -80,6 +81,12 @@ PredictionMetrics evaluate(const Eigen::MatrixXd &prediction, const std::vector<
       in_block = 0;
     }
   }
+  // A result of infinity would be written as null: say why instead.
+  if (!std::isfinite(sum_sq_3d))
+    throw std::invalid_argument(fmt::format(
+        "metrics: the squared errors overflow (largest error {:.3g} m): a prediction or reference "
+        "beyond the range the metrics can score",
+        m.max_error_3d));
   m.rmse_3d = std::sqrt(sum_sq_3d / count);
   m.fraction_above = static_cast<double>(above) / count;
 

@@ -8,6 +8,11 @@ namespace chaostrack::sim {
 
 enum class Quantity { angle, length, speed, time };
 
+// The largest length (m) a scenario or track may hold: 1e9 m, beyond the
+// Moon. Farther, the squares of errors in the metrics come near overflow
+// (they overflow from 1.3e154 m) and no flight the project models is there.
+inline constexpr double kMaxLength = 1e9;
+
 // The default unit of `q` ("deg", "m", "m/s", "s") and its name in messages.
 const char *default_unit(Quantity q);
 const char *quantity_name(Quantity q); // "an angle", "a length", ...
