@@ -101,6 +101,9 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_test(NAME readme.snippets COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets_test.sh
                                         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(readme.snippets PROPERTIES TIMEOUT 900)
+  # Each Quick start command sets every CMake option it relies on.
+  add_test(NAME quickstart.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_options_test.sh
+                                           ${PROJECT_SOURCE_DIR}/quickstart)
 endif()
 
 if(CHAOSTRACK_BUILD_BENCHMARKS)

@@ -282,6 +282,10 @@ RecordedTrack load_track_csv(const std::filesystem::path &path, const TrackForma
           "a track may hold",
           file, line_no, track.position.back().x(), track.position.back().y(),
           track.position.back().z(), sim::kMaxLength));
+    if (track.t.size() >= static_cast<std::size_t>(kMaxSamples))
+      throw ScenarioError(fmt::format("{}:{}: the track has more than {} samples, the most a run "
+                                      "takes",
+                                      file, line_no, kMaxSamples));
     track.t.push_back(v[0]);
   }
   if (track.t.size() < 2)

@@ -191,14 +191,13 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
         truth.states.row(static_cast<Eigen::Index>(k)) = track.position[k].transpose();
       truth_valid.assign(n, true);
     } else {
-      std::optional<int> n = sc.sampling.samples;
-      if (sc.sampling.duration)
-        n = static_cast<int>(std::floor(*sc.sampling.duration / interval + 1e-9)) + 1;
-      if (options.max_samples) {
-        const int full = n.value_or(
-            static_cast<int>(std::floor((track.t.back() - track.t.front()) / interval + 1e-9)) + 1);
-        n = std::min(full, *options.max_samples);
-      }
+      // Counted in floating point and bounded before the conversion (sample_count).
+      std::optional<int> n;
+      if (sc.sampling.samples || sc.sampling.duration || options.max_samples)
+        n = sample_count(sc.name, sc.sampling, interval, track.t.back() - track.t.front(),
+                         std::nullopt);
+      if (options.max_samples)
+        n = std::min(*n, *options.max_samples);
       const auto r = resample(track, interval, c.max_gap.value_or(1.5 * interval), n);
       truth.state_names = {"x", "y", "z"};
       truth.t = r.t;
@@ -308,6 +307,19 @@ void store(HorizonRun &h, Eigen::Index row, const Mean &mean, const Eigen::Matri
 
 } // namespace
 
+void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
+                             std::size_t horizons, int d) {
+  // Per sample, predictor and horizon: the mean (d), the covariance (d x d)
+  // and two flags, in doubles.
+  const double bytes = static_cast<double>(n) * static_cast<double>(predictors) *
+                       static_cast<double>(horizons) * 8.0 * (d + d * d + 0.25);
+  if (bytes > kMaxPredictionBytes)
+    throw ScenarioError(fmt::format(
+        "{}: {} samples x {} predictors x {} horizons of predictions need {:.1f} GiB, more than "
+        "{:.0f} GiB: shorten the run (sampling, --samples) or score fewer predictors or horizons",
+        scenario, n, predictors, horizons, bytes / (1 << 30), kMaxPredictionBytes / (1 << 30)));
+}
+
 RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   RunResult result;
   result.scenario = sc.name;
@@ -332,6 +344,8 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     result.resolved.metrics.horizons_s.clear();
   }
   const std::size_t H = result.horizons.size();
+  check_prediction_memory(sc.name, static_cast<std::size_t>(n), result.resolved.predictors.size(),
+                          H, d);
 
   std::vector<std::unique_ptr<predictor::Predictor>> predictors;
   for (auto &spec : result.resolved.predictors) {

@@ -15,6 +15,8 @@
 namespace chaostrack::scenarios {
 namespace {
 
+constexpr double kMaxSweepCases = 1e7; // checked before any case is built
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // FNV-1a, 64 bits: a stable fingerprint across runs, builds and machines
@@ -178,6 +180,10 @@ Sweep load_sweep(const std::filesystem::path &path) {
       for (double v : numbers(r, grid["dropout"], "dropout", 0, 1, true))
         dropouts.push_back(v);
     }
+    // Counted before anything is built (each list alone may be long).
+    if (static_cast<double>(outliers.size()) * dropouts.size() * sigma.size() > kMaxSweepCases)
+      r.fail(grid, fmt::format("the grid's {} x {} x {} noise settings are more than {:g} cases",
+                               sigma.size(), outliers.size(), dropouts.size(), kMaxSweepCases));
     for (const auto &o : outliers)
       for (const auto &d : dropouts)
         for (double sg : sigma)
@@ -201,6 +207,14 @@ Sweep load_sweep(const std::filesystem::path &path) {
                  "noise settings");
   }
   const auto seeds = read_seeds(r, root["seeds"]);
+  const double cases = static_cast<double>(s.scenarios.size()) * s.predictors.size() *
+                       settings.size() * seeds.size();
+  if (cases > kMaxSweepCases)
+    r.fail(root,
+           fmt::format("{} scenarios x {} predictors x {} noise settings x {} seeds make {:g} "
+                       "cases, more than {:g}",
+                       s.scenarios.size(), s.predictors.size(), settings.size(), seeds.size(),
+                       cases, kMaxSweepCases));
 
   // Seeds innermost, so shards (id mod N) each get every predictor and noise level.
   for (int sc = 0; sc < static_cast<int>(s.scenarios.size()); ++sc)
@@ -231,8 +245,6 @@ Sweep load_sweep(const std::filesystem::path &path) {
           }))
         r.fail(root["expect"][i]["sigma"], fmt::format("expect: sigma {} is not swept here", *sg));
   }
-  if (s.cases.size() > 10000000)
-    r.fail(root, fmt::format("{} cases is more than 10 million", s.cases.size()));
 
   Fnv f;
   f.add("chaostrack.sweep/1");

@@ -81,7 +81,7 @@ TEST(Runner, ASampleCountBeyondTheLimitIsRefusedBeforeItOverflows) {
   } catch (const ScenarioError &e) {
     EXPECT_STREQ(e.what(),
                  "straight: 60 s sampled every 1e-09 s makes 60000000001 samples, more than "
-                 "100000000");
+                 "5000000");
   }
 }
 
@@ -118,4 +118,22 @@ TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
   std::getline(csv, row);
   EXPECT_EQ(row.substr(0, 47), "straight,persistence,persistence,0,,,,,,,,,,,,,") << row;
   std::filesystem::remove_all(dir);
+}
+
+TEST(Runner, PredictionsBeyondTwoGibibytesAreRefusedBeforeAllocation) {
+  // 5e6 samples x 10 predictors x 3 horizons x (3 + 9 + 0.25) doubles: 13.7 GiB.
+  try {
+    check_prediction_memory("big", 5000000, 10, 3, 3);
+    FAIL() << "no error";
+  } catch (const ScenarioError &e) {
+    EXPECT_EQ(std::string(e.what()),
+              "big: 5000000 samples x 10 predictors x 3 horizons of predictions need 13.7 GiB, "
+              "more than 2 GiB: shorten the run (sampling, --samples) or score fewer predictors "
+              "or horizons");
+  }
+  // The shipped flights: 3000 samples x 12 predictors x 3 horizons, 10.5 MiB.
+  EXPECT_NO_THROW(check_prediction_memory("shipped", 3000, 12, 3, 3));
+  // The bound itself: 2 GiB / (8 x 12.25) = 21913098.4 sample-predictor-horizons.
+  EXPECT_NO_THROW(check_prediction_memory("edge", 21913098, 1, 1, 3));
+  EXPECT_THROW(check_prediction_memory("edge", 21913099, 1, 1, 3), ScenarioError);
 }

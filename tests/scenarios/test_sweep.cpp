@@ -437,6 +437,12 @@ TEST_F(SweepTest, BadSweepFilesNameTheProblem) {
             ":4:1: unknown key 'sead' ");
   EXPECT_EQ(load_error(dir_, "experiment: comparison\n"),
             ":1:1: this file is not a sweep (experiment: sweep)");
+  // Counted before anything is built: 4 predictors x 3 settings x 1e6 seeds.
+  EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0, 1, 2]}\nseeds: {from: 1, count: 1000000}\n"
+                                    "predictors: [{type: persistence}, {type: cv-kalman}, {type: "
+                                    "ca-kalman}, {type: imm}]\n"),
+            ":1:1: 1 scenarios x 4 predictors x 3 noise settings x 1000000 seeds make 1.2e+07 "
+            "cases, more than 1e+07");
   EXPECT_EQ(load_error(dir_, head + "grid: {sigma: [0], sigma: [1]}\n"),
             ":3:20: duplicate key 'sigma' (first at line 3, column 8): keys must be unique in a "
             "map");

@@ -86,5 +86,9 @@ Scenario resolve_seeds(const Scenario &scenario, const RunOptions &options = {})
 // once), for a series sampled every `interval` seconds.
 std::vector<int> scored_horizons(const MetricsSpec &metrics, double interval);
 RunResult run_scenario(const Scenario &scenario, const RunOptions &options = {});
+// Throws ScenarioError if n samples x `predictors` x `horizons` of d-axis
+// predictions with covariances need more than kMaxPredictionBytes.
+void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
+                             std::size_t horizons, int d);
 
 } // namespace chaostrack::scenarios

@@ -74,8 +74,13 @@ struct KinematicSource {
 
 using Source = std::variant<UavSource, LorenzSource, CsvSource, KinematicSource>;
 
-// The most samples a run takes, given or made by duration / interval.
-inline constexpr int kMaxSamples = 100000000;
+// The most samples a run takes, given or made by duration / interval: a day
+// at 50 Hz (4.32e6) fits; the series alone (truth, measurements, the
+// simulated states) then stays under 1 GiB.
+inline constexpr int kMaxSamples = 5000000;
+// What a run's predictions may hold (means, covariances, flags per sample,
+// predictor and horizon): run_scenario refuses more before allocating.
+inline constexpr double kMaxPredictionBytes = 2.0 * (1 << 30);
 
 struct Sampling {
   std::optional<double> interval; // s; default 0.2 (uav), 0.02 (lorenz), median step (csv)
