@@ -120,7 +120,7 @@ TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Runner, PredictionsBeyondTwoGibibytesAreRefusedBeforeAllocation) {
+TEST(Runner, PredictionsBeyondOneGibibyteAreRefusedBeforeAllocation) {
   // 5e6 samples x 10 predictors x 3 horizons x (3 + 9 + 0.25) doubles: 13.7 GiB.
   try {
     check_prediction_memory("big", 5000000, 10, 3, 3);
@@ -128,12 +128,12 @@ TEST(Runner, PredictionsBeyondTwoGibibytesAreRefusedBeforeAllocation) {
   } catch (const ScenarioError &e) {
     EXPECT_EQ(std::string(e.what()),
               "big: 5000000 samples x 10 predictors x 3 horizons of predictions need 13.7 GiB, "
-              "more than 2 GiB: shorten the run (sampling, --samples) or score fewer predictors "
+              "more than 1 GiB: shorten the run (sampling, --samples) or score fewer predictors "
               "or horizons");
   }
   // The shipped flights: 3000 samples x 12 predictors x 3 horizons, 10.5 MiB.
   EXPECT_NO_THROW(check_prediction_memory("shipped", 3000, 12, 3, 3));
-  // The bound itself: 2 GiB / (8 x 12.25) = 21913098.4 sample-predictor-horizons.
-  EXPECT_NO_THROW(check_prediction_memory("edge", 21913098, 1, 1, 3));
-  EXPECT_THROW(check_prediction_memory("edge", 21913099, 1, 1, 3), ScenarioError);
+  // The bound itself: 1 GiB / (8 x 12.25) = 10956549.2 sample-predictor-horizons.
+  EXPECT_NO_THROW(check_prediction_memory("edge", 10956549, 1, 1, 3));
+  EXPECT_THROW(check_prediction_memory("edge", 10956550, 1, 1, 3), ScenarioError);
 }

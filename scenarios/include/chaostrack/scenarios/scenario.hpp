@@ -79,8 +79,9 @@ using Source = std::variant<UavSource, LorenzSource, CsvSource, KinematicSource>
 // simulated states) then stays under 1 GiB.
 inline constexpr int kMaxSamples = 5000000;
 // What a run's predictions may hold (means, covariances, flags per sample,
-// predictor and horizon): run_scenario refuses more before allocating.
-inline constexpr double kMaxPredictionBytes = 2.0 * (1 << 30);
+// predictor and horizon): run_scenario refuses more before allocating. With
+// the largest series (under 1 GiB) a run stays under 2 GiB.
+inline constexpr double kMaxPredictionBytes = 1.0 * (1 << 30);
 
 struct Sampling {
   std::optional<double> interval; // s; default 0.2 (uav), 0.02 (lorenz), median step (csv)
