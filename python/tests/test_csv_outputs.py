@@ -47,3 +47,15 @@ def test_simulate_and_sweep_csvs_have_fixed_fields(shipped, chaostrack_bin, tmp_
     run([chaostrack_bin, "sweep", str(sweep), "--out", str(tmp_path / "sweep"), "--no-plots"])
     written = check_csv_files(tmp_path)
     assert {"uav3dof_truth.csv", "uav3dof_measurements.csv", "summary.csv"} <= written
+
+
+def test_experiment_csvs_have_fixed_fields(shipped, chaostrack_bin, tmp_path):
+    run([chaostrack_bin, "experiment", "identification", "--runs", "1", "--out",
+         str(tmp_path / "identification")])
+    comparison = tmp_path / "comparison.yaml"
+    comparison.write_text(f"experiment: comparison\nname: csv\nscenario: {shipped / 'paper-lorenz-x.yaml'}\n"
+                          "runs: 2\nseed: 1\npredictors: [{type: persistence}, {type: ca-kalman}]\n")
+    run([chaostrack_bin, "experiment", "comparison", str(comparison), "--out",
+         str(tmp_path / "comparison")])
+    written = check_csv_files(tmp_path)
+    assert {"table1.csv", "table.csv", "summary.csv", "horizons.csv"} <= written

@@ -420,6 +420,17 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       score(h, s, result.resolved.metrics);
     run.step_time = metrics::summarise_times(run.step_time_us);
     run.forecast_time = metrics::summarise_times(forecast_us[p]);
+    // A window longer than the run is allowed (it predicts nothing): say so.
+    if (run.next().against_truth.scored == 0) {
+      const auto &params = run.parameters;
+      result.series.warnings.push_back(
+          fmt::format("{} scored none of the {} samples (warmup {}){}: its metrics are null",
+                      run.name, n, result.resolved.metrics.options.warmup,
+                      params.has("window")
+                          ? fmt::format("; its window of {} samples may be longer than the run",
+                                        params.number("window", 0))
+                          : ""));
+    }
   }
   return result;
 }

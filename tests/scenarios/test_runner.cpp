@@ -92,6 +92,9 @@ TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
   sc.sampling.samples = 4;
   const auto r = run_scenario(sc);
   ASSERT_EQ(r.predictors[0].next().against_truth.scored, 0u);
+  ASSERT_EQ(r.series.warnings.size(), 2u); // one per predictor
+  EXPECT_EQ(r.series.warnings[0],
+            "persistence scored none of the 4 samples (warmup 10): its metrics are null");
   const auto j = metrics_json(sc, r);
   for (const auto &p : j["predictors"]) {
     EXPECT_EQ(p["scored"], 0);
