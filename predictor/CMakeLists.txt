@@ -10,6 +10,7 @@ add_subdirectory(filters)        # chaostrack::filters
 add_subdirectory(identification) # chaostrack::identification
 add_subdirectory(otp_ssct)       # chaostrack::otp_ssct
 add_subdirectory(learners)       # chaostrack::learners (dlib, libsvm)
+add_subdirectory(reservoir)      # chaostrack::reservoir (NG-RC)
 add_subdirectory(external)       # chaostrack::external (a child process)
 
 # Every built-in type in one registry: chaostrack::factory.
@@ -18,7 +19,8 @@ chaostrack_add_library(
   factory
   SOURCES src/factory.cpp src/plugins.cpp
   PUBLIC_DEPS chaostrack::predictor
-  PRIVATE_DEPS chaostrack::filters chaostrack::otp_ssct chaostrack::learners chaostrack::external
+  PRIVATE_DEPS chaostrack::filters chaostrack::otp_ssct chaostrack::learners chaostrack::reservoir
+               chaostrack::external
                fmt::fmt ${CMAKE_DL_LIBS}
   NO_HEADERS)
 

@@ -28,7 +28,7 @@ void run_steps(benchmark::State &state, const std::string &type, const std::stri
                int horizon) {
   const auto &truth = paper_uav();
   predictor::Parameters p;
-  if (predictor::predictor_parameters(type).count("tau")) { // the paper's embedding
+  if (predictor::predictor_parameters(type).count("max_tau")) { // the paper's embedding
     p.set("tau", std::vector<double>{5, 6, 6});
     p.set("m", 2.0);
     p.set("window", 20.0);
@@ -93,6 +93,13 @@ BENCHMARK_CAPTURE(BM_Step, krls, std::string("krls"), std::string())->Unit(bench
 BENCHMARK_CAPTURE(BM_Step, svr, std::string("svr"), std::string())->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, lstm, std::string("lstm"), std::string())->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, imm, std::string("imm"), std::string())->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, otp_ssct_robust, std::string("otp-ssct-robust"), std::string())
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, ngrc, std::string("ngrc"), std::string())->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, singer, std::string("singer"), std::string())
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Step, current_statistical, std::string("current-statistical"), std::string())
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, cv_kalman, std::string("cv-kalman"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, ca_kalman, std::string("ca-kalman"), std::string())

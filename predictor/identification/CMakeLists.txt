@@ -4,6 +4,6 @@ chaostrack_add_library(
   identification
   SOURCES src/volterra.cpp src/identification.cpp src/initial_population.cpp src/particle_swarm.cpp
           src/population_search.cpp src/improved_particle_swarm.cpp src/genetic_algorithm.cpp
-          src/beetle_antennae_search.cpp
+          src/beetle_antennae_search.cpp src/ridge.cpp
   PUBLIC_DEPS chaostrack::predictor
   PRIVATE_DEPS fmt::fmt)

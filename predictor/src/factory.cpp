@@ -4,6 +4,7 @@
 #include "chaostrack/predictor/filters/persistence.hpp"
 #include "chaostrack/predictor/learners/windowed_regression.hpp"
 #include "chaostrack/predictor/otp_ssct/otp_ssct.hpp"
+#include "chaostrack/predictor/reservoir/ngrc.hpp"
 
 #include <fmt/format.h>
 
@@ -17,6 +18,7 @@ const PredictorRegistry &builtin_predictors() {
     register_filters(r);
     register_otp_ssct(r);
     register_learners(r);
+    register_reservoir(r);
     register_external(r);
     return r;
   }();

@@ -16,7 +16,7 @@ using predictor::ParameterKind;
 
 namespace {
 
-constexpr int kSamples = 45; // past every type's first window (20) and warm-up
+constexpr int kSamples = 110; // past every type's first window (20; ngrc's 100) and warm-up
 
 scenarios::Scenario scenario_with(const std::string &type) {
   auto s =

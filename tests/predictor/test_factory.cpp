@@ -36,7 +36,8 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
 TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
   EXPECT_EQ(error_of({"cv-kalmn", "", {}}),
             "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
-            "cv-kalman, external, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, persistence, svr");
+            "current-statistical, cv-kalman, external, imm, klms, krls, lstm, ngrc, otp-ssct, "
+            "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   Parameters p;
   p.set("proces_noise", 1.0);
   EXPECT_EQ(error_of({"cv-kalman", "", p}),

@@ -159,8 +159,8 @@ TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
             "'process_noise'?); known: measurement_noise, process_noise");
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
             "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
-            "ca-kalman, cv-kalman, external, imm, klms, krls, lstm, otp-ssct, otp-ssct-wls, "
-            "persistence, svr");
+            "ca-kalman, current-statistical, cv-kalman, external, imm, klms, krls, lstm, ngrc, "
+            "otp-ssct, otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   EXPECT_NE(error_of(R"(source:
   type: uav3dof
   maneuvers:

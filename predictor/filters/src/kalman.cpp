@@ -77,26 +77,33 @@ template <int N> void KinematicKalmanFilter<N>::update(double z) {
   P_ = I_KH * P_ * I_KH.transpose() + r * K_ * K_.transpose();
 }
 
-template <int N> void KinematicKalmanFilter<N>::initialise() {
+void polynomial_initialisation(const std::vector<std::pair<double, double>> &first, double r,
+                               Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> P) {
   // Derivatives at the last time of the polynomial through the N samples:
   // state = J z, with J from the Vandermonde system in (t - t_last).
-  Matrix V;
+  const int N = static_cast<int>(first.size());
+  Eigen::MatrixXd V(N, N);
   for (int i = 0; i < N; ++i) {
-    const double s = first_[i].first - first_[N - 1].first;
+    const double s = first[i].first - first[N - 1].first;
     double power = 1.0;
     for (int j = 0; j < N; ++j) {
       V(i, j) = power; // coefficient c_j of s^j; derivative j at s = 0 is j! c_j
       power *= s;
     }
   }
-  Matrix J = V.inverse();
-  if constexpr (N == 3)
-    J.row(2) *= 2.0;
-  Vector z;
+  Eigen::MatrixXd J = V.inverse();
+  double factorial = 1.0;
+  for (int j = 2; j < N; ++j)
+    J.row(j) *= (factorial *= j);
+  Eigen::VectorXd z(N);
   for (int i = 0; i < N; ++i)
-    z[i] = first_[i].second;
-  x_ = J * z;
-  P_ = p_.measurement_noise * p_.measurement_noise * J * J.transpose();
+    z[i] = first[i].second;
+  x = J * z;
+  P = r * J * J.transpose();
+}
+
+template <int N> void KinematicKalmanFilter<N>::initialise() {
+  polynomial_initialisation(first_, p_.measurement_noise * p_.measurement_noise, x_, P_);
   t_ = first_[N - 1].first;
   initialised_ = true;
   first_.clear();
@@ -136,26 +143,17 @@ template <int N>
 bool KinematicKalmanFilter<N>::forecast(const std::vector<double> &times, ScalarForecast &out) {
   if (!initialised_)
     return false;
-  out.mean.resize(times.size());
-  out.variance.resize(times.size());
   Vector x = x_;
   Matrix P = P_;
-  double now = t_;
-  for (std::size_t i = 0; i < times.size(); ++i) {
-    const double span = times[i] - now;
-    const long steps = dt_next_ > 0 && span > 0 ? std::max(1L, std::lround(span / dt_next_)) : 1L;
-    if (span > 0) {
-      const double dt = span / static_cast<double>(steps);
-      const Matrix F = transition(dt), Q = process_covariance(dt, p_.process_noise);
-      for (long s = 0; s < steps; ++s) {
-        x = F * x;
-        P = F * P * F.transpose() + Q;
-      }
-      now = times[i];
+  const auto advance = [&](double dt, long steps) {
+    const Matrix F = transition(dt), Q = process_covariance(dt, p_.process_noise);
+    for (long s = 0; s < steps; ++s) {
+      x = F * x;
+      P = F * P * F.transpose() + Q;
     }
-    out.mean[i] = x[0];
-    out.variance[i] = P(0, 0);
-  }
+  };
+  stepwise_forecast(
+      times, t_, dt_next_, advance, [&] { return std::pair(x[0], P(0, 0)); }, out);
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "chaostrack/predictor/filters/imm.hpp"
 #include "chaostrack/predictor/filters/kalman.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
+#include "chaostrack/predictor/filters/singer.hpp"
 
 #include <fmt/format.h>
 
@@ -41,6 +42,21 @@ void register_filters(PredictorRegistry &registry) {
       [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
         return std::make_unique<ConstantAccelerationKalman>(k);
       }));
+  registry.add(per_axis_type(
+      "singer",
+      "Singer filter per axis: acceleration as a Gauss-Markov process (time constant tau)",
+      SingerParameters::parameters(),
+      [](const SingerParameters &s) -> std::unique_ptr<ScalarPredictor> {
+        return std::make_unique<SingerFilter>(s, SingerFilter::Model::singer);
+      }));
+  registry.add(per_axis_type("current-statistical",
+                             "Current statistical model per axis: Singer about the current "
+                             "acceleration, adaptive variance",
+                             SingerParameters::current_statistical_parameters(),
+                             [](const SingerParameters &s) -> std::unique_ptr<ScalarPredictor> {
+                               return std::make_unique<SingerFilter>(
+                                   s, SingerFilter::Model::current_statistical);
+                             }));
   registry.add(
       whole_type("imm", "IMM of constant velocity and the coordinated turn (3 axes)",
                  ImmParameters::parameters(),

@@ -26,15 +26,14 @@ void WindowedRegressionOptions::validate() const {
 
 WindowedRegressionPredictor::WindowedRegressionPredictor(WindowedRegressionOptions options,
                                                          std::unique_ptr<WindowRegressor> regressor)
-    : o_(options), regressor_(std::move(regressor)) {
+    : WindowPredictor(options.window), o_(options), regressor_(std::move(regressor)) {
   o_.validate();
   if (!regressor_)
     throw std::invalid_argument("windowed regression: no regressor");
 }
 
 void WindowedRegressionPredictor::start() {
-  const Eigen::Map<const Eigen::VectorXd> history(history_.data(),
-                                                  static_cast<Eigen::Index>(history_.size()));
+  const Eigen::Map<const Eigen::VectorXd> history(history_.values.data(), history_.size());
   embedding_ = choose_embedding(history, o_.delay, o_.memory, o_.max_delay, o_.max_memory);
   const int span = (embedding_.memory - 1) * embedding_.delay;
   const int min_w = o_.min_window > 0 ? o_.min_window : span + 5;
@@ -47,23 +46,13 @@ void WindowedRegressionPredictor::start() {
   y_.resize(rule.max_length);
   z_.resize(rule.max_length);
   newest_.resize(embedding_.memory);
-  started_ = true;
 }
 
 double WindowedRegressionPredictor::fit_and_predict() {
-  const int available = static_cast<int>(history_.size());
-  const Eigen::Map<const Eigen::VectorXd> all(history_.data(), available);
-  const Eigen::Map<const Eigen::VectorXd> errors(errors_.data(), available);
-  int W = window_length_;
-  if (o_.dynamic_window) {
-    if (!window_reset_) {
-      window_->reset(all.tail(W), errors.tail(W));
-      window_reset_ = true;
-    } else
-      W = window_->update(all, errors);
-  }
-  W = std::min(W, available);
-  window_length_ = W;
+  const int available = history_.size();
+  const Eigen::Map<const Eigen::VectorXd> all(history_.values.data(), available);
+  const std::vector<char> &observed = history_.observed;
+  const int W = update_window(o_.dynamic_window);
   const auto raw = all.tail(W);
   const Normalisation norm = Normalisation::of(raw);
   auto z = z_.head(W);
@@ -79,7 +68,7 @@ double WindowedRegressionPredictor::fit_and_predict() {
   const int offset = available - W;
   const auto clean = [&](int l) {
     for (int j = 0; j <= m; ++j) // the m samples of the phase point and the target
-      if (!observed_[offset + (j < m ? span + l - j * tau : span + l + 1)])
+      if (!observed[offset + (j < m ? span + l - j * tau : span + l + 1)])
         return false;
     return true;
   };
@@ -111,47 +100,14 @@ double WindowedRegressionPredictor::fit_and_predict() {
     target = mean + sd * regressor_->predict(newest_);
   }
   double prediction = norm.centre + norm.scale * (target + (o_.increments ? z[W - 1] : 0.0));
-  if (guard_prediction(raw, prediction, observed_.data() + offset))
+  if (guard_prediction(raw, prediction, observed.data() + offset))
     ++fallbacks_;
   return prediction;
-}
-
-std::optional<double> WindowedRegressionPredictor::step(double t, std::optional<double> value,
-                                                        double t_next) {
-  // A missing sample: the last prediction stands in for it (as OTP-SSCT).
-  t_ = t;
-  t_next_ = t_next;
-  predicted_ = false;
-  const bool observed = value && std::isfinite(*value);
-  if (!observed && history_.empty())
-    return std::nullopt;
-  const double x = observed ? *value : pending_ ? *pending_ : history_.back();
-  errors_.push_back(observed && pending_ ? x - *pending_ : 0.0);
-  history_.push_back(x);
-  observed_.push_back(observed ? 1 : 0);
-  if (!started_) {
-    if (static_cast<int>(history_.size()) < o_.window)
-      return std::nullopt;
-    start();
-  }
-  if (static_cast<int>(history_.size()) > 2 * history_limit_) { // keep the longest window
-    const auto drop = static_cast<std::ptrdiff_t>(history_.size()) - history_limit_;
-    history_.erase(history_.begin(), history_.begin() + drop);
-    errors_.erase(errors_.begin(), errors_.begin() + drop);
-    observed_.erase(observed_.begin(), observed_.begin() + drop);
-  }
-  if (static_cast<int>(history_.size()) < window_length_)
-    return std::nullopt;
-  pending_ = fit_and_predict();
-  predicted_ = true;
-  return pending_;
 }
 
 bool WindowedRegressionPredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
   if (!predicted_ || times.empty())
     return false;
-  const int steps = samples_ahead(t_, t_next_, times.back());
-  const int W = window_length_, available = static_cast<int>(history_.size());
   const int m = embedding_.memory, tau = embedding_.delay;
   const auto map = [&](const Eigen::Ref<const Eigen::VectorXd> &series) {
     const Eigen::Index last = series.size() - 1;
@@ -162,12 +118,8 @@ bool WindowedRegressionPredictor::forecast(const std::vector<double> &times, Sca
     const double z_last = (series[last] - norm_.centre) / norm_.scale;
     return norm_.centre + norm_.scale * (target + (o_.increments ? z_last : 0.0));
   };
-  const Eigen::Map<const Eigen::VectorXd> window(history_.data() + (available - W), W);
-  iterate_map(window, observed_.data() + (available - W), *pending_, steps, map, iterates_);
-  out.mean.resize(times.size());
-  out.variance.clear();
-  for (std::size_t i = 0; i < times.size(); ++i)
-    out.mean[i] = iterates_[samples_ahead(t_, t_next_, times[i]) - 1];
+  window_forecast(t_, t_next_, times, history_.values, history_.observed, window_length_, *pending_,
+                  map, iterates_, out);
   return true;
 }
 

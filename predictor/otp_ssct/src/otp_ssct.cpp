@@ -1,4 +1,5 @@
 #include "chaostrack/predictor/otp_ssct/otp_ssct.hpp"
+#include "chaostrack/predictor/otp_ssct/robust_otp_ssct.hpp"
 
 #include "chaostrack/predictor/identification/beetle_antennae_search.hpp"
 #include "chaostrack/predictor/identification/genetic_algorithm.hpp"
@@ -21,44 +22,38 @@ constexpr double kNoError = 0.0; // error of a sample no prediction was made for
 
 const ParameterTable<OtpSsctOptions> &OtpSsctOptions::parameters() {
   using O = OtpSsctOptions;
-  static const auto table =
-      ParameterTable<O>()
-          .include(WindowSettings::parameters())
-          .add(
-              "order", [](O &o) -> int & { return o.order; }, Range::between(1, 6), "",
-              "Volterra order p (Eq. 37)")
-          .add(
-              "constant", [](O &o) -> bool & { return o.constant; }, Range::any(), "",
-              "with the constant kernel h0 (Eq. 14's sum from k = 0)")
-          .add(
-              "spatiotemporal_weights", [](O &o) -> bool & { return o.spatiotemporal_weights; },
-              Range::any(), "", "weights beta of Eq. 22 (false: all 1)")
-          .add(
-              "sigma", [](O &o) -> int & { return o.sigma; }, Range::between(1, kMaxWindow),
-              "samples", "sigma of the significant points (Eq. 15)")
-          .add(
-              "rho", [](O &o) -> double & { return o.rho; }, Range::at_least(0), "",
-              "rho of Eq. 16; 0 = the window's median relative change over sigma samples")
-          .add(
-              "residual_compensation", [](O &o) -> bool & { return o.residual_compensation; },
-              Range::any(), "", "residual compensation (Eqs. 23-25)")
-          .add(
-              "normalise", [](O &o) -> bool & { return o.normalise; }, Range::any(), "",
-              "centre and scale each window before the features are built")
-          .choice(
-              "identifier", {"pso", "ipso", "ga", "bas"},
-              [](const O &o) { return to_string(o.search); },
-              [](O &o, const std::string &v) { o.search = parse_search(v); },
-              "the search (experiment 2); otp-ssct-wls solves the fitness exactly")
-          .add(
-              "warm_iterations", [](O &o) -> int & { return o.warm_iterations; },
-              Range::between(0, kMaxIterations), "",
-              "iterations of each later, warm-started identification")
-          .add(
-              "stall_iterations", [](O &o) -> int & { return o.stall_iterations; },
-              Range::between(0, kMaxIterations), "",
-              "a warm search stops once this many iterations improved by < 1e-6 relative")
-          .include(PsoOptions::parameters(), [](O &o) -> PsoOptions & { return o.pso; });
+  static const auto table = [] {
+    auto t = ParameterTable<O>()
+                 .include(WindowSettings::parameters())
+                 .add(
+                     "order", [](O &o) -> int & { return o.order; }, Range::between(1, 6), "",
+                     "Volterra order p (Eq. 37)")
+                 .add(
+                     "constant", [](O &o) -> bool & { return o.constant; }, Range::any(), "",
+                     "with the constant kernel h0 (Eq. 14's sum from k = 0)");
+    add_weight_parameters(t)
+        .add(
+            "residual_compensation", [](O &o) -> bool & { return o.residual_compensation; },
+            Range::any(), "", "residual compensation (Eqs. 23-25)")
+        .add(
+            "normalise", [](O &o) -> bool & { return o.normalise; }, Range::any(), "",
+            "centre and scale each window before the features are built")
+        .choice(
+            "identifier", {"pso", "ipso", "ga", "bas"},
+            [](const O &o) { return to_string(o.search); },
+            [](O &o, const std::string &v) { o.search = parse_search(v); },
+            "the search (experiment 2); otp-ssct-wls solves the fitness exactly")
+        .add(
+            "warm_iterations", [](O &o) -> int & { return o.warm_iterations; },
+            Range::between(0, kMaxIterations), "",
+            "iterations of each later, warm-started identification")
+        .add(
+            "stall_iterations", [](O &o) -> int & { return o.stall_iterations; },
+            Range::between(0, kMaxIterations), "",
+            "a warm search stops once this many iterations improved by < 1e-6 relative")
+        .include(PsoOptions::parameters(), [](O &o) -> PsoOptions & { return o.pso; });
+    return t;
+  }();
   return table;
 }
 
@@ -260,14 +255,8 @@ double OtpSsctPredictor::identify_and_predict() {
     double rho = o_.rho;
     const double magnitude = raw.cwiseAbs().maxCoeff();
     const double floor = std::max(1e-9, 0.01 * magnitude);
-    if (rho == 0 && W > o_.sigma) { // the median relative change over sigma samples
-      changes_.clear();
-      for (int i = 0; i + o_.sigma < W; ++i)
-        changes_.push_back(std::abs(raw[i + o_.sigma] - raw[i]) /
-                           std::max(std::abs(raw[i + o_.sigma] + raw[i]) / 2, floor));
-      std::nth_element(changes_.begin(), changes_.begin() + changes_.size() / 2, changes_.end());
-      rho = changes_[changes_.size() / 2];
-    }
+    if (rho == 0 && W > o_.sigma)
+      rho = median_relative_change(raw, o_.sigma, floor, changes_);
     significant_points(raw, rho, o_.sigma, floor, points_);
     if (recency_length_ != W) { // a_l depends on the window length only
       recency(W, recency_.head(W));
@@ -413,6 +402,14 @@ void register_otp_ssct(PredictorRegistry &registry) {
           return std::make_unique<OtpSsctPredictor>(o);
         },
         +seed_into));
+  registry.add(per_axis_type(
+      "otp-ssct-robust",
+      "OTP-SSCT's window and weights, the Volterra map fitted to increments by ridge (GCV), "
+      "order and memory by AICc",
+      RobustOtpSsctOptions::parameters(),
+      [](const RobustOtpSsctOptions &o) -> std::unique_ptr<ScalarPredictor> {
+        return std::make_unique<RobustOtpSsctPredictor>(o);
+      }));
 }
 
 } // namespace chaostrack::predictor

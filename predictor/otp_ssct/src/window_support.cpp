@@ -170,4 +170,84 @@ int samples_ahead(double t, double t_next, double time) {
   return static_cast<int>(std::max(1L, std::lround((time - t) / dt)));
 }
 
+void window_forecast(double t, double t_next, const std::vector<double> &times,
+                     const std::vector<double> &history, const std::vector<char> &observed,
+                     int length, double first, const OneStepMap &map, std::vector<double> &iterates,
+                     ScalarForecast &out) {
+  const int steps = samples_ahead(t, t_next, times.back());
+  const auto from = static_cast<std::ptrdiff_t>(history.size()) - length;
+  const Eigen::Map<const Eigen::VectorXd> window(history.data() + from, length);
+  iterate_map(window, observed.data() + from, first, steps, map, iterates);
+  out.mean.resize(times.size());
+  out.variance.clear();
+  for (std::size_t i = 0; i < times.size(); ++i)
+    out.mean[i] = iterates[static_cast<std::size_t>(samples_ahead(t, t_next, times[i]) - 1)];
+}
+
+bool WindowHistory::push(const std::optional<double> &value, const std::optional<double> &pending) {
+  const bool seen = value && std::isfinite(*value);
+  if (!seen && values.empty())
+    return false;
+  const double x = seen ? *value : pending ? *pending : values.back();
+  errors.push_back(seen && pending ? x - *pending : 0.0);
+  values.push_back(x);
+  observed.push_back(seen ? 1 : 0);
+  return true;
+}
+
+void WindowHistory::trim(int keep) {
+  if (size() <= 2 * keep)
+    return;
+  const auto drop = static_cast<std::ptrdiff_t>(values.size()) - keep;
+  values.erase(values.begin(), values.begin() + drop);
+  errors.erase(errors.begin(), errors.begin() + drop);
+  observed.erase(observed.begin(), observed.begin() + drop);
+}
+
+std::optional<double> WindowPredictor::step(double t, std::optional<double> value, double t_next) {
+  t_ = t;
+  t_next_ = t_next;
+  predicted_ = false;
+  if (!history_.push(value, pending_))
+    return std::nullopt;
+  if (!started_) {
+    if (history_.size() < first_window_)
+      return std::nullopt;
+    start();
+    started_ = true;
+  }
+  history_.trim(history_limit_); // keep the longest window
+  if (history_.size() < window_length_)
+    return std::nullopt;
+  pending_ = fit_and_predict();
+  predicted_ = true;
+  return pending_;
+}
+
+int WindowPredictor::update_window(bool dynamic) {
+  const int available = history_.size();
+  int W = window_length_;
+  if (dynamic) {
+    const Eigen::Map<const Eigen::VectorXd> all(history_.values.data(), available);
+    const Eigen::Map<const Eigen::VectorXd> errors(history_.errors.data(), available);
+    if (!window_reset_) {
+      window_->reset(all.tail(W), errors.tail(W));
+      window_reset_ = true;
+    } else
+      W = window_->update(all, errors);
+  }
+  window_length_ = std::min(W, available);
+  return window_length_;
+}
+
+double median_relative_change(const Eigen::Ref<const Eigen::VectorXd> &window, int sigma,
+                              double floor, std::vector<double> &changes) {
+  changes.clear();
+  for (Eigen::Index i = 0; i + sigma < window.size(); ++i)
+    changes.push_back(std::abs(window[i + sigma] - window[i]) /
+                      std::max(std::abs(window[i + sigma] + window[i]) / 2, floor));
+  std::nth_element(changes.begin(), changes.begin() + changes.size() / 2, changes.end());
+  return changes[changes.size() / 2];
+}
+
 } // namespace chaostrack::predictor

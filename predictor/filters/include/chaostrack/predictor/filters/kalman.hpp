@@ -13,6 +13,9 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
 #include <vector>
 
 namespace chaostrack::predictor {
@@ -64,6 +67,33 @@ private:
   long updates_ = 0, coasts_ = 0;                // steps with and without a measurement
   std::vector<std::pair<double, double>> first_; // (t, z) until initialised
 };
+
+// The state [p, p', p'', ...] at the last of the N samples `first` (t, z)
+// from the polynomial through them, and P = r J J^T for that linear map J.
+void polynomial_initialisation(const std::vector<std::pair<double, double>> &first, double r,
+                               Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> P);
+
+// The forecast of a filter at `times` from its state at `now`, propagated in
+// steps of the sample interval dt_next (so its discrete process noise stays
+// its own): advance(dt, steps) propagates the filter's copy `steps` times by
+// dt; read() gives the predicted position's (mean, variance).
+template <class Advance, class Read>
+void stepwise_forecast(const std::vector<double> &times, double now, double dt_next,
+                       Advance &&advance, Read &&read, ScalarForecast &out) {
+  out.mean.resize(times.size());
+  out.variance.resize(times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double span = times[i] - now;
+    if (span > 0) {
+      const long steps = dt_next > 0 ? std::max(1L, std::lround(span / dt_next)) : 1L;
+      advance(span / static_cast<double>(steps), steps);
+      now = times[i];
+    }
+    const std::pair<double, double> position = read();
+    out.mean[i] = position.first;
+    out.variance[i] = position.second;
+  }
+}
 
 using ConstantVelocityKalman = KinematicKalmanFilter<2>;
 using ConstantAccelerationKalman = KinematicKalmanFilter<3>;

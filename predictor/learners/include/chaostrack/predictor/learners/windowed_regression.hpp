@@ -46,41 +46,34 @@ struct WindowedRegressionOptions : WindowSettings {
   static const ParameterTable<WindowedRegressionOptions> &parameters();
 };
 
-class WindowedRegressionPredictor final : public ScalarPredictor {
+class WindowedRegressionPredictor final : public WindowPredictor {
 public:
   WindowedRegressionPredictor(WindowedRegressionOptions options,
                               std::unique_ptr<WindowRegressor> regressor);
-  std::optional<double> step(double t, std::optional<double> value, double t_next) override;
   // fits, fallbacks, window, tau, m, and the regressor's own.
   std::vector<std::pair<std::string, double>> counters() const override;
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
 
-  int window_length() const { return window_length_; }
   int fallbacks() const { return fallbacks_; }
   const Embedding &embedding() const { return embedding_; }
   WindowRegressor &regressor() { return *regressor_; }
 
 private:
-  void start();
-  double fit_and_predict();
+  void start() override;
+  double fit_and_predict() override;
 
   WindowedRegressionOptions o_;
   std::unique_ptr<WindowRegressor> regressor_;
-  std::vector<double> history_, errors_; // errors: value - the prediction made for it
-  std::vector<char> observed_;           // 0: a stand-in for a missing sample
-  std::optional<double> pending_;
-  bool started_ = false, window_reset_ = false;
   Embedding embedding_;
-  std::optional<DynamicSplitWindow> window_;
-  int history_limit_ = 0, window_length_ = 0, fallbacks_ = 0;
+  int fallbacks_ = 0;
   long fits_ = 0;
   Eigen::MatrixXd X_;
   Eigen::VectorXd y_, z_;
   Eigen::RowVectorXd newest_;
   // The last fit: the step's times, the window's normalisation, the targets'
   // mean and sd (fitted_ false: every target was the mean).
-  double t_ = 0, t_next_ = 0, target_mean_ = 0, target_sd_ = 1;
-  bool fitted_ = false, predicted_ = false;
+  double target_mean_ = 0, target_sd_ = 1;
+  bool fitted_ = false;
   Normalisation norm_;
   std::vector<double> iterates_;
 };

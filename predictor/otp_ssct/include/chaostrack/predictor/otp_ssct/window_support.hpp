@@ -6,10 +6,12 @@
 // against a wild prediction.
 #include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
 #include "chaostrack/predictor/parameter_table.hpp"
+#include "chaostrack/predictor/predictor.hpp"
 
 #include <Eigen/Core>
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace chaostrack::predictor {
@@ -75,5 +77,74 @@ void iterate_map(const Eigen::Ref<const Eigen::VectorXd> &window, const char *ob
 
 // Samples from the step at t (its next sample at t_next) to `time`: at least 1.
 int samples_ahead(double t, double t_next, double time);
+
+// out.mean at each of `times` (none after t_next's sample is earlier than
+// it) from the iterates of `map` on the newest `length` samples of
+// `history`: the window predictors' forecast. No variance.
+void window_forecast(double t, double t_next, const std::vector<double> &times,
+                     const std::vector<double> &history, const std::vector<char> &observed,
+                     int length, double first, const OneStepMap &map, std::vector<double> &iterates,
+                     ScalarForecast &out);
+
+// The samples a window predictor keeps: each value (a missing sample's
+// stand-in is the last prediction, before any the last value), the error of
+// the prediction made for it (0: none, or missing) and whether it was observed.
+struct WindowHistory {
+  std::vector<double> values, errors;
+  std::vector<char> observed;
+  // Records the sample; false (nothing recorded) for a missing sample before any value.
+  bool push(const std::optional<double> &value, const std::optional<double> &pending);
+  // Beyond 2 * keep samples, drops the oldest down to keep (amortised O(1)).
+  void trim(int keep);
+  int size() const { return static_cast<int>(values.size()); }
+};
+
+// The keys of the spatiotemporal weights (Eqs. 15-17, 22) on a table whose
+// options have the fields spatiotemporal_weights, sigma and rho.
+template <class O> ParameterTable<O> &add_weight_parameters(ParameterTable<O> &table) {
+  return table
+      .add(
+          "spatiotemporal_weights", [](O &o) -> bool & { return o.spatiotemporal_weights; },
+          Range::any(), "", "weights beta of Eq. 22 (false: all 1)")
+      .add(
+          "sigma", [](O &o) -> int & { return o.sigma; }, Range::between(1, kMaxWindow), "samples",
+          "sigma of the significant points (Eq. 15)")
+      .add(
+          "rho", [](O &o) -> double & { return o.rho; }, Range::at_least(0), "",
+          "rho of Eq. 16; 0 = the window's median relative change over sigma samples");
+}
+
+// The step of the predictors refitted on a window at every sample (the
+// learners, the robust OTP-SSCT): record the sample (history_), wait for the
+// first window, start() once, keep the longest window, fit_and_predict().
+class WindowPredictor : public ScalarPredictor {
+public:
+  std::optional<double> step(double t, std::optional<double> value, double t_next) final;
+  int window_length() const { return window_length_; }
+
+protected:
+  explicit WindowPredictor(int first_window) : first_window_(first_window) {}
+  virtual void start() = 0; // sets history_limit_ and window_length_
+  virtual double fit_and_predict() = 0;
+  // This step's window: Eq. 13's update where `dynamic` (the first step
+  // resets it), at most what is kept. Sets window_length_.
+  int update_window(bool dynamic);
+
+  WindowHistory history_;
+  std::optional<DynamicSplitWindow> window_; // made by start()
+  std::optional<double> pending_;            // the last prediction
+  int history_limit_ = 0, window_length_ = 0;
+  bool started_ = false, predicted_ = false; // predicted_: the last step did
+  bool window_reset_ = false;
+  double t_ = 0, t_next_ = 0; // of the last step
+
+private:
+  int first_window_;
+};
+
+// rho of Eq. 16 where given as 0: the median relative change over sigma
+// samples of the window (the denominator floored at `floor`). `changes` is work storage.
+double median_relative_change(const Eigen::Ref<const Eigen::VectorXd> &window, int sigma,
+                              double floor, std::vector<double> &changes);
 
 } // namespace chaostrack::predictor
