@@ -15,7 +15,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     identification/test_population_search.cpp identification/test_ridge.cpp
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp otp_ssct/test_robust_otp_ssct.cpp
-    learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp
+    learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp ensemble/test_mixture.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
@@ -30,7 +30,7 @@ if(CHAOSTRACK_BUILD_TESTS)
   endif()
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
-                                                 chaostrack::learners chaostrack::reservoir chaostrack::external GTest::gtest_main fmt::fmt
+                                                 chaostrack::learners chaostrack::reservoir chaostrack::ensemble chaostrack::factory chaostrack::external GTest::gtest_main fmt::fmt
                                                  Boost::headers opencv_videoio FFmpeg::FFmpeg)
   target_compile_definitions(
     chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"

@@ -1,16 +1,103 @@
 #include "chaostrack/predictor/factory.hpp"
 
+#include "chaostrack/predictor/ensemble/mixture.hpp"
 #include "chaostrack/predictor/external/external.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
 #include "chaostrack/predictor/learners/windowed_regression.hpp"
 #include "chaostrack/predictor/otp_ssct/otp_ssct.hpp"
 #include "chaostrack/predictor/reservoir/ngrc.hpp"
+#include "chaostrack/predictor/seeds.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
 namespace chaostrack::predictor {
+
+namespace {
+
+// The mixture: its members are full specs, built by the registry in use
+// (plugins' and users' types included), so it is registered here, above the rooms.
+PredictorType mixture_type() {
+  PredictorType t;
+  t.name = "mixture";
+  t.summary = "Online expert mixture of its members (Fixed-Share weights per horizon)";
+  ParameterInfo members;
+  members.key = "members";
+  members.kind = ParameterKind::any;
+  members.doc = "the member predictors, each a full spec ({type: ..., ...}); default cv-kalman, "
+                "ca-kalman, otp-ssct-robust";
+  ParameterInfo share;
+  share.key = "share";
+  share.range = Range::between(0, 0.999);
+  share.default_value = MixtureOptions{}.share;
+  share.doc = "alpha, the Fixed-Share rate (0: no sharing, exponential weights)";
+  ParameterInfo eta;
+  eta.key = "eta";
+  eta.kind = ParameterKind::choice;
+  eta.choices = {"calibrated", "bound"};
+  eta.default_value = std::string("calibrated");
+  eta.doc = "the learning rate: 1 / (2 B^2), the exp-concavity bound, or the best of 4^j times it";
+  ParameterInfo memory;
+  memory.key = "calibration_memory";
+  memory.range = Range::at_least(0);
+  memory.unit = "samples";
+  memory.default_value = MixtureOptions{}.calibration_memory;
+  memory.doc = "calibrated: each eta's error discounted over this many samples (0: never)";
+  t.parameters = {members, share, eta, memory, seed_parameter()};
+  t.build = [](const Parameters &p, int dimension) {
+    MixtureOptions o;
+    o.share = p.number("share", o.share);
+    o.calibration_memory = p.number("calibration_memory", o.calibration_memory);
+    const std::string rule = p.text("eta", "calibrated");
+    if (rule != "calibrated" && rule != "bound")
+      throw ParameterError("eta", fmt::format("eta '{}' is not calibrated or bound", rule));
+    o.calibrated = rule == "calibrated";
+    o.validate();
+    const double seed_value = p.number("seed", 1.0);
+    check_number(seed_parameter(), seed_value);
+    const auto seed = static_cast<std::uint64_t>(seed_value);
+    ParameterList specs = p.specs("members");
+    if (!p.has("members"))
+      for (const char *type : {"cv-kalman", "ca-kalman", "otp-ssct-robust"})
+        specs.push_back(as_member({type, "", {}}));
+    if (specs.empty())
+      throw ParameterError("members", "a mixture needs at least one member");
+    std::vector<std::unique_ptr<Predictor>> built;
+    std::vector<std::string> labels;
+    ParameterList in_force;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      PredictorSpec spec;
+      try {
+        spec = member_spec(specs[i]);
+        const PredictorType *type = predictor_registry().find(spec.type);
+        if (type && type->seeded() && !spec.parameters.has("seed"))
+          spec.parameters.set("seed", static_cast<double>(derive_seed(seed, {i}) & kMaxSeed));
+        BuiltPredictor b = predictor_registry().build(spec, dimension);
+        built.push_back(std::move(b.predictor));
+        in_force.push_back(as_member({spec.type, spec.label, b.in_force}));
+      } catch (const std::invalid_argument &e) { // a member's error, named as the mixture's
+        throw ParameterError("members", fmt::format("member {} ({}): {}", i + 1,
+                                                    spec.type.empty() ? "?" : spec.type, e.what()));
+      }
+      labels.push_back(spec.display_name());
+    }
+    for (std::size_t i = 0; i < labels.size(); ++i) // duplicate labels get their position
+      if (std::count(labels.begin(), labels.end(), labels[i]) > 1)
+        labels[i] += fmt::format("#{}", i + 1);
+    Parameters force;
+    force.set("members", in_force);
+    force.set("share", o.share);
+    force.set("eta", rule);
+    force.set("calibration_memory", o.calibration_memory);
+    force.set("seed", static_cast<double>(seed));
+    return BuiltPredictor{
+        std::make_unique<MixturePredictor>(std::move(built), std::move(labels), o), force};
+  };
+  return t;
+}
+
+} // namespace
 
 const PredictorRegistry &builtin_predictors() {
   static const PredictorRegistry registry = [] {
@@ -19,6 +106,7 @@ const PredictorRegistry &builtin_predictors() {
     register_otp_ssct(r);
     register_learners(r);
     register_reservoir(r);
+    r.add(mixture_type());
     register_external(r);
     return r;
   }();

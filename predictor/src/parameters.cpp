@@ -17,8 +17,10 @@ const char *type_name(const ParameterValue &v) {
     return "a string";
   case 3:
     return "a list of numbers";
-  default:
+  case 4:
     return "a list of words";
+  default:
+    return "a list of predictors";
   }
 }
 } // namespace
@@ -134,6 +136,17 @@ std::vector<std::string> Parameters::words(const std::string &key,
     return *w;
   throw ParameterError(key, fmt::format("parameter '{}' must be a list of words, not {}", key,
                                         type_name(it->second)));
+}
+
+ParameterList Parameters::specs(const std::string &key) const {
+  const auto it = values_.find(key);
+  if (it == values_.end())
+    return {};
+  if (const auto *l = std::get_if<ParameterList>(&it->second))
+    return *l;
+  throw ParameterError(key, fmt::format("parameter '{}' must be a list of predictors ({{type: "
+                                        "...}} maps), not {}",
+                                        key, type_name(it->second)));
 }
 
 const char *to_string(ParameterKind kind) {

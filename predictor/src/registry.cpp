@@ -89,4 +89,24 @@ BuiltPredictor PredictorRegistry::build(const PredictorSpec &spec, int dimension
   }
 }
 
+Parameters as_member(const PredictorSpec &spec) {
+  Parameters p = spec.parameters;
+  p.set("type", spec.type);
+  if (!spec.label.empty())
+    p.set("label", spec.label);
+  return p;
+}
+
+PredictorSpec member_spec(const Parameters &member) {
+  PredictorSpec spec;
+  spec.type = member.text("type", "");
+  if (spec.type.empty())
+    throw ParameterError("type", "a member predictor needs a 'type'");
+  spec.label = member.text("label", "");
+  for (const auto &[key, value] : member.values())
+    if (key != "type" && key != "label")
+      spec.parameters.set(key, value);
+  return spec;
+}
+
 } // namespace chaostrack::predictor

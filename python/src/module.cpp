@@ -21,6 +21,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <type_traits>
 
 namespace py = pybind11;
 using namespace chaostrack;
@@ -73,7 +74,22 @@ void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObj
 }
 
 py::object value(const predictor::ParameterValue &v) {
-  return std::visit([](const auto &x) -> py::object { return py::cast(x); }, v);
+  return std::visit(
+      [](const auto &x) -> py::object {
+        if constexpr (std::is_same_v<std::decay_t<decltype(x)>, predictor::ParameterList>) {
+          py::list members; // a mixture's: one dict each
+          for (const auto &member : x) {
+            py::dict d;
+            for (const auto &[key, inner] : member.values())
+              d[py::str(key)] = value(inner);
+            members.append(d);
+          }
+          return std::move(members);
+        } else {
+          return py::cast(x);
+        }
+      },
+      v);
 }
 
 py::dict summary_dict(const scenarios::SweepSummary &s) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <type_traits>
 
 namespace chaostrack::scenarios {
 namespace {
@@ -55,7 +56,17 @@ json metrics_object(const metrics::PredictionMetrics &m, const std::vector<std::
 json parameters_object(const predictor::Parameters &p) {
   json j = json::object();
   for (const auto &[key, value] : p.values())
-    std::visit([&, k = key](const auto &v) { j[k] = v; }, value);
+    std::visit(
+        [&, k = key](const auto &v) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, predictor::ParameterList>) {
+            j[k] = json::array();
+            for (const auto &member : v)
+              j[k].push_back(parameters_object(member));
+          } else {
+            j[k] = v;
+          }
+        },
+        value);
   return j;
 }
 

@@ -358,6 +358,13 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
     }
   }
   for (const auto &[key, v] : entries) {
+    if (v.IsSequence() && v.size() > 0 && v[0].IsMap()) { // member predictors (a mixture's)
+      predictor::ParameterList members;
+      for (const auto &x : v)
+        members.push_back(predictor::as_member(read_predictor(r, x, axes, base)));
+      spec.parameters.set(key, members);
+      continue;
+    }
     if (v.IsSequence()) {
       double d = 0;
       if (v.size() > 0 && !YAML::convert<double>::decode(v[0], d)) { // a list of words

@@ -180,7 +180,12 @@ void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
       out << (*b ? "true" : "false");
     else if (const auto *t = std::get_if<std::string>(&value))
       out << YAML::DoubleQuoted << *t;
-    else if (const auto *w = std::get_if<std::vector<std::string>>(&value)) {
+    else if (const auto *members = std::get_if<predictor::ParameterList>(&value)) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const auto &member : *members)
+        emit_predictor(out, predictor::member_spec(member));
+      out << YAML::EndSeq;
+    } else if (const auto *w = std::get_if<std::vector<std::string>>(&value)) {
       out << YAML::Flow << YAML::BeginSeq;
       for (const auto &x : *w)
         out << YAML::DoubleQuoted << x;

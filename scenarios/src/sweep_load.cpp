@@ -30,6 +30,30 @@ struct Fnv {
   }
 };
 
+// Every key and value, members' included, into the fingerprint.
+void add_parameters(Fnv &f, const predictor::Parameters &parameters) {
+  for (const auto &[key, value] : parameters.values()) {
+    f.add(key);
+    std::visit(
+        [&](const auto &v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, std::vector<double>>) {
+            for (double x : v)
+              f.add(fmt::format("{}", x));
+          } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+            for (const auto &x : v)
+              f.add(x);
+          } else if constexpr (std::is_same_v<T, predictor::ParameterList>) {
+            for (const auto &member : v)
+              add_parameters(f, member);
+          } else {
+            f.add(fmt::format("{}", v));
+          }
+        },
+        value);
+  }
+}
+
 std::vector<double> numbers(const detail::YamlReader &r, const YAML::Node &node,
                             const std::string &what, double lo, double hi, bool hi_open) {
   std::vector<double> v;
@@ -257,23 +281,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
   for (const auto &p : s.predictors) {
     f.add(p.spec.type);
     f.add(p.spec.display_name());
-    for (const auto &[key, value] : p.spec.parameters.values()) {
-      f.add(key);
-      std::visit(
-          [&](const auto &v) {
-            using T = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<T, std::vector<double>>) {
-              for (double x : v)
-                f.add(fmt::format("{}", x));
-            } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-              for (const auto &x : v)
-                f.add(x);
-            } else {
-              f.add(fmt::format("{}", v));
-            }
-          },
-          value);
-    }
+    add_parameters(f, p.spec.parameters);
     for (const auto &k : p.follow_sigma)
       f.add("follow:" + k);
   }

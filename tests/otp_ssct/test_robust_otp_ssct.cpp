@@ -89,14 +89,13 @@ TEST(RobustOtpSsct, AStraightLineIsPredictedExactly) {
 }
 
 TEST(RobustOtpSsct, ARandomWalkShrinksToPersistence) {
-  // Increments are independent: nothing beats persistence, and with 40 rows
-  // the ridge must not do much worse. (At the defaults, the dynamic window of
-  // 20 that shrinks to 10, it is 1.05-1.33 times persistence over seeds
-  // 11-13: predictor/README.md.)
+  // Increments are independent: nothing beats persistence, and the ridge
+  // must not do much worse (1.01-1.03 times over seeds 11-13; with the
+  // paper's window of 20 and its dynamic shrinking to 10, 1.05-1.33).
   std::mt19937_64 rng(11);
   std::normal_distribution<double> g(0, 1);
   double x = 0, ours = 0, persistence = 0;
-  RobustOtpSsctPredictor p(fixed_window(40));
+  RobustOtpSsctPredictor p(RobustOtpSsctOptions{});
   std::optional<double> prediction;
   int scored = 0;
   for (int i = 0; i < 1500; ++i) {

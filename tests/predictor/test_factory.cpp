@@ -34,10 +34,11 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
 }
 
 TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
-  EXPECT_EQ(error_of({"cv-kalmn", "", {}}),
-            "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
-            "current-statistical, cv-kalman, external, imm, klms, krls, lstm, ngrc, otp-ssct, "
-            "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
+  EXPECT_EQ(
+      error_of({"cv-kalmn", "", {}}),
+      "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
+      "current-statistical, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, otp-ssct, "
+      "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   Parameters p;
   p.set("proces_noise", 1.0);
   EXPECT_EQ(error_of({"cv-kalman", "", p}),

@@ -56,13 +56,18 @@ RobustOtpSsctPredictor::RobustOtpSsctPredictor(RobustOtpSsctOptions options)
 
 void RobustOtpSsctPredictor::start() {
   const Eigen::Map<const Eigen::VectorXd> history(history_.values.data(), history_.size());
-  const Embedding e = choose_embedding(history, o_.delay, o_.memory, o_.max_delay, o_.max_memory);
+  // Increments: tau 1 and memories 1..4 unless given (AMI and Cao choose an
+  // embedding of the levels, not of their increments); levels: AMI and Cao.
+  const bool increments = o_.inputs == RobustOtpSsctOptions::Inputs::increments;
+  const Embedding e =
+      increments ? Embedding{o_.delay > 0 ? o_.delay : 1, o_.memory > 0 ? o_.memory : 4}
+                 : choose_embedding(history, o_.delay, o_.memory, o_.max_delay, o_.max_memory);
   const int largest_memory = std::max(2, e.memory);
   for (int m = 1; m <= largest_memory; ++m)
     for (int p = 1; p <= o_.order; ++p)
       candidates_.emplace_back(m, e.delay, p, true);
   // A phase point of increments reaches one sample further back.
-  span_ = (largest_memory - 1) * e.delay + (o_.inputs == RobustOtpSsctOptions::Inputs::increments);
+  span_ = (largest_memory - 1) * e.delay + (increments ? 1 : 0);
   const int min_w = o_.min_window > 0 ? o_.min_window : span_ + 6;
   const WindowRule rule =
       make_window_rule(o_.window, min_w, o_.max_window, o_.delta, o_.epsilon, o_.dtw_centre);

@@ -21,9 +21,13 @@ private:
   std::string key_;
 };
 
-// A list of words (an external predictor's command) is the last kind.
-using ParameterValue =
-    std::variant<double, bool, std::string, std::vector<double>, std::vector<std::string>>;
+class Parameters;
+// A list of predictor specs (a mixture's members), each its parameters with
+// its "type" (and "label") as strings. Recursive: a member may be a mixture.
+using ParameterList = std::vector<Parameters>;
+// A list of words (an external predictor's command), then a list of specs.
+using ParameterValue = std::variant<double, bool, std::string, std::vector<double>,
+                                    std::vector<std::string>, ParameterList>;
 
 class Parameters {
 public:
@@ -45,6 +49,8 @@ public:
   // A list of words, or `fallback` where absent.
   std::vector<std::string> words(const std::string &key,
                                  const std::vector<std::string> &fallback) const;
+  // A list of specs (empty where absent).
+  ParameterList specs(const std::string &key) const;
 
 private:
   std::map<std::string, ParameterValue> values_;

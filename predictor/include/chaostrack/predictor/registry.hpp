@@ -27,6 +27,11 @@ struct PredictorSpec {
   }
 };
 
+// A spec as a member of a list (ParameterList): its parameters with "type"
+// and, where given, "label"; and back (throws ParameterError without a type).
+Parameters as_member(const PredictorSpec &spec);
+PredictorSpec member_spec(const Parameters &member);
+
 struct BuiltPredictor {
   std::unique_ptr<Predictor> predictor;
   Parameters in_force; // every parameter, defaults included

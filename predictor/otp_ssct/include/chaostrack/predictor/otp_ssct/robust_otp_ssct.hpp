@@ -30,13 +30,16 @@
 namespace chaostrack::predictor {
 
 struct RobustOtpSsctOptions : WindowSettings {
-  int order = 3; // the largest candidate order p
+  RobustOtpSsctOptions() { window = 30; } // measured: predictor/README.md
+  // The largest candidate order p. 1 (a linear map of the increments) by
+  // default: orders 2 and 3 measured worse on every noisy shipped run.
+  int order = 1;
   // Eq. 22's weights: off by default here (measured worse on every noisy
   // shipped run, predictor/README.md); on, they weigh as OTP-SSCT's.
   bool spatiotemporal_weights = false;
   int sigma = 3;
   double rho = 0.0;
-  RidgeCriterion ridge = RidgeCriterion::gcv;
+  RidgeCriterion ridge = RidgeCriterion::loo;
   enum class Selection { aicc, cv } selection = Selection::aicc;
   // The map's inputs: the phase point of the increments x(n) - x(n - 1) (a
   // model of velocity, the same wherever the target is) or of the levels x(n).

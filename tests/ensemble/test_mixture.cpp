@@ -1,0 +1,174 @@
+// The Fixed-Share mixture against hand computations with scripted members.
+#include "chaostrack/predictor/ensemble/mixture.hpp"
+#include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/predictor/parameters.hpp"
+
+#include "eigen_test_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace chaostrack::predictor;
+
+namespace {
+
+// A member whose prediction (and forecasts) are a scripted function of the
+// time predicted; nullopt: no prediction.
+class Scripted final : public Predictor {
+public:
+  explicit Scripted(std::function<std::optional<double>(double)> f) : f_(std::move(f)) {}
+  int dimension() const override { return 1; }
+  const Eigen::VectorXd *step(double, const Eigen::Ref<const Eigen::VectorXd> &, bool,
+                              double t_next) override {
+    const auto v = f_(t_next);
+    if (!v)
+      return nullptr;
+    out_ = Eigen::VectorXd::Constant(1, *v);
+    return &out_;
+  }
+  bool forecast(const std::vector<double> &times, Forecast &out) override {
+    out.mean.resize(1, static_cast<Eigen::Index>(times.size()));
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const auto v = f_(times[i]);
+      if (!v)
+        return false;
+      out.mean(0, static_cast<Eigen::Index>(i)) = *v;
+    }
+    out.covariance.clear();
+    return true;
+  }
+
+private:
+  std::function<std::optional<double>(double)> f_;
+  Eigen::VectorXd out_;
+};
+
+std::unique_ptr<MixturePredictor>
+mixture(std::vector<std::function<std::optional<double>(double)>> fs, double share,
+        bool calibrated = false) {
+  std::vector<std::unique_ptr<Predictor>> members;
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < fs.size(); ++i) {
+    members.push_back(std::make_unique<Scripted>(fs[i]));
+    labels.push_back("m" + std::to_string(i));
+  }
+  MixtureOptions o;
+  o.share = share;
+  o.calibrated = calibrated;
+  return std::make_unique<MixturePredictor>(std::move(members), labels, o);
+}
+
+const Eigen::VectorXd one(double v) { return Eigen::VectorXd::Constant(1, v); }
+
+} // namespace
+
+TEST(Mixture, OneUpdateIsExponentialWeightsThenFixedShareByHand) {
+  // Members predict 1, 2, 4; the truth is 1.5: losses 0.25, 0.25, 6.25, B^2 = 6.25.
+  auto m = mixture(
+      {[](double) { return 1.0; }, [](double) { return 2.0; }, [](double) { return 4.0; }}, 0.1);
+  const Eigen::VectorXd *first = m->step(0, one(0), true, 1);
+  ASSERT_NE(first, nullptr);
+  EXPECT_NEAR((*first)[0], 7.0 / 3, 1e-12); // uniform weights
+  m->step(1, one(1.5), true, 2);
+  const double eta = 1 / (2 * 6.25);
+  Eigen::Vector3d w(std::exp(-eta * 0.25), std::exp(-eta * 0.25), std::exp(-eta * 6.25));
+  w /= w.sum();
+  w = 0.9 * w.array() + 0.1 / 3;
+  EXPECT_EIGEN_NEAR(m->weights(), w, 1e-12);
+  const Eigen::VectorXd *next = m->step(2, one(1.5), true, 3);
+  // The step at 2 scored the prediction made at 1 (for 2) first, then mixed.
+  Eigen::Vector3d w2 = w.array() * Eigen::Array3d(std::exp(-eta * 0.25), std::exp(-eta * 0.25),
+                                                  std::exp(-eta * 6.25));
+  w2 /= w2.sum();
+  w2 = 0.9 * w2.array() + 0.1 / 3;
+  EXPECT_NEAR((*next)[0], w2.dot(Eigen::Vector3d(1, 2, 4)), 1e-12);
+}
+
+TEST(Mixture, AMissingSampleUpdatesNothing) {
+  auto m = mixture({[](double) { return 1.0; }, [](double) { return 3.0; }}, 0.05);
+  m->step(0, one(0), true, 1);
+  m->step(1, one(1.0), true, 2);
+  const Eigen::VectorXd before = m->weights();
+  m->step(2, one(NAN), false, 3); // the prediction for 2 is never scored
+  EXPECT_EIGEN_NEAR(m->weights(), before, 0.0);
+  m->step(3, one(1.0), true, 4); // scores the prediction made at 2 for 3 only
+  const double eta = 1 / (2 * 4.0);
+  Eigen::Vector2d w = before.array() * Eigen::Array2d(1.0, std::exp(-eta * 4.0));
+  w /= w.sum();
+  w = 0.95 * w.array() + 0.05 / 2;
+  EXPECT_EIGEN_NEAR(m->weights(), w, 1e-12);
+}
+
+TEST(Mixture, ASleepingMemberSuffersTheMixturesLoss) {
+  // Member 2 predicts nothing for t = 1: it is left out of that mean and its
+  // loss there is the mixture's, (1.5 - 1)^2 with uniform weights over 0 and 3.
+  auto m = mixture({[](double) { return 0.0; }, [](double) { return 3.0; },
+                    [](double t) { return t == 1 ? std::nullopt : std::optional<double>(1.0); }},
+                   0.0);
+  const Eigen::VectorXd *first = m->step(0, one(0), true, 1);
+  EXPECT_NEAR((*first)[0], 1.5, 1e-12);
+  m->step(1, one(1.0), true, 2);
+  const double B2 = 4.0, eta = 1 / (2 * B2);
+  Eigen::Vector3d w(std::exp(-eta * 1.0), std::exp(-eta * 4.0), std::exp(-eta * 0.25));
+  w /= w.sum();
+  EXPECT_EIGEN_NEAR(m->weights(), w, 1e-12);
+}
+
+TEST(Mixture, FollowsASwitchOfTheBestMember) {
+  // Member 0 is exact before t = 100 and 5 off after; member 1 the reverse.
+  const auto truth = [](double t) { return std::sin(0.05 * t); };
+  auto m = mixture({[&](double t) { return truth(t) + (t < 100 ? 0.0 : 5.0); },
+                    [&](double t) { return truth(t) + (t < 100 ? 5.0 : 0.0); }},
+                   0.01, true);
+  double late = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd *p = m->step(k, one(truth(k)), true, k + 1);
+    if (k >= 110)
+      late += std::pow((*p)[0] - truth(k + 1), 2);
+  }
+  EXPECT_GT(m->weights()[1], 0.99);
+  EXPECT_LT(std::sqrt(late / 90), 0.05); // the shared weight lets member 1 take over
+}
+
+TEST(Mixture, HorizonsKeepTheirOwnWeights) {
+  // Member 0 is right one step ahead and wrong 3 ahead; member 1 the reverse.
+  auto m = mixture(
+      {[](double t) { return std::fmod(t, 3.0) == 0 ? 0.0 : 1.0; }, [](double) { return 1.0; }},
+      0.0, true);
+  Forecast f;
+  for (int k = 0; k < 60; ++k) {
+    m->step(k, one(std::fmod(k, 3.0) == 0 ? 0.0 : 1.0), true, k + 1);
+    ASSERT_TRUE(m->forecast({k + 1.0, k + 3.0}, f));
+  }
+  // The truth is 0 at multiples of 3: member 1 (always 1) is wrong there.
+  // Forecasts 3 ahead land on multiples of 3 exactly when the step's do.
+  const auto c = m->counters();
+  EXPECT_GT(c.at("weight_m0")[0], 0.9);
+}
+
+TEST(Mixture, BuiltFromSpecsWithTheirSeedsAndErrorsNamingTheMember) {
+  Parameters p;
+  p.set("members",
+        ParameterList{as_member({"cv-kalman", "fast", {}}), as_member({"otp-ssct", "", {}})});
+  auto built = predictor_registry().build({"mixture", "", p}, 3);
+  ASSERT_NE(built.predictor, nullptr);
+  const auto members = built.in_force.specs("members");
+  ASSERT_EQ(members.size(), 2u);
+  EXPECT_EQ(member_spec(members[0]).label, "fast");
+  EXPECT_TRUE(members[1].has("seed")); // derived from the mixture's
+  Parameters bad;
+  bad.set("members",
+          ParameterList{as_member({"cv-kalman", "", {}}), as_member({"kalman", "", {}})});
+  try {
+    predictor_registry().build({"mixture", "", bad}, 3);
+    FAIL() << "an unknown member type accepted";
+  } catch (const ParameterError &e) {
+    EXPECT_EQ(e.key(), "members");
+    EXPECT_NE(std::string(e.what()).find("member 2 (kalman)"), std::string::npos) << e.what();
+  }
+  Parameters none;
+  none.set("members", ParameterList{});
+  EXPECT_THROW(predictor_registry().build({"mixture", "", none}, 3), ParameterError);
+}
