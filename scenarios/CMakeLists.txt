@@ -3,6 +3,7 @@ add_subdirectory(metrics) # chaostrack::metrics
 chaostrack_add_library(
   scenarios
   SOURCES src/yaml_reader.cpp src/scenario_load.cpp src/scenario_save.cpp src/recorded_track.cpp
+          src/flight_logs.cpp
           src/runner.cpp src/run_outputs.cpp src/expectations.cpp src/expectations_load.cpp src/identification_experiment.cpp
           src/comparison_experiment.cpp src/sweep_load.cpp src/sweep_run.cpp src/sweep_eta.cpp
           src/sweep_results.cpp src/sweep_summary.cpp

@@ -1,8 +1,10 @@
-// libFuzzer target for the CSV track reader: any input either loads or is
-// refused with a ScenarioError; anything else (a crash, another exception, a
-// sanitizer report) is a bug. What loads must hold strictly increasing times
-// and finite positions within sim::kMaxLength. The first byte picks the
-// column form and time unit; the rest is the file.
+// libFuzzer target for the track readers (CSV, IGC, GPX): any input either
+// loads or is refused with a ScenarioError; anything else (a crash, another
+// exception, a sanitizer report) is a bug. What loads must hold strictly
+// increasing times and finite positions within sim::kMaxLength. The first
+// byte picks the reader (0xF0-0xF3: IGC with GPS or pressure altitude, GPX)
+// or the CSV column form and time unit; the rest is the file.
+#include "chaostrack/scenarios/flight_logs.hpp"
 #include "chaostrack/scenarios/recorded_track.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/sim/units.hpp"
@@ -52,7 +54,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
   }
   RecordedTrack track;
   try {
-    track = load_track_csv(file, format, std::nullopt);
+    if (pick >= 0xF0 && pick % 4 < 2)
+      track = load_track_igc(file, pick % 4 == 0 ? IgcAltitude::gps : IgcAltitude::pressure,
+                             std::nullopt);
+    else if (pick >= 0xF0)
+      track = load_track_gpx(file, std::nullopt);
+    else
+      track = load_track_csv(file, format, std::nullopt);
   } catch (const ScenarioError &) {
     return 0; // refused with a clear message: fine
   }

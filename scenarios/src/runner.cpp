@@ -1,5 +1,6 @@
 #include "chaostrack/scenarios/runner.hpp"
 
+#include "chaostrack/scenarios/flight_logs.hpp"
 #include "chaostrack/scenarios/recorded_track.hpp"
 #include "chaostrack/sim/errors.hpp"
 #include "chaostrack/sim/kinematic.hpp"
@@ -165,8 +166,12 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
     }
   } else {
     const auto &c = std::get<CsvSource>(sc.source);
-    const auto track = load_track_csv(sc.base_directory / c.file,
-                                      {c.columns, c.column_map, c.time_unit}, c.origin);
+    const auto path = sc.base_directory / c.file;
+    const auto track = c.format == "igc"
+                           ? load_track_igc(path, parse_igc_altitude(c.altitude), c.origin)
+                       : c.format == "gpx"
+                           ? load_track_gpx(path, c.origin)
+                           : load_track_csv(path, {c.columns, c.column_map, c.time_unit}, c.origin);
     interval = sc.sampling.interval.value_or(median_step(track.t));
     if (c.resample == "none") { // the recorded times: predictors take the true elapsed time
       if (sc.sampling.interval || sc.sensor.interval)

@@ -228,17 +228,29 @@ KinematicSource read_kinematic(const YamlReader &r, const YAML::Node &node) {
   return s;
 }
 
-CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::filesystem::path &base) {
-  r.expect_map(node, "source (csv)",
-               {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap"});
+CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::filesystem::path &base,
+                   const std::string &format) {
   CsvSource s;
+  s.format = format;
+  const std::string what = fmt::format("source ({})", format);
+  if (format == "csv")
+    r.expect_map(node, what,
+                 {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap"});
+  else if (format == "igc")
+    r.expect_map(node, what, {"type", "file", "altitude", "resample", "origin", "max_gap"});
+  else
+    r.expect_map(node, what, {"type", "file", "resample", "origin", "max_gap"});
   if (!node["file"])
-    r.fail(node, "source (csv) needs file: path/to/track.csv");
+    r.fail(node, fmt::format("{} needs file: path/to/track.{}", what, format));
   s.file = r.text(node["file"], "file");
   const auto path = base / s.file;
   if (!std::filesystem::is_regular_file(path))
     r.fail(node["file"], fmt::format("track file '{}' does not exist", path.string()));
-  if (const auto c = node["columns"]; c && c.IsMap()) {
+  if (format == "igc")
+    s.altitude = r.choice(node, "altitude", s.altitude, {"gps", "pressure"});
+  if (format != "csv") {
+    s.columns = "geodetic";
+  } else if (const auto c = node["columns"]; c && c.IsMap()) {
     // A column map: {t: time, x: X, y: Y, z: Z} (or lat, lon, alt), by name or number.
     r.expect_map(c, "columns", {"t", "x", "y", "z", "lat", "lon", "alt"});
     for (const auto &kv : c) {
@@ -259,7 +271,8 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   } else {
     s.columns = r.choice(node, "columns", s.columns, {"auto", "xyz", "geodetic"});
   }
-  s.time_unit = r.choice(node, "time_unit", s.time_unit, {"s", "ms", "iso8601"});
+  if (format == "csv")
+    s.time_unit = r.choice(node, "time_unit", s.time_unit, {"s", "ms", "iso8601"});
   s.resample = r.choice(node, "resample", s.resample, {"linear", "none"});
   if (const auto o = node["origin"]) {
     r.expect_map(o, "origin", {"lat", "lon", "alt"});
@@ -516,12 +529,12 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     s.seed = *seed;
   const auto source = root["source"];
   if (!source)
-    r.fail(root,
-           "the scenario needs a source (type: uav3dof, waypoints, lorenz, csv or kinematic)");
+    r.fail(root, "the scenario needs a source (type: uav3dof, waypoints, lorenz, csv, igc, gpx or "
+                 "kinematic)");
   if (!source.IsMap() || !source["type"])
-    r.fail(source, "source needs a type: uav3dof, waypoints, lorenz, csv or kinematic");
-  const std::string type =
-      r.choice(source, "type", "", {"uav3dof", "waypoints", "lorenz", "csv", "kinematic"});
+    r.fail(source, "source needs a type: uav3dof, waypoints, lorenz, csv, igc, gpx or kinematic");
+  const std::string type = r.choice(
+      source, "type", "", {"uav3dof", "waypoints", "lorenz", "csv", "igc", "gpx", "kinematic"});
   if (type == "uav3dof" || type == "waypoints")
     s.source = read_uav(r, source, type == "waypoints");
   else if (type == "lorenz")
@@ -529,7 +542,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   else if (type == "kinematic")
     s.source = read_kinematic(r, source);
   else
-    s.source = read_csv(r, source, base_directory);
+    s.source = read_csv(r, source, base_directory, type);
   s.sampling = read_sampling(r, root["sampling"]);
   s.sensor = read_sensor(r, root["sensor"]);
   if (const auto list = root["predictors"]) {

@@ -108,9 +108,13 @@ void emit_source(YAML::Emitter &out, const Source &source) {
       out << YAML::Key << "seed" << YAML::Value << *k->seed;
   } else {
     const auto &c = std::get<CsvSource>(source);
-    out << YAML::Key << "type" << YAML::Value << "csv";
+    out << YAML::Key << "type" << YAML::Value << c.format;
     out << YAML::Key << "file" << YAML::Value << c.file;
-    if (c.columns == "map") {
+    if (c.format == "igc")
+      out << YAML::Key << "altitude" << YAML::Value << c.altitude;
+    if (c.format != "csv") {
+      // geodetic by definition: no columns or time unit
+    } else if (c.columns == "map") {
       out << YAML::Key << "columns" << YAML::Value << YAML::Flow << YAML::BeginMap;
       for (const auto &[role, column] : c.column_map) {
         out << YAML::Key << role << YAML::Value;
@@ -123,7 +127,8 @@ void emit_source(YAML::Emitter &out, const Source &source) {
     } else {
       out << YAML::Key << "columns" << YAML::Value << c.columns;
     }
-    out << YAML::Key << "time_unit" << YAML::Value << c.time_unit;
+    if (c.format == "csv")
+      out << YAML::Key << "time_unit" << YAML::Value << c.time_unit;
     out << YAML::Key << "resample" << YAML::Value << c.resample;
     if (c.origin)
       out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key

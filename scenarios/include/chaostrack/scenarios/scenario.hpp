@@ -47,8 +47,11 @@ struct LorenzSource {
   IntegratorSpec integrator;
 };
 
+// A recorded track: CSV, or a flight log (IGC, GPX) read as geodetic.
 struct CsvSource {
-  std::string file; // as written, relative to the scenario file
+  std::string format = "csv";   // csv | igc | gpx (the source's type)
+  std::string file;             // as written, relative to the scenario file
+  std::string altitude = "gps"; // igc: gps | pressure
   // auto | xyz | geodetic | map (column_map: role -> header name or "#N"); see TrackFormat
   std::string columns = "auto";
   std::map<std::string, std::string> column_map;
