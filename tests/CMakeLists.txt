@@ -16,7 +16,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp otp_ssct/test_robust_otp_ssct.cpp
     learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp ensemble/test_mixture.cpp
-    metrics/test_metrics.cpp metrics/test_consistency.cpp
+    metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp

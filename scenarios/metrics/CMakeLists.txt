@@ -2,6 +2,6 @@
 # and timing of any predictor's output.
 chaostrack_add_library(
   metrics
-  SOURCES src/metrics.cpp src/consistency.cpp
+  SOURCES src/metrics.cpp src/consistency.cpp src/diebold_mariano.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt Boost::headers)

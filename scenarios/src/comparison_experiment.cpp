@@ -129,6 +129,58 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
   return e;
 }
 
+namespace {
+
+// Each row against the best at every horizon: the loss differential of
+// squared 3-D errors at the samples (from warmup, truth valid) both predicted,
+// one segment per run; Newey-West lags by the per-run length and the horizon.
+void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> &results,
+                         int warmup) {
+  if (report.rows.empty())
+    return;
+  for (std::size_t i = 0; i < report.rows[0].horizons.size(); ++i) {
+    std::optional<std::size_t> best;
+    for (std::size_t p = 0; p < report.rows.size(); ++p)
+      if (report.rows[p].horizons[i].rmse_3d.mean == report.rows[p].horizons[i].rmse_3d.mean &&
+          (!best ||
+           report.rows[p].horizons[i].rmse_3d.mean < report.rows[*best].horizons[i].rmse_3d.mean))
+        best = p;
+    if (!best)
+      continue;
+    for (std::size_t p = 0; p < report.rows.size(); ++p) {
+      HorizonSpread &h = report.rows[p].horizons[i];
+      h.best = report.rows[*best].name;
+      if (p == *best)
+        continue;
+      std::vector<std::vector<double>> segments;
+      std::size_t longest = 0;
+      for (const auto &result : results) {
+        const HorizonRun &a = result.predictors[p].horizons[i],
+                         &b = result.predictors[*best].horizons[i];
+        const auto &truth = result.series.truth;
+        std::vector<double> d;
+        for (Eigen::Index k = std::max<Eigen::Index>(warmup, 0); k < truth.rows(); ++k)
+          if (result.series.truth_valid[static_cast<std::size_t>(k)] &&
+              a.predicted[static_cast<std::size_t>(k)] && b.predicted[static_cast<std::size_t>(k)])
+            d.push_back((a.prediction.row(k) - truth.row(k)).squaredNorm() -
+                        (b.prediction.row(k) - truth.row(k)).squaredNorm());
+        longest = std::max(longest, d.size());
+        segments.push_back(std::move(d));
+      }
+      h.vs_best = metrics::diebold_mariano(segments, metrics::newey_west_lags(longest, h.horizon));
+    }
+  }
+}
+
+// "p = 0.003 (DM 2.9)" or "-".
+std::string dm_cell(const HorizonSpread &h) {
+  if (!h.vs_best)
+    return h.best.empty() ? "-" : "best";
+  return fmt::format("p = {:.2g} (DM {:.2g})", h.vs_best->p_value, h.vs_best->statistic);
+}
+
+} // namespace
+
 ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jobs) {
   if (e.runs < 1)
     throw std::invalid_argument(fmt::format("runs must be >= 1, got {}", e.runs));
@@ -219,6 +271,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       row.paper = it->second;
     report.rows.push_back(std::move(row));
   }
+  add_diebold_mariano(report, results, e.scenario.metrics.options.warmup);
   return report;
 }
 
@@ -242,19 +295,22 @@ std::string comparison_markdown(const ComparisonReport &r) {
                         cell(pv.rmse), cell(row.mape[a].mean), cell(pv.mape), cell(row.r2[a].mean),
                         cell(pv.r2));
     }
-  md += fmt::format("\n| predictor | 3-D RMSE (sd over runs) | largest 3-D error (worst run) | "
-                    "paper | errors > {} | paper | step time, us | paper, us |\n"
-                    "|---|---|---|---|---|---|---|---|\n",
-                    r.threshold);
+  md +=
+      fmt::format("\n| predictor | 3-D RMSE (sd over runs) | against the best (Diebold-Mariano) "
+                  "| largest 3-D error (worst run) | paper | errors > {} | paper | step time, us | "
+                  "paper, us |\n"
+                  "|---|---|---|---|---|---|---|---|---|\n",
+                  r.threshold);
   for (const auto &row : r.rows) {
     const auto paper = [&](auto member) -> std::optional<double> {
       return row.paper ? (*row.paper).*member : std::nullopt;
     };
     const auto step_paper = paper(&PaperValues::step_ms);
     md += fmt::format(
-        "| {} | {} ({}) | {} ({}) | {} | {:.1f} % | {} | {} | {} |\n", row.name,
-        cell(row.rmse_3d.mean), cell(row.rmse_3d.sd), cell(row.max_3d.mean), cell(row.max_3d.max),
-        cell(paper(&PaperValues::max_3d)), 100 * row.fraction_above.mean,
+        "| {} | {} ({}) | {} | {} ({}) | {} | {:.1f} % | {} | {} | {} |\n", row.name,
+        cell(row.rmse_3d.mean), cell(row.rmse_3d.sd),
+        row.horizons.empty() ? std::string("-") : dm_cell(row.horizons[0]), cell(row.max_3d.mean),
+        cell(row.max_3d.max), cell(paper(&PaperValues::max_3d)), 100 * row.fraction_above.mean,
         paper(&PaperValues::fraction_above)
             ? fmt::format("{:.1f} %", 100 * *paper(&PaperValues::fraction_above))
             : "-",
@@ -265,16 +321,17 @@ std::string comparison_markdown(const ComparisonReport &r) {
     return md;
   md += "\n| predictor |";
   for (const auto &h : r.rows[0].horizons)
-    md += fmt::format(" 3-D RMSE, h = {} (sd) | NEES, coverage |", h.horizon);
+    md += fmt::format(" 3-D RMSE, h = {} (sd) | against {} | NEES, coverage |", h.horizon,
+                      h.best.empty() ? "the best" : h.best);
   md += "\n|---|";
   for (std::size_t i = 0; i < r.rows[0].horizons.size(); ++i)
-    md += "---|---|";
+    md += "---|---|---|";
   md += "\n";
   for (const auto &row : r.rows) {
     md += fmt::format("| {} |", row.name);
     for (const auto &h : row.horizons)
       md += fmt::format(
-          " {} ({}) | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd),
+          " {} ({}) | {} | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd), dm_cell(h),
           h.nees ? fmt::format("{}, {:.1f} %", cell(h.nees->mean), 100 * h.coverage_95->mean)
                  : std::string("-"));
     md += "\n";
@@ -318,14 +375,19 @@ void write_comparison_report(const ComparisonReport &r, const std::filesystem::p
   summary.commit();
   sim::AtomicOutputFile horizons(dir / "horizons.csv");
   horizons.stream() << "predictor,type,horizon,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,nees,"
-                       "nees_sd,coverage_95,coverage_95_sd\n";
+                       "nees_sd,coverage_95,coverage_95_sd,best,dm_statistic,dm_p_value,"
+                       "dm_samples,dm_lags\n";
   for (const auto &row : r.rows)
     for (const auto &h : row.horizons)
-      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name, row.type,
-                 h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd), csv(h.max_3d.mean),
-                 csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "", h.nees ? csv(h.nees->sd) : "",
-                 h.coverage_95 ? csv(h.coverage_95->mean) : "",
-                 h.coverage_95 ? csv(h.coverage_95->sd) : "");
+      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                 row.name, row.type, h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd),
+                 csv(h.max_3d.mean), csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "",
+                 h.nees ? csv(h.nees->sd) : "", h.coverage_95 ? csv(h.coverage_95->mean) : "",
+                 h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best,
+                 h.vs_best ? csv(h.vs_best->statistic) : "",
+                 h.vs_best ? csv(h.vs_best->p_value) : "",
+                 h.vs_best ? fmt::format("{}", h.vs_best->samples) : "",
+                 h.vs_best ? fmt::format("{}", h.vs_best->lags) : "");
   horizons.commit();
   sim::AtomicOutputFile md(dir / "table.md");
   md.stream() << comparison_markdown(r);

@@ -87,6 +87,48 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
 
 } // namespace
 
+namespace {
+
+using CurveKey = std::tuple<int, double, double, int>; // scenario, outlier, dropout, predictor
+using Groups = std::map<CurveKey, std::map<double, std::vector<const CaseResult *>>>;
+
+// Each curve's points against the best predictor of their setting and sigma.
+void add_diebold_mariano(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
+  // groups and s.curves are in the same (key) order.
+  std::vector<CurveKey> keys;
+  for (const auto &[key, by_sigma] : groups)
+    keys.push_back(key);
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < s.curves[i].points.size(); ++j) {
+      SweepPoint &point = s.curves[i].points[j];
+      std::optional<std::size_t> best;
+      for (std::size_t o = 0; o < keys.size(); ++o) // the same setting, any predictor
+        if (std::get<0>(keys[o]) == std::get<0>(keys[i]) &&
+            std::get<1>(keys[o]) == std::get<1>(keys[i]) &&
+            std::get<2>(keys[o]) == std::get<2>(keys[i]) && j < s.curves[o].points.size() &&
+            s.curves[o].points[j].sigma == point.sigma && s.curves[o].points[j].runs > 0 &&
+            (!best || s.curves[o].points[j].rmse_median < s.curves[*best].points[j].rmse_median))
+          best = o;
+      if (!best)
+        continue;
+      point.best = s.curves[*best].predictor;
+      if (*best == i)
+        continue;
+      std::map<std::uint64_t, double> reference; // seed -> the best's mean squared error
+      for (const auto *r : groups.at(keys[*best]).at(point.sigma))
+        if (r->ok && r->scored > 0)
+          reference[sweep.cases.at(r->id).seed] = r->rmse_3d * r->rmse_3d;
+      std::vector<std::vector<double>> pairs(1);
+      for (const auto *r : groups.at(keys[i]).at(point.sigma))
+        if (const auto it = reference.find(sweep.cases.at(r->id).seed);
+            r->ok && r->scored > 0 && it != reference.end())
+          pairs[0].push_back(r->rmse_3d * r->rmse_3d - it->second);
+      point.vs_best = metrics::diebold_mariano(pairs, 0);
+    }
+}
+
+} // namespace
+
 SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &results) {
   SweepSummary s;
   s.name = sweep.name;
@@ -94,8 +136,8 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   s.breakdown_factor = sweep.breakdown_factor;
   // (scenario, outlier, dropout, predictor) -> sigma -> results: curves of one
   // setting next to each other.
-  using Key = std::tuple<int, double, double, int>;
-  std::map<Key, std::map<double, std::vector<const CaseResult *>>> groups;
+  using Key = CurveKey;
+  Groups groups;
   std::map<Key, SweepCurve> curves;
   for (const auto &c : sweep.cases) { // every curve and point, even with no result yet
     const Key key{c.scenario, c.outlier_rate.value_or(-1), c.dropout.value_or(-1), c.predictor};
@@ -146,6 +188,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     }
     s.curves.push_back(std::move(curve));
   }
+  add_diebold_mariano(sweep, groups, s);
   return s;
 }
 
@@ -215,7 +258,8 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
   std::string md = fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
                                "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
                                "smallest sigma > 0 from which on the median exceeds {:g} x sigma "
-                               "at every larger sigma.\n",
+                               "at every larger sigma; p: the Diebold-Mariano test against the "
+                               "best at that sigma (its cases' squared errors, paired by seed).\n",
                                s.name, s.completed, s.cases, s.failed, s.breakdown_factor);
   std::string last;
   for (const auto &c : s.curves) {
@@ -233,8 +277,11 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
     md += fmt::format("| {} |", c.predictor);
     for (const auto &p : c.points)
       md += p.runs == 0 ? (p.failed ? fmt::format(" failed ({}) |", p.failed) : " - |")
-                        : fmt::format(" {} [{}, {}]{} |", num(p.rmse_median), num(p.rmse_p10),
+                        : fmt::format(" {} [{}, {}]{}{} |", num(p.rmse_median), num(p.rmse_p10),
                                       num(p.rmse_p90),
+                                      p.vs_best ? fmt::format(" p {:.2g}", p.vs_best->p_value)
+                                      : p.best == c.predictor ? std::string(" best")
+                                                              : std::string(),
                                       p.failed ? fmt::format(" ({} failed)", p.failed) : "");
     md += c.breakdown_sigma ? fmt::format(" {:g} |\n", *c.breakdown_sigma) : " - |\n";
   }
@@ -251,7 +298,7 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
   sim::AtomicOutputFile csvf(dir / "summary.csv");
   csvf.stream() << "scenario,predictor,outlier_rate,dropout,sigma,runs,failed,rmse_median,"
                    "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma,horizon,"
-                   "nees_median,coverage_median\n";
+                   "nees_median,coverage_median,best,dm_statistic,dm_p_value\n";
   // One row per point and horizon (the next sample's first); breakdown_sigma
   // is the next sample's.
   for (const auto &c : s.curves)
@@ -264,11 +311,13 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         rows.push_back(h);
       }
       for (const auto &h : rows)
-        fmt::print(csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        fmt::print(csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                    c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout), p.sigma, p.runs,
                    p.failed, csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90),
                    csv(h.max_median), csv(h.max_p10), csv(h.max_p90), csv(c.breakdown_sigma),
-                   h.horizon, csv(h.nees_median), csv(h.coverage_median));
+                   h.horizon, csv(h.nees_median), csv(h.coverage_median), p.best,
+                   p.vs_best ? csv(p.vs_best->statistic) : std::string(),
+                   p.vs_best ? csv(p.vs_best->p_value) : std::string());
     }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");

@@ -52,6 +52,7 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   const auto report = run_comparison_experiment(e, 1);
   ASSERT_EQ(report.rows.size(), 2u);
   std::vector<double> rmse_x, rmse_3d, lstm_h25, cv_nees_h5;
+  std::vector<std::vector<double>> differential; // lstm's squared 3-D error minus cv's, per run
   for (int r = 0; r < 3; ++r) {
     Scenario s = e.scenario;
     // Run r's seed of predictor 0: derived from the experiment's seed (Seeds tests the derivation).
@@ -62,6 +63,13 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
     rmse_3d.push_back(run.predictors[0].next().against_truth.rmse_3d);
     lstm_h25.push_back(run.predictors[0].horizons.at(2).against_truth.rmse_3d);
     cv_nees_h5.push_back(run.predictors[1].horizons.at(1).consistency->nees);
+    std::vector<double> d;
+    const auto &a = run.predictors[0].next(), &b = run.predictors[1].next();
+    for (Eigen::Index k = s.metrics.options.warmup; k < run.series.truth.rows(); ++k)
+      if (run.series.truth_valid[k] && a.predicted[k] && b.predicted[k])
+        d.push_back((a.prediction.row(k) - run.series.truth.row(k)).squaredNorm() -
+                    (b.prediction.row(k) - run.series.truth.row(k)).squaredNorm());
+    differential.push_back(d);
   }
   const double mean = (rmse_x[0] + rmse_x[1] + rmse_x[2]) / 3;
   double ss = 0;
@@ -84,8 +92,39 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   ASSERT_TRUE(cv.horizons[1].nees.has_value());
   EXPECT_EQ(cv.horizons[1].nees->mean, cv_nees_h5[0]); // deterministic: every run the same
   EXPECT_EQ(cv.horizons[1].nees->sd, 0.0);
-  EXPECT_NE(comparison_markdown(report).find("| 3-D RMSE, h = 25 (sd) | NEES, coverage |"),
-            std::string::npos);
+  // Diebold-Mariano of the worse at h = 1 against the better by hand: the
+  // Newey-West variance with Bartlett weights, lags within a run only.
+  const bool lstm_best = lstm.rmse_3d.mean < cv.rmse_3d.mean;
+  const auto &better = lstm_best ? lstm : cv, &worse = lstm_best ? cv : lstm;
+  EXPECT_EQ(worse.horizons[0].best, better.name);
+  EXPECT_FALSE(better.horizons[0].vs_best.has_value());
+  ASSERT_TRUE(worse.horizons[0].vs_best.has_value());
+  double sum = 0, T = 0;
+  std::size_t longest = 0;
+  for (auto &d : differential) {
+    for (double &v : d)
+      sum += (v = lstm_best ? -v : v), ++T; // worse minus better
+    longest = std::max(longest, d.size());
+  }
+  const double mean_d = sum / T;
+  const int L = static_cast<int>(std::max(0.0, std::floor(4 * std::pow(longest / 100.0, 2.0 / 9))));
+  double V = 0;
+  for (int k = 0; k <= L; ++k) {
+    double g = 0;
+    for (const auto &d : differential)
+      for (std::size_t t = k; t < d.size(); ++t)
+        g += (d[t] - mean_d) * (d[t - k] - mean_d);
+    V += (k == 0 ? 1.0 : 2.0 * (1.0 - k / (L + 1.0))) * g / T;
+  }
+  EXPECT_EQ(worse.horizons[0].vs_best->lags, L);
+  EXPECT_NEAR(worse.horizons[0].vs_best->statistic, mean_d / std::sqrt(V / T), 1e-9);
+  EXPECT_GT(worse.horizons[0].vs_best->statistic, 0); // its errors are the larger
+  const std::string md = comparison_markdown(report);
+  EXPECT_NE(
+      md.find("| 3-D RMSE, h = 25 (sd) | against " + lstm.horizons[2].best + " | NEES, coverage |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| best |"), std::string::npos);
 }
 
 TEST(ComparisonExperiment, ResultsDoNotDependOnTheJobs) {

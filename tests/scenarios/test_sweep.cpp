@@ -3,8 +3,10 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -360,7 +362,8 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   ASSERT_TRUE(curve.breakdown_sigma.has_value()); // 5 > 3 x 1
   EXPECT_EQ(*curve.breakdown_sigma, 1.0);
   const std::string md = sweep_summary_markdown(summary);
-  EXPECT_NE(md.find("| cv-kalman | 2 [1.2, 2.8] | 5 [4.2, 5.8] | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| cv-kalman | 2 [1.2, 2.8] best | 5 [4.2, 5.8] best | 1 |"), std::string::npos)
+      << md;
   // Horizons: medians per horizon, NEES and coverage where given.
   for (auto &r : fake) {
     r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt},
@@ -538,3 +541,52 @@ TEST(SweepEta, AClassNotYetFinishedCostsAtLeastWhatItsRunningCasesHaveTaken) {
 }
 
 } // namespace
+
+TEST_F(SweepTest, EachPointIsTestedAgainstTheBestPairedBySeed) {
+  const Sweep s = write_and_load();
+  const SweepCase &first = s.cases.at(0);
+  // Another predictor's cases at the same setting and sigma, by seed.
+  std::vector<CaseResult> fake;
+  const std::vector<double> best_values = {1, 2, 3}, other_values = {3, 5, 4};
+  int other = -1;
+  for (const auto &c : s.cases) {
+    if (c.scenario != first.scenario || c.sigma != first.sigma || c.dropout != first.dropout ||
+        c.outlier_rate != first.outlier_rate)
+      continue;
+    if (c.predictor != first.predictor && other < 0)
+      other = c.predictor;
+    if (c.predictor != first.predictor && c.predictor != other)
+      continue;
+    CaseResult r;
+    r.id = c.id;
+    r.ok = true;
+    r.scored = 50;
+    const auto &values = c.predictor == first.predictor ? best_values : other_values;
+    const std::size_t seed_index =
+        static_cast<std::size_t>(std::count_if(fake.begin(), fake.end(), [&](const CaseResult &f) {
+          return s.cases.at(f.id).predictor == c.predictor;
+        }));
+    ASSERT_LT(seed_index, 3u);
+    r.rmse_3d = values[seed_index];
+    r.max_3d = r.rmse_3d;
+    fake.push_back(r);
+  }
+  ASSERT_EQ(fake.size(), 6u);
+  const auto summary = summarise_sweep(s, fake);
+  const SweepPoint *worse = nullptr;
+  for (const auto &c : summary.curves)
+    if (c.predictor == s.predictors[other].spec.display_name() && !c.points.empty() &&
+        c.points[0].vs_best)
+      worse = &c.points[0];
+  ASSERT_NE(worse, nullptr);
+  EXPECT_EQ(worse->best, s.predictors[first.predictor].spec.display_name());
+  // d = 9 - 1, 25 - 4, 16 - 9 (paired by seed, in case order); no lags.
+  const double d[3] = {8, 21, 7}, mean = 12;
+  const double var = ((d[0] - mean) * (d[0] - mean) + (d[1] - mean) * (d[1] - mean) +
+                      (d[2] - mean) * (d[2] - mean)) /
+                     3;
+  EXPECT_NEAR(worse->vs_best->statistic, mean / std::sqrt(var / 3), 1e-12);
+  EXPECT_EQ(worse->vs_best->lags, 0);
+  EXPECT_NE(sweep_summary_markdown(summary).find(fmt::format(" p {:.2g}", worse->vs_best->p_value)),
+            std::string::npos);
+}

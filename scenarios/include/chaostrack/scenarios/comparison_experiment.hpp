@@ -4,6 +4,7 @@
 // beside the paper's values. Run r gives every predictor that takes a seed
 // the seed `seed + r`; the flight and the sensor stay those of the scenario,
 // so deterministic predictors repeat themselves (their spread is zero).
+#include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <cstdint>
@@ -49,6 +50,11 @@ struct HorizonSpread {
   int horizon = 1;
   Spread rmse_3d, max_3d;
   std::optional<Spread> nees, coverage_95;
+  // Against the predictor of least mean 3-D RMSE at this horizon (`best`):
+  // the Diebold-Mariano test of squared 3-D errors over every run's samples
+  // both predicted (none for the best itself, or with no such sample).
+  std::string best;
+  std::optional<metrics::DieboldMariano> vs_best;
 };
 
 struct ComparisonRow {

@@ -7,6 +7,7 @@
 // chaostrack.sweep/1, scenarios/README.md) that a rerun resumes, and slices
 // (shards) run apart and merge. The format is documented in
 // scenarios/README.md.
+#include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <cstdint>
@@ -169,6 +170,11 @@ struct SweepPoint {
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0; // the next sample's
   double max_median = 0, max_p10 = 0, max_p90 = 0;
   std::vector<HorizonPoint> horizons; // every horizon the cases scored, 1 first
+  // Against the predictor of least median RMSE at this setting and sigma
+  // (`best`): the Diebold-Mariano test of the cases' mean squared 3-D errors,
+  // paired by seed; the cases are independent, so no lags (a paired z-test).
+  std::string best;
+  std::optional<metrics::DieboldMariano> vs_best;
 };
 struct SweepCurve {
   std::string scenario, predictor;

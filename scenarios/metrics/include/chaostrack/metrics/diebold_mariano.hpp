@@ -1,0 +1,36 @@
+#pragma once
+// The metrics room: scores any predictor's one-step predictions against a
+// reference; it knows nothing of predictors (target chaostrack::metrics).
+// The Diebold-Mariano test (Diebold and Mariano 1995) of equal accuracy of
+// two predictors: the loss differential d_t = L(e_A,t) - L(e_B,t) (here
+// squared 3-D errors) has mean 0 under the null; DM = mean(d) / sqrt(V / T)
+// with V the Newey-West (1987) long-run variance, gamma_0 + 2 sum_{k<=L}
+// (1 - k / (L + 1)) gamma_k (Bartlett weights, never negative), is
+// asymptotically standard normal. Several independent segments (the runs of
+// an experiment, the cases of a sweep) pool their autocovariances, with
+// lags taken within a segment only. p is two-sided, from the normal.
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace chaostrack::metrics {
+
+struct DieboldMariano {
+  double mean_differential = 0; // mean of d: > 0 where A's loss is the larger
+  double statistic = 0;
+  double p_value = 1;
+  std::size_t samples = 0; // T, over all segments
+  int lags = 0;            // Newey-West truncation L
+};
+
+// L = max(h - 1, floor(4 (T / 100)^(2/9))): an h-step forecast error is
+// MA(h - 1) under the null (Diebold and Mariano), and Newey and West's rule
+// of thumb for T samples otherwise.
+int newey_west_lags(std::size_t samples, int horizon);
+
+// nullopt for fewer than 2 differentials or a zero variance (identical
+// losses). Throws std::invalid_argument for negative lags or a non-finite value.
+std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
+                                              int lags);
+
+} // namespace chaostrack::metrics

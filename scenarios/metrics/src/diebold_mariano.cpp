@@ -1,0 +1,54 @@
+#include "chaostrack/metrics/diebold_mariano.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace chaostrack::metrics {
+
+int newey_west_lags(std::size_t samples, int horizon) {
+  const double rule = std::floor(4.0 * std::pow(static_cast<double>(samples) / 100.0, 2.0 / 9.0));
+  return std::max(horizon - 1, static_cast<int>(rule));
+}
+
+std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
+                                              int lags) {
+  if (lags < 0)
+    throw std::invalid_argument(fmt::format("Diebold-Mariano: lags {} must be >= 0", lags));
+  double sum = 0;
+  std::size_t T = 0;
+  for (const auto &s : segments)
+    for (double d : s) {
+      if (!std::isfinite(d))
+        throw std::invalid_argument("Diebold-Mariano: a loss differential is not finite");
+      sum += d;
+      ++T;
+    }
+  if (T < 2)
+    return std::nullopt;
+  const double mean = sum / static_cast<double>(T);
+  // gamma_k over pairs within a segment, divided by T (the usual biased estimator).
+  const auto gamma = [&](int k) {
+    double g = 0;
+    for (const auto &s : segments)
+      for (std::size_t t = static_cast<std::size_t>(k); t < s.size(); ++t)
+        g += (s[t] - mean) * (s[t - static_cast<std::size_t>(k)] - mean);
+    return g / static_cast<double>(T);
+  };
+  double variance = gamma(0);
+  for (int k = 1; k <= lags; ++k)
+    variance += 2.0 * (1.0 - k / (lags + 1.0)) * gamma(k);
+  if (!(variance > 0))
+    return std::nullopt;
+  DieboldMariano dm;
+  dm.mean_differential = mean;
+  dm.statistic = mean / std::sqrt(variance / static_cast<double>(T));
+  dm.p_value = std::erfc(std::abs(dm.statistic) / std::sqrt(2.0));
+  dm.samples = T;
+  dm.lags = lags;
+  return dm;
+}
+
+} // namespace chaostrack::metrics
