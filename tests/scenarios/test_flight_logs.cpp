@@ -69,6 +69,16 @@ TEST(FlightLogs, IgcFixesByHandAcrossMidnightWithoutTheInvalidOne) {
   const std::array<double, 3> first{47.5, 8.5, 600}, last{47.5 + 0.090 / 60, 8.5 + 0.180 / 60, 606};
   EXPECT_EIGEN_NEAR(track.position[2], geodetic_to_enu(last, first), 1e-9);
   EXPECT_NEAR(track.position[2].y(), 0.090 / 60 * M_PI / 180 * 6.37e6, 2.0); // ~167 m north
+  // South and west are negative: 33 deg 52.000' S, 151 deg 12.500' W and a fix 1' further.
+  const auto south = load_track_igc(write("s.igc", "B0100003352000S15112500WA0000000010\n"
+                                                   "B0100013353000S15113500WA0000000010\n"),
+                                    IgcAltitude::gps, std::nullopt);
+  EXPECT_EIGEN_NEAR(south.position[1],
+                    geodetic_to_enu({-(33 + 53.0 / 60), -(151 + 13.5 / 60), 10},
+                                    {-(33 + 52.0 / 60), -(151 + 12.5 / 60), 10}),
+                    1e-9);
+  EXPECT_LT(south.position[1].x(), 0); // west
+  EXPECT_LT(south.position[1].y(), 0); // south
   const auto pressure = load_track_igc(write("a.igc", kIgc), IgcAltitude::pressure, std::nullopt);
   EXPECT_NEAR(pressure.position[2].z() - track.position[2].z(), 503 - 606 - (500 - 600), 1e-6);
 }
