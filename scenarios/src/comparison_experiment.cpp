@@ -176,7 +176,8 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
 std::string dm_cell(const HorizonSpread &h) {
   if (!h.vs_best)
     return h.best.empty() ? "-" : "best";
-  return fmt::format("p = {:.2g} (DM {:.2g})", h.vs_best->p_value, h.vs_best->statistic);
+  return fmt::format("{} (DM {:.2g})", metrics::p_value_text(h.vs_best->p_value),
+                     h.vs_best->statistic);
 }
 
 } // namespace

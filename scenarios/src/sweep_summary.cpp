@@ -279,7 +279,7 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
       md += p.runs == 0 ? (p.failed ? fmt::format(" failed ({}) |", p.failed) : " - |")
                         : fmt::format(" {} [{}, {}]{}{} |", num(p.rmse_median), num(p.rmse_p10),
                                       num(p.rmse_p90),
-                                      p.vs_best ? fmt::format(" p {:.2g}", p.vs_best->p_value)
+                                      p.vs_best ? " " + metrics::p_value_text(p.vs_best->p_value)
                                       : p.best == c.predictor ? std::string(" best")
                                                               : std::string(),
                                       p.failed ? fmt::format(" ({} failed)", p.failed) : "");

@@ -25,6 +25,8 @@ TEST(DieboldMariano, HandComputedWithOneLag) {
   EXPECT_FALSE(diebold_mariano({{3, 3, 3}}, 2).has_value()); // no variance: no test
   EXPECT_FALSE(diebold_mariano({{3}}, 0).has_value());
   EXPECT_THROW(diebold_mariano({{1, NAN}}, 0), std::invalid_argument);
+  EXPECT_EQ(p_value_text(0.00312), "p = 0.0031");
+  EXPECT_EQ(p_value_text(0.0), "p < 1e-16"); // erfc underflows: not "p = 0"
 }
 
 TEST(DieboldMariano, NeweyWestKeepsTheSizeUnderAutocorrelation) {

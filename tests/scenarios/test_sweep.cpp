@@ -587,6 +587,7 @@ TEST_F(SweepTest, EachPointIsTestedAgainstTheBestPairedBySeed) {
                      3;
   EXPECT_NEAR(worse->vs_best->statistic, mean / std::sqrt(var / 3), 1e-12);
   EXPECT_EQ(worse->vs_best->lags, 0);
-  EXPECT_NE(sweep_summary_markdown(summary).find(fmt::format(" p {:.2g}", worse->vs_best->p_value)),
-            std::string::npos);
+  EXPECT_NE(
+      sweep_summary_markdown(summary).find(fmt::format(" p = {:.2g}", worse->vs_best->p_value)),
+      std::string::npos);
 }

@@ -51,4 +51,8 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
   return dm;
 }
 
+std::string p_value_text(double p) {
+  return p < 1e-16 ? std::string("p < 1e-16") : fmt::format("p = {:.2g}", p);
+}
+
 } // namespace chaostrack::metrics

@@ -11,6 +11,7 @@
 // lags taken within a segment only. p is two-sided, from the normal.
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace chaostrack::metrics {
@@ -32,5 +33,8 @@ int newey_west_lags(std::size_t samples, int horizon);
 // losses). Throws std::invalid_argument for negative lags or a non-finite value.
 std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
                                               int lags);
+
+// "p = 0.0031", or "p < 1e-16" below what a double's erfc tells apart from 0.
+std::string p_value_text(double p);
 
 } // namespace chaostrack::metrics
