@@ -1,5 +1,7 @@
-// The IMM over constant velocity (6 states) and coordinated turn (7 states).
+// The IMM over constant velocity (6 states), coordinated turn (7 states) and, optionally, constant
+// acceleration (9).
 #include "chaostrack/predictor/filters/imm.hpp"
+#include "chaostrack/predictor/filters/kalman.hpp"
 
 #include "eigen_test_helpers.hpp"
 
@@ -254,3 +256,70 @@ TEST(Imm, ForecastIsTheMixtureOfBothModelsPredictionsWithMarkovWeights) {
 }
 
 } // namespace
+
+// The CA model of `models: cv-ct-ca` is ca-kalman's per axis, on [x vx y vy z vz ax ay az].
+TEST(ImmWithCa, TheCaModelIsTheConstantAccelerationKalmansPerAxis) {
+  const double dt = 0.4, sigma = 1.5;
+  const Eigen::MatrixXd F = ImmPredictor::ca_transition(dt);
+  const Eigen::MatrixXd Q = ImmPredictor::ca_process_covariance(dt, sigma);
+  const auto F1 = ConstantAccelerationKalman::transition(dt);
+  const auto Q1 = ConstantAccelerationKalman::process_covariance(dt, sigma);
+  for (int k = 0; k < 3; ++k) {
+    const int at[3] = {2 * k, 2 * k + 1, 6 + k};
+    Eigen::Matrix3d f, q;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        f(r, c) = F(at[r], at[c]);
+        q(r, c) = Q(at[r], at[c]);
+      }
+    EXPECT_EIGEN_NEAR(f, F1, 0.0);
+    EXPECT_EIGEN_NEAR(q, Q1, 1e-15);
+  }
+  // No coupling between axes.
+  EXPECT_EQ(F(0, 3), 0.0);
+  EXPECT_EQ(Q(0, 7), 0.0);
+}
+
+TEST(ImmWithCa, FollowsAnAccelerationWithTheCaModeAndBeatsTheTwoModelImm) {
+  // Straight and level for 20 s, then 3 m/s^2 along track for 20 s, 0.2 s samples, 0.5 m noise.
+  ImmParameters p;
+  p.measurement_noise = 0.5;
+  ImmParameters with = p;
+  with.with_ca = true;
+  ImmPredictor two(p), three(with);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  const auto truth = [](double t) {
+    const double x = t <= 20 ? 30 * t : 600 + 30 * (t - 20) + 1.5 * (t - 20) * (t - 20);
+    return Eigen::Vector3d(x, 0.5 * x, 1000);
+  };
+  double e2 = 0, e3 = 0, ca = 0;
+  int n = 0;
+  const double dt = 0.2;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k * dt;
+    const Eigen::Vector3d z = truth(t) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const Eigen::VectorXd *a = two.step(t, z, true, t + dt);
+    const Eigen::VectorXd *b = three.step(t, z, true, t + dt);
+    double sum = 0;
+    for (double m : three.mode_probabilities())
+      sum += m;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    if (t > 25 && a && b) {
+      e2 += (*a - truth(t + dt)).squaredNorm();
+      e3 += (*b - truth(t + dt)).squaredNorm();
+      ca += three.mode_probabilities()[2];
+      ++n;
+    }
+  }
+  EXPECT_GT(ca / n, 0.6); // the CA mode holds the accelerating segment
+  EXPECT_LT(e3, 0.8 * e2) << std::sqrt(e3 / n) << " " << std::sqrt(e2 / n);
+  EXPECT_EQ(three.counters().count("ca_probability"), 1u);
+  EXPECT_EQ(two.counters().count("ca_probability"), 0u);
+  // A horizon of one sample is the step's own prediction, exactly.
+  const Eigen::VectorXd step = *three.step(40.2, truth(40.2), true, 40.4);
+  Forecast f;
+  ASSERT_TRUE(three.forecast({40.4, 41.4}, f));
+  EXPECT_EIGEN_NEAR(f.mean.col(0), step, 0.0);
+  EXPECT_EQ(three.ca_state().size(), 9);
+}

@@ -298,7 +298,8 @@ def reference_for(entry, axes):
             return None
         return PerAxis(lambda: KinematicKalman(n, q, r), axes)
     if kind == "imm":
-        return Imm(p)
+        # The reference has the two-model IMM only.
+        return Imm(p) if p.get("models", "cv-ct") == "cv-ct" else None
     return None
 
 

@@ -20,26 +20,6 @@ Eigen::Matrix2d dwna(double dt, double sigma) {
   return sigma * sigma * q;
 }
 
-// CV <-> CT state spaces: CT index of each CV component.
-constexpr std::array<int, 6> kCvInCt{0, 1, 2, 3, 5, 6};
-
-ImmPredictor::Ct to_ct(const ImmPredictor::Cv &x) {
-  ImmPredictor::Ct y;
-  for (int i = 0; i < 6; ++i)
-    y[kCvInCt[i]] = x[i];
-  y[4] = 0.0;
-  return y;
-}
-
-ImmPredictor::CtCov to_ct(const ImmPredictor::CvCov &P, double omega_variance) {
-  ImmPredictor::CtCov Q = ImmPredictor::CtCov::Zero();
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      Q(kCvInCt[i], kCvInCt[j]) = P(i, j);
-  Q(4, 4) = omega_variance;
-  return Q;
-}
-
 // Gaussian likelihood of the innovation; floored so one bad sample cannot
 // zero a mode for good.
 double likelihood(const Eigen::Vector3d &nu, const Eigen::Matrix3d &S) {
@@ -72,13 +52,69 @@ const ParameterTable<ImmParameters> &ImmParameters::parameters() {
               Range::open(0, 1), "", "p_ii of the mode's Markov chain")
           .add(
               "initial_turn_rate_sd", [](P &p) -> double & { return p.initial_turn_rate_sd; },
-              Range::at_least(0), "rad/s", "turn-rate std a CV estimate enters the CT model with");
+              Range::at_least(0), "rad/s", "turn-rate std a CV estimate enters the CT model with")
+          .choice(
+              "models", {"cv-ct", "cv-ct-ca"},
+              [](const P &p) { return p.with_ca ? "cv-ct-ca" : "cv-ct"; },
+              [](P &p, const std::string &v) { p.with_ca = v == "cv-ct-ca"; },
+              "the models: constant velocity and coordinated turn, and constant acceleration")
+          .add(
+              "ca_process_noise", [](P &p) -> double & { return p.ca_process_noise; },
+              Range::at_least(0), "m/s^2",
+              "CA model: std of the acceleration increment per step (as ca-kalman)")
+          .add(
+              "initial_acceleration_sd", [](P &p) -> double & { return p.initial_acceleration_sd; },
+              Range::at_least(0), "m/s^2",
+              "acceleration std an estimate without one enters the CA model with");
   return table;
 }
 
 void ImmParameters::validate() const { parameters().check(*this); }
 
-ImmPredictor::ImmPredictor(ImmParameters parameters) : p_(parameters) { p_.validate(); }
+ImmPredictor::ImmPredictor(ImmParameters parameters) : p_(parameters) {
+  p_.validate();
+  // Union [x vx y vy omega z vz (ax ay az)]: where each model's components sit.
+  models_.push_back({Kind::cv,
+                     Eigen::VectorXd::Zero(6),
+                     Eigen::MatrixXd::Zero(6, 6),
+                     {0, 1, 2, 3, 5, 6},
+                     {0, 2, 4}});
+  models_.push_back({Kind::ct,
+                     Eigen::VectorXd::Zero(7),
+                     Eigen::MatrixXd::Zero(7, 7),
+                     {0, 1, 2, 3, 4, 5, 6},
+                     {0, 2, 5}});
+  if (p_.with_ca)
+    models_.push_back({Kind::ca,
+                       Eigen::VectorXd::Zero(9),
+                       Eigen::MatrixXd::Zero(9, 9),
+                       {0, 1, 2, 3, 5, 6, 7, 8, 9},
+                       {0, 2, 4}});
+  union_size_ = p_.with_ca ? 10 : 7;
+  mu_.assign(models_.size(), 1.0 / static_cast<double>(models_.size()));
+}
+
+Eigen::MatrixXd ImmPredictor::ca_transition(double dt) {
+  Eigen::MatrixXd F = Eigen::MatrixXd::Identity(9, 9);
+  for (int k = 0; k < 3; ++k) { // [p v] of axis k at (2k, 2k + 1), its acceleration at 6 + k
+    F(2 * k, 2 * k + 1) = dt;
+    F(2 * k, 6 + k) = dt * dt / 2;
+    F(2 * k + 1, 6 + k) = dt;
+  }
+  return F;
+}
+
+Eigen::MatrixXd ImmPredictor::ca_process_covariance(double dt, double sigma) {
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(9, 9);
+  for (int k = 0; k < 3; ++k) { // sigma^2 G G^T, G = [dt^2/2, dt, 1] (Bar-Shalom 6.3.3)
+    const std::array<int, 3> at{2 * k, 2 * k + 1, 6 + k};
+    const std::array<double, 3> g{dt * dt / 2, dt, 1.0};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        Q(at[r], at[c]) = sigma * sigma * g[r] * g[c];
+  }
+  return Q;
+}
 
 ImmPredictor::Ct ImmPredictor::ct_transition(const Ct &x, double dt, CtCov *F) {
   const double w = x[4], s = std::sin(w * dt), c = std::cos(w * dt);
@@ -122,26 +158,45 @@ ImmPredictor::Ct ImmPredictor::ct_transition(const Ct &x, double dt, CtCov *F) {
   return y;
 }
 
-void ImmPredictor::predict_cv(Cv &x, CvCov &P, double dt) const {
-  CvCov F = CvCov::Identity(), Q = CvCov::Zero();
-  for (int k = 0; k < 3; ++k) {
-    F(2 * k, 2 * k + 1) = dt;
-    Q.block<2, 2>(2 * k, 2 * k) = dwna(dt, p_.cv_process_noise);
+void ImmPredictor::predict(const Model &m, Eigen::VectorXd &x, Eigen::MatrixXd &P,
+                           double dt) const {
+  if (m.kind == Kind::cv) {
+    CvCov F = CvCov::Identity(), Q = CvCov::Zero();
+    for (int k = 0; k < 3; ++k) {
+      F(2 * k, 2 * k + 1) = dt;
+      Q.block<2, 2>(2 * k, 2 * k) = dwna(dt, p_.cv_process_noise);
+    }
+    const Cv xv = F * Cv(x);
+    const CvCov Pv = F * CvCov(P) * F.transpose() + Q;
+    x = xv;
+    P = Pv;
+  } else if (m.kind == Kind::ct) {
+    CtCov F;
+    const Ct xc = ct_transition(Ct(x), dt, &F);
+    CtCov Q = CtCov::Zero();
+    const Eigen::Matrix2d q = dwna(dt, p_.ct_process_noise);
+    for (int k : {0, 2}) // x and y axes: [p v] at (0, 1) and (2, 3)
+      Q.block<2, 2>(k, k) = q;
+    Q.block<2, 2>(5, 5) = dwna(dt, p_.cv_process_noise);
+    Q(4, 4) = std::pow(p_.turn_rate_noise * dt, 2);
+    const CtCov Pc = F * CtCov(P) * F.transpose() + Q;
+    x = xc;
+    P = Pc;
+  } else {
+    const Eigen::MatrixXd F = ca_transition(dt);
+    x = F * x;
+    P = F * P * F.transpose() + ca_process_covariance(dt, p_.ca_process_noise);
   }
-  x = F * x;
-  P = F * P * F.transpose() + Q;
 }
 
-void ImmPredictor::predict_ct(Ct &x, CtCov &P, double dt) const {
-  CtCov F;
-  x = ct_transition(x, dt, &F);
-  CtCov Q = CtCov::Zero();
-  const Eigen::Matrix2d q = dwna(dt, p_.ct_process_noise);
-  for (int k : {0, 2}) // x and y axes: [p v] at (0, 1) and (2, 3)
-    Q.block<2, 2>(k, k) = q;
-  Q.block<2, 2>(5, 5) = dwna(dt, p_.cv_process_noise);
-  Q(4, 4) = std::pow(p_.turn_rate_noise * dt, 2);
-  P = F * P * F.transpose() + Q;
+std::vector<double> ImmPredictor::propagate(const std::vector<double> &mu) const {
+  const std::size_t M = mu.size();
+  const double stay = p_.stay_probability, move = (1 - stay) / static_cast<double>(M - 1);
+  std::vector<double> out(M, 0.0);
+  for (std::size_t j = 0; j < M; ++j)
+    for (std::size_t i = 0; i < M; ++i)
+      out[j] += (i == j ? stay : move) * mu[i];
+  return out;
 }
 
 void ImmPredictor::initialise() {
@@ -149,50 +204,87 @@ void ImmPredictor::initialise() {
   const auto &[t1, z1] = first_[1];
   const double dt = t1 - t0, r2 = p_.measurement_noise * p_.measurement_noise;
   const Eigen::Vector3d v = (z1 - z0) / dt;
-  cv_ << z1[0], v[0], z1[1], v[1], z1[2], v[2];
-  cv_P_.setZero();
+  Model &cv = models_[0];
+  cv.x << z1[0], v[0], z1[1], v[1], z1[2], v[2];
+  cv.P.setZero();
   for (int k = 0; k < 3; ++k) { // two-point differencing
-    cv_P_(2 * k, 2 * k) = r2;
-    cv_P_(2 * k, 2 * k + 1) = cv_P_(2 * k + 1, 2 * k) = r2 / dt;
-    cv_P_(2 * k + 1, 2 * k + 1) = 2 * r2 / (dt * dt);
+    cv.P(2 * k, 2 * k) = r2;
+    cv.P(2 * k, 2 * k + 1) = cv.P(2 * k + 1, 2 * k) = r2 / dt;
+    cv.P(2 * k + 1, 2 * k + 1) = 2 * r2 / (dt * dt);
   }
-  ct_ = to_ct(cv_);
-  ct_P_ = to_ct(cv_P_, p_.initial_turn_rate_sd * p_.initial_turn_rate_sd);
+  // The other models: the CV estimate with what it lacks at 0 and its prior variance.
+  for (std::size_t m = 1; m < models_.size(); ++m) {
+    Model &model = models_[m];
+    const auto n = static_cast<Eigen::Index>(model.in_union.size());
+    model.x.setZero(n);
+    model.P.setZero(n, n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const int u = model.in_union[static_cast<std::size_t>(k)];
+      model.P(k, k) = u == 4 ? p_.initial_turn_rate_sd * p_.initial_turn_rate_sd
+                             : p_.initial_acceleration_sd * p_.initial_acceleration_sd;
+      for (Eigen::Index c = 0; c < 6; ++c)
+        if (models_[0].in_union[static_cast<std::size_t>(c)] == u) {
+          model.x[k] = models_[0].x[c];
+          for (Eigen::Index k2 = 0; k2 < n; ++k2)
+            for (Eigen::Index c2 = 0; c2 < 6; ++c2)
+              if (models_[0].in_union[static_cast<std::size_t>(c2)] ==
+                  model.in_union[static_cast<std::size_t>(k2)])
+                model.P(k, k2) = models_[0].P(c, c2);
+        }
+    }
+  }
   t_ = t1;
   initialised_ = true;
 }
 
 void ImmPredictor::mix_and_predict(double dt) {
-  const double stay = p_.stay_probability, move = 1 - stay;
-  // c_j = sum_i p_ij mu_i; mu_{i|j} = p_ij mu_i / c_j.
-  const double c_cv = stay * mu_[0] + move * mu_[1], c_ct = move * mu_[0] + stay * mu_[1];
+  const std::size_t M = models_.size();
+  const double stay = p_.stay_probability, move = (1 - stay) / static_cast<double>(M - 1);
   const double omega_var = p_.initial_turn_rate_sd * p_.initial_turn_rate_sd;
-  const Ct a = to_ct(cv_), b = ct_;
-  const CtCov Pa = to_ct(cv_P_, omega_var), Pb = ct_P_;
-  const auto mix = [&](double wa, double wb, Ct &x, CtCov &P) {
-    x = wa * a + wb * b;
-    P = wa * (Pa + (a - x) * (a - x).transpose()) + wb * (Pb + (b - x) * (b - x).transpose());
-  };
-  Ct x_cv, x_ct;
-  CtCov P_cv, P_ct;
-  mix(stay * mu_[0] / c_cv, move * mu_[1] / c_cv, x_cv, P_cv);
-  mix(move * mu_[0] / c_ct, stay * mu_[1] / c_ct, x_ct, P_ct);
-  for (int i = 0; i < 6; ++i) {
-    cv_[i] = x_cv[kCvInCt[i]];
-    for (int j = 0; j < 6; ++j)
-      cv_P_(i, j) = P_cv(kCvInCt[i], kCvInCt[j]);
+  const double accel_var = p_.initial_acceleration_sd * p_.initial_acceleration_sd;
+  // Each model in the union space: what it lacks at 0 with its prior variance.
+  std::vector<Eigen::VectorXd> U(M);
+  std::vector<Eigen::MatrixXd> PU(M);
+  for (std::size_t i = 0; i < M; ++i) {
+    const Model &m = models_[i];
+    U[i] = Eigen::VectorXd::Zero(union_size_);
+    PU[i] = Eigen::MatrixXd::Zero(union_size_, union_size_);
+    PU[i](4, 4) = omega_var;
+    for (int u = 7; u < union_size_; ++u)
+      PU[i](u, u) = accel_var;
+    for (std::size_t a = 0; a < m.in_union.size(); ++a) {
+      U[i][m.in_union[a]] = m.x[static_cast<Eigen::Index>(a)];
+      for (std::size_t b = 0; b < m.in_union.size(); ++b)
+        PU[i](m.in_union[a], m.in_union[b]) =
+            m.P(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+    }
   }
-  ct_ = x_ct;
-  ct_P_ = P_ct;
-  mu_ = {c_cv, c_ct}; // predicted mode probabilities
-  predict_cv(cv_, cv_P_, dt);
-  predict_ct(ct_, ct_P_, dt);
+  const std::vector<double> c = propagate(mu_); // c_j = sum_i p_ij mu_i
+  for (std::size_t j = 0; j < M; ++j) {
+    // mu_{i|j} = p_ij mu_i / c_j; the mixed estimate and its spread.
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(union_size_);
+    for (std::size_t i = 0; i < M; ++i)
+      x += ((i == j ? stay : move) * mu_[i] / c[j]) * U[i];
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(union_size_, union_size_);
+    for (std::size_t i = 0; i < M; ++i)
+      P += ((i == j ? stay : move) * mu_[i] / c[j]) * (PU[i] + (U[i] - x) * (U[i] - x).transpose());
+    Model &m = models_[j];
+    for (std::size_t a = 0; a < m.in_union.size(); ++a) {
+      m.x[static_cast<Eigen::Index>(a)] = x[m.in_union[a]];
+      for (std::size_t b = 0; b < m.in_union.size(); ++b)
+        m.P(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+            P(m.in_union[a], m.in_union[b]);
+    }
+  }
+  mu_ = c; // predicted mode probabilities
+  for (Model &m : models_)
+    predict(m, m.x, m.P, dt);
 }
 
 void ImmPredictor::update(const Eigen::Vector3d &z) {
   const Eigen::Matrix3d R =
       Eigen::Matrix3d::Identity() * p_.measurement_noise * p_.measurement_noise;
-  const auto kalman = [&](auto &x, auto &P, const std::array<int, 3> &at) {
+  const auto kalman = [&](Eigen::VectorXd &x, Eigen::MatrixXd &P, const std::array<int, 3> &at) {
     Eigen::Vector3d nu;
     Eigen::Matrix3d S;
     for (int r = 0; r < 3; ++r) {
@@ -201,29 +293,39 @@ void ImmPredictor::update(const Eigen::Vector3d &z) {
         S(r, c) = P(at[r], at[c]) + R(r, c);
     }
     const double lik = likelihood(nu, S);
-    using State = std::decay_t<decltype(x)>;
-    using Cov = std::decay_t<decltype(P)>;
-    Eigen::Matrix<double, State::RowsAtCompileTime, 3> PH;
+    Eigen::MatrixXd PH(x.size(), 3);
     for (int c = 0; c < 3; ++c)
       PH.col(c) = P.col(at[c]);
     const Eigen::LLT<Eigen::Matrix3d> llt(S);
-    const Eigen::Matrix<double, State::RowsAtCompileTime, 3> K =
-        llt.solve(PH.transpose()).transpose();
+    const Eigen::MatrixXd K = llt.solve(PH.transpose()).transpose();
     x += K * nu;
     // Joseph form, I - K H with H picking the positions.
-    Cov IKH = Cov::Identity();
+    Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(x.size(), x.size());
     for (int c = 0; c < 3; ++c)
       IKH.col(at[c]) -= K.col(c);
     P = IKH * P * IKH.transpose() + K * R * K.transpose();
     return lik;
   };
-  const double l_cv = kalman(cv_, cv_P_, {0, 2, 4});
-  const double l_ct = kalman(ct_, ct_P_, {0, 2, 5});
-  const double total = mu_[0] * l_cv + mu_[1] * l_ct;
-  mu_ = {mu_[0] * l_cv / total, mu_[1] * l_ct / total};
+  const std::size_t M = models_.size();
+  std::vector<double> l(M);
+  double total = 0;
+  for (std::size_t i = 0; i < M; ++i) {
+    l[i] = kalman(models_[i].x, models_[i].P, models_[i].position);
+    total += mu_[i] * l[i];
+  }
+  for (std::size_t i = 0; i < M; ++i)
+    mu_[i] = mu_[i] * l[i] / total;
   // Keep each mode reachable: probabilities below 1e-12 are lifted.
-  mu_[0] = std::clamp(mu_[0], 1e-12, 1 - 1e-12);
-  mu_[1] = 1 - mu_[0];
+  if (M == 2) {
+    mu_[0] = std::clamp(mu_[0], 1e-12, 1 - 1e-12);
+    mu_[1] = 1 - mu_[0];
+  } else {
+    double sum = 0;
+    for (double &m : mu_)
+      sum += (m = std::max(m, 1e-12));
+    for (double &m : mu_)
+      m /= sum;
+  }
 }
 
 const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen::VectorXd> &obs,
@@ -253,33 +355,42 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   // The next sample: each model predicted to t_next, weighted by Pi^T mu.
   const double dt = t_next - t_;
   dt_next_ = dt;
-  Cv xv = cv_;
-  CvCov Pv = cv_P_;
-  Ct xc = ct_;
-  CtCov Pc = ct_P_;
-  predict_cv(xv, Pv, dt);
-  predict_ct(xc, Pc, dt);
-  const double stay = p_.stay_probability, move = 1 - stay;
-  mixture(xv, Pv, xc, Pc, stay * mu_[0] + move * mu_[1], prediction_, covariance_);
+  std::vector<Eigen::VectorXd> x(models_.size());
+  std::vector<Eigen::MatrixXd> P(models_.size());
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    x[i] = models_[i].x;
+    P[i] = models_[i].P;
+    predict(models_[i], x[i], P[i], dt);
+  }
+  mixture(x, P, propagate(mu_), prediction_, covariance_);
   return &prediction_;
 }
 
-void ImmPredictor::mixture(const Cv &xv, const CvCov &Pv, const Ct &xc, const CtCov &Pc,
-                           double w_cv, Eigen::Ref<Eigen::VectorXd> mean,
-                           Eigen::MatrixXd &covariance) {
-  constexpr std::array<int, 3> cv{0, 2, 4}, ct{0, 2, 5}; // positions in each state
-  const double w_ct = 1 - w_cv;
-  Eigen::Vector3d a, b;
-  for (int r = 0; r < 3; ++r) {
-    a[r] = xv[cv[r]];
-    b[r] = xc[ct[r]];
+void ImmPredictor::mixture(const std::vector<Eigen::VectorXd> &x,
+                           const std::vector<Eigen::MatrixXd> &P, const std::vector<double> &w,
+                           Eigen::Ref<Eigen::VectorXd> mean, Eigen::MatrixXd &covariance) const {
+  const std::size_t M = models_.size();
+  std::vector<double> weight(w.begin(), w.end());
+  double others = 0;
+  for (std::size_t i = 0; i + 1 < M; ++i)
+    others += weight[i];
+  weight[M - 1] = 1 - others; // the weights sum to 1 exactly
+  std::vector<Eigen::Vector3d> a(M);
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < M; ++i) {
+    for (int r = 0; r < 3; ++r)
+      a[i][r] = x[i][models_[i].position[r]];
+    m += weight[i] * a[i];
   }
-  const Eigen::Vector3d m = w_cv * a + w_ct * b, da = a - m, db = b - m;
   mean = m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      covariance(r, c) =
-          w_cv * (Pv(cv[r], cv[c]) + da[r] * da[c]) + w_ct * (Pc(ct[r], ct[c]) + db[r] * db[c]);
+  covariance.setZero(3, 3);
+  for (std::size_t i = 0; i < M; ++i) {
+    const Eigen::Vector3d d = a[i] - m;
+    const auto &at = models_[i].position;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        covariance(r, c) += weight[i] * (P[i](at[r], at[c]) + d[r] * d[c]);
+  }
 }
 
 const Eigen::MatrixXd *ImmPredictor::covariance() const {
@@ -292,35 +403,39 @@ bool ImmPredictor::forecast(const std::vector<double> &times, Forecast &out) {
   const auto H = static_cast<Eigen::Index>(times.size());
   out.mean.resize(3, H);
   out.covariance.resize(H);
-  Cv xv = cv_;
-  CvCov Pv = cv_P_;
-  Ct xc = ct_;
-  CtCov Pc = ct_P_;
-  std::array<double, 2> mu = mu_;
-  const double stay = p_.stay_probability, move = 1 - stay;
+  std::vector<Eigen::VectorXd> x(models_.size());
+  std::vector<Eigen::MatrixXd> P(models_.size());
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    x[i] = models_[i].x;
+    P[i] = models_[i].P;
+  }
+  std::vector<double> mu = mu_;
   double now = t_;
   for (Eigen::Index i = 0; i < H; ++i) {
     // Steps of the sample interval, so the discrete process noise is the filter's own.
     const double span = times[i] - now;
     const long steps = dt_next_ > 0 && span > 0 ? std::max(1L, std::lround(span / dt_next_)) : 1L;
     for (long s = 0; s < steps && span > 0; ++s) {
-      predict_cv(xv, Pv, span / steps);
-      predict_ct(xc, Pc, span / steps);
-      mu = {stay * mu[0] + move * mu[1], move * mu[0] + stay * mu[1]};
+      for (std::size_t m = 0; m < models_.size(); ++m)
+        predict(models_[m], x[m], P[m], span / steps);
+      mu = propagate(mu);
     }
     now = std::max(now, times[i]);
     out.covariance[i].resize(3, 3);
-    mixture(xv, Pv, xc, Pc, mu[0], out.mean.col(i), out.covariance[i]);
+    mixture(x, P, mu, out.mean.col(i), out.covariance[i]);
   }
   return true;
 }
 
 Counters ImmPredictor::counters() const {
-  return {{"updates", {static_cast<double>(updates_)}},
-          {"coasts", {static_cast<double>(coasts_)}},
-          {"cv_probability", {mu_[0]}},
-          {"ct_probability", {mu_[1]}},
-          {"turn_rate", {ct_[4]}}};
+  Counters c = {{"updates", {static_cast<double>(updates_)}},
+                {"coasts", {static_cast<double>(coasts_)}},
+                {"cv_probability", {mu_[0]}},
+                {"ct_probability", {mu_[1]}},
+                {"turn_rate", {models_[1].x[4]}}};
+  if (models_.size() > 2)
+    c["ca_probability"] = {mu_[2]};
+  return c;
 }
 
 } // namespace chaostrack::predictor

@@ -58,7 +58,9 @@ void register_filters(PredictorRegistry &registry) {
                                    s, SingerFilter::Model::current_statistical);
                              }));
   registry.add(
-      whole_type("imm", "IMM of constant velocity and the coordinated turn (3 axes)",
+      whole_type("imm",
+                 "IMM of constant velocity, the coordinated turn and optionally constant "
+                 "acceleration (3 axes)",
                  ImmParameters::parameters(),
                  [](const ImmParameters &m, int axes) -> std::unique_ptr<Predictor> {
                    if (axes != 3)
