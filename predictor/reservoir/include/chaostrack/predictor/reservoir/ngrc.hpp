@@ -67,7 +67,6 @@ private:
   Eigen::MatrixXd history_;                 // dimension x capacity, samples [0, count_)
   std::vector<char> observed_;
   int count_ = 0;
-  long seen_ = 0;
   Eigen::VectorXd prediction_, centre_;
   bool has_prediction_ = false, predicted_ = false;
   Eigen::MatrixXd X_, Y_, W_, z_, A_;
