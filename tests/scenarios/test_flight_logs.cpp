@@ -24,10 +24,10 @@ fs::path write(const std::string &name, const std::string &text) {
 }
 
 // Header, extension record, four fixes (one invalid) across UTC midnight.
-const std::string kIgc = "AXXX001\r\nHFDTEDATE:260322,01\r\nI013638FXA\r\n"
+const std::string kIgc = "AFLY001\r\nHFDTEDATE:260322,01\r\nI013638FXA\r\n"
                          "B2359584730000N00830000EA0050000600012\r\n"
                          "B2359594730030N00830060EA0050100602012\r\n"
-                         "LXXX a comment record\r\n"
+                         "LFLY a comment record\r\n"
                          "B0000004730060N00830120EV0050200604012\r\n"
                          "B0000014730090N00830180EA0050300606012\r\n";
 
