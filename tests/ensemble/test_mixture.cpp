@@ -132,20 +132,53 @@ TEST(Mixture, FollowsASwitchOfTheBestMember) {
   EXPECT_LT(std::sqrt(late / 90), 0.05); // the shared weight lets member 1 take over
 }
 
-TEST(Mixture, HorizonsKeepTheirOwnWeights) {
-  // Member 0 is right one step ahead and wrong 3 ahead; member 1 the reverse.
-  auto m = mixture(
-      {[](double t) { return std::fmod(t, 3.0) == 0 ? 0.0 : 1.0; }, [](double) { return 1.0; }},
-      0.0, true);
-  Forecast f;
-  for (int k = 0; k < 60; ++k) {
-    m->step(k, one(std::fmod(k, 3.0) == 0 ? 0.0 : 1.0), true, k + 1);
-    ASSERT_TRUE(m->forecast({k + 1.0, k + 3.0}, f));
+// A member whose error depends on how far ahead it predicts: `off(ahead)`
+// added to the truth sin(t), ahead in samples of 1 s.
+class AheadScripted final : public Predictor {
+public:
+  explicit AheadScripted(std::function<double(double)> off) : off_(std::move(off)) {}
+  int dimension() const override { return 1; }
+  const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &, bool,
+                              double t_next) override {
+    now_ = t;
+    out_ = Eigen::VectorXd::Constant(1, std::sin(t_next) + off_(t_next - t));
+    return &out_;
   }
-  // The truth is 0 at multiples of 3: member 1 (always 1) is wrong there.
-  // Forecasts 3 ahead land on multiples of 3 exactly when the step's do.
-  const auto c = m->counters();
-  EXPECT_GT(c.at("weight_m0")[0], 0.9);
+  bool forecast(const std::vector<double> &times, Forecast &out) override {
+    out.mean.resize(1, static_cast<Eigen::Index>(times.size()));
+    for (std::size_t i = 0; i < times.size(); ++i)
+      out.mean(0, static_cast<Eigen::Index>(i)) = std::sin(times[i]) + off_(times[i] - now_);
+    out.covariance.clear();
+    return true;
+  }
+
+private:
+  std::function<double(double)> off_;
+  double now_ = 0;
+  Eigen::VectorXd out_;
+};
+
+TEST(Mixture, HorizonsKeepTheirOwnWeights) {
+  // Member 0 is exact one sample ahead and 2 off three ahead; member 1 the
+  // reverse. Shared weights could favour only one of them at both horizons.
+  std::vector<std::unique_ptr<Predictor>> members;
+  members.push_back(std::make_unique<AheadScripted>([](double a) { return a > 1.5 ? 2.0 : 0.0; }));
+  members.push_back(std::make_unique<AheadScripted>([](double a) { return a > 1.5 ? 0.0 : 2.0; }));
+  MixturePredictor m(std::move(members), {"near", "far"}, MixtureOptions{});
+  Forecast f;
+  double near_error = 0, far_error = 0;
+  for (int k = 0; k < 80; ++k) {
+    const Eigen::VectorXd next = *m.step(k, one(std::sin(k)), true, k + 1);
+    ASSERT_TRUE(m.forecast({k + 1.0, k + 3.0}, f));
+    EXPECT_EQ(f.mean(0, 0), next[0]); // one sample ahead: the step's own
+    if (k >= 40) {
+      near_error = std::max(near_error, std::abs(next[0] - std::sin(k + 1)));
+      far_error = std::max(far_error, std::abs(f.mean(0, 1) - std::sin(k + 3)));
+    }
+  }
+  EXPECT_GT(m.weights()[0], 0.99); // one step ahead: "near"
+  EXPECT_LT(near_error, 0.05);
+  EXPECT_LT(far_error, 0.05); // three ahead: "far", by its own weights
 }
 
 TEST(Mixture, BuiltFromSpecsWithTheirSeedsAndErrorsNamingTheMember) {
