@@ -44,7 +44,12 @@ PredictorType mixture_type() {
   memory.unit = "samples";
   memory.default_value = MixtureOptions{}.calibration_memory;
   memory.doc = "calibrated: each eta's error discounted over this many samples (0: never)";
-  t.parameters = {members, share, eta, memory, seed_parameter()};
+  ParameterInfo calibrate_share;
+  calibrate_share.key = "calibrate_share";
+  calibrate_share.kind = ParameterKind::flag;
+  calibrate_share.default_value = MixtureOptions{}.calibrate_share;
+  calibrate_share.doc = "calibrated: each eta also with share / 10, share / 100 and 0";
+  t.parameters = {members, share, eta, memory, calibrate_share, seed_parameter()};
   t.build = [](const Parameters &p, int dimension) {
     MixtureOptions o;
     o.share = p.number("share", o.share);
@@ -53,6 +58,7 @@ PredictorType mixture_type() {
     if (rule != "calibrated" && rule != "bound")
       throw ParameterError("eta", fmt::format("eta '{}' is not calibrated or bound", rule));
     o.calibrated = rule == "calibrated";
+    o.calibrate_share = p.flag("calibrate_share", o.calibrate_share);
     o.validate();
     const double seed_value = p.number("seed", 1.0);
     check_number(seed_parameter(), seed_value);
@@ -90,6 +96,7 @@ PredictorType mixture_type() {
     force.set("share", o.share);
     force.set("eta", rule);
     force.set("calibration_memory", o.calibration_memory);
+    force.set("calibrate_share", o.calibrate_share);
     force.set("seed", static_cast<double>(seed));
     return BuiltPredictor{
         std::make_unique<MixturePredictor>(std::move(built), std::move(labels), o), force};

@@ -58,6 +58,16 @@ class Result:
         e[~self.series.truth_valid] = np.nan
         return e
 
+    def weights(self, name):
+        """(labels, weights) of a mixture's members or an IMM's modes: row k after
+        the step on sample k (NaN where none was stated); ([], n x 0) for other types."""
+        import numpy as np
+        run = self.predictors[name]
+        w = np.array(run.component_weights, dtype=float).reshape(len(self.series.t), -1)
+        if w.shape[1]:
+            w[~run.component_weights_valid] = np.nan
+        return list(run.component_labels), w
+
     def write(self, directory, plots=True, video=True):
         """metrics.json, metrics.csv, trajectory.csv (and plots, the video)."""
         self._raw.write(str(directory), plots, video)

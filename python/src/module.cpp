@@ -217,7 +217,14 @@ PYBIND11_MODULE(_chaostrack, m) {
   py::class_<scenarios::PredictorRun>(m, "PredictorRun")
       .def_readonly("name", &scenarios::PredictorRun::name)
       .def_readonly("type", &scenarios::PredictorRun::type)
-      .def_readonly("horizons", &scenarios::PredictorRun::horizons);
+      .def_readonly("horizons", &scenarios::PredictorRun::horizons)
+      .def_readonly("component_labels", &scenarios::PredictorRun::component_labels,
+                    "A mixture's members or an IMM's modes; empty for other predictors")
+      .def_readonly("component_weights", &scenarios::PredictorRun::component_weights,
+                    "Row k: the components' weights after the step on sample k")
+      .def_property_readonly("component_weights_valid", [](const scenarios::PredictorRun &p) {
+        return mask(p.component_weights_valid);
+      });
 
   py::class_<scenarios::RunResult>(m, "RunResult")
       .def_readonly("series", &scenarios::RunResult::series)

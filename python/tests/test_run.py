@@ -200,3 +200,20 @@ def test_runs_in_several_python_threads_keep_their_own_predictors(shipped):
     assert not errors
     for r in results:
         assert np.array_equal(r.prediction("Hold"), r.prediction("persistence"), equal_nan=True)
+
+
+def test_weights_of_a_mixture_and_an_imm_are_probabilities_over_time(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    r = ct.run(s, samples=150, predictors=[
+        {"type": "persistence"}, {"type": "imm"},
+        {"type": "mixture", "members": [{"type": "cv-kalman"}, {"type": "persistence"}]}])
+    labels, w = r.weights("imm")
+    assert labels == ["cv", "ct"]
+    assert w.shape == (150, 2)
+    stated = ~np.isnan(w[:, 0])
+    assert stated.sum() >= 140
+    assert np.allclose(w[stated].sum(axis=1), 1.0)
+    labels, w = r.weights("mixture")
+    assert labels == ["cv-kalman", "persistence"]
+    assert np.all(w[~np.isnan(w[:, 0])] >= 0)
+    assert r.weights("persistence")[1].shape == (150, 0)

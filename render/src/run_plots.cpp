@@ -270,6 +270,11 @@ write_run_plots(const RunResult &r, const std::filesystem::path &dir, ErrorScale
     files.push_back(dir / "nees.png");
     write_png(files.back(), nees_plot(r));
   }
+  if (std::any_of(r.predictors.begin(), r.predictors.end(),
+                  [](const scenarios::PredictorRun &p) { return p.has_components(); })) {
+    files.push_back(dir / "weights.png");
+    write_png(files.back(), component_weight_plot(r));
+  }
   return files;
 }
 

@@ -1,4 +1,5 @@
 #include "chaostrack/render/video_frames.hpp"
+#include "chaostrack/render/run_render.hpp"
 
 #include "series.hpp"
 
@@ -89,6 +90,24 @@ VideoFrames::VideoFrames(const scenarios::RunResult &r, cv::Size size)
     layout_.trace = {0, top, w / 2, h - top};
     layout_.rmse = {w / 2, top, w - w / 2, h - top};
   }
+  // Components' weights under the RMSE list, which keeps the height it
+  // needs in one column (or two); no room for two rows: no weights.
+  std::size_t weight_rows = 0;
+  for (const auto &p : r.predictors)
+    if (p.has_components())
+      weight_rows += 1 + p.component_labels.size();
+  if (weight_rows > 0) {
+    const int band = layout_.rmse.height, row = row_height();
+    const int P = static_cast<int>(r.predictors.size());
+    int list = 34 + row * P;
+    if (list > band * 3 / 5)
+      list = 34 + row * ((P + 1) / 2);
+    list = std::max(list, band / 3);
+    if (band - list >= 2 * row + 8) {
+      layout_.weights = {layout_.rmse.x, layout_.rmse.y + list, layout_.rmse.width, band - list};
+      layout_.rmse.height = list;
+    }
+  }
   // The overview: top view x-y at equal aspect (a circle is round), or x(t).
   const auto xs = planar_ ? column(s.truth, 0) : s.t, ys = column(s.truth, planar_ ? 1 : 0);
   Range xr = data_range(xs, &s.truth_valid), yr = data_range(ys, &s.truth_valid);
@@ -171,6 +190,8 @@ void VideoFrames::draw(std::size_t k, cv::Mat &frame) {
     draw_side(frame, k);
   draw_trace(frame, k);
   draw_rmse(frame, k);
+  if (!layout_.weights.empty())
+    draw_weights(frame, k);
 }
 
 // The true track up to sample k, in the overview and the side view.
@@ -344,7 +365,7 @@ void VideoFrames::draw_rmse(cv::Mat &frame, std::size_t k) const {
   const cv::Rect &area = layout_.rmse;
   cv::rectangle(frame, area, kWhite, cv::FILLED);
   const double scale = text_scale_;
-  const int row = static_cast<int>(std::lround(28 * scale / 0.45 * 0.8));
+  const int row = row_height();
   const std::string head = fit_text(
       fmt::format("running 3-D RMSE, t = {:.1f} s", result_.series.t[k]), area.width - 16, scale);
   draw_text(frame, head, {area.x + 8, area.y + 20}, scale, kInk);
@@ -370,6 +391,60 @@ void VideoFrames::draw_rmse(cv::Mat &frame, std::size_t k) const {
     }
     draw_text(frame, shown, {x + 20, y}, scale, kInk);
   }
+}
+
+int VideoFrames::row_height() const {
+  return static_cast<int>(std::lround(28 * text_scale_ / 0.45 * 0.8));
+}
+
+// Per predictor with components: its name, then a row per component: the
+// label, a bar as long as the weight and the weight in percent. Rows that do
+// not fit are left out, and the last row says how many.
+void VideoFrames::draw_weights(cv::Mat &frame, std::size_t k) const {
+  const cv::Rect &area = layout_.weights;
+  cv::rectangle(frame, area, kWhite, cv::FILLED);
+  const double scale = text_scale_;
+  const int row = row_height(), x = area.x + 8, width = area.width - 16;
+  const int label_width = width * 2 / 5, value_width = text_width("100%", scale) + 6;
+  const int bar_x = x + label_width + 6;
+  const int bar_width = std::max(4, width - label_width - 6 - value_width);
+  std::vector<std::pair<std::size_t, int>> rows; // predictor, component (-1: its name)
+  for (std::size_t p = 0; p < result_.predictors.size(); ++p)
+    if (result_.predictors[p].has_components()) {
+      rows.emplace_back(p, -1);
+      for (std::size_t c = 0; c < result_.predictors[p].component_labels.size(); ++c)
+        rows.emplace_back(p, static_cast<int>(c));
+    }
+  const std::size_t fit = static_cast<std::size_t>(std::max(1, (area.height - 4) / row));
+  const std::size_t shown = rows.size() <= fit ? rows.size() : fit - 1;
+  for (std::size_t i = 0; i < shown; ++i) {
+    const int y = area.y + static_cast<int>(i + 1) * row;
+    const auto [p, c] = rows[i];
+    const auto &run = result_.predictors[p];
+    if (c < 0) {
+      cv::line(frame, {x, y - 5}, {x + 16, y - 5}, predictor_colour(p), 3);
+      draw_text(frame, fit_text(run.name + ": weights", width - 20, scale), {x + 20, y}, scale,
+                kInk);
+      continue;
+    }
+    const auto &label = run.component_labels[static_cast<std::size_t>(c)];
+    draw_text(frame, fit_text(label, label_width - 8, scale), {x + 8, y}, scale, kInk);
+    const cv::Point corner(bar_x, y - row / 2 - 2);
+    cv::rectangle(frame, corner, {bar_x + bar_width, y}, kTrack, 1);
+    if (!run.component_weights_valid[k]) {
+      draw_text(frame, "-", {bar_x + bar_width + 6, y}, scale, kInk);
+      continue;
+    }
+    const double w = std::clamp(run.component_weights(static_cast<Eigen::Index>(k), c), 0.0, 1.0);
+    const int filled = static_cast<int>(std::lround(w * bar_width));
+    if (filled > 0)
+      cv::rectangle(frame, corner, {bar_x + filled, y},
+                    component_colour(result_, label, static_cast<std::size_t>(c)), cv::FILLED);
+    draw_text(frame, fmt::format("{:.0f}%", 100 * w), {bar_x + bar_width + 6, y}, scale, kInk);
+  }
+  if (shown < rows.size())
+    draw_text(frame, fmt::format("+{} more rows", rows.size() - shown),
+              {x + 8, area.y + static_cast<int>(shown + 1) * row}, scale, kInk);
 }
 
 } // namespace chaostrack::render

@@ -150,6 +150,8 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
     e["type"] = p.type;
     e["parameters"] = parameters_object(p.parameters);
     e["counters"] = p.counters;
+    if (p.has_components()) // their weights over time: weights.csv
+      e["components"] = p.component_labels;
     const auto &next = p.next();
     e["predicted"] = std::count(next.predicted.begin(), next.predicted.end(), true);
     e["against_truth"] = metrics_object(next.against_truth, r.series.axes, threshold);
@@ -190,6 +192,39 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
   j["expectations"] = expectations_json(evaluate_expectations(sc, r));
   return j;
 }
+
+namespace {
+
+// A CSV field, quoted if it must be (RFC 4180).
+std::string csv_field(const std::string &text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + '"';
+}
+
+// weights.csv, long form: one row per sample, predictor and component.
+void write_component_weights(const RunResult &r, const std::filesystem::path &path) {
+  sim::AtomicOutputFile f(path);
+  auto &out = f.stream();
+  out << "t,predictor_index,predictor,component,weight\n";
+  for (std::size_t k = 0; k < r.series.size(); ++k)
+    for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+      const auto &run = r.predictors[p];
+      if (!run.has_components() || !run.component_weights_valid[k])
+        continue;
+      for (std::size_t c = 0; c < run.component_labels.size(); ++c)
+        fmt::print(
+            out, "{},{},{},{},{}\n", r.series.t[k], p, csv_field(run.name),
+            csv_field(run.component_labels[c]),
+            run.component_weights(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)));
+    }
+  f.commit();
+}
+
+} // namespace
 
 void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesystem::path &dir) {
   std::error_code ec;
@@ -310,6 +345,9 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
         fmt::print(legend.stream(), "{},{},{},{}\n", prefix(p, h), r.predictors[p].name,
                    r.predictors[p].type, h.horizon);
     legend.commit();
+    if (std::any_of(r.predictors.begin(), r.predictors.end(),
+                    [](const PredictorRun &p) { return p.has_components(); }))
+      write_component_weights(r, dir / "weights.csv");
   }
 }
 

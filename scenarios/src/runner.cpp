@@ -310,6 +310,15 @@ void store(HorizonRun &h, Eigen::Index row, const Mean &mean, const Eigen::Matri
   h.covariance_valid[row] = true;
 }
 
+// Row k of the run's component weights, if the predictor states them, one
+// per label, finite.
+void store_weights(PredictorRun &run, Eigen::Index k, const Eigen::VectorXd *w) {
+  if (!w || w->size() != run.component_weights.cols() || !w->allFinite())
+    return;
+  run.component_weights.row(k) = w->transpose();
+  run.component_weights_valid[static_cast<std::size_t>(k)] = true;
+}
+
 } // namespace
 
 void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
@@ -375,8 +384,14 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   info.interval = n > 1 ? s.t[1] - s.t[0] : 0.0;
   info.horizons = result.horizons;
   info.axes = s.axes;
-  for (auto &p : predictors)
-    p->prepare(info);
+  for (std::size_t p = 0; p < predictors.size(); ++p) {
+    predictors[p]->prepare(info);
+    auto &run = result.predictors[p];
+    run.component_labels = predictors[p]->component_labels();
+    run.component_weights =
+        Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(run.component_labels.size()));
+    run.component_weights_valid.assign(run.has_components() ? n : 0, false);
+  }
   Eigen::VectorXd z(d);
   std::vector<double> times;
   std::vector<std::size_t> at; // the horizon of each of `times`
@@ -397,6 +412,8 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, s.measured_valid[k], s.t[k + 1]);
       const auto stop = std::chrono::steady_clock::now();
       run.step_time_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+      if (run.has_components())
+        store_weights(run, k, predictors[p]->component_weights());
       if (!next)
         continue;
       store(run.next(), k + 1, *next, predictors[p]->covariance());

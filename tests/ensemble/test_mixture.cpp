@@ -205,3 +205,29 @@ TEST(Mixture, BuiltFromSpecsWithTheirSeedsAndErrorsNamingTheMember) {
   none.set("members", ParameterList{});
   EXPECT_THROW(predictor_registry().build({"mixture", "", none}, 3), ParameterError);
 }
+
+TEST(Mixture, CalibratedShareLetsAFarBetterMemberRuleAlone) {
+  // Member 0 is exact, member 1 off by 1 (B^2 = 1). Fixed-Share with alpha
+  // keeps member 1 at alpha / 2 at least, so the mixture is off by exactly
+  // alpha / 2 = 0.005 once the weights settle; with the share also
+  // calibrated, the candidate without sharing has the least loss and the
+  // mixture's error vanishes.
+  for (const bool calibrate_share : {false, true}) {
+    std::vector<std::unique_ptr<Predictor>> members;
+    members.push_back(std::make_unique<AheadScripted>([](double) { return 0.0; }));
+    members.push_back(std::make_unique<AheadScripted>([](double) { return 1.0; }));
+    MixtureOptions o;
+    o.calibrate_share = calibrate_share;
+    MixturePredictor m(std::move(members), {"exact", "off"}, o);
+    double error = 0;
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::VectorXd next = *m.step(k, one(std::sin(k)), true, k + 1);
+      if (k >= 150)
+        error = std::max(error, std::abs(next[0] - std::sin(k + 1)));
+    }
+    if (calibrate_share)
+      EXPECT_LT(error, 1e-12);
+    else
+      EXPECT_NEAR(error, o.share / 2, 1e-6);
+  }
+}

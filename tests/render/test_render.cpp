@@ -124,9 +124,10 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
   const auto r = scenarios::run_scenario(sc, o);
   const auto dir = temp_dir("plots");
   const auto files = render::write_run_plots(r, dir);
-  ASSERT_EQ(files.size(), 6u);
+  ASSERT_EQ(files.size(), 7u);
   EXPECT_EQ(files[4].filename(), "horizon_errors.png");
   EXPECT_EQ(files[5].filename(), "nees.png");
+  EXPECT_EQ(files[6].filename(), "weights.png"); // the IMM's modes
   const int n = static_cast<int>(r.predictors.size());
   ASSERT_EQ(r.predictors[0].type, "persistence"); // no covariance: not in nees.png
   for (const auto &f : files) {
@@ -135,6 +136,11 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
     ASSERT_FALSE(m.empty());
     EXPECT_GT(m.cols, 500);
     // Drawn, not only named in the legend: a blank plot or a missing series fails.
+    if (f.filename() == "weights.png") { // the modes, in the colours after the predictors'
+      for (int c = 0; c < 2; ++c)
+        EXPECT_GT(pixels_of(m, render::predictor_colour(n + c), n + 2), 40) << "mode " << c;
+      continue;
+    }
     const bool nees = f.filename() == "nees.png";
     for (int p = nees ? 1 : 0; p < n; ++p)
       EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
@@ -340,6 +346,29 @@ scenarios::RunResult line_run(int count) {
   return scenarios::run_scenario(sc);
 }
 
+// Gives predictor p components with these labels, weighing them `w` at every
+// sample but the first (none stated there).
+void give_components(scenarios::RunResult &r, std::size_t p, std::vector<std::string> labels,
+                     const Eigen::RowVectorXd &w) {
+  auto &run = r.predictors[p];
+  run.component_labels = std::move(labels);
+  const auto n = static_cast<Eigen::Index>(r.series.size());
+  run.component_weights = w.replicate(n, 1);
+  run.component_weights.row(0).setZero();
+  run.component_weights_valid.assign(r.series.size(), true);
+  run.component_weights_valid[0] = false;
+}
+
+// line_run(count) with two predictors that weigh components (labels long and short).
+scenarios::RunResult weighed_line_run(int count = 12) {
+  auto r = line_run(count);
+  give_components(r, 0,
+                  {"a-member-with-a-long-name-0", "m1", "another-long-member-name-2", "m3", "m4"},
+                  (Eigen::RowVectorXd(5) << 0.5, 0.2, 0.15, 0.1, 0.05).finished());
+  give_components(r, 4, {"cv", "ct", "ca"}, Eigen::RowVector3d(0.6, 0.3, 0.1));
+  return r;
+}
+
 // Pixels within `radius` of `at` that have exactly `colour`, and their centroid.
 std::pair<int, cv::Point2d> blob(const cv::Mat &m, const cv::Scalar &colour, cv::Point2d at,
                                  double radius) {
@@ -404,7 +433,7 @@ TEST(VideoFrames, TheOverviewHasEqualAspect) {
 // With 12 predictors, at 1280x720 and at 640x360: every text inside the
 // frame, none overlapping another, and every predictor in the RMSE list.
 TEST(VideoFrames, TextFitsTheFrameWithTwelvePredictors) {
-  const auto r = line_run(12);
+  const auto r = weighed_line_run(); // and the weights of two of them
   for (const cv::Size size : {cv::Size(1280, 720), cv::Size(640, 360)}) {
     render::VideoFrames frames(r, size);
     cv::Mat m;
@@ -433,7 +462,62 @@ TEST(VideoFrames, TextFitsTheFrameWithTwelvePredictors) {
       });
       EXPECT_TRUE(listed) << size << ": " << name << " is not in the RMSE list";
     }
+    // At 640x360 the list of 12 takes the whole band.
+    EXPECT_EQ(
+        std::any_of(boxes.begin(), boxes.end(),
+                    [](const auto &b) { return b.text.find(": weights") != std::string::npos; }),
+        size.width == 1280)
+        << size;
   }
+  // Five predictors leave room for the weights at 640x360, and every text fits.
+  const auto five = weighed_line_run(5);
+  render::VideoFrames frames(five, {640, 360});
+  cv::Mat m;
+  render::TextBoxRecorder texts;
+  frames.draw(40, m);
+  ASSERT_FALSE(frames.layout().weights.empty());
+  const auto &boxes = texts.boxes();
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    EXPECT_EQ(boxes[i].box & cv::Rect(0, 0, 640, 360), boxes[i].box) << boxes[i].text;
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_EQ((boxes[i].box & boxes[j].box).area(), 0)
+          << "'" << boxes[i].text << "' overlaps '" << boxes[j].text << "'";
+  }
+  EXPECT_TRUE(std::any_of(boxes.begin(), boxes.end(),
+                          [](const auto &b) { return b.text.find("50%") != std::string::npos; }));
+}
+
+// A component's bar is as long as its weight: 0.25 and 0.75 bars in the
+// ratio 1 : 3 (to a pixel of rounding each), in the weights panel only.
+TEST(VideoFrames, WeightBarsAreAsLongAsTheWeights) {
+  auto r = line_run(2);
+  give_components(r, 1, {"first", "second"}, Eigen::RowVector2d(0.25, 0.75));
+  render::VideoFrames frames(r, {1280, 720});
+  ASSERT_FALSE(frames.layout().weights.empty());
+  cv::Mat m;
+  frames.draw(30, m);
+  const auto longest_run = [&](const cv::Scalar &colour) {
+    const cv::Rect &area = frames.layout().weights;
+    int longest = 0;
+    for (int y = area.y; y < area.y + area.height; ++y) {
+      int run = 0;
+      for (int x = area.x; x < area.x + area.width; ++x) {
+        const auto &px = m.at<cv::Vec3b>(y, x);
+        run = px[0] == colour[0] && px[1] == colour[1] && px[2] == colour[2] ? run + 1 : 0;
+        longest = std::max(longest, run);
+      }
+    }
+    return longest;
+  };
+  // Neither label is a predictor's name: palette entries 2 and 3, after the run's two.
+  EXPECT_EQ(render::component_colour(r, "first", 0), render::predictor_colour(2));
+  EXPECT_EQ(render::component_colour(r, r.predictors[0].name, 1), render::predictor_colour(0));
+  const int first = longest_run(render::predictor_colour(2)),
+            second = longest_run(render::predictor_colour(3));
+  ASSERT_GT(first, 20);
+  EXPECT_NEAR(second, 3.0 * first, 4.0);
+  // Without components there is no panel.
+  EXPECT_TRUE(render::VideoFrames(line_run(2), {1280, 720}).layout().weights.empty());
 }
 
 // Every run plot with 12 predictors: every text inside the image and none
@@ -444,13 +528,15 @@ TEST(Plot, TextOfEveryRunPlotFitsWithTwelvePredictors) {
   for (std::size_t p = 0; p < r.predictors.size(); ++p) // spread the step times over decades
     r.predictors[p].step_time = {std::pow(10.0, p * 0.4), std::pow(10.0, p * 0.4 + 0.3), 1, 1};
   const auto filters = short_run(80); // horizons 1, 5, 25 and covariances
+  const auto weighed = weighed_line_run();
   const std::vector<std::pair<std::string, std::function<cv::Mat()>>> plots = {
       {"horizon_errors", [&] { return render::horizon_error_plot(filters); }},
       {"nees", [&] { return render::nees_plot(filters); }},
       {"trajectory", [&] { return render::trajectory_plot(r); }},
       {"errors", [&] { return render::error_plot(r); }},
       {"block_mae", [&] { return render::block_mae_plot(r); }},
-      {"step_time", [&] { return render::step_time_plot(r); }}};
+      {"step_time", [&] { return render::step_time_plot(r); }},
+      {"weights", [&] { return render::component_weight_plot(weighed); }}};
   for (const auto &[name, draw] : plots) {
     render::TextBoxRecorder texts;
     const cv::Mat m = draw();

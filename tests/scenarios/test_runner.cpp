@@ -1,6 +1,7 @@
 // The run loop, pinned end to end: whole runs whose metrics follow from a
 // derivation (given in each test), so that a loop that fed the truth instead
 // of the measurement, scored the wrong sample or dropped a rule would fail.
+#include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 using namespace chaostrack::scenarios;
@@ -139,4 +141,121 @@ TEST(Runner, PredictionsBeyondOneGibibyteAreRefusedBeforeAllocation) {
   // The bound itself: 1 GiB / (8 x 12.25) = 10956549.2 sample-predictor-horizons.
   EXPECT_NO_THROW(check_prediction_memory("edge", 10956549, 1, 1, 3));
   EXPECT_THROW(check_prediction_memory("edge", 10956550, 1, 1, 3), ScenarioError);
+}
+
+namespace {
+
+// A noisy turn watched by a mixture and an IMM, whose weights the run records.
+Scenario weighed_turn() {
+  auto s = parse_scenario(R"(name: weighed
+seed: 5
+source:
+  type: uav3dof
+  initial: {x: 0, y: 0, z: 1000, v: 30, theta: 0, psi: 0}
+  maneuvers:
+    - {maneuver: level, duration: 10}
+    - {maneuver: turn, duration: 10, bank: 30}
+sensor: {gaussian: {sigma: 1.0}, dropout: {probability: 0.05, burst: 2}}
+predictors:
+  - {type: persistence}
+  - {type: mixture, members: [{type: cv-kalman}, {type: persistence}]}
+  - {type: imm}
+)",
+                          "weighed.yaml");
+  s.outputs = {false, false, false, false};
+  return s;
+}
+
+} // namespace
+
+// Row k of a predictor's component weights is what it stated after the step
+// on sample k: the same predictor built alone from the resolved spec and fed
+// the run's measurements states the same weights, bit for bit, and they sum
+// to 1. A predictor without components has none.
+TEST(Runner, ComponentWeightsAreRecordedAfterEachStep) {
+  const auto r = run_scenario(weighed_turn());
+  ASSERT_EQ(r.predictors.size(), 3u);
+  EXPECT_FALSE(r.predictors[0].has_components());
+  EXPECT_EQ(r.predictors[0].component_weights.cols(), 0);
+  const auto &s = r.series;
+  for (std::size_t p : {1u, 2u}) {
+    const auto &run = r.predictors[p];
+    auto alone =
+        chaostrack::predictor::predictor_registry().build(r.resolved.predictors[p], 3).predictor;
+    chaostrack::predictor::RunInfo info;
+    info.interval = s.t[1] - s.t[0];
+    info.axes = s.axes;
+    alone->prepare(info);
+    ASSERT_EQ(run.component_labels, alone->component_labels());
+    ASSERT_EQ(run.component_weights.rows(), static_cast<Eigen::Index>(s.size()));
+    std::size_t valid = 0;
+    for (std::size_t k = 0; k + 1 < s.size(); ++k) {
+      alone->step(s.t[k], s.measured.row(k).transpose(), s.measured_valid[k], s.t[k + 1]);
+      const Eigen::VectorXd *w = alone->component_weights();
+      ASSERT_EQ(run.component_weights_valid[k], w != nullptr) << run.name << " sample " << k;
+      if (!w)
+        continue;
+      ++valid;
+      EXPECT_EQ(run.component_weights.row(static_cast<Eigen::Index>(k)), w->transpose())
+          << run.name << " sample " << k;
+      EXPECT_NEAR(w->sum(), 1.0, 1e-12);
+    }
+    EXPECT_GT(valid, s.size() - 5) << run.name;
+  }
+  EXPECT_EQ(r.predictors[1].component_labels,
+            (std::vector<std::string>{"cv-kalman", "persistence"}));
+  EXPECT_EQ(r.predictors[2].component_labels, (std::vector<std::string>{"cv", "ct"}));
+}
+
+// weights.csv holds every recorded weight, one row per sample, predictor
+// and component, and metrics.json names the components.
+TEST(Runner, WeightsCsvHoldsEveryRecordedWeight) {
+  auto sc = weighed_turn();
+  sc.outputs.trajectory_csv = true;
+  const auto r = run_scenario(sc);
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack-weights-csv";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  write_run_outputs(sc, r, dir);
+  std::ifstream in(dir / "weights.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,predictor_index,predictor,component,weight");
+  std::map<std::pair<std::size_t, std::string>, std::vector<double>> read;
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream cells(line);
+    std::string t, index, name, component, weight;
+    std::getline(cells, t, ',');
+    std::getline(cells, index, ',');
+    std::getline(cells, name, ',');
+    std::getline(cells, component, ',');
+    std::getline(cells, weight, ',');
+    read[{std::stoul(index), component}].push_back(std::stod(weight));
+    EXPECT_EQ(name, r.predictors[std::stoul(index)].name);
+    ++rows;
+  }
+  std::size_t expected = 0;
+  for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+    const auto &run = r.predictors[p];
+    for (std::size_t c = 0; c < run.component_labels.size(); ++c) {
+      const auto &values = read[{p, run.component_labels[c]}];
+      std::size_t i = 0;
+      for (std::size_t k = 0; k < r.series.size(); ++k)
+        if (run.component_weights_valid[k]) {
+          ASSERT_LT(i, values.size());
+          EXPECT_EQ(values[i++], run.component_weights(static_cast<Eigen::Index>(k),
+                                                       static_cast<Eigen::Index>(c)));
+        }
+      EXPECT_EQ(i, values.size());
+      expected += i;
+    }
+  }
+  EXPECT_EQ(rows, expected);
+  EXPECT_GT(rows, 3 * r.series.size());
+  std::ifstream metrics(dir / "metrics.json");
+  const auto j = nlohmann::json::parse(metrics);
+  EXPECT_FALSE(j["predictors"][0].contains("components"));
+  EXPECT_EQ(j["predictors"][2]["components"], nlohmann::json::array({"cv", "ct"}));
+  std::filesystem::remove_all(dir);
 }

@@ -30,8 +30,13 @@ MixturePredictor::MixturePredictor(std::vector<std::unique_ptr<Predictor>> membe
       throw std::invalid_argument(
           fmt::format("mixture: members predict {} and {} axes", dimension_, m->dimension()));
   labels_.resize(members_.size());
-  for (int j = 0; j <= (o_.calibrated ? 8 : 0); ++j)
-    etas_.push_back(std::pow(4.0, j));
+  // Share rates: alpha first (ties go to the first candidate: eta's bound, alpha).
+  std::vector<double> shares = {o_.share};
+  if (o_.calibrated && o_.calibrate_share && o_.share > 0)
+    shares.insert(shares.end(), {o_.share / 10, o_.share / 100, 0.0});
+  for (int j = 0; j <= (o_.calibrated ? o_.eta_steps : 0); ++j)
+    for (double share : shares)
+      candidates_.push_back({std::pow(4.0, j), share});
   prediction_.resize(dimension_);
   forget_ = o_.calibration_memory > 0 ? 1.0 - 1.0 / o_.calibration_memory : 1.0;
 }
@@ -45,7 +50,7 @@ MixturePredictor::Horizon &MixturePredictor::horizon(int h) {
   auto it = horizons_.find(h);
   if (it == horizons_.end()) {
     const auto N = static_cast<Eigen::Index>(members_.size());
-    const auto K = static_cast<Eigen::Index>(etas_.size());
+    const auto K = static_cast<Eigen::Index>(candidates_.size());
     Horizon fresh{Eigen::MatrixXd::Constant(N, K, 1.0 / static_cast<double>(N)),
                   Eigen::VectorXd::Zero(K), 0.0};
     it = horizons_.emplace(h, std::move(fresh)).first;
@@ -80,7 +85,7 @@ Eigen::VectorXd MixturePredictor::mix(int h, const Eigen::MatrixXd &predictions,
         pending.mixed.col(k) += w * predictions.col(static_cast<Eigen::Index>(i));
         total += w;
       }
-    pending.mixed.col(k) /= total; // > 0: Fixed-Share keeps every weight positive
+    pending.mixed.col(k) /= total; // > 0: exp(-eta (l - least)) keeps the least-loss weight
   }
   return pending.mixed.col(best_candidate(H));
 }
@@ -99,15 +104,17 @@ void MixturePredictor::score(const Eigen::VectorXd &z) {
     }
     Horizon &H = horizon(it->horizon);
     for (Eigen::Index i = 0; i < N; ++i)
-      if (it->has[static_cast<std::size_t>(i)]) {
+      if (it->has[static_cast<std::size_t>(i)])
         loss[static_cast<std::size_t>(i)] = (it->predictions.col(i) - z).squaredNorm();
+    for (Eigen::Index i = 0; i < N; ++i)
+      if (it->has[static_cast<std::size_t>(i)])
         H.largest_error = std::max(H.largest_error, loss[static_cast<std::size_t>(i)]);
-      }
     for (Eigen::Index k = 0; k < H.w.cols(); ++k) {
       const double own = (it->mixed.col(k) - z).squaredNorm();
       H.loss[k] = forget_ * H.loss[k] + own; // discounted: a past spike does not rule forever
       if (H.largest_error > 0) {
-        const double eta = etas_[static_cast<std::size_t>(k)] / (2 * H.largest_error);
+        const auto &candidate = candidates_[static_cast<std::size_t>(k)];
+        const double eta = candidate.eta / (2 * H.largest_error);
         double least = own; // exp(-eta (l - least)): no underflow of every weight
         for (Eigen::Index i = 0; i < N; ++i)
           if (it->has[static_cast<std::size_t>(i)])
@@ -117,9 +124,12 @@ void MixturePredictor::score(const Eigen::VectorXd &z) {
                                                                 : own; // a sleeping expert
           H.w(i, k) *= std::exp(-eta * (l - least));
         }
+        // Without sharing a weight can underflow for good: keep it positive.
+        H.w.col(k) = H.w.col(k).cwiseMax(1e-300);
         H.w.col(k) /= H.w.col(k).sum();
       }
-      H.w.col(k) = (1 - o_.share) * H.w.col(k).array() + o_.share / static_cast<double>(N);
+      const double share = candidates_[static_cast<std::size_t>(k)].share;
+      H.w.col(k) = (1 - share) * H.w.col(k).array() + share / static_cast<double>(N);
     }
     it = pending_.erase(it);
   }
@@ -216,6 +226,11 @@ bool MixturePredictor::forecast(const std::vector<double> &times, Forecast &out)
       pending_.push_back(std::move(p));
   }
   return true;
+}
+
+const Eigen::VectorXd *MixturePredictor::component_weights() const {
+  weights_ = weights_at(1);
+  return &weights_;
 }
 
 Counters MixturePredictor::counters() const {

@@ -427,6 +427,20 @@ bool ImmPredictor::forecast(const std::vector<double> &times, Forecast &out) {
   return true;
 }
 
+std::vector<std::string> ImmPredictor::component_labels() const {
+  std::vector<std::string> labels = {"cv", "ct"};
+  if (p_.with_ca)
+    labels.push_back("ca");
+  return labels;
+}
+
+const Eigen::VectorXd *ImmPredictor::component_weights() const {
+  if (!initialised_)
+    return nullptr;
+  weights_ = Eigen::Map<const Eigen::VectorXd>(mu_.data(), static_cast<Eigen::Index>(mu_.size()));
+  return &weights_;
+}
+
 Counters ImmPredictor::counters() const {
   Counters c = {{"updates", {static_cast<double>(updates_)}},
                 {"coasts", {static_cast<double>(coasts_)}},

@@ -118,6 +118,7 @@ const Figure kRunFigures[] = {
     {"horizon_errors.png", "3-D RMSE against the horizon"},
     {"block_mae.png", "mean absolute error per block of samples"},
     {"nees.png", "NEES of the predicted covariances"},
+    {"weights.png", "the weights a mixture or an IMM gives its components over time"},
     {"step_time.png", "wall time of a step"}};
 
 std::string figure(const std::string &file, const std::string &caption) {

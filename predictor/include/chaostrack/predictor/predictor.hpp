@@ -74,6 +74,12 @@ public:
   virtual const Eigen::MatrixXd *covariance() const { return nullptr; }
   // As ScalarPredictor::forecast, for every axis.
   virtual bool forecast(const std::vector<double> &times, Forecast &out);
+  // The weights it gives its components after the last step (a mixture's
+  // members, an IMM's modes), one per component_labels() entry, for the
+  // plots and the video; nullptr if it has none (or none yet). The labels are
+  // fixed once prepare() has run.
+  virtual std::vector<std::string> component_labels() const { return {}; }
+  virtual const Eigen::VectorXd *component_weights() const { return nullptr; }
 };
 
 // One scalar predictor per axis; predicts only once every axis does.

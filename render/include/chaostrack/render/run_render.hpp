@@ -15,7 +15,9 @@ namespace chaostrack::render {
 // and 15), block_mae.png (MAE per block, Figs. 13 and 16) and step_time.png
 // (median and p95 step time per predictor, Fig. 17); with horizons beyond
 // 1, horizon_errors.png (3-D RMSE against horizon); with a predicted
-// covariance, nees.png (NEES against time with its 95 % band, per horizon).
+// covariance, nees.png (NEES against time with its 95 % band, per horizon);
+// with a predictor that weighs components, weights.png (their weights
+// against time).
 // Returns the files.
 enum class ErrorScale;
 std::vector<std::filesystem::path> write_run_plots(const scenarios::RunResult &result,
@@ -36,6 +38,14 @@ cv::Mat block_mae_plot(const scenarios::RunResult &result, cv::Size size = {1000
 cv::Mat step_time_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
 cv::Mat horizon_error_plot(const scenarios::RunResult &result, cv::Size size = {1000, 600});
 cv::Mat nees_plot(const scenarios::RunResult &result, cv::Size size = {1400, 900});
+// One panel of `panel` size per predictor with components (a mixture's
+// members, an IMM's modes): each component's weight against time.
+cv::Mat component_weight_plot(const scenarios::RunResult &result, cv::Size panel = {1400, 360});
+// A component's colour: that of the run's predictor of the same name (a
+// member also run alone), else the palette entry after the run's
+// predictors' and c before it.
+cv::Scalar component_colour(const scenarios::RunResult &result, const std::string &label,
+                            std::size_t c);
 
 // Writes `image` as PNG under a temporary name, renamed when complete.
 void write_png(const std::filesystem::path &path, const cv::Mat &image);

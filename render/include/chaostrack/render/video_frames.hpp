@@ -3,7 +3,9 @@
 // can draw any frame alone). Layout, top band: the overview (top view, equal
 // aspect, the whole track) and the follow view (a window that moves with the
 // target, scaled to the largest current miss); bottom band: the side view
-// (altitude against time), the 3-D error trace and the running RMSE list.
+// (altitude against time), the 3-D error trace and the running RMSE list,
+// under which, for a predictor that weighs components (a mixture's members,
+// an IMM's modes), a bar of each component's weight after the sample.
 #include "chaostrack/render/plot.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 
@@ -23,6 +25,7 @@ public:
 
   struct Layout {
     cv::Rect overview, follow, side, trace, rmse; // side is empty for one axis
+    cv::Rect weights;                             // empty without components
   };
   const Layout &layout() const { return layout_; }
   const Axes &overview() const { return *overview_; }
@@ -45,6 +48,8 @@ private:
   void draw_side(cv::Mat &frame, std::size_t k) const;
   void draw_trace(cv::Mat &frame, std::size_t k) const;
   void draw_rmse(cv::Mat &frame, std::size_t k) const;
+  void draw_weights(cv::Mat &frame, std::size_t k) const;
+  int row_height() const;
   std::size_t target(std::size_t k) const { return k + 1 < count() ? k + 1 : k; }
 
   const scenarios::RunResult &result_;

@@ -49,6 +49,13 @@ struct PredictorRun {
   predictor::Counters counters;     // after the last step
   std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
   std::vector<double> step_time_us; // wall time of each step
+  // The weights it gave its components (a mixture's members, an IMM's
+  // modes): row k after the step on sample k, where weights_valid[k]; no
+  // columns if it has no components.
+  std::vector<std::string> component_labels;
+  Eigen::MatrixXd component_weights;
+  std::vector<bool> component_weights_valid;
+  bool has_components() const { return !component_labels.empty(); }
   metrics::TimingSummary step_time;
   metrics::TimingSummary forecast_time; // of the horizons beyond 1 after each step, us
   const HorizonRun &next() const { return horizons.front(); }

@@ -42,6 +42,10 @@ struct MixtureOptions {
   // Calibrated: each eta's squared error is discounted by 1 - 1 / memory per
   // sample (0: not discounted), so the pick can change back after a spike.
   double calibration_memory = 50;
+  // Calibrated: each eta also runs with share alpha / 10, alpha / 100 and 0,
+  // so that a member far better than the rest is not diluted by alpha / N.
+  bool calibrate_share = true;
+  int eta_steps = 8;     // calibrated: eta = 4^j / (2 B^2), j = 0..eta_steps
   void validate() const; // throws ParameterError naming the key
 };
 
@@ -62,6 +66,8 @@ public:
 
   // The one-step weights in force (of the forecaster in use).
   Eigen::VectorXd weights() const { return weights_at(1); }
+  std::vector<std::string> component_labels() const override { return labels_; }
+  const Eigen::VectorXd *component_weights() const override;
 
 private:
   // The forecasters of one horizon: one weight vector per eta candidate.
@@ -90,11 +96,16 @@ private:
   std::vector<std::string> labels_;
   MixtureOptions o_;
   int dimension_;
-  std::vector<double> etas_; // multipliers of 1 / (2 B^2)
+  struct Candidate {
+    double eta;   // multiplier of 1 / (2 B^2)
+    double share; // alpha
+  };
+  std::vector<Candidate> candidates_;
   std::map<int, Horizon> horizons_;
   std::deque<Pending> pending_;
   Eigen::VectorXd prediction_;
   Eigen::MatrixXd covariance_;
+  mutable Eigen::VectorXd weights_; // filled when asked for
   bool has_covariance_ = false;
   double t_ = 0, t_next_ = 0, tolerance_ = 0, forget_ = 1;
 };

@@ -62,6 +62,8 @@ public:
 
   // Mode probabilities (CV, CT[, CA]) after the last step.
   const std::vector<double> &mode_probabilities() const { return mu_; }
+  std::vector<std::string> component_labels() const override;
+  const Eigen::VectorXd *component_weights() const override; // the mode probabilities
   double turn_rate() const { return models_[1].x[4]; }
   // Each model's estimate after the last step (for tests).
   Cv cv_state() const { return models_[0].x; }
@@ -107,6 +109,7 @@ private:
   double dt_next_ = 0.0; // t_next - t of the last step
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);
   Eigen::MatrixXd covariance_ = Eigen::MatrixXd::Zero(3, 3);
+  mutable Eigen::VectorXd weights_; // filled when asked for
 };
 
 } // namespace chaostrack::predictor
