@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <optional>
 #include <random>
 
 using namespace chaostrack::predictor;
@@ -140,4 +142,79 @@ TEST(RobustOtpSsct, BadOptionsAreRefusedNamingTheKey) {
   o = {};
   o.reselect = -1;
   EXPECT_THROW(RobustOtpSsctPredictor{o}, ParameterError);
+}
+
+namespace {
+double counter(const RobustOtpSsctPredictor &p, const std::string &name) {
+  for (const auto &[key, value] : p.counters())
+    if (key == name)
+      return value;
+  return -1;
+}
+// A line of slope 2 with N(0, 0.3^2) noise, `change(i)` added.
+std::vector<double> noisy_line(const std::function<double(int)> &change) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0, 0.3);
+  std::vector<double> x;
+  for (int i = 0; i < 80; ++i)
+    x.push_back(2.0 * i + change(i) + g(rng));
+  return x;
+}
+} // namespace
+
+// An outlier of 30 m (40 sd of the bends) at sample 60 is taken as missing:
+// the prediction made after it is within 2 m of the line (without the gate
+// it starts from the outlier, 30 m off), and it stays rejected (the next
+// sample bends back by -2 o).
+TEST(RobustOtpSsct, TheOutlierGateRejectsALoneOutlier) {
+  const auto x = noisy_line([](int i) { return i == 60 ? 30.0 : 0.0; });
+  for (const double gate : {0.0, 3.0}) {
+    auto o = fixed_window(30);
+    o.outlier_gate = gate;
+    RobustOtpSsctPredictor p(o);
+    std::optional<double> after;
+    for (int i = 0; i <= 70; ++i) {
+      const auto prediction = p.step(i, x[i], i + 1);
+      if (i == 60)
+        after = prediction;
+    }
+    ASSERT_TRUE(after.has_value());
+    if (gate > 0) {
+      EXPECT_NEAR(*after, 2.0 * 61, 2.0);
+      EXPECT_EQ(counter(p, "rejected"), 1);
+    } else {
+      EXPECT_GT(std::abs(*after - 2.0 * 61), 20.0);
+      EXPECT_EQ(counter(p, "rejected"), 0);
+    }
+  }
+}
+
+// A step in velocity (slope 2 to 8 after sample 60) bends the track once,
+// like an outlier, but the next sample does not bend back: the rejected
+// sample is put back (no rejection left) and the predictor follows the new
+// line. After a gap the first sample back is never rejected: the stand-ins
+// before it are the predictor's own guesses.
+TEST(RobustOtpSsct, TheOutlierGateKeepsAManeuverAndTheSampleAfterAGap) {
+  const auto x = noisy_line([](int i) { return i > 60 ? 6.0 * (i - 60) : 0.0; });
+  auto o = fixed_window(30);
+  o.outlier_gate = 3;
+  RobustOtpSsctPredictor p(o);
+  double rejected_at_61 = -1;
+  std::optional<double> last;
+  for (int i = 0; i <= 70; ++i) {
+    last = p.step(i, x[i], i + 1);
+    if (i == 61)
+      rejected_at_61 = counter(p, "rejected");
+  }
+  EXPECT_EQ(rejected_at_61, 1); // held at first
+  EXPECT_EQ(counter(p, "rejected"), 0);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_NEAR(*last, 2.0 * 71 + 6.0 * 11, 3.0);
+
+  const auto jump = noisy_line([](int i) { return i > 50 ? 6.0 * (i - 50) : 0.0; });
+  RobustOtpSsctPredictor q(o);
+  for (int i = 0; i <= 53; ++i) {
+    q.step(i, i >= 50 && i <= 52 ? std::nullopt : std::optional<double>(jump[i]), i + 1);
+  }
+  EXPECT_EQ(counter(q, "rejected"), 0); // after sample 53, the first back
 }

@@ -487,11 +487,11 @@ TEST(VideoFrames, TextFitsTheFrameWithTwelvePredictors) {
                           [](const auto &b) { return b.text.find("50%") != std::string::npos; }));
 }
 
-// A component's bar is as long as its weight: 0.25 and 0.75 bars in the
-// ratio 1 : 3 (to a pixel of rounding each), in the weights panel only.
+// A component's bar is as long as its weight: 0.25 and 0.75 of its outline
+// (to a pixel or two of rounding), in the weights panel only.
 TEST(VideoFrames, WeightBarsAreAsLongAsTheWeights) {
   auto r = line_run(2);
-  give_components(r, 1, {"first", "second"}, Eigen::RowVector2d(0.25, 0.75));
+  give_components(r, 1, {"first", "second", "none"}, Eigen::RowVector3d(0.25, 0.75, 0));
   render::VideoFrames frames(r, {1280, 720});
   ASSERT_FALSE(frames.layout().weights.empty());
   cv::Mat m;
@@ -514,8 +514,11 @@ TEST(VideoFrames, WeightBarsAreAsLongAsTheWeights) {
   EXPECT_EQ(render::component_colour(r, r.predictors[0].name, 1), render::predictor_colour(0));
   const int first = longest_run(render::predictor_colour(2)),
             second = longest_run(render::predictor_colour(3));
-  ASSERT_GT(first, 20);
-  EXPECT_NEAR(second, 3.0 * first, 4.0);
+  // The empty bar's frame, light grey, is as long as a full bar (and one pixel).
+  const int outline = longest_run(cv::Scalar(215, 215, 215)) - 1;
+  ASSERT_GT(outline, 80);
+  EXPECT_NEAR(first, 0.25 * outline, 3.0);
+  EXPECT_NEAR(second, 0.75 * outline, 3.0);
   // Without components there is no panel.
   EXPECT_TRUE(render::VideoFrames(line_run(2), {1280, 720}).layout().weights.empty());
 }

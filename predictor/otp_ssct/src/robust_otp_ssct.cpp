@@ -38,7 +38,12 @@ const ParameterTable<RobustOtpSsctOptions> &RobustOtpSsctOptions::parameters() {
             "the Volterra map's inputs: the phase point of the increments, or of the levels")
         .add(
             "reselect", [](O &o) -> int & { return o.reselect; }, Range::between(0, kMaxWindow),
-            "samples", "samples between model selections (0: on the first window only)");
+            "samples", "samples between model selections (0: on the first window only)")
+        .add(
+            "outlier_gate", [](O &o) -> double & { return o.outlier_gate; }, Range::at_least(0),
+            "sd",
+            "a sample bending the track by this many robust sd of the second differences "
+            "is taken as missing (at most 2 in a row); 0: off");
     return t;
   }();
   return table;
@@ -52,6 +57,7 @@ void RobustOtpSsctOptions::validate() const {
 RobustOtpSsctPredictor::RobustOtpSsctPredictor(RobustOtpSsctOptions options)
     : WindowPredictor(options.window), o_(options), regression_(options.ridge) {
   o_.validate();
+  gate_ = o_.outlier_gate;
 }
 
 void RobustOtpSsctPredictor::start() {
@@ -224,6 +230,7 @@ std::vector<std::pair<std::string, double>> RobustOtpSsctPredictor::counters() c
   std::vector<std::pair<std::string, double>> c = {{"fits", static_cast<double>(fits_)},
                                                    {"selections", static_cast<double>(selections_)},
                                                    {"fallbacks", static_cast<double>(fallbacks_)},
+                                                   {"rejected", static_cast<double>(rejected_)},
                                                    {"window", static_cast<double>(window_length_)}};
   if (const VolterraStructure *s = structure()) {
     c.emplace_back("tau", s->delay());

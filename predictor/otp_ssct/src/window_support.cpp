@@ -204,10 +204,74 @@ void WindowHistory::trim(int keep) {
   observed.erase(observed.begin(), observed.begin() + drop);
 }
 
+// The bend of `value` after `previous` and `before` (their second
+// difference) less the window's median bend, in robust sd of the window's
+// bends (1.4826 x their median absolute deviation), over observed samples.
+// A steady turn bends every sample alike and stays near 0; an outlier o
+// bends by o (noise alone: sqrt(6) sigma).
+double WindowPredictor::bend_score(double value, double previous, double before) {
+  bends_.clear();
+  const int n = history_.size();
+  const auto &x = history_.values;
+  const auto &seen = history_.observed;
+  for (int k = std::max(2, n - window_length_); k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    if (seen[i] && seen[i - 1] && seen[i - 2])
+      bends_.push_back(x[i] - 2 * x[i - 1] + x[i - 2]);
+  }
+  if (bends_.size() < 5)
+    return 0.0;
+  const auto median = [](std::vector<double> &v) {
+    const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), middle, v.end());
+    return *middle;
+  };
+  const double centre = median(bends_);
+  for (double &b : bends_)
+    b = std::abs(b - centre);
+  const double sd = 1.4826 * median(bends_);
+  const double deviation = std::abs(value - 2 * previous + before - centre);
+  return deviation == 0 ? 0.0 : sd > 0 ? deviation / sd : INFINITY;
+}
+
 std::optional<double> WindowPredictor::step(double t, std::optional<double> value, double t_next) {
   t_ = t;
   t_next_ = t_next;
   predicted_ = false;
+  // Only the sample just before this one can be put back.
+  const std::optional<double> held = held_;
+  held_.reset();
+  const int n = history_.size();
+  if (gate_ > 0 && value && std::isfinite(*value) && started_ && n >= 3) {
+    const auto last = static_cast<std::size_t>(n - 1);
+    const auto &x = history_.values;
+    // An outlier o bends the track by o, then back by -2 o; a step in
+    // velocity by o, then 0; a new acceleration by o, then o. A held sample
+    // this one does not bend back from by more than it bent (halfway
+    // between the step and the outlier) was real: put it back.
+    if (held) {
+      const double at_held = *held - 2 * x[last - 1] + x[last - 2];
+      const double after = *value - 2 * *held + x[last - 1];
+      if (std::abs(after - at_held) < 2 * std::abs(at_held)) {
+        history_.values[last] = *held;
+        history_.errors[last] = pending_before_ ? *held - *pending_before_ : 0.0;
+        history_.observed[last] = 1;
+        --rejected_;
+      }
+    }
+    // Only against two observed samples: after a gap the stand-ins are the
+    // predictor's own guesses, which the first sample back corrects.
+    const bool after_two_seen = history_.observed[last] && history_.observed[last - 1];
+    if (after_two_seen && rejected_in_a_row_ < kMaxRejectedInARow &&
+        bend_score(*value, x[last], x[last - 1]) > gate_) {
+      held_ = *value;
+      pending_before_ = pending_;
+      value.reset(); // as missing: the prediction stands in
+      ++rejected_;
+      ++rejected_in_a_row_;
+    } else
+      rejected_in_a_row_ = 0;
+  }
   if (!history_.push(value, pending_))
     return std::nullopt;
   if (!started_) {

@@ -20,10 +20,12 @@
 //   L_mixture <= L_sequence + ((k + 1) ln N + (T - 1) H(k / (T - 1))) / eta
 // for alpha = k / (T - 1) (H the binary entropy). B is the largest member
 // error seen so far at that horizon. `eta: bound` uses that eta;
-// `eta: calibrated` (default) runs 9 forecasters with eta = 4^j / (2 B^2),
-// j = 0..8, and predicts with the one whose own predictions have the least
-// squared error, discounted over `calibration_memory` samples: the bound then
-// holds for each of the 9 but not for the pick (a follow-the-leader over eta).
+// `eta: calibrated` (default) runs forecasters with eta = 4^j / (2 B^2),
+// j = 0..8, each with share alpha, alpha / 10, alpha / 100 and 0
+// (calibrate_share), and predicts with the one whose own predictions have
+// the least squared error, discounted over `calibration_memory` samples: the
+// bound then holds for each of them but not for the pick (a
+// follow-the-leader over eta and alpha).
 #include "chaostrack/predictor/predictor.hpp"
 
 #include <Eigen/Core>

@@ -44,7 +44,10 @@ struct RobustOtpSsctOptions : WindowSettings {
   // The map's inputs: the phase point of the increments x(n) - x(n - 1) (a
   // model of velocity, the same wherever the target is) or of the levels x(n).
   enum class Inputs { increments, levels } inputs = Inputs::increments;
-  int reselect = 25;     // samples between model selections; 0 = on the first window only
+  int reselect = 25; // samples between model selections; 0 = on the first window only
+  // The outlier gate (WindowPredictor): a sample bending the track by this
+  // many robust sd of the window's second differences is taken as missing; 0: off.
+  double outlier_gate = 0;
   void validate() const; // throws ParameterError naming the key
   static const ParameterTable<RobustOtpSsctOptions> &parameters();
 };

@@ -130,6 +130,17 @@ protected:
   // resets it), at most what is kept. Sets window_length_.
   int update_window(bool dynamic);
 
+  // An outlier gate: a sample whose bend (second difference with the two
+  // observed samples before it) departs from the window's median bend by
+  // more than gate_ robust sd is taken as missing, at most
+  // kMaxRejectedInARow in a row. An outlier is alone: unless the next
+  // sample bends back by more than the rejected one bent (an outlier o
+  // bends by o, then -2 o), a maneuver began, and the rejected sample is
+  // put back in the history. 0: off.
+  static constexpr int kMaxRejectedInARow = 2;
+  double gate_ = 0;
+  long rejected_ = 0;
+
   WindowHistory history_;
   std::optional<DynamicSplitWindow> window_; // made by start()
   std::optional<double> pending_;            // the last prediction
@@ -139,7 +150,12 @@ protected:
   double t_ = 0, t_next_ = 0; // of the last step
 
 private:
+  double bend_score(double value, double previous, double before);
+
   int first_window_;
+  int rejected_in_a_row_ = 0;
+  std::optional<double> held_, pending_before_; // the last sample if rejected; its prediction
+  std::vector<double> bends_;                   // work storage of the gate
 };
 
 // rho of Eq. 16 where given as 0: the median relative change over sigma
