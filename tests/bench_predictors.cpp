@@ -25,10 +25,10 @@ const sim::Trajectory &paper_uav() {
 
 // A step, then (horizon > 1) the forecast `horizon` samples ahead.
 void run_steps(benchmark::State &state, const std::string &type, const std::string &identifier,
-               int horizon) {
+               int horizon, bool paper_embedding = true) {
   const auto &truth = paper_uav();
   predictor::Parameters p;
-  if (predictor::predictor_parameters(type).count("max_tau")) { // the paper's embedding
+  if (paper_embedding && predictor::predictor_parameters(type).count("max_tau")) { // the paper's
     p.set("tau", std::vector<double>{5, 6, 6});
     p.set("m", 2.0);
     p.set("window", 20.0);
@@ -75,6 +75,11 @@ void BM_Step(benchmark::State &state, const std::string &type, const std::string
   run_steps(state, type, identifier, 1);
 }
 
+// Every parameter at the type's defaults (the window predictors' own embedding and window).
+void BM_StepAtDefaults(benchmark::State &state, const std::string &type) {
+  run_steps(state, type, "", 1, false);
+}
+
 void BM_StepAndForecast(benchmark::State &state, const std::string &type) {
   run_steps(state, type, "", static_cast<int>(state.range(0)));
 }
@@ -99,6 +104,12 @@ BENCHMARK_CAPTURE(BM_Step, ngrc, std::string("ngrc"), std::string())->Unit(bench
 BENCHMARK_CAPTURE(BM_Step, singer, std::string("singer"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, current_statistical, std::string("current-statistical"), std::string())
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepAtDefaults, otp_ssct_robust, std::string("otp-ssct-robust"))
+    ->Unit(benchmark::kMicrosecond);
+// Its default members (cv-kalman, ca-kalman, otp-ssct-robust at its defaults)
+// and their 36 weight candidates.
+BENCHMARK_CAPTURE(BM_Step, mixture, std::string("mixture"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, cv_kalman, std::string("cv-kalman"), std::string())
     ->Unit(benchmark::kMicrosecond);
