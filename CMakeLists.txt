@@ -61,7 +61,7 @@ endfunction()
 
 # Every dependency is a Debian package found by its own CMake config (or, for
 # libsvm and FFmpeg, which ship none, by a find module in cmake/).
-find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunlinsoldense
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode arkode nvecserial sunlinsoldense
              sunmatrixdense sunnonlinsolfixedpoint)
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)

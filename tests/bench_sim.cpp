@@ -1,72 +1,90 @@
-// Simulation speed of the paper's cases (issue target: each under 2 ms).
-#include "chaostrack/sim/cvode_integrator.hpp"
+// Simulation speed of the paper's cases by integrator, with each run's work
+// and its error against a tight reference (tests/bench_sim_compare.py puts
+// SciPy's solve_ivp beside them).
 #include "chaostrack/sim/paper_cases.hpp"
 #include "chaostrack/sim/sensor.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace chaostrack::sim;
 
 namespace {
 
-// Arguments: method (0 BDF + dense, 1 Adams + fixed point), -log10 of the
-// tolerances (relative = absolute). Default options when there are none.
-IntegratorOptions cvode_from(const benchmark::State &state) {
-  IntegratorOptions o;
-  if (state.range(0) >= 0) {
-    o.cvode.method = state.range(0) == 0 ? CvodeMethod::bdf_dense : CvodeMethod::adams_fixed_point;
-    o.cvode.relative_tolerance = o.cvode.absolute_tolerance = std::pow(10.0, -state.range(1));
-  }
-  return o;
+// The integrators compared, by scenario name (sim::integrator_methods()).
+const char *const kMethods[] = {"cvode-adams", "cvode-bdf", "arkode-dormand-prince",
+                                "arkode-fehlberg"};
+
+// Arguments: the method (index in kMethods), -log10 of the tolerances
+// (relative = absolute).
+IntegratorOptions options_of(const benchmark::State &state) {
+  return integrator_options(kMethods[state.range(0)], std::pow(10.0, -state.range(1)),
+                            std::pow(10.0, -state.range(1)), 0.02);
 }
 
 void tolerance_grid(benchmark::internal::Benchmark *b) {
-  b->ArgNames({"adams", "tol_exp"})->Args({-1, 0}); // -1: the defaults
-  for (int method : {0, 1})
+  b->ArgNames({"method", "tol_exp"});
+  for (int method = 0; method < 4; ++method)
     for (int tol : {6, 8, 10})
       b->Args({method, tol});
   b->Unit(benchmark::kMillisecond);
 }
 
-void BM_PaperUavCvode(benchmark::State &state) {
+// The largest 3-D position error against `reference`, m.
+double largest_error(const Trajectory &t, const Trajectory &reference) {
+  double largest = 0;
+  for (std::size_t k = 0; k < std::min(t.size(), reference.size()); ++k)
+    largest = std::max(largest, (t.position(k) - reference.position(k)).norm());
+  return largest;
+}
+
+// Work and accuracy of one run beside the time: steps, right-hand-side
+// evaluations, restarts and the largest error against a 1e-12 run of
+// ARKODE's Fehlberg 8(7) (which agrees with Dormand-Prince's to 1e-7 m).
+void count(benchmark::State &state, const Trajectory &t, const Trajectory &reference) {
+  state.SetLabel(kMethods[state.range(0)]);
+  state.counters["steps"] = static_cast<double>(t.integration.steps);
+  state.counters["rhs"] = static_cast<double>(t.integration.rhs_evaluations);
+  state.counters["restarts"] = static_cast<double>(t.integration.restarts);
+  state.counters["error_m"] = largest_error(t, reference);
+}
+
+// The paper's UAV case: 300 samples of 0.2 s, the controls changed at
+// 299 of them, so every integrator restarts there.
+void BM_PaperUav(benchmark::State &state) {
   const auto c = paper_uav_case();
   const Uav3Dof model;
-  const auto options = cvode_from(state);
-  for (auto _ : state)
-    benchmark::DoNotOptimize(simulate_uav(model, c.initial_state, c.schedule, c.grid, options));
-  state.counters["samples"] = c.grid.count;
-  // Work of one run, with the controls as the simulator applies them.
-  UavControl u;
-  CvodeIntegrator integrator(
-      6,
-      [&](double, const Eigen::Ref<const Eigen::VectorXd> &x, Eigen::Ref<Eigen::VectorXd> dx) {
-        model.derivative(x, u, dx);
-      },
-      options.cvode);
-  Eigen::VectorXd x = c.initial_state;
-  integrator.reset(0.0, x);
-  for (int k = 1; k < c.grid.count; ++k) {
-    u = c.schedule.control_at(c.grid.time(k - 1), x, model.gravity());
-    integrator.reset(c.grid.time(k - 1), x);
-    x = integrator.advance_to(c.grid.time(k));
+  const auto options = options_of(state);
+  Trajectory t;
+  for (auto _ : state) {
+    t = simulate_uav(model, c.initial_state, c.schedule, c.grid, options);
+    benchmark::DoNotOptimize(t);
   }
-  const auto stats = integrator.statistics();
-  state.counters["steps"] = stats.steps;
-  state.counters["rhs"] = stats.rhs_evaluations;
+  static const Trajectory reference =
+      simulate_uav(model, c.initial_state, c.schedule, c.grid,
+                   integrator_options("arkode-fehlberg", 1e-12, 1e-12, 0));
+  count(state, t, reference);
 }
-BENCHMARK(BM_PaperUavCvode)->Apply(tolerance_grid);
+BENCHMARK(BM_PaperUav)->Apply(tolerance_grid);
 
-void BM_PaperLorenzCvode(benchmark::State &state) {
+// The paper's Lorenz case (700 samples of 0.02 s) by the adaptive
+// integrators' dense output: no control, so no stop at the samples.
+void BM_PaperLorenz(benchmark::State &state) {
   const auto c = paper_lorenz_case();
-  const auto options = cvode_from(state);
-  for (auto _ : state)
-    benchmark::DoNotOptimize(simulate_lorenz(c.model, c.initial_state, c.grid, options));
-  state.counters["samples"] = c.grid.count;
+  const auto options = options_of(state);
+  Trajectory t;
+  for (auto _ : state) {
+    t = simulate_lorenz(c.model, c.initial_state, c.grid, options);
+    benchmark::DoNotOptimize(t);
+  }
+  static const Trajectory reference = simulate_lorenz(
+      c.model, c.initial_state, c.grid, integrator_options("arkode-fehlberg", 1e-12, 1e-12, 0));
+  count(state, t, reference);
 }
-BENCHMARK(BM_PaperLorenzCvode)->Apply(tolerance_grid);
+BENCHMARK(BM_PaperLorenz)->Apply(tolerance_grid);
 
 // The paper's own Lorenz data: RK4 with step 0.02.
 void BM_PaperLorenzRk4(benchmark::State &state) {

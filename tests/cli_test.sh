@@ -74,7 +74,7 @@ expect 2 'not a finite number' --model uav3dof --initial 0,0,nan,30,0,0
 expect 2 "segment 1 'level:-3': duration must be positive" --model uav3dof --schedule 'level:-3'
 expect 2 'Lorenz sigma must be positive and finite, got nan' --model lorenz --lorenz-sigma nan
 expect 2 'expected 3 comma-separated numbers' --model lorenz --noise-sigma 1,2
-expect 2 "unknown 'foo'" --model lorenz --integrator foo
+expect 2 "unknown integrator 'foo'" --model lorenz --integrator foo
 expect 2 'unrecognised option' --bogus
 expect 2 'dropout probability must be in' --model lorenz --dropout-prob 1.5
 expect 1 'speed v = .* is not positive at t = ' --model uav3dof --schedule 'raw:20,F=-1,T=1,phi=0'

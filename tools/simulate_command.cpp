@@ -27,7 +27,7 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 struct Options {
-  std::string model, out = "results", name, initial, schedule, integrator = "cvode-adams";
+  std::string model, out = "results", name, initial, schedule, integrator = "auto";
   double interval = 0.0, duration = 0.0, rtol = 1e-8, atol = 1e-8, rk4_step = 0.0;
   double sigma_lorenz = 10.0, r_lorenz = 28.0, b_lorenz = 8.0 / 3.0, gravity = 9.80665;
   std::string noise_sigma, bias;
@@ -57,9 +57,10 @@ po::options_description describe(Options &o) {
       "lorenz-b", po::value(&o.b_lorenz)->default_value(o.b_lorenz),
       "Lorenz b")("gravity", po::value(&o.gravity)->default_value(o.gravity), "UAV gravity, m/s^2")(
       "integrator", po::value(&o.integrator)->default_value(o.integrator),
-      "cvode-bdf, cvode-adams or rk4")("rtol", po::value(&o.rtol)->default_value(o.rtol),
-                                       "CVODE relative tolerance")(
-      "atol", po::value(&o.atol)->default_value(o.atol), "CVODE absolute tolerance")(
+      "auto (uav3dof: arkode-dormand-prince, lorenz: cvode-adams), cvode-adams, cvode-bdf, "
+      "arkode-dormand-prince, arkode-fehlberg or rk4")(
+      "rtol", po::value(&o.rtol)->default_value(o.rtol), "relative tolerance (CVODE, ARKODE)")(
+      "atol", po::value(&o.atol)->default_value(o.atol), "absolute tolerance (CVODE, ARKODE)")(
       "rk4-step", po::value(&o.rk4_step), "RK4 step, s (default: the sample interval)")(
       "sensor-interval", po::value(&o.sensor_interval),
       "sensor interval, s (a multiple of --interval; default equal)")(
@@ -78,21 +79,18 @@ po::options_description describe(Options &o) {
   return d;
 }
 
-IntegratorOptions integrator_options(const Options &o, double interval) {
-  IntegratorOptions io;
-  io.cvode.relative_tolerance = o.rtol;
-  io.cvode.absolute_tolerance = o.atol;
-  if (o.integrator == "cvode-bdf")
-    io.cvode.method = CvodeMethod::bdf_dense;
-  else if (o.integrator == "cvode-adams")
-    io.cvode.method = CvodeMethod::adams_fixed_point;
-  else if (o.integrator == "rk4") {
-    io.kind = IntegratorKind::rk4;
-    io.rk4_step = o.rk4_step > 0.0 ? o.rk4_step : interval;
-  } else
-    throw std::invalid_argument(fmt::format(
-        "--integrator: unknown '{}' (expected cvode-bdf, cvode-adams or rk4)", o.integrator));
-  return io;
+// `model`'s default for "auto": ERKStep for the UAV, whose control changes
+// restart the integration at most samples (sim/README.md), CVODE for Lorenz.
+IntegratorOptions integrator_options(const Options &o, double interval, const std::string &model) {
+  const std::string method = o.integrator != "auto" ? o.integrator
+                             : model == "uav3dof"   ? "arkode-dormand-prince"
+                                                    : "cvode-adams";
+  try {
+    return sim::integrator_options(method, o.rtol, o.atol,
+                                   o.rk4_step > 0.0 ? o.rk4_step : interval);
+  } catch (const std::invalid_argument &e) {
+    throw std::invalid_argument(std::string("--integrator: ") + e.what());
+  }
 }
 
 SensorModel sensor_model(const Options &o, double interval) {
@@ -152,7 +150,7 @@ Trajectory simulate_uav_from(const Options &o, double interval) {
         "{} s sampled every {} s makes {} samples, more than 1e8", longest, interval, samples));
   return simulate_uav(model, c.initial_state, c.schedule,
                       SampleGrid{0.0, interval, static_cast<int>(samples)},
-                      integrator_options(o, interval), c.schedule.has_goals());
+                      integrator_options(o, interval, "uav3dof"), c.schedule.has_goals());
 }
 
 Trajectory simulate_lorenz_from(const Options &o, double interval) {
@@ -167,7 +165,7 @@ Trajectory simulate_lorenz_from(const Options &o, double interval) {
     throw std::invalid_argument("--duration must be finite");
   const int count = static_cast<int>(std::floor(duration / interval + 1e-9)) + 1;
   return simulate_lorenz(model, c.initial_state, SampleGrid{0.0, interval, count},
-                         integrator_options(o, interval));
+                         integrator_options(o, interval, "lorenz"));
 }
 
 void run(const Options &o, const po::variables_map &vm) {
@@ -187,7 +185,8 @@ void run(const Options &o, const po::variables_map &vm) {
     const auto uav = paper_uav_case();
     const auto lorenz = paper_lorenz_case();
     const Trajectory uav_truth =
-        simulate_uav(Uav3Dof(o.gravity), uav.initial_state, uav.schedule, uav.grid);
+        simulate_uav(Uav3Dof(o.gravity), uav.initial_state, uav.schedule, uav.grid,
+                     integrator_options(o, uav.grid.interval, "uav3dof"));
     const Trajectory lorenz_truth =
         simulate_lorenz(lorenz.model, lorenz.initial_state, lorenz.grid, lorenz.integrator);
     write_pair(dir, "paper_uav", uav_truth, sensor_model(o, uav.grid.interval));

@@ -19,18 +19,8 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 sim::IntegratorOptions integrator_options(const IntegratorSpec &spec, double interval) {
-  sim::IntegratorOptions o;
-  o.cvode.relative_tolerance = spec.rtol;
-  o.cvode.absolute_tolerance = spec.atol;
-  if (spec.method == "cvode-bdf")
-    o.cvode.method = sim::CvodeMethod::bdf_dense;
-  else if (spec.method == "cvode-adams")
-    o.cvode.method = sim::CvodeMethod::adams_fixed_point;
-  else {
-    o.kind = sim::IntegratorKind::rk4;
-    o.rk4_step = spec.step > 0 ? spec.step : interval;
-  }
-  return o;
+  return sim::integrator_options(spec.method, spec.rtol, spec.atol,
+                                 spec.step > 0 ? spec.step : interval);
 }
 
 int sample_count(const std::string &scenario, const Sampling &s, double interval,

@@ -3,6 +3,7 @@
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/models.hpp"
+#include "chaostrack/sim/simulator.hpp"
 #include "yaml_reader.hpp"
 
 #include <fmt/format.h>
@@ -23,7 +24,9 @@ IntegratorSpec read_integrator(const YamlReader &r, const YAML::Node &map, Integ
   if (!node)
     return spec;
   r.expect_map(node, "integrator", {"method", "rtol", "atol", "step"});
-  spec.method = r.choice(node, "method", spec.method, {"cvode-adams", "cvode-bdf", "rk4"});
+  const auto &methods = sim::integrator_methods();
+  spec.method =
+      r.choice(node, "method", spec.method, std::set<std::string>(methods.begin(), methods.end()));
   spec.rtol = r.bounded(node, "rtol", spec.rtol, 0, 1, true);
   spec.atol = r.bounded(node, "atol", spec.atol, 0, kInf, true);
   spec.step = r.bounded(node, "step", spec.step, 0, kInf, true);

@@ -11,6 +11,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -29,15 +30,7 @@ std::string flag_name(int flag) {
 } // namespace
 
 void CvodeOptions::validate() const {
-  if (!(relative_tolerance > 0.0) || !std::isfinite(relative_tolerance))
-    throw std::invalid_argument(fmt::format(
-        "CVODE relative tolerance must be positive and finite, got {}", relative_tolerance));
-  if (!(absolute_tolerance > 0.0) || !std::isfinite(absolute_tolerance))
-    throw std::invalid_argument(fmt::format(
-        "CVODE absolute tolerance must be positive and finite, got {}", absolute_tolerance));
-  if (max_steps_per_output < 1)
-    throw std::invalid_argument(
-        fmt::format("CVODE max steps per output must be >= 1, got {}", max_steps_per_output));
+  check_solver_options("CVODE", relative_tolerance, absolute_tolerance, max_steps_per_output);
 }
 
 void CvodeIntegrator::NVectorDeleter::operator()(N_Vector v) const { N_VDestroy(v); }
@@ -49,12 +42,9 @@ void CvodeIntegrator::NonlinearSolverDeleter::operator()(SUNNonlinearSolver s) c
 void CvodeIntegrator::CvodeMemDeleter::operator()(void *mem) const { CVodeFree(&mem); }
 
 CvodeIntegrator::CvodeIntegrator(int dimension, RhsFunction rhs, CvodeOptions options)
-    : dimension_(dimension), rhs_(std::move(rhs)), options_(options), x_(dimension) {
-  if (dimension < 1)
-    throw std::invalid_argument(
-        fmt::format("CVODE state dimension must be >= 1, got {}", dimension));
-  if (!rhs_)
-    throw std::invalid_argument("CVODE right-hand side function is empty");
+    : dimension_(dimension), callbacks_{dimension, std::move(rhs), nullptr, {}, {}, {}},
+      options_(options), x_(std::max(dimension, 1)) {
+  check_construction("CVODE", dimension, callbacks_.rhs);
   options_.validate();
   y_.reset(N_VNew_Serial(dimension, context_));
   if (!y_)
@@ -69,63 +59,20 @@ CvodeIntegrator::CvodeIntegrator(int dimension, RhsFunction rhs, CvodeOptions op
 CvodeIntegrator::~CvodeIntegrator() = default;
 
 void CvodeIntegrator::check(int flag, const char *call, double t) const {
-  if (flag >= 0)
-    return;
-  std::string message = fmt::format("{} failed at t = {}: {} ({})", call, t, flag_name(flag), flag);
-  if (!last_solver_message_.empty())
-    message += ": " + last_solver_message_;
-  throw SimulationError(message);
-}
-
-int CvodeIntegrator::rhs_callback(double t, N_Vector y, N_Vector ydot, void *user_data) noexcept {
-  auto *self = static_cast<CvodeIntegrator *>(user_data);
-  try {
-    Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->dimension_);
-    Eigen::Map<Eigen::VectorXd> dx(N_VGetArrayPointer(ydot), self->dimension_);
-    self->rhs_(t, x, dx);
-    if (!dx.allFinite())
-      throw InvalidStateError(fmt::format("right-hand side is not finite at t = {}", t));
-    return 0;
-  } catch (const InvalidStateError &e) {
-    // A trial state outside the model's domain: let CVODE retry a smaller step,
-    // but keep the first reason in case it never recovers.
-    try {
-      if (self->domain_violation_.empty())
-        self->domain_violation_ = e.what();
-    } catch (...) {
-    }
-    return 1;
-  } catch (...) {
-    self->pending_ = std::current_exception();
-    return -1;
-  }
-}
-
-void CvodeIntegrator::error_handler(int, const char *, const char *function, char *msg,
-                                    void *user_data) noexcept {
-  // Keep CVODE's own text for the exception instead of letting it print.
-  auto *self = static_cast<CvodeIntegrator *>(user_data);
-  try {
-    self->last_solver_message_ =
-        fmt::format("{}: {}", function ? function : "CVODE", msg ? msg : "");
-  } catch (...) {
-    // Allocation failure: the flag itself is still reported.
-  }
+  if (flag < 0)
+    throw SimulationError(
+        failure_message(call, t, flag_name(flag), flag, callbacks_.last_solver_message));
 }
 
 void CvodeIntegrator::reset(double t0, const Eigen::VectorXd &x0) {
-  if (x0.size() != dimension_)
-    throw std::invalid_argument(
-        fmt::format("initial state has {} entries, expected {}", x0.size(), dimension_));
-  if (!x0.allFinite() || !std::isfinite(t0))
-    throw std::invalid_argument(fmt::format("initial state or time is not finite at t = {}", t0));
+  check_start(dimension_, t0, x0);
   Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_.get()), dimension_) = x0;
   void *mem = cvode_mem_.get();
   if (!initialised_) {
-    check(CVodeSetErrHandlerFn(mem, &CvodeIntegrator::error_handler, this), "CVodeSetErrHandlerFn",
-          t0);
-    check(CVodeInit(mem, &CvodeIntegrator::rhs_callback, t0, y_.get()), "CVodeInit", t0);
-    check(CVodeSetUserData(mem, this), "CVodeSetUserData", t0);
+    check(CVodeSetErrHandlerFn(mem, &SundialsCallbacks::error_handler, &callbacks_),
+          "CVodeSetErrHandlerFn", t0);
+    check(CVodeInit(mem, &SundialsCallbacks::rhs_callback, t0, y_.get()), "CVodeInit", t0);
+    check(CVodeSetUserData(mem, &callbacks_), "CVodeSetUserData", t0);
     check(CVodeSStolerances(mem, options_.relative_tolerance, options_.absolute_tolerance),
           "CVodeSStolerances", t0);
     check(CVodeSetMaxNumSteps(mem, options_.max_steps_per_output), "CVodeSetMaxNumSteps", t0);
@@ -152,32 +99,30 @@ void CvodeIntegrator::reset(double t0, const Eigen::VectorXd &x0) {
   }
   t_ = t0;
   x_ = x0;
-  pending_ = nullptr;
-  domain_violation_.clear();
-  last_solver_message_.clear();
+  callbacks_.clear();
 }
 
 const Eigen::VectorXd &CvodeIntegrator::advance_to(double t_out, bool stop) {
   if (!initialised_)
     throw std::logic_error("CvodeIntegrator::advance_to called before reset");
-  if (!std::isfinite(t_out) || !(t_out > t_))
-    throw std::invalid_argument(
-        fmt::format("output time {} must be finite and after the current time {}", t_out, t_));
+  check_output_time(t_out, t_);
   void *mem = cvode_mem_.get();
   if (stop)
     check(CVodeSetStopTime(mem, t_out), "CVodeSetStopTime", t_);
   double t_reached = t_;
-  domain_violation_.clear();
+  callbacks_.domain_violation.clear();
   const int flag = CVode(mem, t_out, y_.get(), &t_reached, CV_NORMAL);
   if (flag < 0) {
-    if (pending_) // the RHS threw something other than a domain violation
-      std::rethrow_exception(std::exchange(pending_, nullptr));
-    if (!domain_violation_.empty()) // CVODE could not step around the model's domain
-      throw InvalidStateError(fmt::format("{} (CVode stopped with {})",
-                                          std::exchange(domain_violation_, {}), flag_name(flag)));
+    callbacks_.rethrow("CVode stopped with " + flag_name(flag));
     check(flag, "CVode", t_reached);
   }
-  domain_violation_.clear();
+  // A success short of t_out (the solver gave up quietly) is a failure too.
+  if (!(std::abs(t_reached - t_out) <= 1e-9 * std::max(1.0, std::abs(t_out)))) {
+    callbacks_.rethrow(fmt::format("CVode stopped at t = {} short of {}", t_reached, t_out));
+    throw SimulationError(fmt::format("CVode stopped at t = {} short of {} (flag {})", t_reached,
+                                      t_out, flag_name(flag)));
+  }
+  callbacks_.domain_violation.clear();
   t_ = t_out; // the stop time is hit exactly; t_reached equals it up to rounding
   x_ = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y_.get()), dimension_);
   return x_;

@@ -21,17 +21,18 @@ int rk4_steps_per_interval(double interval, double step) {
   return static_cast<int>(n);
 }
 
-// Drives either integrator through the sample grid. `rhs` is autonomous within
+// Drives an integrator through the sample grid. `rhs` is autonomous within
 // an interval (the controls are frozen there), `before_interval` is called at
 // each sample and returns true when the right-hand side changed; after it,
 // `done()` true ends the grid at that sample. With `controlled`, every sample
-// is a CVODE stop time so no step crosses a control change; otherwise CVODE
-// interpolates to the sample times. The rows grow as they are filled, so an
+// is a stop time so no step crosses a control change; otherwise CVODE or
+// ERKStep interpolates to the sample times (dense output). The rows grow as they are filled, so an
 // open-ended grid costs only the samples flown.
 template <class Rhs, class BeforeInterval, class CheckState, class Done>
 Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &grid,
                           const IntegratorOptions &options, bool controlled, Rhs rhs,
-                          BeforeInterval before_interval, CheckState check_state, Done done) {
+                          BeforeInterval before_interval, CheckState check_state, Done done,
+                          IntegrationStatistics &work) {
   Eigen::MatrixXd states(std::min(grid.count, 4096), dim);
   int rows = 1;
   const auto store = [&](int k, const Eigen::VectorXd &x) {
@@ -60,26 +61,35 @@ Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &
         t_step = grid.time(k - 1) + i * h;
         x = rk4_step(f, x, h);
       }
+      work.steps += n;
+      work.rhs_evaluations += 4L * n;
       check_state(grid.time(k), x);
       store(k, x);
     }
   } else {
-    CvodeIntegrator integrator(
-        dim,
-        [&](double t, const Eigen::Ref<const Eigen::VectorXd> &s, Eigen::Ref<Eigen::VectorXd> dx) {
-          rhs(t, s, dx);
-        },
-        options.cvode);
-    integrator.reset(grid.time(0), x);
-    for (int k = 1; k < grid.count; ++k) {
-      const bool changed = before_interval(k - 1, x);
-      if (done())
-        break;
-      if (changed)
-        integrator.reset(grid.time(k - 1), x); // no step reuses history across a control change
-      x = integrator.advance_to(grid.time(k), controlled);
-      check_state(grid.time(k), x);
-      store(k, x);
+    const auto drive = [&](auto &integrator) {
+      integrator.reset(grid.time(0), x);
+      for (int k = 1; k < grid.count; ++k) {
+        const bool changed = before_interval(k - 1, x);
+        if (done())
+          break;
+        if (changed)
+          integrator.reset(grid.time(k - 1), x); // no step reuses history across a control change
+        x = integrator.advance_to(grid.time(k), controlled);
+        check_state(grid.time(k), x);
+        store(k, x);
+      }
+      const auto s = integrator.statistics();
+      work = {s.steps, s.rhs_evaluations, s.restarts};
+    };
+    const RhsFunction f = [&](double t, const Eigen::Ref<const Eigen::VectorXd> &s,
+                              Eigen::Ref<Eigen::VectorXd> dx) { rhs(t, s, dx); };
+    if (options.kind == IntegratorKind::erk) {
+      ErkIntegrator integrator(dim, f, options.erk);
+      drive(integrator);
+    } else {
+      CvodeIntegrator integrator(dim, f, options.cvode);
+      drive(integrator);
     }
   }
   states.conservativeResize(rows, dim);
@@ -88,9 +98,49 @@ Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &
 
 } // namespace
 
+const std::vector<std::string> &integrator_methods() {
+  static const std::vector<std::string> methods = {
+      "cvode-adams", "cvode-bdf", "arkode-dormand-prince", "arkode-fehlberg", "rk4"};
+  return methods;
+}
+
+IntegratorOptions integrator_options(const std::string &method, double relative_tolerance,
+                                     double absolute_tolerance, double rk4_step) {
+  IntegratorOptions o;
+  o.cvode.relative_tolerance = o.erk.relative_tolerance = relative_tolerance;
+  o.cvode.absolute_tolerance = o.erk.absolute_tolerance = absolute_tolerance;
+  o.rk4_step = rk4_step;
+  const auto erk = [&](ErkTable table) {
+    o.kind = IntegratorKind::erk;
+    o.erk.table = table;
+  };
+  if (method == "cvode-adams")
+    o.cvode.method = CvodeMethod::adams_fixed_point;
+  else if (method == "cvode-bdf")
+    o.cvode.method = CvodeMethod::bdf_dense;
+  else if (method == "arkode-dormand-prince")
+    erk(ErkTable::dormand_prince_5_4);
+  else if (method == "arkode-fehlberg")
+    erk(ErkTable::fehlberg_8_7);
+  else if (method == "rk4")
+    o.kind = IntegratorKind::rk4;
+  else {
+    std::string list;
+    for (const auto &m : integrator_methods())
+      list += (list.empty() ? "" : ", ") + m;
+    throw std::invalid_argument(
+        fmt::format("unknown integrator '{}' (expected one of {})", method, list));
+  }
+  return o;
+}
+
 void IntegratorOptions::validate(double sample_interval) const {
   if (kind == IntegratorKind::cvode) {
     cvode.validate();
+    return;
+  }
+  if (kind == IntegratorKind::erk) {
+    erk.validate();
     return;
   }
   if (!std::isfinite(rk4_step) || !(rk4_step > 0.0))
@@ -145,8 +195,8 @@ Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_sta
   const auto check = [&](double t, const Eigen::VectorXd &x) { model.check_state(t, x); };
   // The flight ends at the sample where the last maneuver ends.
   const auto done = [&] { return until_schedule_ends && cursor.finished(); };
-  out.states =
-      integrate(Uav3Dof::kStateSize, initial_state, grid, options, true, rhs, before, check, done);
+  out.states = integrate(Uav3Dof::kStateSize, initial_state, grid, options, true, rhs, before,
+                         check, done, out.integration);
   const auto n = static_cast<int>(out.states.rows());
   // The last sample: nothing follows it, so it repeats the control before
   // (its goals still count: the cursor sees its state).
@@ -185,8 +235,9 @@ Trajectory simulate_lorenz(const Lorenz &model, const Eigen::Vector3d &initial_s
                        Eigen::Ref<Eigen::VectorXd> dx) { model.derivative(x, dx); };
   const auto before = [](int, const Eigen::VectorXd &) { return false; };
   const auto check = [&](double t, const Eigen::VectorXd &x) { model.check_state(t, x); };
-  out.states = integrate(Lorenz::kStateSize, initial_state, grid, options, false, rhs, before,
-                         check, [] { return false; });
+  out.states = integrate(
+      Lorenz::kStateSize, initial_state, grid, options, false, rhs, before, check,
+      [] { return false; }, out.integration);
   out.t.resize(grid.count);
   for (int k = 0; k < grid.count; ++k)
     out.t[k] = grid.time(k);

@@ -80,7 +80,7 @@ TEST(Scenario, DefaultsAreThoseDocumented) {
   EXPECT_EQ(sc.seed, 1u);
   const auto &u = std::get<UavSource>(sc.source);
   EXPECT_EQ(u.initial, (std::array<double, 6>{0, 0, 1000, 30, 0, 0}));
-  EXPECT_EQ(u.integrator.method, "cvode-adams");
+  EXPECT_EQ(u.integrator.method, "arkode-dormand-prince");
   ASSERT_EQ(sc.predictors.size(), 3u);
   EXPECT_EQ(sc.predictors[0].type, "persistence");
   const auto series = make_series(sc);

@@ -12,6 +12,8 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <vector>
 
 using namespace chaostrack::sim;
 
@@ -27,13 +29,22 @@ Eigen::VectorXd uav_state(double x, double y, double z, double v, double theta, 
   return s;
 }
 
-IntegratorOptions tight(CvodeMethod method = CvodeMethod::bdf_dense) {
-  IntegratorOptions o;
-  o.cvode.method = method;
-  o.cvode.relative_tolerance = 1e-11;
-  o.cvode.absolute_tolerance = 1e-11;
-  return o;
+IntegratorOptions tight(const std::string &method = "cvode-bdf") {
+  return integrator_options(method, 1e-11, 1e-11, 0.02);
 }
+
+// The adaptive integrators; every closed-form test runs with each.
+const std::vector<std::string> kAdaptive = {"cvode-bdf", "cvode-adams", "arkode-dormand-prince",
+                                            "arkode-fehlberg"};
+std::string test_name(const std::string &method) {
+  std::string name;
+  for (char c : method)
+    if (c != '-')
+      name += c;
+  return name;
+}
+
+class EveryIntegrator : public ::testing::TestWithParam<std::string> {};
 
 std::string error_of(const std::function<void()> &f) {
   try {
@@ -44,11 +55,11 @@ std::string error_of(const std::function<void()> &f) {
   return "(no exception)";
 }
 
-TEST(UavSimulation, StraightLevelFlightStaysStraightAtConstantSpeed) {
+TEST_P(EveryIntegrator, StraightLevelFlightStaysStraightAtConstantSpeed) {
   const double v = 30.0, psi = 30.0 * kDeg;
   const ControlSchedule schedule({{20.0, level_flight()}});
   const auto traj = simulate_uav(Uav3Dof(), uav_state(5.0, -3.0, 800.0, v, 0.0, psi), schedule,
-                                 SampleGrid{0.0, 0.2, 101}, tight());
+                                 SampleGrid{0.0, 0.2, 101}, tight(GetParam()));
   for (std::size_t k = 0; k < traj.size(); ++k) {
     const double t = traj.t[k];
     EXPECT_EIGEN_NEAR(
@@ -58,17 +69,17 @@ TEST(UavSimulation, StraightLevelFlightStaysStraightAtConstantSpeed) {
   }
 }
 
-class CoordinatedTurn : public ::testing::TestWithParam<double> {};
+class CoordinatedTurn : public ::testing::TestWithParam<std::tuple<double, std::string>> {};
 
 TEST_P(CoordinatedTurn, FliesACircleOfRadiusVSquaredOverGTanPhi) {
-  const double bank = GetParam() * kDeg, v = 35.0;
+  const double degrees = std::get<0>(GetParam()), bank = degrees * kDeg, v = 35.0;
   const double radius = v * v / (g * std::tan(bank));
   const Eigen::Vector2d centre(0.0, radius); // heading east, banked right-hand positive: turns left
   for (const auto &schedule :
-       {ControlSchedule({{40.0, level_turn(GetParam())}}),
+       {ControlSchedule({{40.0, level_turn(degrees)}}),
         ControlSchedule({{40.0, RawControls{{0.0, 1.0 / std::cos(bank), bank}}}})}) {
     const auto traj = simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, v, 0, 0), schedule,
-                                   SampleGrid{0.0, 0.2, 201}, tight());
+                                   SampleGrid{0.0, 0.2, 201}, tight(std::get<1>(GetParam())));
     for (std::size_t k = 0; k < traj.size(); ++k) {
       const Eigen::Vector2d p = traj.position(k).head<2>();
       EXPECT_NEAR((p - centre).norm() / std::abs(radius), 1.0, 1e-4) << "t = " << traj.t[k];
@@ -78,17 +89,20 @@ TEST_P(CoordinatedTurn, FliesACircleOfRadiusVSquaredOverGTanPhi) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Banks, CoordinatedTurn, ::testing::Values(30.0, 60.0, -45.0),
+INSTANTIATE_TEST_SUITE_P(Banks, CoordinatedTurn,
+                         ::testing::Combine(::testing::Values(30.0, 60.0, -45.0),
+                                            ::testing::ValuesIn(kAdaptive)),
                          [](const auto &info) {
-                           const int deg = static_cast<int>(info.param);
-                           return (deg < 0 ? "Minus" : "") + std::to_string(std::abs(deg)) + "Deg";
+                           const int deg = static_cast<int>(std::get<0>(info.param));
+                           return (deg < 0 ? "Minus" : "") + std::to_string(std::abs(deg)) + "Deg" +
+                                  test_name(std::get<1>(info.param));
                          });
 
-TEST(UavSimulation, ConstantFlightPathClimbGainsHeightAtVSinGamma) {
+TEST_P(EveryIntegrator, ConstantFlightPathClimbGainsHeightAtVSinGamma) {
   const double gamma = 12.0 * kDeg, v = 28.0;
   const ControlSchedule schedule({{30.0, climb(12.0)}});
   const auto traj = simulate_uav(Uav3Dof(), uav_state(0, 0, 500, v, gamma, 0.4), schedule,
-                                 SampleGrid{0.0, 0.5, 61}, tight(CvodeMethod::adams_fixed_point));
+                                 SampleGrid{0.0, 0.5, 61}, tight(GetParam()));
   for (std::size_t k = 0; k < traj.size(); ++k) {
     EXPECT_NEAR(traj.states(k, 2), 500.0 + v * std::sin(gamma) * traj.t[k], 1e-6);
     EXPECT_NEAR(traj.states(k, 3), v, 1e-9);
@@ -96,12 +110,12 @@ TEST(UavSimulation, ConstantFlightPathClimbGainsHeightAtVSinGamma) {
   }
 }
 
-TEST(UavSimulation, ControlsAreHeldBetweenSamplesAndRecorded) {
+TEST_P(EveryIntegrator, ControlsAreHeldBetweenSamplesAndRecorded) {
   // Raw pitch-up from level: with T = 1.5 held, theta' = g/v (1.5 - cos theta).
   const ControlSchedule schedule(
       {{1.0, RawControls{{0.0, 1.0, 0.0}}}, {1.0, RawControls{{0.3, 1.5, 0.1}}}});
   const auto traj = simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, 30, 0, 0), schedule,
-                                 SampleGrid{0.0, 0.5, 5}, tight());
+                                 SampleGrid{0.0, 0.5, 5}, tight(GetParam()));
   EXPECT_EIGEN_NEAR(traj.controls.row(1).transpose(), Eigen::Vector3d(0.0, 1.0, 0.0), 0.0);
   EXPECT_EIGEN_NEAR(traj.controls.row(2).transpose(), Eigen::Vector3d(0.3, 1.5, 0.1), 0.0);
   // Level until t = 1 exactly: no step has seen the later controls.
@@ -109,7 +123,7 @@ TEST(UavSimulation, ControlsAreHeldBetweenSamplesAndRecorded) {
   EXPECT_GT(traj.states(3, 4), 0.0);
 }
 
-TEST(UavSimulation, Rk4AndCvodeAgreeOnAManeuveringFlight) {
+TEST(UavSimulation, EveryIntegratorAgreesOnAManeuveringFlight) {
   const auto c = paper_uav_case();
   IntegratorOptions rk4;
   rk4.kind = IntegratorKind::rk4;
@@ -117,21 +131,31 @@ TEST(UavSimulation, Rk4AndCvodeAgreeOnAManeuveringFlight) {
   const auto a = simulate_uav(Uav3Dof(), c.initial_state, c.schedule, c.grid, tight());
   const auto b = simulate_uav(Uav3Dof(), c.initial_state, c.schedule, c.grid, rk4);
   EXPECT_EIGEN_NEAR(a.states, b.states, 1e-5);
+  // Across 299 control changes the two ERKStep pairs agree to 1e-7; CVODE
+  // (BDF at 1e-11) is within 4e-6 m of them (sim/README.md).
+  const auto dp =
+      simulate_uav(Uav3Dof(), c.initial_state, c.schedule, c.grid, tight("arkode-dormand-prince"));
+  const auto rkf =
+      simulate_uav(Uav3Dof(), c.initial_state, c.schedule, c.grid, tight("arkode-fehlberg"));
+  EXPECT_EIGEN_NEAR(dp.states, rkf.states, 1e-7);
+  EXPECT_EIGEN_NEAR(a.states, rkf.states, 1e-5);
 }
 
-TEST(UavSimulation, SpeedReachingZeroIsAClearError) {
+TEST_P(EveryIntegrator, SpeedReachingZeroIsAClearError) {
   const ControlSchedule stall({{20.0, RawControls{{-1.0, 1.0, 0.0}}}}); // v' = -2g
   const std::string what = error_of([&] {
-    simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, 30, 0, 0), stall, SampleGrid{0.0, 0.2, 101});
+    simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, 30, 0, 0), stall, SampleGrid{0.0, 0.2, 101},
+                 tight(GetParam()));
   });
   EXPECT_NE(what.find("speed"), std::string::npos) << what;
   EXPECT_NE(what.find("t = "), std::string::npos) << what;
 }
 
-TEST(UavSimulation, FlightPathAngleReachingNinetyDegreesIsAClearError) {
+TEST_P(EveryIntegrator, FlightPathAngleReachingNinetyDegreesIsAClearError) {
   const ControlSchedule loop({{20.0, RawControls{{2.0, 6.0, 0.0}}}});
   const std::string what = error_of([&] {
-    simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, 60, 0, 0), loop, SampleGrid{0.0, 0.2, 101});
+    simulate_uav(Uav3Dof(), uav_state(0, 0, 1000, 60, 0, 0), loop, SampleGrid{0.0, 0.2, 101},
+                 tight(GetParam()));
   });
   EXPECT_NE(what.find("90 deg"), std::string::npos) << what;
   EXPECT_NE(what.find("t = "), std::string::npos) << what;
@@ -169,7 +193,7 @@ TEST(UavSimulation, BadInputIsRefusedBeforeIntegrating) {
 
 // Lorenz --------------------------------------------------------------------
 
-TEST(LorenzSimulation, CvodeMatchesAnIndependentTightIntegration) {
+TEST_P(EveryIntegrator, LorenzMatchesAnIndependentTightIntegration) {
   using State = std::array<double, 3>;
   const Lorenz model(10.0, 28.0, 8.0 / 3.0);
   const SampleGrid grid{0.0, 0.02, 101}; // 2 s: short enough for chaos not to amplify errors
@@ -188,13 +212,26 @@ TEST(LorenzSimulation, CvodeMatchesAnIndependentTightIntegration) {
       odeint::make_dense_output(1e-13, 1e-13, odeint::runge_kutta_dopri5<State>()), lorenz, s,
       times.begin(), times.end(), 1e-4, [&](const State &x, double) { reference.push_back(x); });
   ASSERT_EQ(reference.size(), times.size());
-  for (auto method : {CvodeMethod::bdf_dense, CvodeMethod::adams_fixed_point}) {
-    const auto traj = simulate_lorenz(model, {1.0, 0.0, 0.0}, grid, tight(method));
-    for (int k = 0; k < grid.count; ++k)
-      EXPECT_EIGEN_NEAR(traj.position(k),
-                        Eigen::Vector3d(reference[k][0], reference[k][1], reference[k][2]), 1e-6)
-          << "t = " << times[k];
-  }
+  // Lorenz has no controls: the samples are the integrator's dense output.
+  const auto traj = simulate_lorenz(model, {1.0, 0.0, 0.0}, grid, tight(GetParam()));
+  for (int k = 0; k < grid.count; ++k)
+    EXPECT_EIGEN_NEAR(traj.position(k),
+                      Eigen::Vector3d(reference[k][0], reference[k][1], reference[k][2]), 1e-6)
+        << "t = " << times[k];
+}
+
+INSTANTIATE_TEST_SUITE_P(Adaptive, EveryIntegrator, ::testing::ValuesIn(kAdaptive),
+                         [](const auto &info) { return test_name(info.param); });
+
+TEST(Integrators, EveryMethodIsNamedAndAnUnknownOneListsThem) {
+  for (const auto &m : integrator_methods())
+    EXPECT_NO_THROW(integrator_options(m, 1e-8, 1e-8, 0.1)) << m;
+  EXPECT_EQ(integrator_options("arkode-fehlberg", 1e-8, 1e-8, 0.1).erk.table,
+            ErkTable::fehlberg_8_7);
+  EXPECT_EQ(integrator_options("cvode-bdf", 1e-8, 1e-8, 0.1).cvode.method, CvodeMethod::bdf_dense);
+  const std::string what = error_of([] { integrator_options("arkode-euler", 1, 1, 1); });
+  EXPECT_NE(what.find("'arkode-euler'"), std::string::npos) << what;
+  EXPECT_NE(what.find("arkode-dormand-prince"), std::string::npos) << what;
 }
 
 TEST(LorenzSimulation, Rk4IsBitForBitTheHandWrittenScheme) {

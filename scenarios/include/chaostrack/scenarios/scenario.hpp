@@ -26,7 +26,7 @@ public:
 };
 
 struct IntegratorSpec {
-  std::string method = "cvode-adams"; // cvode-adams | cvode-bdf | rk4
+  std::string method = "cvode-adams"; // sim::integrator_methods()
   double rtol = 1e-8, atol = 1e-8;
   double step = 0.0; // rk4 step, s; 0 = the sampling interval
 };
@@ -37,7 +37,9 @@ struct UavSource {
   double gravity = 9.80665;
   sim::GuidanceLaw guidance;
   std::vector<sim::ScriptSegment> maneuvers;
-  IntegratorSpec integrator;
+  // ERKStep by default: a restart at every control change costs it nothing
+  // (sim/README.md: faster and more accurate than CVODE here).
+  IntegratorSpec integrator{"arkode-dormand-prince", 1e-8, 1e-8, 0.0};
 };
 
 struct LorenzSource {

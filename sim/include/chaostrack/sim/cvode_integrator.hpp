@@ -1,11 +1,10 @@
 #pragma once
 // RAII wrapper of SUNDIALS CVODE over an Eigen state vector.
+#include "chaostrack/sim/sundials_callbacks.hpp"
+
 #include <Eigen/Core>
 
-#include <exception>
-#include <functional>
 #include <memory>
-#include <string>
 
 #include <sundials/sundials_context.hpp>
 #include <sundials/sundials_linearsolver.h>
@@ -14,12 +13,6 @@
 #include <sundials/sundials_nvector.h>
 
 namespace chaostrack::sim {
-
-// dx/dt = f(t, x). May throw: InvalidStateError marks a trial state outside the
-// model's domain (recoverable, CVODE retries with a smaller step); anything
-// else stops the integration and is rethrown from advance_to().
-using RhsFunction = std::function<void(double t, const Eigen::Ref<const Eigen::VectorXd> &x,
-                                       Eigen::Ref<Eigen::VectorXd> dxdt)>;
 
 enum class CvodeMethod {
   bdf_dense,        // BDF, Newton iteration with the dense direct linear solver
@@ -63,9 +56,6 @@ public:
   Statistics statistics() const;
 
 private:
-  static int rhs_callback(double t, N_Vector y, N_Vector ydot, void *user_data) noexcept;
-  static void error_handler(int code, const char *module, const char *function, char *msg,
-                            void *user_data) noexcept;
   void check(int flag, const char *call, double t) const;
   Statistics current_run() const;
 
@@ -86,7 +76,7 @@ private:
   };
 
   int dimension_;
-  RhsFunction rhs_;
+  SundialsCallbacks callbacks_; // the CVODE user data
   CvodeOptions options_;
   sundials::Context context_; // declared first: destroyed after every object using it
   std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter> y_;
@@ -98,10 +88,7 @@ private:
   Eigen::VectorXd x_;
   double t_ = 0.0;
   bool initialised_ = false;
-  Statistics finished_;             // counters of the runs before the last reset
-  std::exception_ptr pending_;      // exception raised inside the RHS callback
-  std::string domain_violation_;    // first InvalidStateError of the current advance_to
-  std::string last_solver_message_; // last message CVODE reported
+  Statistics finished_; // counters of the runs before the last reset
 };
 
 } // namespace chaostrack::sim

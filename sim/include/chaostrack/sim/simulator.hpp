@@ -1,6 +1,7 @@
 #pragma once
 // Truth trajectories: the models integrated to exact sample times.
 #include "chaostrack/sim/cvode_integrator.hpp"
+#include "chaostrack/sim/erk_integrator.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/models.hpp"
 
@@ -13,16 +14,27 @@
 namespace chaostrack::sim {
 
 enum class IntegratorKind {
-  cvode, // the default
+  cvode, // CVODE, Adams or BDF (cvode.method)
+  erk,   // ARKODE's ERKStep (erk.table): no history, so a restart costs nothing
   rk4    // fixed-step classical RK4, only to reproduce the paper's Lorenz data
 };
 
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::cvode;
   CvodeOptions cvode;
+  ErkOptions erk;
   double rk4_step = 0.02; // must divide the sample interval
   void validate(double sample_interval) const;
 };
+
+// The integrators by name (scenarios' `integrator: {method}`, `chaostrack
+// simulate --integrator`): cvode-adams, cvode-bdf, arkode-dormand-prince
+// (5(4)), arkode-fehlberg (8(7)), rk4.
+const std::vector<std::string> &integrator_methods();
+// The options of a method with these tolerances (CVODE, ARKODE) and RK4
+// step; throws std::invalid_argument naming an unknown method and the known.
+IntegratorOptions integrator_options(const std::string &method, double relative_tolerance,
+                                     double absolute_tolerance, double rk4_step);
 
 // Samples k = 0..N-1 at t_k = t0 + k * interval (computed, not accumulated).
 struct SampleGrid {
@@ -31,6 +43,11 @@ struct SampleGrid {
   int count = 300;
   void validate() const;
   double time(int k) const { return t0 + k * interval; }
+};
+
+// The integrator's work for one trajectory (RK4: its steps, 4 evaluations each).
+struct IntegrationStatistics {
+  long steps = 0, rhs_evaluations = 0, restarts = 0;
 };
 
 struct Trajectory {
@@ -42,6 +59,7 @@ struct Trajectory {
   std::vector<std::string> warnings;          // a maneuver's goal not reached in its time
   std::optional<std::string> unfinished_goal; // the flight ended flying to a goal
   std::vector<WaypointPass> waypoints;        // how each waypoint of a route was flown
+  IntegrationStatistics integration;
   std::size_t size() const { return t.size(); }
   Eigen::Vector3d position(std::size_t k) const { return states.row(k).head<3>().transpose(); }
 };
