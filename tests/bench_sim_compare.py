@@ -118,7 +118,7 @@ def main():
             ms, (pos, steps, nfev) = timed(lambda: fly_lorenz(times, method, tol), a.repeats)
             rows.append(["Lorenz", f"scipy {method}", f"{tol:.0e}", f"{ms:.3g}", str(steps),
                          str(nfev), f"{largest(pos, lorenz_reference):.2g}"])
-    rows[1:] = sorted(rows[1:], key=lambda r: (r[0] != "UAV", r[1], r[2]))
+    rows[1:] = sorted(rows[1:], key=lambda r: (r[0] != "UAV", r[1], -float(r[2])))
     print("| " + " | ".join(rows[0]) + " |")
     print("|" + "---|" * len(rows[0]))
     for r in rows[1:]:
