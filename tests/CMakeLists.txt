@@ -5,17 +5,19 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_executable(
     chaostrack_tests
     sim/test_cvode_integrator.cpp sim/test_erk_integrator.cpp sim/test_sundials_integrators.cpp
-    sim/test_simulator.cpp sim/test_maneuver.cpp sim/test_sensor.cpp
+    sim/test_simulator.cpp sim/test_maneuver.cpp sim/test_sensor.cpp sim/test_radar.cpp
     sim/test_schedule_spec.cpp sim/test_csv_output.cpp sim/test_kinematic.cpp sim/test_units.cpp
     sim/test_waypoints.cpp
     predictor/test_parameter_table.cpp predictor/test_seeds.cpp predictor/test_factory.cpp
     predictor/test_conformance.cpp predictor/test_registry.cpp
     filters/test_kalman.cpp filters/test_singer.cpp filters/test_imm.cpp
+    filters/test_refiltering.cpp
     identification/test_volterra.cpp identification/test_identification.cpp
     identification/test_initial_population.cpp identification/test_particle_swarm.cpp
     identification/test_population_search.cpp identification/test_ridge.cpp
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp otp_ssct/test_robust_otp_ssct.cpp
+    otp_ssct/test_window_support.cpp
     learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp ensemble/test_mixture.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp

@@ -78,6 +78,32 @@ bool PerAxisPredictor::forecast(const std::vector<double> &times, Forecast &out)
   return true;
 }
 
+void PerAxisPredictor::prepare(const RunInfo &info) {
+  for (auto &axis : axes_)
+    axis->expect_late(info.late_samples);
+}
+
+bool PerAxisPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {
+  if (observation.size() != dimension())
+    throw std::invalid_argument(fmt::format("observation has {} values, the predictor {} axes",
+                                            observation.size(), dimension()));
+  bool all = true;
+  for (int a = 0; a < dimension(); ++a)
+    all = axes_[a]->insert(t, observation[a]) && all; // every axis, even once one refused
+  return all;
+}
+
+bool PerAxisPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  if (R.rows() != dimension() || R.cols() != dimension())
+    throw std::invalid_argument(fmt::format("measurement covariance is {} x {}, the predictor has "
+                                            "{} axes",
+                                            R.rows(), R.cols(), dimension()));
+  bool all = true;
+  for (int a = 0; a < dimension(); ++a)
+    all = axes_[a]->set_measurement_variance(R(a, a)) && all;
+  return all;
+}
+
 Counters PerAxisPredictor::counters() const {
   Counters all;
   for (const auto &axis : axes_)

@@ -109,10 +109,11 @@ py::dict summary_dict(const scenarios::SweepSummary &s) {
                              py::arg("rmse_p10") = p.rmse_p10, py::arg("rmse_p90") = p.rmse_p90,
                              py::arg("max_median") = p.max_median, py::arg("horizons") = horizons));
     }
-    curves.append(py::dict(py::arg("scenario") = c.scenario, py::arg("predictor") = c.predictor,
-                           py::arg("outlier_rate") = c.outlier_rate, py::arg("dropout") = c.dropout,
-                           py::arg("breakdown_sigma") = c.breakdown_sigma,
-                           py::arg("points") = points));
+    curves.append(py::dict(
+        py::arg("scenario") = c.scenario, py::arg("predictor") = c.predictor,
+        py::arg("outlier_rate") = c.outlier_rate, py::arg("dropout") = c.dropout,
+        py::arg("detection_probability") = c.detection_probability, py::arg("delay") = c.delay,
+        py::arg("breakdown_sigma") = c.breakdown_sigma, py::arg("points") = points));
   }
   return py::dict(py::arg("name") = s.name, py::arg("cases") = s.cases,
                   py::arg("completed") = s.completed, py::arg("failed") = s.failed,

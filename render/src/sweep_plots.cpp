@@ -19,6 +19,10 @@ std::string group_name(const scenarios::SweepCurve &c) {
     s += fmt::format("-outliers-{:g}", *c.outlier_rate);
   if (c.dropout)
     s += fmt::format("-dropout-{:g}", *c.dropout);
+  if (c.detection_probability)
+    s += fmt::format("-pd-{:g}", *c.detection_probability);
+  if (c.delay)
+    s += fmt::format("-delay-{:g}", *c.delay);
   return s;
 }
 
@@ -55,7 +59,7 @@ cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rms
   for (std::size_t i = 0; i < sigmas.size(); ++i)
     xt.emplace_back(static_cast<double>(i), fmt::format("{:g}", sigmas[i]));
   const Axes::Ticks yt = log10_ticks(lo, hi);
-  axes.frame(image, title, "sensor sigma, m (even spacing)",
+  axes.frame(image, title, "sensor sigma (a radar: its range sigma), m (even spacing)",
              rmse ? "3-D RMSE (m, log scale)" : "max 3-D error (m, log scale)", xt, yt);
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t i = 0; i < curves.size(); ++i) {

@@ -310,8 +310,14 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
           for (const auto &a : axes)
             fmt::print(out, ",{}_sd_{}", prefix(p, h), a);
       }
-    out << '\n';
+    // Last, where the sensor has them: when each measurement arrived, a radar's readings.
     const auto &s = r.series;
+    if (s.late)
+      out << ",meas_arrival";
+    if (!s.radar.empty())
+      out << ",radar_range,radar_azimuth,radar_elevation"
+          << (s.has_range_rate ? ",radar_range_rate" : "");
+    out << '\n';
     for (std::size_t k = 0; k < s.size(); ++k) {
       fmt::print(out, "{}", s.t[k]);
       for (std::size_t a = 0; a < axes.size(); ++a)
@@ -334,6 +340,16 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const std::filesy
             for (std::size_t a = 0; a < axes.size(); ++a)
               fmt::print(out, ",{}", sd_cell(h, k, a, axes.size()));
         }
+      const bool measured = s.measured_valid[k];
+      if (s.late)
+        measured ? fmt::print(out, ",{}", s.arrival[k]) : fmt::print(out, ",");
+      if (!s.radar.empty()) {
+        const auto &q = s.radar[k];
+        measured ? fmt::print(out, ",{},{},{}", q.polar.range, q.polar.azimuth, q.polar.elevation)
+                 : fmt::print(out, ",,,");
+        if (s.has_range_rate)
+          measured &&q.range_rate ? fmt::print(out, ",{}", *q.range_rate) : fmt::print(out, ",");
+      }
       out << '\n';
     }
     f.commit();

@@ -76,6 +76,34 @@ sim::SensorModel sensor_model(const Scenario &sc, double interval,
   if (dropout > 0)
     m.dropout =
         sim::DropoutModel{dropout, s.dropout_burst, seed(s.dropout_seed, sim::kDropoutStream)};
+  if (const auto &r = s.radar) {
+    sim::RadarModel radar;
+    radar.site = Eigen::Vector3d(r->site[0], r->site[1], r->site[2]);
+    radar.range_sigma = r->range_sigma;
+    radar.azimuth_sigma = r->azimuth_sigma * kDeg;
+    radar.elevation_sigma = r->elevation_sigma * kDeg;
+    radar.range_rate_sigma = r->range_rate_sigma;
+    radar.detection_probability = r->detection_probability;
+    if (r->max_range)
+      radar.max_range = *r->max_range;
+    radar.boresight_azimuth = r->boresight * kDeg;
+    radar.azimuth_half_width = r->half_width * kDeg;
+    radar.min_elevation = r->min_elevation * kDeg;
+    radar.max_elevation = r->max_elevation * kDeg;
+    radar.covariance = r->covariance;
+    radar.noise_seed = seed(r->seed, sim::kRadarNoiseStream);
+    radar.detection_seed = seed(r->detection_seed, sim::kDetectionStream);
+    m.radar = radar;
+  }
+  if (const auto &l = s.latency) {
+    sim::LatencyModel latency;
+    latency.delay = l->delay;
+    latency.jitter = l->jitter;
+    latency.distribution = l->distribution == "exponential" ? sim::LatencyModel::Jitter::exponential
+                                                            : sim::LatencyModel::Jitter::uniform;
+    latency.seed = seed(l->seed, sim::kLatencyStream);
+    m.latency = latency;
+  }
   m.validate();
   return m;
 }
@@ -217,15 +245,35 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
   s.measured = Eigen::MatrixXd::Zero(n, d);
   s.truth_valid.resize(n);
   s.measured_valid.resize(n);
+  s.arrival.resize(n);
+  s.late = sensor.latency.has_value();
+  const bool covariances = sensor.radar && sensor.radar->covariance;
+  if (covariances) {
+    s.measurement_covariance = Eigen::MatrixXd::Zero(n, d * d);
+    s.covariance_valid.assign(n, false);
+  }
+  if (sensor.radar) {
+    s.radar.resize(n);
+    s.has_range_rate = sensor.radar->range_rate_sigma.has_value();
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t src = k * stride;
     s.t[k] = measured[k].t;
+    s.arrival[k] = measured[k].arrival;
     s.truth_valid[k] = truth_valid[src];
     s.measured_valid[k] = measured[k].valid && truth_valid[src];
     for (std::size_t a = 0; a < d; ++a) {
       s.truth(k, a) = truth.states(src, axes[a]);
       if (s.measured_valid[k])
         s.measured(k, a) = measured[k].position[axes[a]];
+    }
+    if (s.measured_valid[k] && measured[k].radar)
+      s.radar[k] = *measured[k].radar;
+    if (covariances && s.measured_valid[k] && measured[k].covariance) {
+      for (std::size_t c = 0; c < d; ++c) // the observed axes' block, column by column
+        for (std::size_t r = 0; r < d; ++r)
+          s.measurement_covariance(k, c * d + r) = (*measured[k].covariance)(axes[r], axes[c]);
+      s.covariance_valid[k] = true;
     }
   }
   return s;
@@ -241,6 +289,12 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
       m.outliers ? m.outliers->seed : sim::derive_seed(r.seed, sim::kOutlierStream);
   r.sensor.dropout_seed =
       m.dropout ? m.dropout->seed : sim::derive_seed(r.seed, sim::kDropoutStream);
+  if (r.sensor.radar) {
+    r.sensor.radar->seed = m.radar->noise_seed;
+    r.sensor.radar->detection_seed = m.radar->detection_seed;
+  }
+  if (r.sensor.latency)
+    r.sensor.latency->seed = m.latency->seed;
   if (auto *k = std::get_if<KinematicSource>(&r.source); k && (!k->seed || options.seed))
     k->seed = sim::derive_seed(r.seed, sim::kTruthStream); // the truth's own stream
   if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
@@ -311,6 +365,41 @@ void store_weights(PredictorRun &run, Eigen::Index k, const Eigen::VectorXd *w) 
 
 } // namespace
 
+Delivery delivery(const Series &s) {
+  const std::size_t n = s.size();
+  Delivery d;
+  d.late.resize(n);
+  d.on_time.assign(n, false);
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < n; ++k)
+    if (s.measured_valid[k])
+      order.push_back(k);
+  const auto arrival = [&](std::size_t k) { return s.arrival.empty() ? s.t[k] : s.arrival[k]; };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return arrival(a) < arrival(b); });
+  const std::size_t steps = n > 0 ? n - 1 : 0; // the last sample has no step
+  for (const std::size_t j : order) {
+    const double a = arrival(j);
+    // The first step at or after the arrival (to rounding: delay 0.2 s on a
+    // 0.2 s grid arrives with the next step).
+    const auto it = std::lower_bound(
+        s.t.begin() + static_cast<std::ptrdiff_t>(j), s.t.end(), a,
+        [](double t, double at) { return t + 1e-9 * std::max(1.0, std::abs(t)) < at; });
+    const auto k = static_cast<std::size_t>(it - s.t.begin());
+    if (k == j)
+      d.on_time[j] = true;
+    else if (k >= steps)
+      continue; // after the run
+    else if (k - j > static_cast<std::size_t>(kMaxLateSamples))
+      ++d.undelivered;
+    else {
+      d.late[k].push_back(j);
+      d.late_samples = std::max(d.late_samples, static_cast<int>(k - j));
+    }
+  }
+  return d;
+}
+
 void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
                              std::size_t horizons, int d) {
   // Per sample, predictor and horizon: the mean (d), the covariance (d x d)
@@ -370,10 +459,25 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     run.step_time_us.reserve(n);
     result.predictors.push_back(std::move(run));
   }
+  const Delivery delivered = delivery(s);
+  if (delivered.undelivered > 0)
+    result.series.warnings.push_back(
+        fmt::format("{} measurements arrive more than {} samples late: never delivered",
+                    delivered.undelivered, kMaxLateSamples));
   predictor::RunInfo info;
   info.interval = n > 1 ? s.t[1] - s.t[0] : 0.0;
   info.horizons = result.horizons;
   info.axes = s.axes;
+  info.late_samples = delivered.late_samples;
+  const bool covariances = s.measurement_covariance.size() > 0;
+  Eigen::MatrixXd R(d, d);
+  const auto give_covariance = [&](predictor::Predictor &p, Eigen::Index k) {
+    if (!covariances || !s.covariance_valid[static_cast<std::size_t>(k)])
+      return;
+    R = Eigen::Map<const Eigen::MatrixXd>(s.measurement_covariance.row(k).eval().data(), d, d);
+    p.set_measurement_covariance(R);
+  };
+  std::vector<long> inserted(predictors.size(), 0), dropped(predictors.size(), 0);
   for (std::size_t p = 0; p < predictors.size(); ++p) {
     predictors[p]->prepare(info);
     auto &run = result.predictors[p];
@@ -389,6 +493,8 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   std::vector<std::vector<double>> forecast_us(predictors.size());
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
     z = s.measured.row(k).transpose();
+    const bool on_time = delivered.on_time[static_cast<std::size_t>(k)];
+    const auto &late = delivered.late[static_cast<std::size_t>(k)];
     times.clear();
     at.clear();
     for (std::size_t i = 1; i < H; ++i)
@@ -399,7 +505,17 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     for (std::size_t p = 0; p < predictors.size(); ++p) {
       auto &run = result.predictors[p];
       const auto start = std::chrono::steady_clock::now();
-      const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, s.measured_valid[k], s.t[k + 1]);
+      for (const std::size_t j : late) { // in arrival order, before this step
+        const auto row = static_cast<Eigen::Index>(j);
+        give_covariance(*predictors[p], row);
+        if (predictors[p]->insert(s.t[j], s.measured.row(row).transpose()))
+          ++inserted[p];
+        else
+          ++dropped[p];
+      }
+      if (on_time)
+        give_covariance(*predictors[p], k);
+      const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, on_time, s.t[k + 1]);
       const auto stop = std::chrono::steady_clock::now();
       run.step_time_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
       if (run.has_components())
@@ -428,6 +544,10 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   for (std::size_t p = 0; p < predictors.size(); ++p) {
     auto &run = result.predictors[p];
     run.counters = predictors[p]->counters();
+    if (s.late) { // what the run delivered late to it, and what it could not take
+      run.counters["late_inserted"] = {static_cast<double>(inserted[p])};
+      run.counters["late_dropped"] = {static_cast<double>(dropped[p])};
+    }
     for (auto &h : run.horizons)
       score(h, s, result.resolved.metrics);
     run.step_time = metrics::summarise_times(run.step_time_us);

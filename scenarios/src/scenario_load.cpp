@@ -4,6 +4,7 @@
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/models.hpp"
 #include "chaostrack/sim/simulator.hpp"
+#include "chaostrack/sim/units.hpp"
 #include "yaml_reader.hpp"
 
 #include <fmt/format.h>
@@ -305,12 +306,46 @@ Sampling read_sampling(const YamlReader &r, const YAML::Node &node) {
   return s;
 }
 
+RadarSpec read_radar(const YamlReader &r, const YAML::Node &node) {
+  r.expect_map(node, "radar",
+               {"site", "range_sigma", "azimuth_sigma", "elevation_sigma", "range_rate_sigma",
+                "detection_probability", "max_range", "boresight", "half_width", "min_elevation",
+                "max_elevation", "covariance", "seed", "detection_seed"});
+  using sim::Quantity;
+  RadarSpec s;
+  s.site = r.triple(node, "site", s.site, Quantity::length);
+  for (double v : s.site)
+    if (!(std::abs(v) <= sim::kMaxLength))
+      r.fail(node["site"], fmt::format("radar site coordinates must be within {:g} m, got {}",
+                                       sim::kMaxLength, v));
+  s.range_sigma = r.bounded(node, "range_sigma", 0, 0, kInf, Quantity::length);
+  s.azimuth_sigma = r.bounded(node, "azimuth_sigma", 0, 0, 90, Quantity::angle);
+  s.elevation_sigma = r.bounded(node, "elevation_sigma", 0, 0, 90, Quantity::angle);
+  if (node["range_rate_sigma"])
+    s.range_rate_sigma = r.bounded(node, "range_rate_sigma", 0, 0, kInf, Quantity::speed);
+  s.detection_probability = r.bounded(node, "detection_probability", 1, 0, 1);
+  if (node["max_range"])
+    s.max_range = r.bounded(node, "max_range", 0, 0, kInf, Quantity::length, true);
+  s.boresight = r.bounded(node, "boresight", 0, -360, 360, Quantity::angle);
+  s.half_width = r.bounded(node, "half_width", 180, 0, 180, Quantity::angle, true);
+  s.min_elevation = r.bounded(node, "min_elevation", -90, -90, 90, Quantity::angle);
+  s.max_elevation = r.bounded(node, "max_elevation", 90, -90, 90, Quantity::angle);
+  if (s.min_elevation >= s.max_elevation)
+    r.fail(node, fmt::format("radar min_elevation {} deg must be below max_elevation {} deg",
+                             s.min_elevation, s.max_elevation));
+  s.covariance = r.boolean(node, "covariance", false);
+  s.seed = r.optional_seed(node, "seed");
+  s.detection_seed = r.optional_seed(node, "detection_seed");
+  return s;
+}
+
 SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
   SensorSpec s;
   if (!node)
     return s;
-  r.expect_map(node, "sensor",
-               {"interval", "gaussian", "outliers", "dropout", "bias", "quantization"});
+  r.expect_map(
+      node, "sensor",
+      {"interval", "gaussian", "outliers", "dropout", "bias", "quantization", "radar", "latency"});
   if (node["interval"])
     s.interval = r.bounded(node, "interval", 0, 0, kInf, sim::Quantity::time, true);
   if (const auto g = node["gaussian"]) {
@@ -343,6 +378,21 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
   }
   s.bias = r.triple(node, "bias", s.bias, sim::Quantity::length);
   s.quantization = r.bounded(node, "quantization", s.quantization, 0, kInf, sim::Quantity::length);
+  if (const auto radar = node["radar"]) {
+    if (s.sigma[0] > 0 || s.sigma[1] > 0 || s.sigma[2] > 0)
+      r.fail(radar, "a radar's noise is polar (range_sigma, azimuth_sigma, elevation_sigma): "
+                    "give it or a gaussian sigma, not both");
+    s.radar = read_radar(r, radar);
+  }
+  if (const auto l = node["latency"]) {
+    r.expect_map(l, "latency", {"delay", "jitter", "distribution", "seed"});
+    LatencySpec spec;
+    spec.delay = r.bounded(l, "delay", 0, 0, 86400, sim::Quantity::time);
+    spec.jitter = r.bounded(l, "jitter", 0, 0, 86400, sim::Quantity::time);
+    spec.distribution = r.choice(l, "distribution", spec.distribution, {"uniform", "exponential"});
+    spec.seed = r.optional_seed(l, "seed");
+    s.latency = spec;
+  }
   return s;
 }
 

@@ -170,6 +170,38 @@ void emit_sensor(YAML::Emitter &out, const SensorSpec &s) {
   out << YAML::Key << "bias" << YAML::Value;
   emit_triple(out, s.bias);
   out << YAML::Key << "quantization" << YAML::Value << num(s.quantization);
+  if (const auto &r = s.radar) { // only where given: older scenarios save as they did
+    out << YAML::Key << "radar" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "site" << YAML::Value;
+    emit_triple(out, r->site);
+    out << YAML::Key << "range_sigma" << YAML::Value << num(r->range_sigma);
+    out << YAML::Key << "azimuth_sigma" << YAML::Value << num(r->azimuth_sigma);
+    out << YAML::Key << "elevation_sigma" << YAML::Value << num(r->elevation_sigma);
+    if (r->range_rate_sigma)
+      out << YAML::Key << "range_rate_sigma" << YAML::Value << num(*r->range_rate_sigma);
+    out << YAML::Key << "detection_probability" << YAML::Value << num(r->detection_probability);
+    if (r->max_range)
+      out << YAML::Key << "max_range" << YAML::Value << num(*r->max_range);
+    out << YAML::Key << "boresight" << YAML::Value << num(r->boresight);
+    out << YAML::Key << "half_width" << YAML::Value << num(r->half_width);
+    out << YAML::Key << "min_elevation" << YAML::Value << num(r->min_elevation);
+    out << YAML::Key << "max_elevation" << YAML::Value << num(r->max_elevation);
+    out << YAML::Key << "covariance" << YAML::Value << (r->covariance ? "true" : "false");
+    if (r->seed)
+      out << YAML::Key << "seed" << YAML::Value << *r->seed;
+    if (r->detection_seed)
+      out << YAML::Key << "detection_seed" << YAML::Value << *r->detection_seed;
+    out << YAML::EndMap;
+  }
+  if (const auto &l = s.latency) {
+    out << YAML::Key << "latency" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "delay" << YAML::Value << num(l->delay);
+    out << YAML::Key << "jitter" << YAML::Value << num(l->jitter);
+    out << YAML::Key << "distribution" << YAML::Value << l->distribution;
+    if (l->seed)
+      out << YAML::Key << "seed" << YAML::Value << *l->seed;
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 

@@ -103,7 +103,7 @@ std::vector<std::uint64_t> read_seeds(const detail::YamlReader &r, const YAML::N
 
 struct Setting {
   double sigma = 0;
-  std::optional<double> outlier_rate, dropout;
+  std::optional<double> outlier_rate, dropout, detection_probability, delay;
 };
 
 // A predictor entry; parameters written `sigma` follow the case's sigma (the
@@ -190,7 +190,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
   if (root["grid"] && root["list"])
     r.fail(root["list"], "give either a grid or a list of noise settings, not both");
   if (const auto grid = root["grid"]) {
-    r.expect_map(grid, "grid", {"sigma", "outlier_rate", "dropout"});
+    r.expect_map(grid, "grid",
+                 {"sigma", "outlier_rate", "dropout", "detection_probability", "delay"});
     const auto sigma = grid["sigma"] ? numbers(r, grid["sigma"], "sigma", 0, kInf, false)
                                      : std::vector<double>{0.0};
     std::vector<std::optional<double>> outliers{std::nullopt}, dropouts{std::nullopt};
@@ -204,24 +205,47 @@ Sweep load_sweep(const std::filesystem::path &path) {
       for (double v : numbers(r, grid["dropout"], "dropout", 0, 1, true))
         dropouts.push_back(v);
     }
+    std::vector<std::optional<double>> detections{std::nullopt}, delays{std::nullopt};
+    if (grid["detection_probability"]) {
+      detections.clear();
+      for (double v :
+           numbers(r, grid["detection_probability"], "detection_probability", 0, 1, false))
+        detections.push_back(v);
+    }
+    if (grid["delay"]) {
+      delays.clear();
+      for (double v : numbers(r, grid["delay"], "delay", 0, 86400, false))
+        delays.push_back(v);
+    }
     // Counted before anything is built (each list alone may be long).
-    if (static_cast<double>(outliers.size()) * dropouts.size() * sigma.size() > kMaxSweepCases)
-      r.fail(grid, fmt::format("the grid's {} x {} x {} noise settings are more than {:g} cases",
-                               sigma.size(), outliers.size(), dropouts.size(), kMaxSweepCases));
+    if (static_cast<double>(outliers.size()) * dropouts.size() * sigma.size() * detections.size() *
+            delays.size() >
+        kMaxSweepCases)
+      r.fail(grid, fmt::format("the grid's {} x {} x {} x {} x {} noise settings are more than "
+                               "{:g} cases",
+                               sigma.size(), outliers.size(), dropouts.size(), detections.size(),
+                               delays.size(), kMaxSweepCases));
     for (const auto &o : outliers)
       for (const auto &d : dropouts)
-        for (double sg : sigma)
-          settings.push_back({sg, o, d});
+        for (const auto &pd : detections)
+          for (const auto &delay : delays)
+            for (double sg : sigma)
+              settings.push_back({sg, o, d, pd, delay});
   } else if (const auto items = root["list"]) {
     r.expect_sequence(items, "list");
     for (const auto &item : items) {
-      r.expect_map(item, "a noise setting", {"sigma", "outlier_rate", "dropout"});
+      r.expect_map(item, "a noise setting",
+                   {"sigma", "outlier_rate", "dropout", "detection_probability", "delay"});
       Setting st;
       st.sigma = r.bounded(item, "sigma", 0, 0, kInf);
       if (item["outlier_rate"])
         st.outlier_rate = r.bounded(item, "outlier_rate", 0, 0, 1);
       if (item["dropout"])
         st.dropout = r.bounded(item, "dropout", 0, 0, 1, false, true);
+      if (item["detection_probability"])
+        st.detection_probability = r.bounded(item, "detection_probability", 0, 0, 1);
+      if (item["delay"])
+        st.delay = r.bounded(item, "delay", 0, 0, 86400, sim::Quantity::time);
       settings.push_back(st);
     }
     if (settings.empty())
@@ -229,6 +253,21 @@ Sweep load_sweep(const std::filesystem::path &path) {
   } else {
     r.fail(root, "the sweep needs a grid (sigma, outlier_rate, dropout lists) or a list of "
                  "noise settings");
+  }
+  // With a radar, sigma is its range sigma and the angles scale with it.
+  const bool detection = std::any_of(settings.begin(), settings.end(), [](const Setting &st) {
+    return st.detection_probability.has_value();
+  });
+  for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+    const auto &radar = s.scenarios[i].sensor.radar;
+    const auto at = root["scenarios"] ? root["scenarios"] : root;
+    if (radar && !(radar->range_sigma > 0))
+      r.fail(at, fmt::format("scenario '{}' has a radar: the sweep's sigma scales its noise from "
+                             "its range_sigma, which must be > 0",
+                             s.scenarios[i].name));
+    if (detection && !radar)
+      r.fail(at, fmt::format("detection_probability is swept, but scenario '{}' has no radar",
+                             s.scenarios[i].name));
   }
   const auto seeds = read_seeds(r, root["seeds"]);
   const double cases = static_cast<double>(s.scenarios.size()) * s.predictors.size() *
@@ -252,6 +291,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
           c.sigma = st.sigma;
           c.outlier_rate = st.outlier_rate;
           c.dropout = st.dropout;
+          c.detection_probability = st.detection_probability;
+          c.delay = st.delay;
           c.seed = seed;
           s.cases.push_back(c);
         }
@@ -288,10 +329,13 @@ Sweep load_sweep(const std::filesystem::path &path) {
   for (const auto &p : s.plugins)
     f.add("plugin:" + p);
   f.add(fmt::format("{} {} {}", s.outlier_scale, s.dropout_burst, s.sigma_floor));
-  for (const auto &c : s.cases)
+  for (const auto &c : s.cases) {
     f.add(fmt::format("{} {} {} {} {} {} {}", c.id, c.scenario, c.predictor, c.sigma,
                       c.outlier_rate ? *c.outlier_rate : -1.0, c.dropout ? *c.dropout : -1.0,
                       c.seed));
+    if (c.detection_probability || c.delay) // only then: older sweeps keep their fingerprints
+      f.add(fmt::format("{} {}", c.detection_probability.value_or(-1.0), c.delay.value_or(-1.0)));
+  }
   s.fingerprint = fmt::format("{:016x}", f.h);
   return s;
 }

@@ -39,6 +39,10 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
                       {"dropout", c.dropout ? nlohmann::json(*c.dropout) : nullptr},
                       {"seed", c.seed},
                       {"status", r.ok ? "ok" : "failed"}};
+  if (c.detection_probability) // only where swept: older files read as they were
+    j["detection_probability"] = *c.detection_probability;
+  if (c.delay)
+    j["delay"] = *c.delay;
   if (r.ok) {
     // Metrics of no scored sample are null, never a perfect 0.
     const auto scored = [](std::size_t n, double v) {

@@ -26,7 +26,20 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
     spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
                                     c.seed, static_cast<std::size_t>(c.predictor))));
   s.predictors = {spec};
-  s.sensor.sigma = {c.sigma, c.sigma, c.sigma};
+  if (auto &radar = s.sensor.radar) { // sigma is the range's; the angles follow (load_sweep: > 0)
+    const double scale = c.sigma / radar->range_sigma;
+    radar->range_sigma = c.sigma;
+    radar->azimuth_sigma *= scale;
+    radar->elevation_sigma *= scale;
+    if (c.detection_probability)
+      radar->detection_probability = *c.detection_probability;
+  } else
+    s.sensor.sigma = {c.sigma, c.sigma, c.sigma};
+  if (c.delay) {
+    if (!s.sensor.latency)
+      s.sensor.latency = LatencySpec{};
+    s.sensor.latency->delay = *c.delay;
+  }
   if (c.outlier_rate) {
     s.sensor.outlier_model = *c.outlier_rate > 0 ? "contamination" : "none";
     s.sensor.outlier_rate = *c.outlier_rate;

@@ -31,6 +31,10 @@ std::string setting_name(const SweepCurve &c) {
     s += fmt::format(" outliers {:g}", *c.outlier_rate);
   if (c.dropout)
     s += fmt::format(" dropout {:g}", *c.dropout);
+  if (c.detection_probability)
+    s += fmt::format(" Pd {:g}", *c.detection_probability);
+  if (c.delay)
+    s += fmt::format(" delay {:g} s", *c.delay);
   return s;
 }
 
@@ -89,7 +93,16 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
 
 namespace {
 
-using CurveKey = std::tuple<int, double, double, int>; // scenario, outlier, dropout, predictor
+// scenario, outlier, dropout, detection probability, delay, predictor
+using CurveKey = std::tuple<int, double, double, double, double, int>;
+CurveKey curve_key(const SweepCase &c) {
+  return {c.scenario,
+          c.outlier_rate.value_or(-1),
+          c.dropout.value_or(-1),
+          c.detection_probability.value_or(-1),
+          c.delay.value_or(-1),
+          c.predictor};
+}
 using Groups = std::map<CurveKey, std::map<double, std::vector<const CaseResult *>>>;
 
 // Each curve's points against the best predictor of their setting and sigma.
@@ -105,7 +118,9 @@ void add_diebold_mariano(const Sweep &sweep, const Groups &groups, SweepSummary 
       for (std::size_t o = 0; o < keys.size(); ++o) // the same setting, any predictor
         if (std::get<0>(keys[o]) == std::get<0>(keys[i]) &&
             std::get<1>(keys[o]) == std::get<1>(keys[i]) &&
-            std::get<2>(keys[o]) == std::get<2>(keys[i]) && j < s.curves[o].points.size() &&
+            std::get<2>(keys[o]) == std::get<2>(keys[i]) &&
+            std::get<3>(keys[o]) == std::get<3>(keys[i]) &&
+            std::get<4>(keys[o]) == std::get<4>(keys[i]) && j < s.curves[o].points.size() &&
             s.curves[o].points[j].sigma == point.sigma && s.curves[o].points[j].runs > 0 &&
             (!best || s.curves[o].points[j].rmse_median < s.curves[*best].points[j].rmse_median))
           best = o;
@@ -140,18 +155,19 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   Groups groups;
   std::map<Key, SweepCurve> curves;
   for (const auto &c : sweep.cases) { // every curve and point, even with no result yet
-    const Key key{c.scenario, c.outlier_rate.value_or(-1), c.dropout.value_or(-1), c.predictor};
+    const Key key = curve_key(c);
     groups[key][c.sigma];
     auto &curve = curves[key];
     curve.scenario = sweep.scenarios[c.scenario].name;
     curve.predictor = sweep.predictors[c.predictor].spec.display_name();
     curve.outlier_rate = c.outlier_rate;
     curve.dropout = c.dropout;
+    curve.detection_probability = c.detection_probability;
+    curve.delay = c.delay;
   }
   for (const auto &r : results) {
     const SweepCase &c = sweep.cases.at(r.id);
-    groups[{c.scenario, c.outlier_rate.value_or(-1), c.dropout.value_or(-1), c.predictor}][c.sigma]
-        .push_back(&r);
+    groups[curve_key(c)][c.sigma].push_back(&r);
     ++s.completed;
     s.failed += r.ok ? 0 : 1;
   }
@@ -296,7 +312,8 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
     throw std::runtime_error(
         fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
   sim::AtomicOutputFile csvf(dir / "summary.csv");
-  csvf.stream() << "scenario,predictor,outlier_rate,dropout,sigma,runs,failed,rmse_median,"
+  csvf.stream() << "scenario,predictor,outlier_rate,dropout,detection_probability,delay,sigma,"
+                   "runs,failed,rmse_median,"
                    "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma,horizon,"
                    "nees_median,coverage_median,best,dm_statistic,dm_p_value\n";
   // One row per point and horizon (the next sample's first); breakdown_sigma
@@ -311,13 +328,14 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         rows.push_back(h);
       }
       for (const auto &h : rows)
-        fmt::print(csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                   c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout), p.sigma, p.runs,
-                   p.failed, csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90),
-                   csv(h.max_median), csv(h.max_p10), csv(h.max_p90), csv(c.breakdown_sigma),
-                   h.horizon, csv(h.nees_median), csv(h.coverage_median), p.best,
-                   p.vs_best ? csv(p.vs_best->statistic) : std::string(),
-                   p.vs_best ? csv(p.vs_best->p_value) : std::string());
+        fmt::print(
+            csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout),
+            csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
+            csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10),
+            csv(h.max_p90), csv(c.breakdown_sigma), h.horizon, csv(h.nees_median),
+            csv(h.coverage_median), p.best, p.vs_best ? csv(p.vs_best->statistic) : std::string(),
+            p.vs_best ? csv(p.vs_best->p_value) : std::string());
     }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");

@@ -77,7 +77,53 @@ void SensorModel::validate() const {
     require(dropout->burst_length >= 1,
             fmt::format("dropout burst length must be >= 1, got {}", dropout->burst_length));
   }
+  if (radar) {
+    radar->validate();
+    require(!gaussian, "a radar's noise is polar: give the radar's sigmas or a Gaussian sigma, "
+                       "not both");
+  }
+  if (latency)
+    latency->validate();
 }
+
+namespace {
+
+// The truth's velocity at sample k by central differences (one-sided at the
+// ends): O(dt^2), for a radar's range rate whatever the source.
+Eigen::Vector3d velocity(const Trajectory &truth, std::size_t k) {
+  if (truth.size() < 2)
+    return Eigen::Vector3d::Zero();
+  const std::size_t a = k == 0 ? 0 : k - 1, b = k + 1 == truth.size() ? k : k + 1;
+  return (truth.position(b) - truth.position(a)) / (truth.t[b] - truth.t[a]);
+}
+
+// The radar's noisy reading of the truth at sample k, drawn whether or not
+// it is detected (so that the streams stay independent of the coverage).
+struct RadarDraw {
+  RadarReading reading;
+  bool detected = false;
+};
+RadarDraw read_radar(const RadarModel &radar, const Trajectory &truth, std::size_t k,
+                     std::mt19937_64 &noise, std::mt19937_64 &detection) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector3d relative = truth.position(k) - radar.site;
+  const Polar exact = to_polar(relative);
+  RadarDraw d;
+  d.reading.polar = {exact.range + radar.range_sigma * normal(noise),
+                     exact.azimuth + radar.azimuth_sigma * normal(noise),
+                     exact.elevation + radar.elevation_sigma * normal(noise)};
+  const double e = normal(noise);
+  if (radar.range_rate_sigma) {
+    const double rate = exact.range > 0 ? velocity(truth, k).dot(relative) / exact.range : 0.0;
+    d.reading.range_rate = rate + *radar.range_rate_sigma * e;
+  }
+  const double u = unit(detection);
+  d.detected = radar.covers(exact) && u < radar.detection_probability;
+  return d;
+}
+
+} // namespace
 
 std::vector<Measurement> sense(const SensorModel &model, const Trajectory &truth) {
   model.validate();
@@ -89,6 +135,9 @@ std::vector<Measurement> sense(const SensorModel &model, const Trajectory &truth
   std::normal_distribution<double> outlier_normal(0.0, 1.0);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::student_t_distribution<double> student(model.outliers ? model.outliers->dof : 1.0);
+  std::mt19937_64 radar_rng(model.radar ? model.radar->noise_seed : 0);
+  std::mt19937_64 detection_rng(model.radar ? model.radar->detection_seed : 0);
+  std::mt19937_64 latency_rng(model.latency ? model.latency->seed : 0);
 
   std::vector<Measurement> out;
   out.reserve(truth.size() / stride + 1);
@@ -97,6 +146,11 @@ std::vector<Measurement> sense(const SensorModel &model, const Trajectory &truth
     Measurement m;
     m.t = truth.t[k];
     Eigen::Vector3d p = truth.position(k) + model.bias;
+    std::optional<RadarDraw> radar;
+    if (model.radar) {
+      radar = read_radar(*model.radar, truth, k, radar_rng, detection_rng);
+      p = model.radar->site + to_cartesian(radar->reading.polar) + model.bias;
+    }
     // Every model draws for every sample, so each one's stream is independent
     // of the others' settings and of dropouts.
     if (model.gaussian)
@@ -129,7 +183,25 @@ std::vector<Measurement> sense(const SensorModel &model, const Trajectory &truth
         --burst_left;
       }
     }
+    if (radar && !radar->detected)
+      m.valid = false;
     m.position = m.valid ? p : Eigen::Vector3d::Zero();
+    if (radar && m.valid) {
+      m.radar = radar->reading;
+      if (model.radar->covariance)
+        m.covariance =
+            converted_covariance(radar->reading.polar, model.radar->range_sigma,
+                                 model.radar->azimuth_sigma, model.radar->elevation_sigma);
+    }
+    m.arrival = m.t;
+    if (model.latency) {
+      const auto &l = *model.latency;
+      const double u = unit(latency_rng);
+      const double jitter = l.distribution == LatencyModel::Jitter::uniform
+                                ? l.jitter * u
+                                : -l.jitter * std::log1p(-u); // Exp(mean jitter), u in [0, 1)
+      m.arrival = m.t + l.delay + jitter;
+    }
     out.push_back(m);
   }
   return out;

@@ -107,6 +107,33 @@ TEST_P(Conformance, SameSeedSameBitsAndTheResolvedScenarioRepeatsTheRun) {
   }
 }
 
+// Issue 19: with jittered latency every measurement arrives late (0.3 to
+// 0.8 s on a 0.2 s grid, out of order); every type takes each one (none
+// dropped), still predicts, and repeats itself.
+TEST_P(Conformance, LateOutOfOrderMeasurementsAreTakenAndTheRunRepeats) {
+  auto sc = scenario_with(GetParam());
+  sc.sensor.latency = scenarios::LatencySpec{0.3, 0.5, "uniform", std::nullopt};
+  scenarios::RunOptions options;
+  options.max_samples = kSamples;
+  const auto a = scenarios::run_scenario(sc, options);
+  const auto &run = a.predictors[0];
+  const auto &next = run.next().predicted;
+  EXPECT_GT(std::count(next.begin(), next.end(), true), 5);
+  ASSERT_TRUE(run.counters.count("late_inserted") && run.counters.count("late_dropped"));
+  // Each measured sample is delivered late but those arriving after the last step.
+  std::size_t late = 0;
+  for (const auto &at_step : scenarios::delivery(a.series).late)
+    late += at_step.size();
+  EXPECT_GT(late, kSamples - 30);
+  EXPECT_EQ(run.counters.at("late_inserted")[0], static_cast<double>(late));
+  EXPECT_EQ(run.counters.at("late_dropped")[0], 0);
+  const auto b = scenarios::run_scenario(sc, options);
+  expect_same_bits(run, b.predictors[0]);
+  const auto reloaded = scenarios::parse_scenario(scenarios::save_scenario(a.resolved),
+                                                  "resolved.yaml", sc.base_directory);
+  expect_same_bits(run, scenarios::run_scenario(reloaded).predictors[0]);
+}
+
 TEST_P(Conformance, ABadValueOfEachNumericParameterIsRefusedNamingIt) {
   const auto &type = predictor::builtin_predictors().at(GetParam());
   for (const auto &p : type.parameters) {

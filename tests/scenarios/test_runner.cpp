@@ -259,3 +259,80 @@ TEST(Runner, WeightsCsvHoldsEveryRecordedWeight) {
   EXPECT_EQ(j["predictors"][2]["components"], nlohmann::json::array({"cv", "ct"}));
   std::filesystem::remove_all(dir);
 }
+
+// Issue 19: the delivery order. Samples 0.2 s apart; sample 4 not measured.
+TEST(Delivery, LateMeasurementsReachTheStepAfterTheirArrivalInArrivalOrder) {
+  Series s;
+  s.axes = {"x"};
+  for (int k = 0; k < 10; ++k)
+    s.t.push_back(0.2 * k);
+  s.measured_valid.assign(10, true);
+  s.measured_valid[4] = false;
+  // Sample 1 at 0.65 s and 3 at 0.61 s both reach step 4 (0.8 s), 3 first;
+  // 6 and 7 tie at 1.5 s (step 8), the one taken first first; 8 arrives after
+  // the last step (8, 1.6 s); 5 at exactly its own time is on time.
+  s.arrival = {0.0, 0.65, 0.45, 0.61, 0.9, 1.0, 1.5, 1.5, 2.5, 1.8};
+  const auto d = delivery(s);
+  const std::vector<std::vector<std::size_t>> late = {{}, {}, {}, {2},    {3, 1},
+                                                      {}, {}, {}, {6, 7}, {}};
+  EXPECT_EQ(d.late, late);
+  const std::vector<bool> on_time = {true, false, false, false, false,
+                                     true, false, false, false, true};
+  EXPECT_EQ(d.on_time, on_time);
+  EXPECT_EQ(d.late_samples, 3); // sample 1 at step 4
+  EXPECT_EQ(d.undelivered, 0u);
+  // Without latency every measured sample is on time and nothing is late.
+  s.arrival = s.t;
+  const auto in_order = delivery(s);
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(in_order.on_time[k], k != 4);
+    EXPECT_TRUE(in_order.late[k].empty());
+  }
+}
+
+// A constant 0.6 s delay on the 0.2 s grid: at step k the newest measurement
+// is sample k - 3, so persistence predicts x(k - 3) for x(k + 1), 4 steps of
+// 6 m behind: 24 m at every sample it scores (from sample 4). The CV filter,
+// re-filtered with each late sample, is still exact on a straight line.
+TEST(Runner, AConstantDelayPutsPersistenceFourStepsBehind) {
+  auto sc = straight_level(0.0);
+  sc.sensor.latency = LatencySpec{0.6, 0.0, "uniform", std::nullopt};
+  const auto r = run_scenario(sc);
+  ASSERT_TRUE(r.series.late);
+  const auto &persistence = r.predictors[0];
+  EXPECT_EQ(persistence.next().against_truth.scored, 297u);
+  EXPECT_NEAR(persistence.next().against_truth.rmse_3d, 24.0, 1e-9);
+  EXPECT_NEAR(persistence.next().against_truth.max_error_3d, 24.0, 1e-9);
+  // Samples 0..296: 297 arrives with step 300, after the last (299).
+  EXPECT_EQ(persistence.counters.at("late_inserted")[0], 297);
+  EXPECT_EQ(persistence.counters.at("late_dropped")[0], 0);
+  const auto &cv = r.predictors[1];
+  EXPECT_LT(cv.next().against_truth.rmse_3d, 1e-6);
+  EXPECT_EQ(cv.counters.at("late_inserted")[0], 297);
+}
+
+// A radar 5 km off the track: the converted noise is far from isotropic; a
+// CV filter given each measurement's converted covariance is consistent
+// (NEES of the next-sample prediction near 3) where one assuming 1 m
+// isotropic noise is not.
+TEST(Runner, RadarCovarianceKeepsAKalmanFilterConsistent) {
+  auto sc = straight_level(0.0);
+  RadarSpec radar;
+  radar.site = {0, 5000, 0};
+  radar.range_sigma = 3;
+  radar.azimuth_sigma = 0.2; // deg: 17 m across at 5 km
+  radar.elevation_sigma = 0.1;
+  radar.covariance = true;
+  sc.sensor.radar = radar;
+  sc.predictors = {{"cv-kalman", "", {}}};
+  sc.predictors[0].parameters.set("process_noise", 0.01);
+  sc.predictors[0].parameters.set("measurement_noise", 1.0);
+  const auto given = run_scenario(sc);
+  ASSERT_TRUE(given.predictors[0].next().consistency);
+  const double nees = given.predictors[0].next().consistency->nees;
+  EXPECT_GT(nees, 1.5);
+  EXPECT_LT(nees, 6.0);
+  sc.sensor.radar->covariance = false;
+  const auto assumed = run_scenario(sc);
+  EXPECT_GT(assumed.predictors[0].next().consistency->nees, 5 * nees);
+}

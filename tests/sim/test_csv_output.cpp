@@ -41,14 +41,16 @@ TEST(CsvOutput, WritesTruthWithRoundTripPrecision) {
 
 TEST(CsvOutput, MissingMeasurementsHaveEmptyFields) {
   const auto dir = temp_dir("meas");
-  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true}, {0.2, {0, 0, 0}, false}};
+  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true, 0.0, {}, {}},
+                                {0.2, {0, 0, 0}, false, 0.2, {}, {}}};
   write_measurements_csv(dir / "m.csv", m);
   EXPECT_EQ(slurp(dir / "m.csv"), "t,x,y,z,valid\n0,1,2,3,1\n0.2,,,,0\n");
 }
 
 TEST(CsvOutput, NonFiniteDataLeavesNoFileBehind) {
   const auto dir = temp_dir("nan");
-  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true}, {0.2, {std::nan(""), 0, 0}, true}};
+  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true, 0.0, {}, {}},
+                                {0.2, {std::nan(""), 0, 0}, true, 0.2, {}, {}}};
   EXPECT_THROW(write_measurements_csv(dir / "m.csv", m), std::runtime_error);
   Trajectory t;
   t.state_names = {"x", "y", "z"};
@@ -59,7 +61,7 @@ TEST(CsvOutput, NonFiniteDataLeavesNoFileBehind) {
 }
 
 TEST(CsvOutput, MissingDirectoryIsAClearError) {
-  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true}};
+  std::vector<Measurement> m = {{0.0, {1, 2, 3}, true, 0.0, {}, {}}};
   try {
     write_measurements_csv("/nonexistent_dir_chaostrack/m.csv", m);
     FAIL();

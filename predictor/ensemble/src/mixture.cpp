@@ -46,6 +46,20 @@ void MixturePredictor::prepare(const RunInfo &info) {
     m->prepare(info);
 }
 
+bool MixturePredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {
+  bool any = false;
+  for (auto &m : members_)
+    any = m->insert(t, observation) || any;
+  return any;
+}
+
+bool MixturePredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  bool any = false;
+  for (auto &m : members_)
+    any = m->set_measurement_covariance(R) || any;
+  return any;
+}
+
 MixturePredictor::Horizon &MixturePredictor::horizon(int h) {
   auto it = horizons_.find(h);
   if (it == horizons_.end()) {

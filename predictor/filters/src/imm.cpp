@@ -202,16 +202,18 @@ std::vector<double> ImmPredictor::propagate(const std::vector<double> &mu) const
 void ImmPredictor::initialise() {
   const auto &[t0, z0] = first_[0];
   const auto &[t1, z1] = first_[1];
-  const double dt = t1 - t0, r2 = p_.measurement_noise * p_.measurement_noise;
+  const double dt = t1 - t0;
+  const Eigen::Matrix3d &R0 = first_R_[0], &R1 = first_R_[1];
   const Eigen::Vector3d v = (z1 - z0) / dt;
   Model &cv = models_[0];
   cv.x << z1[0], v[0], z1[1], v[1], z1[2], v[2];
   cv.P.setZero();
-  for (int k = 0; k < 3; ++k) { // two-point differencing
-    cv.P(2 * k, 2 * k) = r2;
-    cv.P(2 * k, 2 * k + 1) = cv.P(2 * k + 1, 2 * k) = r2 / dt;
-    cv.P(2 * k + 1, 2 * k + 1) = 2 * r2 / (dt * dt);
-  }
+  for (int a = 0; a < 3; ++a) // two-point differencing: p = z1, v = (z1 - z0) / dt
+    for (int b = 0; b < 3; ++b) {
+      cv.P(2 * a, 2 * b) = R1(a, b);
+      cv.P(2 * a, 2 * b + 1) = cv.P(2 * b + 1, 2 * a) = R1(a, b) / dt;
+      cv.P(2 * a + 1, 2 * b + 1) = (R0(a, b) + R1(a, b)) / (dt * dt);
+    }
   // The other models: the CV estimate with what it lacks at 0 and its prior variance.
   for (std::size_t m = 1; m < models_.size(); ++m) {
     Model &model = models_[m];
@@ -282,8 +284,9 @@ void ImmPredictor::mix_and_predict(double dt) {
 }
 
 void ImmPredictor::update(const Eigen::Vector3d &z) {
-  const Eigen::Matrix3d R =
-      Eigen::Matrix3d::Identity() * p_.measurement_noise * p_.measurement_noise;
+  const Eigen::Matrix3d R = next_R_ ? *next_R_
+                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() *
+                                                      p_.measurement_noise * p_.measurement_noise);
   const auto kalman = [&](Eigen::VectorXd &x, Eigen::MatrixXd &P, const std::array<int, 3> &at) {
     Eigen::Vector3d nu;
     Eigen::Matrix3d S;
@@ -335,9 +338,15 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   if (valid && !obs.allFinite())
     valid = false;
   if (!initialised_) {
-    if (!valid)
+    if (!valid) {
+      next_R_.reset();
       return nullptr;
+    }
     first_.emplace_back(t, obs);
+    first_R_.push_back(next_R_ ? *next_R_
+                               : Eigen::Matrix3d(Eigen::Matrix3d::Identity() *
+                                                 p_.measurement_noise * p_.measurement_noise));
+    next_R_.reset();
     if (first_.size() < 2)
       return nullptr;
     initialise();
@@ -351,6 +360,7 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
     } else {
       ++coasts_;
     }
+    next_R_.reset();
   }
   // The next sample: each model predicted to t_next, weighted by Pi^T mu.
   const double dt = t_next - t_;
@@ -364,6 +374,16 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   }
   mixture(x, P, propagate(mu_), prediction_, covariance_);
   return &prediction_;
+}
+
+bool ImmPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  if (R.rows() != 3 || R.cols() != 3 || !R.allFinite())
+    return false;
+  const Eigen::Matrix3d symmetric = 0.5 * (R + R.transpose());
+  if (Eigen::LLT<Eigen::Matrix3d>(symmetric).info() != Eigen::Success)
+    return false; // not positive definite
+  next_R_ = symmetric;
+  return true;
 }
 
 void ImmPredictor::mixture(const std::vector<Eigen::VectorXd> &x,

@@ -67,7 +67,7 @@ template <int N> void KinematicKalmanFilter<N>::predict_to(double t) {
 }
 
 template <int N> void KinematicKalmanFilter<N>::update(double z) {
-  const double r = p_.measurement_noise * p_.measurement_noise;
+  const double r = next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise;
   const double S = P_(0, 0) + r; // H = [1 0 ...]
   K_ = P_.col(0) / S;
   x_ += K_ * (z - x_[0]);
@@ -77,8 +77,9 @@ template <int N> void KinematicKalmanFilter<N>::update(double z) {
   P_ = I_KH * P_ * I_KH.transpose() + r * K_ * K_.transpose();
 }
 
-void polynomial_initialisation(const std::vector<std::pair<double, double>> &first, double r,
-                               Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> P) {
+void polynomial_initialisation(const std::vector<std::pair<double, double>> &first,
+                               const std::vector<double> &r, Eigen::Ref<Eigen::VectorXd> x,
+                               Eigen::Ref<Eigen::MatrixXd> P) {
   // Derivatives at the last time of the polynomial through the N samples:
   // state = J z, with J from the Vandermonde system in (t - t_last).
   const int N = static_cast<int>(first.size());
@@ -99,24 +100,29 @@ void polynomial_initialisation(const std::vector<std::pair<double, double>> &fir
   for (int i = 0; i < N; ++i)
     z[i] = first[i].second;
   x = J * z;
-  P = r * J * J.transpose();
+  P = J * Eigen::Map<const Eigen::VectorXd>(r.data(), N).asDiagonal() * J.transpose();
 }
 
 template <int N> void KinematicKalmanFilter<N>::initialise() {
-  polynomial_initialisation(first_, p_.measurement_noise * p_.measurement_noise, x_, P_);
+  polynomial_initialisation(first_, first_r_, x_, P_);
   t_ = first_[N - 1].first;
   initialised_ = true;
   first_.clear();
+  first_r_.clear();
 }
 
 template <int N>
 std::optional<double> KinematicKalmanFilter<N>::step(double t, std::optional<double> value,
                                                      double t_next) {
   if (!initialised_) {
-    if (value && std::isfinite(*value))
+    if (value && std::isfinite(*value)) {
       first_.emplace_back(t, *value);
-    if (static_cast<int>(first_.size()) < N)
+      first_r_.push_back(next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise);
+    }
+    if (static_cast<int>(first_.size()) < N) {
+      next_r_.reset();
       return std::nullopt;
+    }
     initialise();
   } else {
     predict_to(t);
@@ -127,9 +133,17 @@ std::optional<double> KinematicKalmanFilter<N>::step(double t, std::optional<dou
       ++coasts_;
     }
   }
+  next_r_.reset();
   // One-step-ahead position prediction, without changing the filter's state.
   dt_next_ = t_next - t_;
   return transition(dt_next_).row(0).dot(x_);
+}
+
+template <int N> bool KinematicKalmanFilter<N>::set_measurement_variance(double variance) {
+  if (!(std::isfinite(variance) && variance > 0))
+    return false;
+  next_r_ = variance;
+  return true;
 }
 
 template <int N> std::optional<double> KinematicKalmanFilter<N>::variance() const {

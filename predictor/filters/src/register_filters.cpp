@@ -1,6 +1,7 @@
 #include "chaostrack/predictor/filters/imm.hpp"
 #include "chaostrack/predictor/filters/kalman.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
+#include "chaostrack/predictor/filters/refiltering.hpp"
 #include "chaostrack/predictor/filters/singer.hpp"
 
 #include <fmt/format.h>
@@ -10,10 +11,20 @@ namespace {
 struct NoOptions {};
 } // namespace
 
-std::optional<double> PersistencePredictor::step(double, std::optional<double> value, double) {
-  if (value)
+std::optional<double> PersistencePredictor::step(double t, std::optional<double> value, double) {
+  if (value) {
     last_ = value;
+    last_t_ = t;
+  }
   return last_;
+}
+
+bool PersistencePredictor::insert(double t, double value) {
+  if (!last_ || t > last_t_) { // newer than the last measurement: the last one now
+    last_ = value;
+    last_t_ = t;
+  }
+  return true; // an older one changes nothing
 }
 
 bool PersistencePredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
@@ -34,28 +45,31 @@ void register_filters(PredictorRegistry &registry) {
                              "Constant-velocity Kalman filter per axis (white-noise acceleration)",
                              KalmanParameters::parameters(),
                              [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
-                               return std::make_unique<ConstantVelocityKalman>(k);
+                               return std::make_unique<RefilteredScalar<ConstantVelocityKalman>>(
+                                   ConstantVelocityKalman(k));
                              }));
   registry.add(per_axis_type(
       "ca-kalman", "Constant-acceleration Kalman filter per axis (Wiener-process acceleration)",
       KalmanParameters::parameters(),
       [](const KalmanParameters &k) -> std::unique_ptr<ScalarPredictor> {
-        return std::make_unique<ConstantAccelerationKalman>(k);
+        return std::make_unique<RefilteredScalar<ConstantAccelerationKalman>>(
+            ConstantAccelerationKalman(k));
       }));
   registry.add(per_axis_type(
       "singer",
       "Singer filter per axis: acceleration as a Gauss-Markov process (time constant tau)",
       SingerParameters::parameters(),
       [](const SingerParameters &s) -> std::unique_ptr<ScalarPredictor> {
-        return std::make_unique<SingerFilter>(s, SingerFilter::Model::singer);
+        return std::make_unique<RefilteredScalar<SingerFilter>>(
+            SingerFilter(s, SingerFilter::Model::singer));
       }));
   registry.add(per_axis_type("current-statistical",
                              "Current statistical model per axis: Singer about the current "
                              "acceleration, adaptive variance",
                              SingerParameters::current_statistical_parameters(),
                              [](const SingerParameters &s) -> std::unique_ptr<ScalarPredictor> {
-                               return std::make_unique<SingerFilter>(
-                                   s, SingerFilter::Model::current_statistical);
+                               return std::make_unique<RefilteredScalar<SingerFilter>>(
+                                   SingerFilter(s, SingerFilter::Model::current_statistical));
                              }));
   registry.add(
       whole_type("imm",
@@ -66,7 +80,7 @@ void register_filters(PredictorRegistry &registry) {
                    if (axes != 3)
                      throw std::invalid_argument(fmt::format(
                          "predictor 'imm' needs 3 axes (x, y, z), the source has {}", axes));
-                   return std::make_unique<ImmPredictor>(m);
+                   return std::make_unique<RefilteredPredictor<ImmPredictor>>(ImmPredictor(m));
                  }));
 }
 

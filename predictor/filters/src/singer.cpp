@@ -131,26 +131,31 @@ void SingerFilter::propagate(double dt, Vector &x, Matrix &P) const {
 }
 
 void SingerFilter::initialise() {
-  polynomial_initialisation(first_, p_.measurement_noise * p_.measurement_noise, x_, P_);
+  polynomial_initialisation(first_, first_r_, x_, P_);
   t_ = first_.back().first;
   initialised_ = true;
   first_.clear();
+  first_r_.clear();
 }
 
 std::optional<double> SingerFilter::step(double t, std::optional<double> value, double t_next) {
   const bool observed = value && std::isfinite(*value);
   if (!initialised_) {
-    if (observed)
+    if (observed) {
       first_.emplace_back(t, *value);
-    if (first_.size() < 3)
+      first_r_.push_back(next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise);
+    }
+    if (first_.size() < 3) {
+      next_r_.reset();
       return std::nullopt;
+    }
     initialise();
   } else {
     if (t != t_)
       propagate(t - t_, x_, P_);
     t_ = t;
     if (observed) {
-      const double r = p_.measurement_noise * p_.measurement_noise;
+      const double r = next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise;
       const Vector K = P_.col(0) / (P_(0, 0) + r);
       x_ += K * (*value - x_[0]);
       Matrix I_KH = Matrix::Identity(); // Joseph form
@@ -161,11 +166,19 @@ std::optional<double> SingerFilter::step(double t, std::optional<double> value, 
       ++coasts_;
     }
   }
+  next_r_.reset();
   dt_next_ = t_next - t_;
   Vector x = x_;
   Matrix P = P_;
   propagate(dt_next_, x, P);
   return x[0];
+}
+
+bool SingerFilter::set_measurement_variance(double variance) {
+  if (!(std::isfinite(variance) && variance > 0))
+    return false;
+  next_r_ = variance;
+  return true;
 }
 
 std::optional<double> SingerFilter::variance() const {

@@ -354,6 +354,37 @@ std::optional<double> OtpSsctPredictor::step(double t, std::optional<double> val
   return prediction;
 }
 
+bool OtpSsctPredictor::insert(double t, double value) {
+  const auto offset = late_offset(t_, t_next_, t);
+  if (!offset || !std::isfinite(value))
+    return false;
+  if (count_ == 0) { // the first value: it stands in for the samples after it
+    if (*offset >= buffer_.size() / 2)
+      return false;
+    for (int i = 0; i <= *offset; ++i)
+      push(value, i == 0);
+    return true;
+  }
+  const int at = end_ - 1 - *offset;
+  if (at < begin_ || observed_[static_cast<std::size_t>(at)])
+    return false;
+  const bool newest = std::none_of(observed_.begin() + at + 1, observed_.begin() + end_,
+                                   [](char o) { return o != 0; });
+  buffer_[at] = value;
+  observed_[static_cast<std::size_t>(at)] = 1;
+  model_error_[at] = final_error_[at] = kNoError;
+  refill_standins(
+      at - begin_, end_ - begin_, observed_.data() + begin_,
+      [&](int i) { return buffer_[begin_ + i]; },
+      [&](int i, double v) { buffer_[begin_ + i] = v; });
+  if (newest) { // the next stand-in continues it; a prediction without it says nothing of the model
+    pending_final_ = continue_series(end_ - begin_, observed_.data() + begin_,
+                                     [&](int i) { return buffer_[begin_ + i]; });
+    pending_from_standin_ = true;
+  }
+  return true;
+}
+
 bool OtpSsctPredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
   if (!predicted_ || times.empty())
     return false;

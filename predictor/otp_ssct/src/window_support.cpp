@@ -195,6 +195,52 @@ bool WindowHistory::push(const std::optional<double> &value, const std::optional
   return true;
 }
 
+std::optional<int> late_offset(double t_last, double t_next, double t) {
+  const double dt = t_next - t_last;
+  if (!(dt > 0) || !std::isfinite(t))
+    return std::nullopt;
+  const double samples = (t_last - t) / dt;
+  const double offset = std::round(samples);
+  if (offset < 0 || offset > 1e6 || std::abs(samples - offset) > 1e-6)
+    return std::nullopt;
+  return static_cast<int>(offset);
+}
+
+bool WindowHistory::insert(int offset, double value) {
+  if (!std::isfinite(value) || offset < 0)
+    return false;
+  if (values.empty()) {
+    const auto n = static_cast<std::size_t>(offset) + 1;
+    values.assign(n, value);
+    errors.assign(n, 0.0);
+    observed.assign(n, 0);
+    observed.front() = 1;
+    return true;
+  }
+  const int at = size() - 1 - offset;
+  if (at < 0 || observed[static_cast<std::size_t>(at)])
+    return false;
+  values[static_cast<std::size_t>(at)] = value;
+  errors[static_cast<std::size_t>(at)] = 0.0;
+  observed[static_cast<std::size_t>(at)] = 1;
+  refill_standins(
+      at, size(), observed.data(), [&](int i) { return values[static_cast<std::size_t>(i)]; },
+      [&](int i, double v) { values[static_cast<std::size_t>(i)] = v; });
+  return true;
+}
+
+bool WindowHistory::newest_observed(int offset) const {
+  for (int i = size() - offset; i < size(); ++i)
+    if (i >= 0 && observed[static_cast<std::size_t>(i)])
+      return false;
+  return true;
+}
+
+double WindowHistory::continuation() const {
+  return continue_series(size(), observed.data(),
+                         [&](int i) { return values[static_cast<std::size_t>(i)]; });
+}
+
 void WindowHistory::trim(int keep) {
   if (size() <= 2 * keep)
     return;
@@ -286,6 +332,18 @@ std::optional<double> WindowPredictor::step(double t, std::optional<double> valu
   pending_ = fit_and_predict();
   predicted_ = true;
   return pending_;
+}
+
+bool WindowPredictor::insert(double t, double value) {
+  const auto offset = late_offset(t_, t_next_, t);
+  if (!offset)
+    return false;
+  const bool newest = history_.size() == 0 || history_.newest_observed(*offset);
+  if (!history_.insert(*offset, value))
+    return false;
+  if (newest)
+    pending_ = history_.continuation();
+  return true;
 }
 
 int WindowPredictor::update_window(bool dynamic) {

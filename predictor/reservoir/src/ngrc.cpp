@@ -186,6 +186,35 @@ const Eigen::VectorXd *NgrcPredictor::step(double t,
   return &prediction_;
 }
 
+bool NgrcPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {
+  const auto offset = late_offset(t_, t_next_, t);
+  if (!offset || observation.size() != dimension_ || !observation.allFinite())
+    return false;
+  if (count_ == 0) { // the first value: it stands in for the samples after it
+    if (*offset >= history_.cols() / 2)
+      return false;
+    for (int i = 0; i <= *offset; ++i)
+      push(observation, i == 0);
+    return true;
+  }
+  const int at = count_ - 1 - *offset;
+  if (at < 0 || observed_[static_cast<std::size_t>(at)])
+    return false;
+  const bool newest = std::none_of(observed_.begin() + at + 1, observed_.begin() + count_,
+                                   [](char o) { return o != 0; });
+  history_.col(at) = observation;
+  observed_[static_cast<std::size_t>(at)] = 1;
+  for (int a = 0; a < dimension_; ++a)
+    refill_standins(
+        at, count_, observed_.data(), [&](int i) { return history_(a, i); },
+        [&](int i, double v) { history_(a, i) = v; });
+  if (newest && has_prediction_) // the next stand-in continues it
+    for (int a = 0; a < dimension_; ++a)
+      prediction_[a] =
+          continue_series(count_, observed_.data(), [&](int i) { return history_(a, i); });
+  return true;
+}
+
 bool NgrcPredictor::forecast(const std::vector<double> &times, Forecast &out) {
   if (!predicted_ || times.empty())
     return false;

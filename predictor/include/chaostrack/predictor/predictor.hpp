@@ -47,6 +47,20 @@ public:
   // unchanged by it. Reuses `out`'s storage. Returns false if it cannot
   // (the default: a predictor of the next sample only).
   virtual bool forecast(const std::vector<double> &times, ScalarForecast &out);
+
+  // Late measurements (issue 19). Before the first step: the most samples a
+  // measurement of this run may arrive late (0: all in order), so that a
+  // predictor keeps what it needs.
+  virtual void expect_late(int /*samples*/) {}
+  // A measurement taken at t <= the last step's t, which arrived late; it
+  // counts from the next step on. False (the default) if the predictor
+  // cannot take it, or t is older than what it keeps: the run drops and
+  // counts it.
+  virtual bool insert(double /*t*/, double /*value*/) { return false; }
+  // The variance of the measurement the next step() or insert() gets, where
+  // the sensor states one (a radar's converted covariance); false (the
+  // default) if the predictor keeps its own.
+  virtual bool set_measurement_variance(double /*variance*/) { return false; }
 };
 
 // What a run tells its predictors before the first step.
@@ -54,6 +68,7 @@ struct RunInfo {
   double interval = 0;             // s between samples
   std::vector<int> horizons = {1}; // samples ahead the run scores, ascending, 1 first
   std::vector<std::string> axes;   // e.g. x, y, z
+  int late_samples = 0;            // the most samples a measurement arrives late (0: in order)
 };
 
 class Predictor {
@@ -80,12 +95,21 @@ public:
   // fixed once prepare() has run.
   virtual std::vector<std::string> component_labels() const { return {}; }
   virtual const Eigen::VectorXd *component_weights() const { return nullptr; }
+  // As ScalarPredictor::insert and set_measurement_variance, for every axis:
+  // a late measurement, and the covariance (d x d) of the next one.
+  virtual bool insert(double /*t*/, const Eigen::Ref<const Eigen::VectorXd> & /*observation*/) {
+    return false;
+  }
+  virtual bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> & /*R*/) {
+    return false;
+  }
 };
 
 // One scalar predictor per axis; predicts only once every axis does.
 class PerAxisPredictor final : public Predictor {
 public:
   explicit PerAxisPredictor(std::vector<std::unique_ptr<ScalarPredictor>> axes);
+  void prepare(const RunInfo &info) override; // tells each axis RunInfo::late_samples
   int dimension() const override { return static_cast<int>(axes_.size()); }
   Counters counters() const override; // each axis's, in axis order
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
@@ -93,6 +117,11 @@ public:
   // Diagonal: the axes' variances, if every axis states one.
   const Eigen::MatrixXd *covariance() const override;
   bool forecast(const std::vector<double> &times, Forecast &out) override;
+  // Taken if every axis takes it.
+  bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
+  // The diagonal, one variance per axis (the axes are independent: the
+  // cross-axis terms are not used); true if every axis takes its own.
+  bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
 
 private:
   std::vector<std::unique_ptr<ScalarPredictor>> axes_;

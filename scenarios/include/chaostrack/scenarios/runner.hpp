@@ -26,8 +26,35 @@ struct Series {
   int source_samples = 0;                   // samples of the simulated or resampled truth
   std::vector<std::string> warnings;        // of the source, e.g. a maneuver's goal not reached
   std::vector<sim::WaypointPass> waypoints; // how a uav3dof source's waypoints were flown
+  // When each measurement reaches the predictors (issue 19): t[k] without a
+  // latency; only a measured sample arrives.
+  std::vector<double> arrival;
+  bool late = false; // a latency was set
+  // A radar's converted covariance of each measurement, d x d column by
+  // column, where covariance_valid[k]; empty unless the radar states it.
+  Eigen::MatrixXd measurement_covariance;
+  std::vector<bool> covariance_valid;
+  // A radar's readings where measured (range m, azimuth and elevation rad,
+  // range rate m/s if read): for the outputs.
+  std::vector<sim::RadarReading> radar;
+  bool has_range_rate = false;
   std::size_t size() const { return t.size(); }
 };
+
+// The run's delivery (issue 19). At each sample time t_k the measurements
+// that arrived since t_{k-1} reach the predictors in arrival order (ties: the
+// one taken first): sample k's own with the step on it if it has arrived by
+// t_k, each older one before that step, late (Predictor::insert). One that
+// would arrive after the last step, or more than kMaxLateSamples late, is
+// never delivered.
+constexpr int kMaxLateSamples = 1000;
+struct Delivery {
+  std::vector<std::vector<std::size_t>> late; // per step k: the samples inserted before it
+  std::vector<bool> on_time;                  // per sample: measured and there at its step
+  int late_samples = 0;                       // the most samples a delivered one was late
+  std::size_t undelivered = 0;                // measured, never delivered
+};
+Delivery delivery(const Series &series);
 
 // A predictor's predictions h samples ahead and their scores.
 struct HorizonRun {

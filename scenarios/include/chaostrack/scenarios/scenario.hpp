@@ -94,6 +94,27 @@ struct Sampling {
   std::optional<int> samples;     // instead of duration; lorenz default 700, kinematic 301
 };
 
+// A radar at a fixed site (sim::RadarModel); angles in degrees here.
+struct RadarSpec {
+  std::array<double, 3> site{0.0, 0.0, 0.0};         // m
+  double range_sigma = 0.0;                          // m
+  double azimuth_sigma = 0.0, elevation_sigma = 0.0; // deg
+  std::optional<double> range_rate_sigma;            // m/s; given: the range rate is read
+  double detection_probability = 1.0;
+  std::optional<double> max_range;                    // m; none: unlimited
+  double boresight = 0.0, half_width = 180.0;         // deg, the azimuth field of view
+  double min_elevation = -90.0, max_elevation = 90.0; // deg
+  bool covariance = false; // give predictors each measurement's converted covariance
+  std::optional<std::uint64_t> seed, detection_seed;
+};
+
+// Each measurement arrives delay + jitter after it was taken (sim::LatencyModel).
+struct LatencySpec {
+  double delay = 0.0, jitter = 0.0;     // s
+  std::string distribution = "uniform"; // uniform | exponential
+  std::optional<std::uint64_t> seed;
+};
+
 struct SensorSpec {
   std::optional<double> interval; // default: the sampling interval
   std::array<double, 3> sigma{0.0, 0.0, 0.0};
@@ -110,6 +131,8 @@ struct SensorSpec {
   std::optional<std::uint64_t> dropout_seed;
   std::array<double, 3> bias{0.0, 0.0, 0.0};
   double quantization = 0.0;
+  std::optional<RadarSpec> radar; // replaces the Gaussian noise
+  std::optional<LatencySpec> latency;
 };
 
 // Horizons: `horizons` in samples, or `horizons_s` in seconds (each rounded

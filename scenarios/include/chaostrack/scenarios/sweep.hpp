@@ -21,11 +21,15 @@
 namespace chaostrack::scenarios {
 
 struct SweepCase {
-  int id = 0;                                  // position in the sweep's fixed order
-  int scenario = 0;                            // index into Sweep::scenarios
-  int predictor = 0;                           // index into Sweep::predictors
-  double sigma = 0;                            // sensor Gaussian sigma, m (every axis)
+  int id = 0;        // position in the sweep's fixed order
+  int scenario = 0;  // index into Sweep::scenarios
+  int predictor = 0; // index into Sweep::predictors
+  // Sensor Gaussian sigma, m (every axis); with a radar, its range sigma,
+  // the angle sigmas scaled in proportion (case_scenario).
+  double sigma = 0;
   std::optional<double> outlier_rate, dropout; // none: the scenario's own
+  std::optional<double> detection_probability; // a radar's; none: the scenario's own
+  std::optional<double> delay;                 // latency's constant part, s; none: the scenario's
   std::uint64_t seed = 1;
 };
 
@@ -178,7 +182,7 @@ struct SweepPoint {
 };
 struct SweepCurve {
   std::string scenario, predictor;
-  std::optional<double> outlier_rate, dropout;
+  std::optional<double> outlier_rate, dropout, detection_probability, delay;
   std::vector<SweepPoint> points; // by increasing sigma
   // The smallest sigma > 0 from which on (at it and every larger sigma) the
   // median RMSE exceeds breakdown_factor x sigma.

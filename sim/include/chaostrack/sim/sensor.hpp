@@ -2,6 +2,7 @@
 // A position sensor: samples the truth at its own interval and corrupts the
 // position with composable noise models, each seeded on its own so that
 // changing one model never changes another's draws.
+#include "chaostrack/sim/radar.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
 #include <Eigen/Core>
@@ -16,6 +17,10 @@ struct Measurement {
   double t = 0.0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero(); // meaningful only if valid
   bool valid = false;
+  double arrival = 0.0;              // when it reaches the predictors: t without latency
+  std::optional<RadarReading> radar; // a radar's reading, where detected
+  // A radar's converted covariance (RadarModel::covariance), where detected.
+  std::optional<Eigen::Matrix3d> covariance;
 };
 
 struct GaussianNoise {
@@ -56,6 +61,10 @@ struct SensorModel {
   std::optional<OutlierNoise> outliers;
   std::optional<DropoutModel> dropout;
   double quantization = 0.0; // m; 0 = none, else positions are rounded to multiples
+  // A radar replaces the Gaussian noise (the two are exclusive): the truth is
+  // read in polar coordinates from its site, with its noise, and converted.
+  std::optional<RadarModel> radar;
+  std::optional<LatencyModel> latency;
   void validate() const;
 };
 
@@ -66,11 +75,16 @@ enum NoiseStream : std::uint64_t {
   kGaussianStream = 1,
   kOutlierStream = 2,
   kDropoutStream = 3,
-  kTruthStream = 4 // a random truth (the kinematic source)
+  kTruthStream = 4, // a random truth (the kinematic source)
+  kRadarNoiseStream = 5,
+  kDetectionStream = 6,
+  kLatencyStream = 7
 };
 
-// Applies, per valid sample: truth + bias + Gaussian + outlier, then
-// quantisation; dropouts clear the validity flag.
+// Applies, per valid sample: truth + bias + Gaussian (or the radar's converted
+// reading + bias) + outlier, then quantisation; dropouts, and a radar's
+// missed detections and coverage, clear the validity flag. Each sample's
+// arrival is its time plus the latency's delay.
 std::vector<Measurement> sense(const SensorModel &model, const Trajectory &truth);
 
 } // namespace chaostrack::sim

@@ -62,6 +62,10 @@ public:
                               bool valid, double t_next) override;
   const Eigen::MatrixXd *covariance() const override;
   bool forecast(const std::vector<double> &times, Forecast &out) override;
+  // To every member (each as it handles one); taken if any member takes it.
+  // The weights learn only from the samples there at their step.
+  bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
+  bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
   // weight_<label> (one-step, last), eta_index (of the calibrated pick),
   // and each member's own counters as <label>.<counter>.
   Counters counters() const override;

@@ -59,6 +59,9 @@ public:
                               bool valid, double t_next) override;
   const Eigen::MatrixXd *covariance() const override;
   bool forecast(const std::vector<double> &times, Forecast &out) override;
+  // The next update's R (3 x 3, positive definite) instead of
+  // measurement_noise^2 I; the initialisation keeps measurement_noise.
+  bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
 
   // Mode probabilities (CV, CT[, CA]) after the last step.
   const std::vector<double> &mode_probabilities() const { return mu_; }
@@ -102,9 +105,11 @@ private:
   bool initialised_ = false;
   double t_ = 0.0;
   std::vector<std::pair<double, Eigen::Vector3d>> first_;
-  std::vector<Model> models_; // CV, CT[, CA]
+  std::vector<Eigen::Matrix3d> first_R_; // their covariances
+  std::vector<Model> models_;            // CV, CT[, CA]
   int union_size_ = 7;
   std::vector<double> mu_;
+  std::optional<Eigen::Matrix3d> next_R_; // set_measurement_covariance's, for the next step
   long updates_ = 0, coasts_ = 0;
   double dt_next_ = 0.0; // t_next - t of the last step
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);

@@ -44,6 +44,9 @@ public:
   std::vector<std::pair<std::string, double>> counters() const override;
   std::optional<double> variance() const override;
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
+  // The next update's R instead of measurement_noise^2 (the initialisation
+  // keeps measurement_noise); false for a value that is not finite and > 0.
+  bool set_measurement_variance(double variance) override;
 
   bool initialised() const { return initialised_; }
   const Vector &state() const { return x_; }
@@ -64,14 +67,18 @@ private:
   Vector x_ = Vector::Zero();
   Matrix P_ = Matrix::Zero();
   Vector K_ = Vector::Zero();
+  std::optional<double> next_r_;                 // set_measurement_variance's, for the next step
   long updates_ = 0, coasts_ = 0;                // steps with and without a measurement
   std::vector<std::pair<double, double>> first_; // (t, z) until initialised
+  std::vector<double> first_r_;                  // their variances
 };
 
 // The state [p, p', p'', ...] at the last of the N samples `first` (t, z)
-// from the polynomial through them, and P = r J J^T for that linear map J.
-void polynomial_initialisation(const std::vector<std::pair<double, double>> &first, double r,
-                               Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::MatrixXd> P);
+// from the polynomial through them, and P = J diag(r) J^T for that linear
+// map J, r[i] the variance of sample i.
+void polynomial_initialisation(const std::vector<std::pair<double, double>> &first,
+                               const std::vector<double> &r, Eigen::Ref<Eigen::VectorXd> x,
+                               Eigen::Ref<Eigen::MatrixXd> P);
 
 // The forecast of a filter at `times` from its state at `now`, propagated in
 // steps of the sample interval dt_next (so its discrete process noise stays

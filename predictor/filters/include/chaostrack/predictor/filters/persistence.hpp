@@ -13,9 +13,11 @@ class PersistencePredictor final : public ScalarPredictor {
 public:
   std::optional<double> step(double t, std::optional<double> value, double t_next) override;
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
+  bool insert(double t, double value) override;
 
 private:
   std::optional<double> last_;
+  double last_t_ = 0; // of last_
 };
 
 // persistence, cv-kalman, ca-kalman, imm.

@@ -49,6 +49,9 @@ public:
   std::vector<std::pair<std::string, double>> counters() const override;
   std::optional<double> variance() const override;
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
+  // The next update's R instead of measurement_noise^2 (the initialisation
+  // keeps measurement_noise); false for a value that is not finite and > 0.
+  bool set_measurement_variance(double variance) override;
 
   const Vector &state() const { return x_; }
   const Matrix &covariance() const { return P_; }
@@ -70,8 +73,10 @@ private:
   double t_ = 0.0, dt_next_ = 0.0;
   Vector x_ = Vector::Zero();
   Matrix P_ = Matrix::Zero();
+  std::optional<double> next_r_; // set_measurement_variance's, for the next step
   long updates_ = 0, coasts_ = 0;
   std::vector<std::pair<double, double>> first_; // (t, z) until initialised
+  std::vector<double> first_r_;                  // their variances
   // The last step's discretisation, reused while dt is unchanged.
   mutable double cached_dt_ = -1.0;
   mutable Matrix cached_F_, cached_Q1_; // Q1: Q per unit of q

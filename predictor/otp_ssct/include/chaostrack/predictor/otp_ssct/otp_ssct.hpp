@@ -59,6 +59,9 @@ public:
   // identifications, fallbacks, window (its length now), tau and m chosen.
   std::vector<std::pair<std::string, double>> counters() const override;
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override;
+  // Into the kept history (as WindowHistory::insert): the next
+  // identification sees it; it has no online error.
+  bool insert(double t, double value) override;
 
   // Inspection, for tests and reports.
   const std::optional<VolterraStructure> &structure() const { return structure_; }

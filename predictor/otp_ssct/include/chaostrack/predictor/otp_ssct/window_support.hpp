@@ -86,6 +86,71 @@ void window_forecast(double t, double t_next, const std::vector<double> &times,
                      int length, double first, const OneStepMap &map, std::vector<double> &iterates,
                      ScalarForecast &out);
 
+// Late measurements (issue 19): how many samples before the last step's
+// (at t_last, its next at t_next) a measurement at t was taken, if it lies
+// on that grid (to 1e-6 of a sample), is not newer and at most 1e6
+// samples older; else none.
+std::optional<int> late_offset(double t_last, double t_next, double t);
+
+// Late samples in a window (issue 19). The velocity at the newest observed
+// of n kept values: the least-squares slope through the newest
+// kSlopeSamples observed ones (per index), 0 with one. Two noisy samples
+// alone would give a velocity sqrt(2) sigma / dt off.
+constexpr int kSlopeSamples = 6;
+template <class Get> double newest_slope(int n, const char *observed, Get &&get, int &newest) {
+  double si = 0, sv = 0, sii = 0, siv = 0;
+  int count = 0;
+  newest = -1;
+  for (int i = n - 1; i >= 0 && count < kSlopeSamples; --i)
+    if (observed[i]) {
+      if (newest < 0)
+        newest = i;
+      const double v = get(i);
+      si += i, sv += v, sii += static_cast<double>(i) * i, siv += i * v;
+      ++count;
+    }
+  const double d = count * sii - si * si;
+  return count >= 2 && d > 0 ? (count * siv - si * sv) / d : 0.0;
+}
+
+// After a late sample at index `at` of n kept values (observed flags), the
+// stand-ins next to it follow it: those between it and the nearest observed
+// sample on either side are interpolated linearly; those after the newest
+// observed one continue from it at newest_slope. A stand-in left as the
+// prediction made before the sample arrived would put a step between the two.
+template <class Get, class Set>
+void refill_standins(int at, int n, const char *observed, Get &&get, Set &&set) {
+  const auto line = [&](int a, int b) {
+    for (int i = a + 1; i < b; ++i)
+      set(i, get(a) + (get(b) - get(a)) * (i - a) / static_cast<double>(b - a));
+  };
+  int left = at - 1, right = at + 1;
+  while (left >= 0 && !observed[left])
+    --left;
+  while (right < n && !observed[right])
+    ++right;
+  if (left >= 0)
+    line(left, at);
+  if (right < n) {
+    line(at, right);
+    return;
+  }
+  int newest = 0;
+  const double v = newest_slope(n, observed, get, newest);
+  for (int i = at + 1; i < n; ++i)
+    set(i, get(at) + v * (i - at));
+}
+
+// The value at index n past n kept values by the same rule: the newest
+// observed continued at newest_slope. A window predictor's stand-in for the
+// next sample after a late one became its newest observed (its prediction
+// was made without it).
+template <class Get> double continue_series(int n, const char *observed, Get &&get) {
+  int newest = -1;
+  const double v = newest_slope(n, observed, get, newest);
+  return newest < 0 ? get(n - 1) : get(newest) + v * (n - newest);
+}
+
 // The samples a window predictor keeps: each value (a missing sample's
 // stand-in is the last prediction, before any the last value), the error of
 // the prediction made for it (0: none, or missing) and whether it was observed.
@@ -96,6 +161,14 @@ struct WindowHistory {
   bool push(const std::optional<double> &value, const std::optional<double> &pending);
   // Beyond 2 * keep samples, drops the oldest down to keep (amortised O(1)).
   void trim(int keep);
+  // A late measurement `offset` samples before the newest: fills that
+  // stand-in (no error) and refills the stand-ins next to it
+  // (refill_standins). With nothing kept yet, it starts the history. False
+  // if that sample is no longer kept or was observed.
+  bool insert(int offset, double value);
+  // Whether no sample after `offset` before the newest is observed.
+  bool newest_observed(int offset) const;
+  double continuation() const; // continue_series at size()
   int size() const { return static_cast<int>(values.size()); }
 };
 
@@ -120,6 +193,10 @@ template <class O> ParameterTable<O> &add_weight_parameters(ParameterTable<O> &t
 class WindowPredictor : public ScalarPredictor {
 public:
   std::optional<double> step(double t, std::optional<double> value, double t_next) final;
+  // Into the window (WindowHistory::insert): the next fit sees it. Where it
+  // is now the newest observed, the stand-in for the next sample is its
+  // continuation, no longer the last prediction. The outlier gate does not see it.
+  bool insert(double t, double value) final;
   int window_length() const { return window_length_; }
 
 protected:

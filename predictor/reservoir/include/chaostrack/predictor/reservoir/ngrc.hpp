@@ -46,6 +46,8 @@ public:
                               bool valid, double t_next) override;
   Counters counters() const override; // fits, fallbacks, features
   bool forecast(const std::vector<double> &times, Forecast &out) override;
+  // Into the kept history (as WindowHistory::insert): the next fit sees it.
+  bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
 
   int feature_count() const { return features_; }
   const Eigen::MatrixXd &weights() const { return W_; } // features x dimension
