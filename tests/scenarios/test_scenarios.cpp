@@ -397,3 +397,59 @@ TEST(ScenarioErrors, SyntaxErrorsSayWhereABracketOpenedAndThatTabsCannotIndent) 
             std::string::npos)
       << tab;
 }
+
+// Issue 19: the radar and latency keys load in their units, save, reload to
+// the same scenario and resolve their seeds; bad values name the key.
+TEST(ScenarioSensors, RadarAndLatencyLoadInTheirUnitsAndRoundTrip) {
+  const auto s = parse_scenario(kMinimal + R"(sensor:
+  radar: {site: [1, 2, 3], range_sigma: 5 m, azimuth_sigma: 0.1 deg, elevation_sigma: 0.002 rad,
+          range_rate_sigma: 0.5, detection_probability: 0.8, max_range: 20 km,
+          boresight: 45 deg, half_width: 60 deg, min_elevation: 0, covariance: true}
+  latency: {delay: 300 ms, jitter: 0.2, distribution: exponential}
+)",
+                                "s.yaml");
+  ASSERT_TRUE(s.sensor.radar && s.sensor.latency);
+  const auto &r = *s.sensor.radar;
+  EXPECT_EQ(r.site, (std::array<double, 3>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(r.range_sigma, 5);
+  EXPECT_DOUBLE_EQ(r.azimuth_sigma, 0.1);
+  EXPECT_NEAR(r.elevation_sigma, 0.002 * 180 / M_PI, 1e-12); // rad, read in degrees
+  EXPECT_DOUBLE_EQ(*r.range_rate_sigma, 0.5);
+  EXPECT_DOUBLE_EQ(r.detection_probability, 0.8);
+  EXPECT_DOUBLE_EQ(*r.max_range, 20000);
+  EXPECT_DOUBLE_EQ(r.boresight, 45);
+  EXPECT_TRUE(r.covariance);
+  EXPECT_DOUBLE_EQ(s.sensor.latency->delay, 0.3);
+  EXPECT_EQ(s.sensor.latency->distribution, "exponential");
+  // The model: radians, and its seeds from the scenario's.
+  const auto m = sensor_model(s, 0.2, std::nullopt);
+  EXPECT_NEAR(m.radar->azimuth_sigma, 0.1 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(m.radar->boresight_azimuth, M_PI / 4, 1e-15);
+  EXPECT_EQ(m.latency->distribution, chaostrack::sim::LatencyModel::Jitter::exponential);
+  const auto resolved = resolve_seeds(s);
+  ASSERT_TRUE(resolved.sensor.radar->seed && resolved.sensor.radar->detection_seed &&
+              resolved.sensor.latency->seed);
+  EXPECT_NE(*resolved.sensor.radar->seed, *resolved.sensor.radar->detection_seed);
+  const auto again = parse_scenario(save_scenario(resolved), "again.yaml");
+  EXPECT_EQ(save_scenario(again), save_scenario(resolved));
+  // Without either key a scenario saves as before: no radar or latency written.
+  EXPECT_EQ(save_scenario(parse_scenario(kMinimal, "m.yaml")).find("radar"), std::string::npos);
+}
+
+TEST(ScenarioSensors, BadRadarAndLatencyValuesNameTheKey) {
+  EXPECT_EQ(error_of(kMinimal + "sensor: {radar: {detection_probability: 2}}\n"),
+            "s.yaml:6:41: detection_probability = 2 is out of range [0, 1]");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {radar: {azimuth_sigma: 2 m}}\n").substr(0, 42),
+            "s.yaml:6:33: azimuth_sigma: '2 m' is a len");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {radar: {min_elevation: 10, max_elevation: 5}}\n"),
+            "s.yaml:6:17: radar min_elevation 10 deg must be below max_elevation 5 deg");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: 1}, radar: {range_sigma: 5}}\n")
+                .substr(0, 50),
+            "s.yaml:6:39: a radar's noise is polar (range_sigma");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {radar: {rnage_sigma: 5}}\n").substr(0, 60),
+            "s.yaml:6:18: unknown key 'rnage_sigma' in radar (did you mea");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {latency: {delay: -1}}\n"),
+            "s.yaml:6:27: delay = -1 s is out of range [0, 86400]");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {latency: {distribution: gamma}}\n").substr(0, 60),
+            "s.yaml:6:34: distribution 'gamma' is not one of exponential,");
+}

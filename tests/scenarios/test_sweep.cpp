@@ -591,3 +591,78 @@ TEST_F(SweepTest, EachPointIsTestedAgainstTheBestPairedBySeed) {
       sweep_summary_markdown(summary).find(fmt::format(" p = {:.2g}", worse->vs_best->p_value)),
       std::string::npos);
 }
+
+// Issue 19: detection probability and delay as sweep axes; with a radar,
+// sigma is its range sigma and the angles scale with it.
+TEST_F(SweepTest, DetectionProbabilityAndDelayAreAxesAndSigmaScalesARadar) {
+  std::ofstream(dir_ / "radar.yaml")
+      << "name: radar\nsource:\n  type: uav3dof\n  maneuvers:\n"
+         "    - {maneuver: turn, duration: 8, bank: 30}\nsampling: {interval: 0.2}\n"
+         "sensor:\n  radar: {site: [0, 3000, 0], range_sigma: 4, azimuth_sigma: 0.2, "
+         "elevation_sigma: 0.1}\n  latency: {delay: 0, jitter: 0.1}\n";
+  std::ofstream(dir_ / "sweep.yaml")
+      << "experiment: sweep\nname: radar\nscenarios: [radar.yaml]\n"
+         "grid: {sigma: [2, 8], detection_probability: [1, 0.6], delay: [0, 0.5]}\n"
+         "seeds: [1, 2]\npredictors:\n  - {type: cv-kalman}\n";
+  const Sweep s = load_sweep(dir_ / "sweep.yaml");
+  ASSERT_EQ(s.cases.size(), 2u * 2 * 2 * 2);
+  // Seeds innermost, then sigma, delay, detection probability.
+  EXPECT_EQ(s.cases[2].sigma, 8.0);
+  EXPECT_EQ(*s.cases[4].delay, 0.5);
+  EXPECT_EQ(*s.cases[8].detection_probability, 0.6);
+  const SweepCase &c = s.cases[2 + 4 + 8]; // sigma 8, delay 0.5, Pd 0.6
+  const Scenario sc = case_scenario(s, c);
+  EXPECT_EQ(sc.sensor.radar->range_sigma, 8.0);
+  EXPECT_DOUBLE_EQ(sc.sensor.radar->azimuth_sigma, 0.4); // x 8 / 4
+  EXPECT_DOUBLE_EQ(sc.sensor.radar->elevation_sigma, 0.2);
+  EXPECT_EQ(sc.sensor.radar->detection_probability, 0.6);
+  EXPECT_EQ(sc.sensor.latency->delay, 0.5);
+  EXPECT_EQ(sc.sensor.latency->jitter, 0.1); // the scenario's
+  EXPECT_EQ(sc.sensor.sigma, (std::array<double, 3>{0, 0, 0}));
+  // The summary keeps each setting's curve apart and the results file says it.
+  const CaseResult r = run_case(s, c);
+  ASSERT_TRUE(r.ok) << r.error;
+  {
+    SweepResults file(dir_ / "results.jsonl", s);
+    file.append(r);
+  }
+  std::ifstream in(dir_ / "results.jsonl");
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  EXPECT_NE(line.find("\"detection_probability\":0.6"), std::string::npos) << line;
+  EXPECT_NE(line.find("\"delay\":0.5"), std::string::npos) << line;
+  const auto summary = summarise_sweep(s, {r});
+  EXPECT_EQ(summary.curves.size(), 4u);
+  const auto md = sweep_summary_markdown(summary);
+  EXPECT_NE(md.find("### radar Pd 0.6 delay 0.5 s"), std::string::npos) << md;
+  // A swept axis changes the fingerprint; detection probability needs a radar.
+  std::ofstream(dir_ / "other.yaml")
+      << "experiment: sweep\nname: radar\nscenarios: [radar.yaml]\n"
+         "grid: {sigma: [2, 8], detection_probability: [1, 0.7], delay: [0, 0.5]}\n"
+         "seeds: [1, 2]\npredictors:\n  - {type: cv-kalman}\n";
+  EXPECT_NE(load_sweep(dir_ / "other.yaml").fingerprint, s.fingerprint);
+  std::ofstream(dir_ / "bad.yaml") << "experiment: sweep\nname: bad\nscenarios: [turn.yaml]\n"
+                                      "grid: {sigma: [1], detection_probability: [0.5]}\n"
+                                      "seeds: [1]\n";
+  try {
+    load_sweep(dir_ / "bad.yaml");
+    ADD_FAILURE() << "a detection probability swept without a radar was accepted";
+  } catch (const ScenarioError &e) {
+    EXPECT_NE(std::string(e.what()).find("scenario 'turn' has no radar"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(SweepTest, ShippedRadarSweepIsDetectionByDelay) {
+  const Sweep s =
+      load_sweep(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "sweeps" / "radar-detection-delay.yaml");
+  EXPECT_EQ(s.cases.size(), 4u * 4 * 10 * 4);
+  std::set<double> pd, delay;
+  for (const auto &c : s.cases) {
+    pd.insert(*c.detection_probability);
+    delay.insert(*c.delay);
+  }
+  EXPECT_EQ(pd, (std::set<double>{0.5, 0.7, 0.9, 1}));
+  EXPECT_EQ(delay, (std::set<double>{0, 0.2, 0.5, 1}));
+}
