@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
 
@@ -332,7 +333,17 @@ TEST(Runner, RadarCovarianceKeepsAKalmanFilterConsistent) {
   const double nees = given.predictors[0].next().consistency->nees;
   EXPECT_GT(nees, 1.5);
   EXPECT_LT(nees, 6.0);
+  // Late (0.4-0.6 s, out of order): each late measurement keeps its own
+  // covariance through the re-filtering, and the filter stays consistent.
+  sc.sensor.latency = LatencySpec{0.4, 0.2, "uniform", std::nullopt};
+  const auto late = run_scenario(sc);
+  const double late_nees = late.predictors[0].next().consistency->nees;
+  EXPECT_GT(late_nees, 1.5);
+  EXPECT_LT(late_nees, 6.0);
+  sc.sensor.latency.reset();
   sc.sensor.radar->covariance = false;
   const auto assumed = run_scenario(sc);
   EXPECT_GT(assumed.predictors[0].next().consistency->nees, 5 * nees);
+  std::cout << "NEES: given " << nees << ", given and late " << late_nees << ", assumed 1 m "
+            << assumed.predictors[0].next().consistency->nees << "\n";
 }
