@@ -270,6 +270,58 @@ std::string horizons_markdown(const SweepSummary &s) {
 
 } // namespace
 
+// Where detection probability or delay is swept: per scenario, outlier and
+// dropout setting and sigma, each predictor's median RMSE over delay (rows)
+// x detection probability (columns), the two axes at a glance.
+std::string detection_delay_markdown(const SweepSummary &s) {
+  using Table = std::map<std::string, std::map<double, std::map<double, const SweepPoint *>>>;
+  std::map<std::tuple<std::string, std::string, double>, Table>
+      tables; // (scenario, setting, sigma)
+  std::map<std::tuple<std::string, std::string, double>, std::vector<std::string>> order;
+  std::set<double> columns;
+  for (const auto &c : s.curves) {
+    if (!c.detection_probability && !c.delay)
+      continue;
+    SweepCurve setting = c; // the setting without the two axes
+    setting.detection_probability.reset();
+    setting.delay.reset();
+    for (const auto &p : c.points) {
+      const auto key = std::make_tuple(c.scenario, setting_name(setting), p.sigma);
+      auto &names = order[key];
+      if (std::find(names.begin(), names.end(), c.predictor) == names.end())
+        names.push_back(c.predictor);
+      const double pd = c.detection_probability.value_or(-1);
+      tables[key][c.predictor][c.delay.value_or(-1)][pd] = &p;
+      columns.insert(pd);
+    }
+  }
+  std::string md;
+  for (const auto &[key, table] : tables) {
+    const auto &[scenario, setting, sigma] = key;
+    md += fmt::format("\n### {}{}: detection probability x delay, sigma {:g}\n\n"
+                      "| predictor | delay (s) |",
+                      scenario, setting, sigma);
+    for (double pd : columns)
+      md += pd < 0 ? std::string(" Pd: the scenario's |") : fmt::format(" Pd {:g} |", pd);
+    md += "\n|---|---|";
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      md += "---|";
+    md += "\n";
+    for (const auto &name : order.at(key))
+      for (const auto &[delay, by_pd] : table.at(name)) {
+        md += fmt::format("| {} | {} |", name, delay < 0 ? "-" : fmt::format("{:g}", delay));
+        for (double pd : columns) {
+          const auto it = by_pd.find(pd);
+          md += it == by_pd.end() || it->second->runs == 0
+                    ? std::string(" - |")
+                    : fmt::format(" {} |", num(it->second->rmse_median));
+        }
+        md += "\n";
+      }
+  }
+  return md;
+}
+
 std::string sweep_summary_markdown(const SweepSummary &s) {
   std::string md = fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
                                "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
@@ -302,6 +354,7 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
     md += c.breakdown_sigma ? fmt::format(" {:g} |\n", *c.breakdown_sigma) : " - |\n";
   }
   md += horizons_markdown(s);
+  md += detection_delay_markdown(s);
   return md;
 }
 

@@ -636,6 +636,13 @@ TEST_F(SweepTest, DetectionProbabilityAndDelayAreAxesAndSigmaScalesARadar) {
   EXPECT_EQ(summary.curves.size(), 4u);
   const auto md = sweep_summary_markdown(summary);
   EXPECT_NE(md.find("### radar Pd 0.6 delay 0.5 s"), std::string::npos) << md;
+  // And the two axes at a glance: delay by detection probability, per sigma.
+  EXPECT_NE(md.find("### radar: detection probability x delay, sigma 8\n\n"
+                    "| predictor | delay (s) | Pd 0.6 | Pd 1 |\n|---|---|---|---|\n"
+                    "| cv-kalman | 0 | - | - |\n" +
+                    fmt::format("| cv-kalman | 0.5 | {:.3g} | - |\n", r.rmse_3d)),
+            std::string::npos)
+      << md;
   // A swept axis changes the fingerprint; detection probability needs a radar.
   std::ofstream(dir_ / "other.yaml")
       << "experiment: sweep\nname: radar\nscenarios: [radar.yaml]\n"
