@@ -4,6 +4,10 @@
 // experiment 2's identifiers, the learners on its window, the IMM and the
 // Kalman filters. BM_StepAndForecast adds the forecast at one later horizon
 // after each step: its cost over BM_Step is the cost of that horizon.
+// BM_StepLate delivers every measurement `late` samples after it was taken
+// (issue 19): each step is a missing sample after one late insert, so its
+// cost over BM_Step is that of re-filtering (the filters) or inserting (the
+// window predictors).
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/sim/paper_cases.hpp"
 #include "chaostrack/sim/simulator.hpp"
@@ -25,7 +29,7 @@ const sim::Trajectory &paper_uav() {
 
 // A step, then (horizon > 1) the forecast `horizon` samples ahead.
 void run_steps(benchmark::State &state, const std::string &type, const std::string &identifier,
-               int horizon, bool paper_embedding = true) {
+               int horizon, bool paper_embedding = true, int late = 0) {
   const auto &truth = paper_uav();
   predictor::Parameters p;
   if (paper_embedding && predictor::predictor_parameters(type).count("max_tau")) { // the paper's
@@ -35,14 +39,28 @@ void run_steps(benchmark::State &state, const std::string &type, const std::stri
   }
   if (!identifier.empty())
     p.set("identifier", identifier);
-  auto make = [&] { return predictor::make_predictor({type, "", p}, 3); };
+  auto make = [&] {
+    auto made = predictor::make_predictor({type, "", p}, 3);
+    if (late > 0) {
+      predictor::RunInfo info;
+      info.interval = truth.t[1] - truth.t[0];
+      info.axes = {"x", "y", "z"};
+      info.late_samples = late;
+      made->prepare(info);
+    }
+    return made;
+  };
   auto predictor = make();
   std::size_t k = 0;
   predictor::Forecast forecast;
   std::vector<double> times(1);
   const auto feed = [&] {
     const Eigen::Vector3d z = truth.position(k);
-    const auto *next = predictor->step(truth.t[k], z, true, truth.t[k + 1]);
+    if (late > 0 && k >= static_cast<std::size_t>(late)) {
+      const std::size_t j = k - static_cast<std::size_t>(late);
+      benchmark::DoNotOptimize(predictor->insert(truth.t[j], truth.position(j)));
+    }
+    const auto *next = predictor->step(truth.t[k], z, late == 0, truth.t[k + 1]);
     benchmark::DoNotOptimize(next);
     if (horizon > 1 && next) {
       times[0] = truth.t[k] + horizon * (truth.t[k + 1] - truth.t[k]);
@@ -68,6 +86,7 @@ void run_steps(benchmark::State &state, const std::string &type, const std::stri
     feed();
   }
   state.SetLabel(horizon > 1 ? fmt::format("3-axis step and the forecast {} samples ahead", horizon)
+                 : late > 0  ? fmt::format("3-axis step after an insert {} samples late", late)
                              : std::string("3-axis step after warm-up"));
 }
 
@@ -78,6 +97,10 @@ void BM_Step(benchmark::State &state, const std::string &type, const std::string
 // Every parameter at the type's defaults (the window predictors' own embedding and window).
 void BM_StepAtDefaults(benchmark::State &state, const std::string &type) {
   run_steps(state, type, "", 1, false);
+}
+
+void BM_StepLate(benchmark::State &state, const std::string &type) {
+  run_steps(state, type, "", 1, true, static_cast<int>(state.range(0)));
 }
 
 void BM_StepAndForecast(benchmark::State &state, const std::string &type) {
@@ -114,6 +137,19 @@ BENCHMARK_CAPTURE(BM_Step, mixture, std::string("mixture"), std::string())
 BENCHMARK_CAPTURE(BM_Step, cv_kalman, std::string("cv-kalman"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, ca_kalman, std::string("ca-kalman"), std::string())
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepLate, cv_kalman, std::string("cv-kalman"))
+    ->Arg(1)
+    ->Arg(3)
+    ->Arg(10)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepLate, imm, std::string("imm"))
+    ->Arg(1)
+    ->Arg(3)
+    ->Arg(10)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_StepLate, otp_ssct_robust, std::string("otp-ssct-robust"))
+    ->Arg(3)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StepAndForecast, otp_ssct_pso, std::string("otp-ssct"))
     ->Arg(5)
