@@ -29,6 +29,13 @@ class Predictor:
     def step(self, t, z, valid, t_next):
         raise NotImplementedError("a chaostrack.Predictor overrides step(t, z, valid, t_next)")
 
+    def insert(self, t, z):
+        """A measurement taken at t (no later than the last step's), arriving
+        late under a scenario's sensor latency; it counts from the next step
+        on. Return False if you cannot take it (the run counts it in the
+        counter late_dropped). This default takes none."""
+        return False
+
 
 class Result:
     """A run: its series, each predictor's predictions per horizon, and its

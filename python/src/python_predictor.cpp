@@ -64,6 +64,22 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
   }
 }
 
+bool PythonPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {
+  py::gil_scoped_acquire gil;
+  try {
+    if (!py::hasattr(object_, "insert"))
+      return false;
+    py::array_t<double> z(dimension_);
+    for (int a = 0; a < dimension_; ++a)
+      z.mutable_at(a) = observation[a];
+    const py::object answer = object_.attr("insert")(t, z);
+    return answer.is_none() || py::bool_(answer);
+  } catch (const py::error_already_set &e) {
+    throw std::runtime_error(fmt::format("python predictor '{}', late measurement at t = {}: {}",
+                                         name_, t, python_error_line(e)));
+  }
+}
+
 namespace {
 std::mutex objects_mutex;
 std::map<int, py::object> &objects() {

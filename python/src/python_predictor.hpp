@@ -1,7 +1,8 @@
 #pragma once
 // A predictor written in Python, run by the C++ run loop: each step takes the
-// GIL and calls the object's step(t, z, valid, t_next). What it raises or
-// returns wrong ends the run with one message (never a crash).
+// GIL and calls the object's step(t, z, valid, t_next), a late measurement its
+// insert(t, z) if it has one. What it raises or returns wrong ends the run
+// with one message (never a crash).
 #include "chaostrack/predictor/predictor.hpp"
 
 #include <pybind11/pybind11.h>
@@ -19,6 +20,8 @@ public:
   int dimension() const override { return dimension_; }
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override;
+  // insert(t, z): taken unless it returns False; none without the method.
+  bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
 
 private:
   pybind11::object object_;

@@ -217,3 +217,34 @@ def test_weights_of_a_mixture_and_an_imm_are_probabilities_over_time(shipped):
     assert labels == ["cv-kalman", "persistence"]
     assert np.all(w[~np.isnan(w[:, 0])] >= 0)
     assert r.weights("persistence")[1].shape == (150, 0)
+
+
+class LatestByTime(ct.Predictor):
+    """Persistence by the time taken, whatever the order of arrival."""
+
+    def __init__(self):
+        self.t, self.z = None, None
+
+    def step(self, t, z, valid, t_next):
+        if valid:
+            self.t, self.z = t, z.copy()
+        return self.z
+
+    def insert(self, t, z):
+        if self.t is None or t > self.t:
+            self.t, self.z = t, z.copy()
+
+
+def test_late_measurements_reach_a_python_predictors_insert(shipped):
+    s = ct.load_scenario(str(shipped / "random-maneuvers-radar-latency.yaml"))
+    r = ct.run(s, samples=150, predictors=[{"type": "persistence"}, LatestByTime(),
+                                           Hold()])
+    m = {p["name"]: p for p in r.metrics["predictors"]}
+    assert m["LatestByTime"]["counters"]["late_inserted"][0] > 100
+    assert m["LatestByTime"]["counters"]["late_dropped"] == [0]
+    assert np.array_equal(r.prediction("LatestByTime"), r.prediction("persistence"),
+                          equal_nan=True)
+    # One with the default insert takes none: every late measurement is dropped.
+    assert m["Hold"]["counters"]["late_inserted"] == [0]
+    assert m["Hold"]["counters"]["late_dropped"][0] == m["LatestByTime"]["counters"][
+        "late_inserted"][0]
