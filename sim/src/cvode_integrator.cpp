@@ -116,12 +116,7 @@ const Eigen::VectorXd &CvodeIntegrator::advance_to(double t_out, bool stop) {
     callbacks_.rethrow("CVode stopped with " + flag_name(flag));
     check(flag, "CVode", t_reached);
   }
-  // A success short of t_out (the solver gave up quietly) is a failure too.
-  if (!(std::abs(t_reached - t_out) <= 1e-9 * std::max(1.0, std::abs(t_out)))) {
-    callbacks_.rethrow(fmt::format("CVode stopped at t = {} short of {}", t_reached, t_out));
-    throw SimulationError(fmt::format("CVode stopped at t = {} short of {} (flag {})", t_reached,
-                                      t_out, flag_name(flag)));
-  }
+  callbacks_.check_reached("CVode", t_reached, t_out, flag_name(flag));
   callbacks_.domain_violation.clear();
   t_ = t_out; // the stop time is hit exactly; t_reached equals it up to rounding
   x_ = Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(y_.get()), dimension_);

@@ -93,6 +93,15 @@ void check_start(int dimension, double t0, const Eigen::VectorXd &x0) {
     throw std::invalid_argument(fmt::format("initial state or time is not finite at t = {}", t0));
 }
 
+void SundialsCallbacks::check_reached(const char *call, double t_reached, double t_out,
+                                      const std::string &flag) {
+  if (std::abs(t_reached - t_out) <= 1e-9 * std::max(1.0, std::abs(t_out)))
+    return;
+  const std::string how = fmt::format("{} stopped at t = {} short of {}", call, t_reached, t_out);
+  rethrow(how);
+  throw SimulationError(fmt::format("{} (flag {})", how, flag));
+}
+
 void check_output_time(double t_out, double t) {
   if (!std::isfinite(t_out) || !(t_out > t))
     throw std::invalid_argument(

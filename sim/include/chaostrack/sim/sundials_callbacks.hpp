@@ -39,6 +39,9 @@ struct SundialsCallbacks {
   // in this call or an earlier one since the reset (a solver can creep up to
   // the domain's edge and fail only later); returns if neither happened.
   void rethrow(const std::string &how);
+  // After a call that succeeded (`flag`): a solver that gave up quietly
+  // short of t_out failed too (rethrow's error first, else SimulationError).
+  void check_reached(const char *call, double t_reached, double t_out, const std::string &flag);
 };
 
 // The checks both wrappers make (std::invalid_argument naming the value),
