@@ -28,7 +28,7 @@ IntegratorOptions options_of(const benchmark::State &state) {
 void tolerance_grid(benchmark::internal::Benchmark *b) {
   b->ArgNames({"method", "tol_exp"});
   for (int method = 0; method < 4; ++method)
-    for (int tol : {6, 8, 10})
+    for (int tol : {4, 6, 8, 10})
       b->Args({method, tol});
   b->Unit(benchmark::kMillisecond);
 }

@@ -1,8 +1,9 @@
 // libFuzzer target for sweep files: any input either loads or is refused
 // with a ScenarioError; anything else (a crash, another exception, a
-// sanitizer report) is a bug. The input is written beside a copy of a
-// shipped scenario (turn-30.yaml), which the seeds name; what loads must
-// have its cases in order and within the sweep's scenarios and predictors.
+// sanitizer report) is a bug. The input is written beside copies of two
+// shipped scenarios (turn-30.yaml, random-maneuvers-radar.yaml), which the
+// seeds name; what loads must have its cases in order and within the
+// sweep's scenarios and predictors.
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
@@ -32,8 +33,9 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   chaostrack::predictor::allow_plugins(false); // never dlopen a generated path
   dir = fs::temp_directory_path() / ("chaostrack-fuzz-sweep-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  fs::copy_file(CHAOSTRACK_SHIPPED_SCENARIOS "/turn-30.yaml", dir / "turn-30.yaml",
-                fs::copy_options::overwrite_existing);
+  for (const char *name : {"turn-30.yaml", "random-maneuvers-radar.yaml"})
+    fs::copy_file(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / name, dir / name,
+                  fs::copy_options::overwrite_existing);
   return 0;
 }
 

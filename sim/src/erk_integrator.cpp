@@ -43,6 +43,10 @@ ErkIntegrator::ErkIntegrator(int dimension, RhsFunction rhs, ErkOptions options)
   y_.reset(N_VNew_Serial(dimension, context_));
   if (!y_)
     throw SimulationError("N_VNew_Serial failed to allocate the ARKODE state vector");
+  // One pass per stage sum (N_VLinearCombination) instead of one call per
+  // term: on the UAV's 6 states the calls, not the arithmetic, are the cost.
+  if (N_VEnableFusedOps_Serial(y_.get(), SUNTRUE) != 0)
+    throw SimulationError("N_VEnableFusedOps_Serial failed");
   x_.setZero();
 }
 

@@ -19,16 +19,29 @@ Uav3Dof::Uav3Dof(double gravity) : g_(gravity) {
         fmt::format("UAV gravity must be positive and finite, got {}", gravity));
 }
 
+Uav3Dof::ControlTerms Uav3Dof::terms(const UavControl &u) const {
+  return {u.F, u.T * std::cos(u.phi), g_ * u.T * std::sin(u.phi)};
+}
+
 void Uav3Dof::derivative(const Eigen::Ref<const Eigen::VectorXd> &x, const UavControl &u,
+                         Eigen::Ref<Eigen::VectorXd> dxdt) const {
+  derivative(x, terms(u), dxdt);
+}
+
+void Uav3Dof::derivative(const Eigen::Ref<const Eigen::VectorXd> &x, const ControlTerms &c,
                          Eigen::Ref<Eigen::VectorXd> dxdt) const {
   const double v = x[3], theta = x[4], psi = x[5];
   const double ct = std::cos(theta), st = std::sin(theta);
   dxdt[0] = v * ct * std::cos(psi);
   dxdt[1] = v * ct * std::sin(psi);
   dxdt[2] = v * st; // READING-NOTES: Eq. 38 misprints cos(theta)
-  dxdt[3] = g_ * (u.F - st);
-  dxdt[4] = g_ / v * (u.T * std::cos(u.phi) - ct);
-  dxdt[5] = g_ * u.T * std::sin(u.phi) / (v * ct);
+  dxdt[3] = g_ * (c.F - st);
+  dxdt[4] = g_ / v * (c.T_cos_phi - ct);
+  dxdt[5] = c.gT_sin_phi / (v * ct);
+}
+
+bool Uav3Dof::near_domain_edge(const Eigen::Ref<const Eigen::VectorXd> &x) {
+  return !(x[3] > 0.0) || !(std::abs(x[4]) < kPi / 2 - kThetaMargin); // NaN too
 }
 
 void Uav3Dof::check_state(double t, const Eigen::Ref<const Eigen::VectorXd> &x) const {

@@ -177,20 +177,22 @@ Trajectory simulate_uav(const Uav3Dof &model, const Eigen::VectorXd &initial_sta
   std::vector<UavControl> controls;
   ScheduleCursor cursor(schedule);
   UavControl u{};
+  Uav3Dof::ControlTerms terms = model.terms(u);
   const auto before = [&](int k, const Eigen::VectorXd &x) {
     const UavControl next = cursor.control(grid.time(k) - grid.t0, x, g);
     Uav3Dof::check_control(next);
     const bool changed = controls.empty() || next.F != u.F || next.T != u.T || next.phi != u.phi;
     u = next;
+    terms = model.terms(u);
     controls.push_back(u);
     return changed;
   };
   const auto rhs = [&](double t, const Eigen::Ref<const Eigen::VectorXd> &x,
                        Eigen::Ref<Eigen::VectorXd> dx) {
     // Trial states outside the domain are rejected (recoverable in CVODE).
-    if (!(x[3] > 0.0) || std::cos(x[4]) <= std::sin(Uav3Dof::kThetaMargin))
+    if (Uav3Dof::near_domain_edge(x))
       model.check_state(t, x);
-    model.derivative(x, u, dx);
+    model.derivative(x, terms, dx);
   };
   const auto check = [&](double t, const Eigen::VectorXd &x) { model.check_state(t, x); };
   // The flight ends at the sample where the last maneuver ends.

@@ -31,6 +31,17 @@ public:
   double gravity() const { return g_; }
   void derivative(const Eigen::Ref<const Eigen::VectorXd> &x, const UavControl &u,
                   Eigen::Ref<Eigen::VectorXd> dxdt) const;
+  // The control's part of Eq. 38, fixed while the control is: T cos(phi)
+  // and g T sin(phi), so an integrator's many evaluations per interval take
+  // no trigonometry of phi (the same operations, so the same bits).
+  struct ControlTerms {
+    double F = 0, T_cos_phi = 1, gT_sin_phi = 0;
+  };
+  ControlTerms terms(const UavControl &u) const;
+  void derivative(const Eigen::Ref<const Eigen::VectorXd> &x, const ControlTerms &c,
+                  Eigen::Ref<Eigen::VectorXd> dxdt) const;
+  // Whether a trial state may be outside the domain (check_state tells).
+  static bool near_domain_edge(const Eigen::Ref<const Eigen::VectorXd> &x);
   // Throws InvalidStateError naming the offending value and time t.
   void check_state(double t, const Eigen::Ref<const Eigen::VectorXd> &x) const;
   // Throws std::invalid_argument unless every control is finite.
