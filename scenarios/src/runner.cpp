@@ -471,10 +471,13 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   info.late_samples = delivered.late_samples;
   const bool covariances = s.measurement_covariance.size() > 0;
   Eigen::MatrixXd R(d, d);
+  Eigen::VectorXd late_z(d); // the run loop allocates nothing per sample
   const auto give_covariance = [&](predictor::Predictor &p, Eigen::Index k) {
     if (!covariances || !s.covariance_valid[static_cast<std::size_t>(k)])
       return;
-    R = Eigen::Map<const Eigen::MatrixXd>(s.measurement_covariance.row(k).eval().data(), d, d);
+    for (int c = 0; c < d; ++c) // stored column by column
+      for (int r = 0; r < d; ++r)
+        R(r, c) = s.measurement_covariance(k, c * d + r);
     p.set_measurement_covariance(R);
   };
   std::vector<long> inserted(predictors.size(), 0), dropped(predictors.size(), 0);
@@ -508,7 +511,8 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       for (const std::size_t j : late) { // in arrival order, before this step
         const auto row = static_cast<Eigen::Index>(j);
         give_covariance(*predictors[p], row);
-        if (predictors[p]->insert(s.t[j], s.measured.row(row).transpose()))
+        late_z = s.measured.row(row).transpose();
+        if (predictors[p]->insert(s.t[j], late_z))
           ++inserted[p];
         else
           ++dropped[p];
