@@ -16,6 +16,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 # The static libraries also go into the Python module, a shared library.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(chaostrackBuildSpeed) # ccache, mold
 
 include(GNUInstallDirs)
 # chaostrack_configure_target(<target>): the project's own compile settings.
@@ -25,6 +27,9 @@ function(chaostrack_configure_target target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # No absolute path of this checkout in the objects: a compiler cache serves
+  # a clone elsewhere (cmake/chaostrackBuildSpeed.cmake).
+  target_compile_options(${target} PRIVATE -ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
   if(CHAOSTRACK_FUZZ)
     target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link,address,undefined
                                             -fno-sanitize-recover=all)
@@ -71,7 +76,6 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 # OpenCV without highgui: nothing may need a display.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(chaostrackPlugin) # chaostrack_add_plugin, for the tests and users alike
 find_package(dlib 19.24 REQUIRED CONFIG) # KRLS
 find_package(LIBSVM 3.24 REQUIRED)       # epsilon-SVR; cmake/FindLIBSVM.cmake

@@ -24,7 +24,8 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
     scenarios/test_expectations.cpp report/test_report.cpp
-    render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp plugins/test_plugins.cpp)
+    render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp plugins/test_plugins.cpp
+    main.cpp test_paths.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # The tests' own code at -O1 (the libraries they test keep their build's
   # flags): their Eigen- and gtest-heavy files compile a quarter faster.
@@ -33,14 +34,30 @@ if(CHAOSTRACK_BUILD_TESTS)
   endif()
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
-                                                 chaostrack::learners chaostrack::reservoir chaostrack::ensemble chaostrack::factory chaostrack::external GTest::gtest_main fmt::fmt
+                                                 chaostrack::learners chaostrack::reservoir chaostrack::ensemble chaostrack::factory chaostrack::external GTest::gtest fmt::fmt
                                                  Boost::headers opencv_videoio FFmpeg::FFmpeg)
-  target_compile_definitions(
-    chaostrack_tests PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped"
-                             CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}"
-                             CHAOSTRACK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
+  # No absolute path is compiled in (test_paths.hpp finds the files at run
+  # time), so that a compiler cache serves a clone at another path.
+  target_compile_definitions(chaostrack_tests PRIVATE CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}")
   chaostrack_configure_target(chaostrack_tests)
-  gtest_discover_tests(chaostrack_tests DISCOVERY_TIMEOUT 60)
+  # The whole program runs once, in one process and shuffled (a test that
+  # depends on another's leftovers fails), then ctest's entry for each test
+  # reads its result back (main.cpp, gtest_result.sh): one process instead
+  # of one per test, each test still its own ctest entry. A test run alone
+  # (ctest -R NAME -FA gtest) runs in its own process.
+  set(gtest_results ${CMAKE_CURRENT_BINARY_DIR}/gtest-results)
+  set(test_environment CHAOSTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                       CHAOSTRACK_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME gtest.one-process COMMAND $<TARGET_FILE:chaostrack_tests> --results=${gtest_results}
+                                          --gtest_shuffle --gtest_random_seed=1)
+  add_test(NAME gtest.results-removed COMMAND ${CMAKE_COMMAND} -E rm -rf ${gtest_results})
+  set_tests_properties(gtest.one-process PROPERTIES FIXTURES_SETUP gtest ENVIRONMENT
+                                                    "${test_environment}")
+  set_tests_properties(gtest.results-removed PROPERTIES FIXTURES_CLEANUP gtest)
+  set_target_properties(chaostrack_tests PROPERTIES CROSSCOMPILING_EMULATOR
+                        "bash;${CMAKE_CURRENT_SOURCE_DIR}/gtest_result.sh;${gtest_results}")
+  gtest_discover_tests(chaostrack_tests DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES FIXTURES_REQUIRED gtest)
 
   # Plugins load into the test program as into chaostrack: its symbols exported.
   # The example plugin and one per way a plugin can be wrong (tests/plugins/).
@@ -57,9 +74,6 @@ if(CHAOSTRACK_BUILD_TESTS)
     chaostrack_configure_target(${name}) # the same sanitizers as the program loading it
   endforeach()
   add_dependencies(chaostrack_tests ${test_plugins})
-  target_compile_definitions(
-    chaostrack_tests PRIVATE CHAOSTRACK_PLUGIN_LINE_FIT="$<TARGET_FILE:line_fit>"
-                             CHAOSTRACK_TEST_PLUGINS="${CMAKE_CURRENT_BINARY_DIR}/test-plugins")
   add_test(NAME cli.plugin COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plugin_test.sh
                                    $<TARGET_FILE:chaostrack> $<TARGET_FILE:line_fit>
                                    ${PROJECT_SOURCE_DIR}/examples/plugin/line-fit.yaml)
@@ -107,6 +121,11 @@ if(CHAOSTRACK_BUILD_TESTS)
   # Each Quick start command sets every CMake option it relies on.
   add_test(NAME quickstart.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_options_test.sh
                                            ${PROJECT_SOURCE_DIR}/quickstart)
+  # End-to-end suites and checks of files: the release build runs them, the
+  # sanitizer build does not (./quickstart test: ctest -LE end-to-end), as
+  # they take no code path the GoogleTest program and the cli.* scripts miss.
+  set_tests_properties(suite.expectations readme.snippets report.browser examples.ci
+                       reference.filters quickstart.options PROPERTIES LABELS end-to-end)
 endif()
 
 if(CHAOSTRACK_BUILD_BENCHMARKS)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The two Quick start commands must not depend on each other's CMake cache
-# (issue 17: `./quickstart run` then `./quickstart test` once found no tests
-# and passed). Checked on the script's text, without building:
+# (`./quickstart run` then `./quickstart test` once found no tests and
+# passed). Checked on the script's text, without building:
 # - every cmake configure line (`build DIR ...`) sets CMAKE_BUILD_TYPE and
 #   CHAOSTRACK_BUILD_TESTS explicitly;
 # - for a folder configured by both commands, each sets every variable the
@@ -16,9 +16,13 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 # The body of one case branch ("run)" or "test)") up to its ";;".
 branch() { awk -v b="$1)" '$1 == b {on = 1; next} on && $1 == ";;" {exit} on' "$script"; }
-# "DIR VAR VAR ..." for each `build DIR -DVAR=...` line of a branch (continuations joined).
+# A branch's lines, continuations joined and the `timed STAGE` prefix dropped.
+commands() {
+  branch "$1" | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' | sed -E 's/^(\s*)timed ("[^"]*"|\S+) /\1/'
+}
+# "DIR VAR VAR ..." for each `build DIR -DVAR=...` line of a branch.
 configures() {
-  branch "$1" | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' | grep -E '^\s*build ' |
+  commands "$1" | grep -E '^\s*build ' |
     while read -r _ dir rest; do
       vars=$(grep -o -E -- '-D[A-Z_]+' <<<"$rest" | sed 's/^-D//' | sort -u | tr '\n' ' ')
       echo "$dir $vars"
@@ -43,10 +47,10 @@ while read -r dir vars; do
     grep -qw "$v" <<<"$vars" || fail "run: $dir does not set $v, which test sets (its cache would carry over)"
   done
 done < <(configures run)
-branch test | sed -e ':a' -e '/\\$/N; s/\\\n//; ta' | grep -E '^\s*build build/release ' |
+commands test | grep -E '^\s*build build/release ' |
   grep -q -- '-DCHAOSTRACK_BUILD_TESTS=ON' || fail "test: build/release is not configured with tests ON"
 while read -r line; do
   grep -q -- '--no-tests=error' <<<"$line" || fail "a ctest call without --no-tests=error: $line"
-done < <(sed -e ':a' -e '/\\$/N; s/\\\n//; ta' "$script" | grep -E '^\s*(\S+=\S+\s+)*ctest ')
+done < <(sed -e ':a' -e '/\\$/N; s/\\\n//; ta' "$script" | grep -E '(^|\s)ctest ')
 [ "$failures" -eq 0 ] && echo "quickstart options: all checks passed"
 [ "$failures" -eq 0 ]

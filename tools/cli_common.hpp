@@ -46,6 +46,11 @@ constexpr const char *kPluginHelp =
 // Loads each plugin; a PluginError (bad input) names the file and the reason.
 void load_plugins(const std::vector<std::string> &paths);
 
+// Where the shipped scenarios are: $CHAOSTRACK_SCENARIOS, the source tree this
+// binary was built from, or the installed copy; throws std::runtime_error
+// naming the places looked in.
+std::filesystem::path shipped_directory();
+
 // --junit FILE and --summary-md FILE of run, experiment and sweep.
 constexpr const char *kJunitHelp =
     "write JUnit XML of the predictor runs and expectations (GitHub, GitLab, Jenkins)";

@@ -67,8 +67,7 @@ int experiment_command(const std::vector<std::string> &args) {
   if (const int status =
           report_errors("experiment", [&] { return load_plugins(plugins), kExitOk; }))
     return status;
-  const std::filesystem::path shipped =
-      std::filesystem::path(CHAOSTRACK_SOURCE_SCENARIOS) / "experiments";
+  const std::filesystem::path shipped = shipped_directory() / "experiments";
   if (which == "table3" || which == "table4" || which == "comparison") {
     if (which == "comparison" && file.empty()) {
       std::cerr << "chaostrack experiment comparison: needs an experiment FILE (see --help)\n";

@@ -28,21 +28,6 @@ using namespace chaostrack::scenarios;
 namespace chaostrack::cli {
 namespace {
 
-// Where the shipped scenarios are: $CHAOSTRACK_SCENARIOS, the source tree this
-// binary was built from, or the installed copy.
-fs::path shipped_directory() {
-  if (const char *env = std::getenv("CHAOSTRACK_SCENARIOS"))
-    return env;
-  for (const fs::path &p :
-       {fs::path(CHAOSTRACK_SOURCE_SCENARIOS), fs::path(CHAOSTRACK_INSTALLED_SCENARIOS)})
-    if (fs::is_directory(p))
-      return p;
-  throw std::runtime_error(fmt::format("no shipped scenarios found in {} or {}; set "
-                                       "CHAOSTRACK_SCENARIOS",
-                                       CHAOSTRACK_SOURCE_SCENARIOS,
-                                       CHAOSTRACK_INSTALLED_SCENARIOS));
-}
-
 std::vector<fs::path> shipped_scenarios() {
   std::vector<fs::path> files;
   for (const auto &e : fs::directory_iterator(shipped_directory()))

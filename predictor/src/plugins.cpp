@@ -124,4 +124,19 @@ void allow_plugins(bool allowed) {
   state.allowed = allowed;
 }
 
+GlobalRegistryState::GlobalRegistryState() : types_(predictor_registry()) {
+  Plugins &state = plugins();
+  const std::lock_guard<std::recursive_mutex> lock(state.mutex);
+  plugins_ = state.loaded;
+  allowed_ = state.allowed;
+}
+
+void GlobalRegistryState::restore() const {
+  Plugins &state = plugins();
+  const std::lock_guard<std::recursive_mutex> lock(state.mutex);
+  predictor_registry() = types_;
+  state.loaded = plugins_;
+  state.allowed = allowed_;
+}
+
 } // namespace chaostrack::predictor

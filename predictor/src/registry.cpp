@@ -29,6 +29,14 @@ PredictorRegistry::PredictorRegistry(const PredictorRegistry &other) {
   types_ = other.types_;
 }
 
+PredictorRegistry &PredictorRegistry::operator=(const PredictorRegistry &other) {
+  if (this != &other) {
+    const std::scoped_lock lock(mutex_, other.mutex_);
+    types_ = other.types_;
+  }
+  return *this;
+}
+
 void PredictorRegistry::add(PredictorType type) {
   if (type.name.empty() || !type.build)
     throw std::invalid_argument("a predictor type needs a name and a builder");

@@ -8,8 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
-
 using namespace chaostrack::predictor;
 
 namespace {

@@ -6,7 +6,10 @@
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
 
+#include "registry_fixture.hpp"
 #include "test_helpers.hpp"
+
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,10 +23,13 @@ using chaostrack::test::message_of;
 
 namespace {
 
-const std::string kLineFit = CHAOSTRACK_PLUGIN_LINE_FIT;
+// Each test loads the plugins it uses; the fixture forgets them again.
+class Plugins : public chaostrack::test::RestoresGlobalRegistry {};
+
+std::string line_fit() { return chaostrack::test::plugin_line_fit().string(); }
 
 std::string plugin_path(const char *name) {
-  return (fs::path(CHAOSTRACK_TEST_PLUGINS) / (std::string(name) + ".so")).string();
+  return (chaostrack::test::test_plugins() / (std::string(name) + ".so")).string();
 }
 
 std::string fmt_message(const std::string &path, const std::string &why) {
@@ -47,16 +53,16 @@ predictors:
 metrics: {warmup: 20, horizons: [1, 10]}
 )";
 
-TEST(Plugins, TheExamplePluginRegistersItsTypeWithItsDeclaredParameters) {
-  const auto loaded = load_plugin(kLineFit);
-  EXPECT_EQ(loaded.path, fs::canonical(kLineFit).string());
+TEST_F(Plugins, TheExamplePluginRegistersItsTypeWithItsDeclaredParameters) {
+  const auto loaded = load_plugin(line_fit());
+  EXPECT_EQ(loaded.path, fs::canonical(line_fit()).string());
   EXPECT_EQ(loaded.types, std::vector<std::string>{"line-fit"});
   const auto &type = predictor_registry().at("line-fit");
   ASSERT_EQ(type.parameters.size(), 1u);
   EXPECT_EQ(type.parameters[0].key, "samples");
   EXPECT_EQ(type.parameters[0].range.describe(), "[2, 1000]");
   // Loaded once: the second load is the first one, and registers nothing again.
-  EXPECT_EQ(load_plugin(kLineFit).types, loaded.types);
+  EXPECT_EQ(load_plugin(line_fit()).types, loaded.types);
   EXPECT_EQ(loaded_plugins().size(), 1u);
   Parameters p;
   p.set("sample", 3.0);
@@ -68,8 +74,8 @@ TEST(Plugins, TheExamplePluginRegistersItsTypeWithItsDeclaredParameters) {
 }
 
 // The plugin's line through z = 2 t + 1 is that line: it predicts every time exactly.
-TEST(Plugins, ThePluginsPredictorRunsFromTheProgramsRegistry) {
-  load_plugin(kLineFit);
+TEST_F(Plugins, ThePluginsPredictorRunsFromTheProgramsRegistry) {
+  load_plugin(line_fit());
   Parameters p;
   p.set("samples", 3.0);
   auto predictor = make_predictor({"line-fit", "", p}, 1);
@@ -89,12 +95,12 @@ TEST(Plugins, ThePluginsPredictorRunsFromTheProgramsRegistry) {
 
 // `plugins:` in a scenario, relative to its file; straight level flight at
 // 30 m/s is a line in each axis, so the line fit's errors are rounding only.
-TEST(Plugins, AScenarioLoadsItsPluginsRelativeToItsFileAndRunsTheirTypes) {
+TEST_F(Plugins, AScenarioLoadsItsPluginsRelativeToItsFileAndRunsTheirTypes) {
   const auto dir = scratch("scenario");
-  const auto relative = fs::relative(kLineFit, dir).string();
+  const auto relative = fs::relative(line_fit(), dir).string();
   std::ofstream(dir / "line.yaml") << "name: line\nplugins: [\"" << relative << "\"]\n" << kLine;
   const auto scenario = load_scenario(dir / "line.yaml");
-  EXPECT_EQ(scenario.plugins, std::vector<std::string>{fs::canonical(kLineFit).string()});
+  EXPECT_EQ(scenario.plugins, std::vector<std::string>{fs::canonical(line_fit()).string()});
   EXPECT_NE(save_scenario(scenario).find(scenario.plugins[0]), std::string::npos);
   const auto result = run_scenario(scenario);
   ASSERT_EQ(result.predictors.size(), 1u);
@@ -105,19 +111,19 @@ TEST(Plugins, AScenarioLoadsItsPluginsRelativeToItsFileAndRunsTheirTypes) {
   fs::remove_all(dir);
 }
 
-TEST(Plugins, ASweepLoadsItsPluginsBeforeItsScenarios) {
+TEST_F(Plugins, ASweepLoadsItsPluginsBeforeItsScenarios) {
   const auto dir = scratch("sweep");
   std::ofstream(dir / "line.yaml") << "name: line\n" << kLine;
-  std::ofstream(dir / "sweep.yaml") << "experiment: sweep\nname: s\nplugins: [\"" << kLineFit
+  std::ofstream(dir / "sweep.yaml") << "experiment: sweep\nname: s\nplugins: [\"" << line_fit()
                                     << "\"]\nscenarios: [line.yaml]\n"
                                        "grid: {sigma: [0, 1]}\nseeds: [1]\n";
   const auto sweep = load_sweep(dir / "sweep.yaml");
-  EXPECT_EQ(sweep.plugins, std::vector<std::string>{fs::canonical(kLineFit).string()});
+  EXPECT_EQ(sweep.plugins, std::vector<std::string>{fs::canonical(line_fit()).string()});
   EXPECT_EQ(sweep.predictors.at(0).spec.type, "line-fit");
   fs::remove_all(dir);
 }
 
-TEST(Plugins, EachWayAPluginCanBeWrongIsRefusedNamingTheFileAndTheReason) {
+TEST_F(Plugins, EachWayAPluginCanBeWrongIsRefusedNamingTheFileAndTheReason) {
   const auto refused = [](const std::string &path) {
     try {
       load_plugin(path);
@@ -153,13 +159,13 @@ TEST(Plugins, EachWayAPluginCanBeWrongIsRefusedNamingTheFileAndTheReason) {
             fmt_message((dir / "none.so").string(), "no such file"));
   EXPECT_EQ(refused(dir.string()), fmt_message(dir.string(), "not a file"));
   allow_plugins(false);
-  EXPECT_EQ(refused(kLineFit), fmt_message(kLineFit, "plugins are switched off here"));
+  EXPECT_EQ(refused(line_fit()), fmt_message(line_fit(), "plugins are switched off here"));
   allow_plugins(true);
   EXPECT_TRUE(loaded_plugins().empty()); // none of them counts as loaded
   fs::remove_all(dir);
 }
 
-TEST(Plugins, APluginThatCannotBeLoadedFailsAtItsEntryInTheScenario) {
+TEST_F(Plugins, APluginThatCannotBeLoadedFailsAtItsEntryInTheScenario) {
   const auto dir = scratch("entry");
   std::ofstream(dir / "s.yaml") << "name: s\nplugins:\n  - missing.so\n" << kLine;
   EXPECT_EQ(message_of([&] { load_scenario(dir / "s.yaml"); }),

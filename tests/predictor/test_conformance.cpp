@@ -6,6 +6,8 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,8 +21,7 @@ namespace {
 constexpr int kSamples = 110; // past every type's first window (20; ngrc's 100) and warm-up
 
 scenarios::Scenario scenario_with(const std::string &type) {
-  auto s =
-      scenarios::load_scenario(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/turn-30-noisy.yaml");
+  auto s = scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-30-noisy.yaml");
   s.predictors = {{type, "", {}}};
   s.expect.clear(); // they name the shipped predictors
   s.outputs = {false, false, false, false};

@@ -3,6 +3,8 @@
 
 #include "test_helpers.hpp"
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -77,7 +79,7 @@ TEST(DidYouMean, EditDistance) {
 TEST(Factory, TheReadmeParameterTablesAreTheDeclarations) {
   // predictor/README.md shows parameter_docs() between its markers; when a
   // declaration changes, paste `chaostrack predictors --markdown` there.
-  std::ifstream in(std::string(CHAOSTRACK_SHIPPED_SCENARIOS) + "/../../predictor/README.md");
+  std::ifstream in((chaostrack::test::source_dir() / "predictor" / "README.md").string());
   ASSERT_TRUE(in) << "predictor/README.md not found";
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string begin = "<!-- parameters:begin -->\n", end = "<!-- parameters:end -->";

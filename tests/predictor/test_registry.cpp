@@ -6,6 +6,7 @@
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
 #include "consumer/alpha_beta.hpp"
+#include "registry_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,17 +20,16 @@ namespace {
 
 using consumer::AlphaBeta; // the consumer example's own predictor
 
+// Each test registers what it uses; the fixture takes it out again.
+class Registry : public test::RestoresGlobalRegistry {};
+
 void register_alpha_beta() {
-  static const bool once = [] {
-    predictor::register_predictor_type(
-        "test-alpha-beta", {"alpha", "beta"},
-        predictor::ScalarFactory([](const predictor::Parameters &p, int) {
-          return std::make_unique<AlphaBeta>(p.number("alpha", 0.5), p.number("beta", 0.1));
-        }),
-        "alpha-beta filter per axis (a test's own)");
-    return true;
-  }();
-  (void)once;
+  predictor::register_predictor_type(
+      "test-alpha-beta", {"alpha", "beta"},
+      predictor::ScalarFactory([](const predictor::Parameters &p, int) {
+        return std::make_unique<AlphaBeta>(p.number("alpha", 0.5), p.number("beta", 0.1));
+      }),
+      "alpha-beta filter per axis (a test's own)");
 }
 
 const std::string kScenario = R"(name: line
@@ -39,7 +39,7 @@ predictors: [{type: test-alpha-beta, alpha: 0.8, beta: 0.4}, {type: cv-kalman}]
 metrics: {warmup: 10, horizons: [1]}
 )";
 
-TEST(Registry, ARegisteredTypeLoadsRunsAndIsListed) {
+TEST_F(Registry, ARegisteredTypeLoadsRunsAndIsListed) {
   register_alpha_beta();
   EXPECT_TRUE(predictor::predictor_types().count("test-alpha-beta"));
   EXPECT_FALSE(predictor::builtin_predictors().find("test-alpha-beta")); // the built-ins stay
@@ -57,7 +57,7 @@ TEST(Registry, ARegisteredTypeLoadsRunsAndIsListed) {
           .all());
 }
 
-TEST(Registry, UnknownParametersGetTheClosestNameAndDuplicatesAreRefused) {
+TEST_F(Registry, UnknownParametersGetTheClosestNameAndDuplicatesAreRefused) {
   register_alpha_beta();
   std::string message;
   try {
@@ -85,18 +85,15 @@ TEST(Registry, UnknownParametersGetTheClosestNameAndDuplicatesAreRefused) {
                std::invalid_argument); // a built-in name is taken too
 }
 
-TEST(Registry, ASeededTypeGetsDerivedSeedsPerAxis) {
+TEST_F(Registry, ASeededTypeGetsDerivedSeedsPerAxis) {
   register_alpha_beta(); // the scenario names it
-  static std::vector<double> seen;
-  static const bool once = [] {
-    predictor::register_predictor_type(
-        "test-seeded", {"seed"}, predictor::ScalarFactory([](const predictor::Parameters &p, int) {
-          seen.push_back(p.number("seed", -1));
-          return std::make_unique<AlphaBeta>(0.5, 0.1);
-        }));
-    return true;
-  }();
-  (void)once;
+  std::vector<double> seen;
+  predictor::register_predictor_type(
+      "test-seeded", {"seed"},
+      predictor::ScalarFactory([&seen](const predictor::Parameters &p, int) {
+        seen.push_back(p.number("seed", -1));
+        return std::make_unique<AlphaBeta>(0.5, 0.1);
+      }));
   auto sc = scenarios::parse_scenario(kScenario, "line.yaml");
   sc.predictors = {{"test-seeded", "", {}}};
   seen.clear();
@@ -108,7 +105,7 @@ TEST(Registry, ASeededTypeGetsDerivedSeedsPerAxis) {
     EXPECT_EQ(seen[a], static_cast<double>(predictor::derive_seed(seed, {a})));
 }
 
-TEST(Registry, ARegisteredTypeRunsInASweepAndAComparison) {
+TEST_F(Registry, ARegisteredTypeRunsInASweepAndAComparison) {
   register_alpha_beta();
   const fs::path dir = fs::temp_directory_path() / "chaostrack-registry-sweep";
   fs::remove_all(dir);

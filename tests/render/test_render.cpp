@@ -11,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,7 +33,7 @@ fs::path temp_dir(const std::string &name) {
 
 scenarios::RunResult short_run(int samples) {
   const auto sc =
-      scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-30-noisy.yaml");
+      scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-30-noisy.yaml");
   scenarios::RunOptions o;
   o.max_samples = samples;
   return scenarios::run_scenario(sc, o);
@@ -117,7 +119,7 @@ int extent_of(const cv::Mat &image, const cv::Scalar &colour, int top, int botto
 }
 
 TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
-  auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-30-noisy.yaml");
+  auto sc = scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-30-noisy.yaml");
   sc.metrics.horizons = {5, 25};
   scenarios::RunOptions o;
   o.max_samples = 80;
@@ -157,7 +159,7 @@ TEST(RunPlots, ErrorsAreDrawnWhereTheirSizeSaysOnASharedAxis) {
   // The noise-free 30-degree turn: along x, persistence's error swings over
   // +-6 m and the IMM's stays within 0.3 m; on the panel's common axis the
   // persistence line spans many times the rows the IMM's does.
-  auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-30.yaml");
+  auto sc = scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-30.yaml");
   scenarios::RunOptions o;
   o.max_samples = 150;
   const auto r = scenarios::run_scenario(sc, o);
@@ -593,7 +595,7 @@ TEST(Plot, TheErrorPlotsRobustScaleClipsAnOutlierAndNamesIt) {
 // trajectory.png's top view at equal aspect: the 60-degree turn's circle is
 // as wide as it is tall in pixels.
 TEST(Plot, TheTopViewOfTheTrajectoryPlotIsRound) {
-  const auto sc = scenarios::load_scenario(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "turn-60.yaml");
+  const auto sc = scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-60.yaml");
   auto r = scenarios::run_scenario(sc);
   r.predictors.clear(); // the truth alone, none drawn over it
   const cv::Mat m = render::trajectory_plot(r);

@@ -8,9 +8,6 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <random>
-
 using namespace chaostrack::predictor;
 
 namespace {

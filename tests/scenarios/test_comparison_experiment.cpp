@@ -5,6 +5,8 @@
 
 #include "chaostrack/predictor/seeds.hpp"
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,16 +18,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kShipped = fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "experiments";
+fs::path shipped() { return chaostrack::test::shipped_scenarios() / "experiments"; }
 
 TEST(ComparisonExperiment, ShippedTablesLoadWithThePapersValues) {
-  const auto t3 = load_comparison_experiment(kShipped / "paper-table3.yaml");
+  const auto t3 = load_comparison_experiment(shipped() / "paper-table3.yaml");
   EXPECT_EQ(t3.runs, 50);
   ASSERT_EQ(t3.scenario.predictors.size(), 6u);
   EXPECT_EQ(t3.scenario.predictors[1].parameters.text("identifier", ""), "ipso");
   EXPECT_EQ(*t3.paper.at("ours").axes.at("x").rmse, 0.1618);
   EXPECT_EQ(*t3.paper.at("bas").fraction_above, 0.384);
-  const auto t4 = load_comparison_experiment(kShipped / "paper-table4.yaml");
+  const auto t4 = load_comparison_experiment(shipped() / "paper-table4.yaml");
   EXPECT_EQ(t4.scenario.name, "paper-uav");
   EXPECT_EQ(*t4.paper.at("krls").axes.at("z").mse, 0.7959);
   EXPECT_EQ(*t4.paper.at("svr").max_3d, 8.93);
@@ -34,7 +36,7 @@ TEST(ComparisonExperiment, ShippedTablesLoadWithThePapersValues) {
 
 // A short experiment, against the same runs made one by one here.
 ComparisonExperiment short_experiment() {
-  auto e = load_comparison_experiment(kShipped / "paper-table4.yaml");
+  auto e = load_comparison_experiment(shipped() / "paper-table4.yaml");
   e.runs = 3;
   e.seed = 10;
   e.scenario.sampling.samples = 70;
@@ -171,7 +173,7 @@ TEST(ComparisonExperiment, WritesCsvAndMarkdownBesideThePaper) {
 std::string error_of(const std::string &text) {
   const fs::path dir = fs::temp_directory_path() / "chaostrack_comparison_bad";
   fs::create_directories(dir);
-  fs::copy_file(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "paper-uav.yaml", dir / "uav.yaml",
+  fs::copy_file(chaostrack::test::shipped_scenarios() / "paper-uav.yaml", dir / "uav.yaml",
                 fs::copy_options::overwrite_existing);
   std::ofstream(dir / "e.yaml") << text;
   try {

@@ -2,6 +2,8 @@
 #include "chaostrack/scenarios/identification_experiment.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path kFile =
-    fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "experiments" / "paper-identification.yaml";
+    chaostrack::test::shipped_scenarios() / "experiments" / "paper-identification.yaml";
 
 TEST(IdentificationExperiment, ShippedFileLoadsWithThePapersSettings) {
   const auto e = load_identification_experiment(kFile);

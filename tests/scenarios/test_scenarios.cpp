@@ -2,6 +2,8 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
+#include "test_paths.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,11 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kShipped = CHAOSTRACK_SHIPPED_SCENARIOS;
+fs::path shipped_dir() { return chaostrack::test::shipped_scenarios(); }
 
 std::vector<fs::path> shipped() {
   std::vector<fs::path> files;
-  for (const auto &e : fs::directory_iterator(kShipped))
+  for (const auto &e : fs::directory_iterator(shipped_dir()))
     if (e.path().extension() == ".yaml")
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
@@ -26,7 +28,7 @@ std::vector<fs::path> shipped() {
 
 std::string error_of(const std::string &yaml) {
   try {
-    parse_scenario(yaml, "s.yaml", CHAOSTRACK_TEST_DATA);
+    parse_scenario(yaml, "s.yaml", chaostrack::test::test_data());
   } catch (const ScenarioError &e) {
     return e.what();
   }
@@ -106,7 +108,7 @@ TEST(Scenario, SaveLoadRoundTripIsAFixedPointAndRunsTheSame) {
 }
 
 TEST(Scenario, SameSeedSameBitsAndSeedOverrideChangesTheNoise) {
-  const auto sc = load_scenario(kShipped / "turn-30-noisy.yaml");
+  const auto sc = load_scenario(shipped_dir() / "turn-30-noisy.yaml");
   RunOptions o;
   o.max_samples = 100;
   const auto a = make_series(sc, o), b = make_series(sc, o);
@@ -225,7 +227,7 @@ TEST(ScenarioErrors, TextThatIsNotUtf8IsRefusedWhereItStops) {
 
 TEST(ScenarioErrors, MissingFiles) {
   EXPECT_EQ(error_of("name: t\nsource: {type: csv, file: nope.csv}\n"),
-            "s.yaml:2:27: track file '" + (fs::path(CHAOSTRACK_TEST_DATA) / "nope.csv").string() +
+            "s.yaml:2:27: track file '" + (chaostrack::test::test_data() / "nope.csv").string() +
                 "' does not exist");
   try {
     load_scenario("/nonexistent/scenario.yaml");

@@ -3,7 +3,9 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
 
+#include "test_paths.hpp"
 #include <fmt/format.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -96,7 +98,7 @@ TEST_F(SweepTest, ExpandsTheGridWithSeedsInnermost) {
 
 TEST_F(SweepTest, ShippedSweepIsThePapersUavUnderFiveNoiseLevels) {
   const Sweep s =
-      load_sweep(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "sweeps" / "paper-uav-noise.yaml");
+      load_sweep(chaostrack::test::shipped_scenarios() / "sweeps" / "paper-uav-noise.yaml");
   EXPECT_EQ(s.cases.size(), 5u * 20 * 10);
   std::set<double> sigmas;
   for (const auto &c : s.cases)
@@ -663,7 +665,7 @@ TEST_F(SweepTest, DetectionProbabilityAndDelayAreAxesAndSigmaScalesARadar) {
 
 TEST_F(SweepTest, ShippedRadarSweepIsDetectionByDelay) {
   const Sweep s =
-      load_sweep(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "sweeps" / "radar-detection-delay.yaml");
+      load_sweep(chaostrack::test::shipped_scenarios() / "sweeps" / "radar-detection-delay.yaml");
   EXPECT_EQ(s.cases.size(), 4u * 4 * 10 * 4);
   std::set<double> pd, delay;
   for (const auto &c : s.cases) {

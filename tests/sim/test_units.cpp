@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
 #include <string>
 
 using namespace chaostrack::sim;

@@ -49,6 +49,22 @@ std::vector<LoadedPlugin> loaded_plugins();
 // dlopen what it generates).
 void allow_plugins(bool allowed);
 
+// The global registry's types and the loaded plugins as they are now, put
+// back by restore(): types registered since are removed, plugins loaded since
+// forgotten (their libraries stay mapped; loading one again registers its
+// types anew), plugins allowed or not as before. For tests, each of which
+// leaves the global state as it found it; no removed type may be in use.
+class GlobalRegistryState {
+public:
+  GlobalRegistryState();
+  void restore() const;
+
+private:
+  PredictorRegistry types_;
+  std::vector<LoadedPlugin> plugins_;
+  bool allowed_;
+};
+
 namespace detail {
 template <class F> int register_plugin(F &&f, char *error, std::size_t size) noexcept {
   try {

@@ -48,12 +48,14 @@ struct PredictorType {
   bool seeded() const;
 };
 
-// Adding and looking up are safe from several threads (a mutex); types are
-// never removed, so a found type stays valid.
+// Adding and looking up are safe from several threads (a mutex). A program
+// never removes a type, so a found type stays valid; only assigning a whole
+// registry (a test putting back the registry it found) replaces them.
 class PredictorRegistry {
 public:
   PredictorRegistry() = default;
   PredictorRegistry(const PredictorRegistry &other);
+  PredictorRegistry &operator=(const PredictorRegistry &other);
   void add(PredictorType type); // throws std::invalid_argument for a taken name
   const PredictorType *find(const std::string &name) const;
   // Throws std::invalid_argument for an unknown name, with a suggestion.
