@@ -30,15 +30,17 @@ function(chaostrack_configure_target target)
   # No absolute path of this checkout in the objects: a compiler cache serves
   # a clone elsewhere (cmake/chaostrackBuildSpeed.cmake).
   target_compile_options(${target} PRIVATE -ffile-prefix-map=${PROJECT_SOURCE_DIR}/=)
-  if(CHAOSTRACK_FUZZ)
-    target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link,address,undefined
-                                            -fno-sanitize-recover=all)
-    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
-  elseif(CHAOSTRACK_SANITIZE)
+  if(CHAOSTRACK_SANITIZE OR CHAOSTRACK_FUZZ)
     # PUBLIC: Eigen allocates differently under ASan, so every translation unit
-    # sharing Eigen objects with this one must be built the same way.
-    target_compile_options(${target} PUBLIC -fsanitize=address,undefined
-                                            -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    # sharing Eigen objects with this one must be built the same way. With
+    # CHAOSTRACK_FUZZ also libFuzzer's coverage, so that one tree builds the
+    # tests under the sanitizers and the fuzz targets (./quickstart test).
+    set(sanitizers address,undefined)
+    if(CHAOSTRACK_FUZZ)
+      string(APPEND sanitizers ",fuzzer-no-link")
+    endif()
+    target_compile_options(${target} PUBLIC -fsanitize=${sanitizers} -fno-sanitize-recover=all
+                                            -fno-omit-frame-pointer)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

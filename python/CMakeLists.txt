@@ -7,6 +7,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 message(STATUS "chaostrack Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION})")
 
+# Without pybind11's link-time optimisation: the module is glue, and LTO made
+# its link 13 s of serial time in every build, a warm compiler cache's too.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_chaostrack src/module.cpp src/yaml_objects.cpp src/python_predictor.cpp)
 target_link_libraries(_chaostrack PRIVATE chaostrack::render chaostrack::scenarios
                                           chaostrack::factory yaml-cpp fmt::fmt

@@ -121,11 +121,12 @@ if(CHAOSTRACK_BUILD_TESTS)
   # Each Quick start command sets every CMake option it relies on.
   add_test(NAME quickstart.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_options_test.sh
                                            ${PROJECT_SOURCE_DIR}/quickstart)
-  # End-to-end suites and checks of files: the release build runs them, the
+  # The slow end-to-end suites (the whole shipped suite, the README's blocks
+  # with their builds, the browser): the release build runs them, the
   # sanitizer build does not (./quickstart test: ctest -LE end-to-end), as
   # they take no code path the GoogleTest program and the cli.* scripts miss.
-  set_tests_properties(suite.expectations readme.snippets report.browser examples.ci
-                       reference.filters quickstart.options PROPERTIES LABELS end-to-end)
+  set_tests_properties(suite.expectations readme.snippets report.browser PROPERTIES LABELS
+                                                                                end-to-end)
 endif()
 
 if(CHAOSTRACK_BUILD_BENCHMARKS)
@@ -167,11 +168,16 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
 endif()
 
 # libFuzzer on the scenario loader, the CSV track reader and sweep files
-# (clang only): -DCHAOSTRACK_FUZZ=ON.
+# (clang only): -DCHAOSTRACK_FUZZ=ON, which instruments every library for it
+# too; with the tests ON the same tree builds the tests under the sanitizers.
+# The fuzz targets are built by `cmake --build DIR --target chaostrack_fuzzers`
+# (not by default: ./quickstart test times them as a stage of their own).
 if(CHAOSTRACK_FUZZ)
   set(CHAOSTRACK_FUZZ_SECONDS 40 CACHE STRING "How long each fuzz test runs, s")
+  add_custom_target(chaostrack_fuzzers)
   foreach(target scenario_loader track_reader sweep_loader)
-    add_executable(chaostrack_fuzz_${target} fuzz_${target}.cpp)
+    add_executable(chaostrack_fuzz_${target} EXCLUDE_FROM_ALL fuzz_${target}.cpp)
+    add_dependencies(chaostrack_fuzzers chaostrack_fuzz_${target})
     target_link_libraries(chaostrack_fuzz_${target} PRIVATE chaostrack::scenarios)
     target_link_options(chaostrack_fuzz_${target} PRIVATE -fsanitize=fuzzer)
     target_compile_definitions(
@@ -189,6 +195,6 @@ if(CHAOSTRACK_FUZZ)
                      -DSEEDS=${seeds_${target}} "-DPATTERN=${pattern_${target}}"
                      -DCORPUS=${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus-${target}
                      -DSECONDS=${CHAOSTRACK_FUZZ_SECONDS} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
-    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 600)
+    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 600 LABELS fuzz)
   endforeach()
 endif()

@@ -1,5 +1,8 @@
 # Runs a fuzzer for SECONDS on a corpus seeded with the files SEEDS/PATTERN
 # (default *.yaml), copied so the source tree is never written.
+if(NOT EXISTS ${FUZZER})
+  message(FATAL_ERROR "${FUZZER} is not built: cmake --build <dir> --target chaostrack_fuzzers")
+endif()
 if(NOT PATTERN)
   set(PATTERN "*.yaml")
 endif()
