@@ -146,24 +146,16 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
   # The protocol's cost per step, with the C++ example as the child.
   add_executable(chaostrack_external_cv ${PROJECT_SOURCE_DIR}/examples/external/cv_extrapolator.cpp)
   target_link_libraries(chaostrack_external_cv PRIVATE nlohmann_json::nlohmann_json)
-  add_executable(chaostrack_bench_external bench_external.cpp)
+  add_executable(chaostrack_bench_external bench_external.cpp test_paths.cpp)
   target_link_libraries(chaostrack_bench_external PRIVATE chaostrack::external benchmark::benchmark)
-  target_compile_definitions(
-    chaostrack_bench_external
-    PRIVATE CHAOSTRACK_EXTERNAL_CV="$<TARGET_FILE:chaostrack_external_cv>"
-            CHAOSTRACK_EXTERNAL_PY="${PROJECT_SOURCE_DIR}/examples/external/cv_extrapolator.py"
-            CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}")
+  target_compile_definitions(chaostrack_bench_external PRIVATE CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}")
   add_dependencies(chaostrack_bench_external chaostrack_external_cv)
   chaostrack_configure_target(chaostrack_bench_external)
-  add_executable(chaostrack_bench_sweep bench_sweep.cpp)
+  add_executable(chaostrack_bench_sweep bench_sweep.cpp test_paths.cpp)
   target_link_libraries(chaostrack_bench_sweep PRIVATE chaostrack::scenarios benchmark::benchmark)
-  target_compile_definitions(
-    chaostrack_bench_sweep PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped")
   chaostrack_configure_target(chaostrack_bench_sweep)
-  add_executable(chaostrack_bench_render bench_render.cpp)
+  add_executable(chaostrack_bench_render bench_render.cpp test_paths.cpp)
   target_link_libraries(chaostrack_bench_render PRIVATE chaostrack::render benchmark::benchmark)
-  target_compile_definitions(
-    chaostrack_bench_render PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped")
   chaostrack_configure_target(chaostrack_bench_render)
 endif()
 
@@ -176,13 +168,10 @@ if(CHAOSTRACK_FUZZ)
   set(CHAOSTRACK_FUZZ_SECONDS 40 CACHE STRING "How long each fuzz test runs, s")
   add_custom_target(chaostrack_fuzzers)
   foreach(target scenario_loader track_reader sweep_loader)
-    add_executable(chaostrack_fuzz_${target} EXCLUDE_FROM_ALL fuzz_${target}.cpp)
+    add_executable(chaostrack_fuzz_${target} EXCLUDE_FROM_ALL fuzz_${target}.cpp test_paths.cpp)
     add_dependencies(chaostrack_fuzzers chaostrack_fuzz_${target})
     target_link_libraries(chaostrack_fuzz_${target} PRIVATE chaostrack::scenarios)
     target_link_options(chaostrack_fuzz_${target} PRIVATE -fsanitize=fuzzer)
-    target_compile_definitions(
-      chaostrack_fuzz_${target}
-      PRIVATE CHAOSTRACK_SHIPPED_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios/shipped")
     chaostrack_configure_target(chaostrack_fuzz_${target})
   endforeach()
   set(seeds_scenario_loader ${PROJECT_SOURCE_DIR}/scenarios/shipped)

@@ -1,7 +1,8 @@
 // The chaostrack.external/1 protocol's cost per 3-axis step (one request and
 // one answer over the socket, JSON both ways), with the C++ and the Python
-// constant-velocity examples as the child (issue target: <= 30 us with C++).
+// constant-velocity examples as the child (target: <= 30 us with C++).
 #include "chaostrack/predictor/external/external.hpp"
+#include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -9,9 +10,18 @@ using namespace chaostrack::predictor;
 
 namespace {
 
-void BM_ExternalStep(benchmark::State &state, std::vector<std::string> command) {
+// The child: the C++ example built beside this program, or the Python one.
+std::vector<std::string> child(bool python) {
+  namespace test = chaostrack::test;
+  if (python)
+    return {CHAOSTRACK_PYTHON,
+            (test::source_dir() / "examples" / "external" / "cv_extrapolator.py").string()};
+  return {(test::test_binary_dir() / "chaostrack_external_cv").string()};
+}
+
+void BM_ExternalStep(benchmark::State &state, bool python) {
   ExternalOptions o;
-  o.command = std::move(command);
+  o.command = child(python);
   ExternalPredictor p(o, 3);
   p.prepare(RunInfo{0.2, {1}, {"x", "y", "z"}});
   Eigen::Vector3d z(0, 0, 1000);
@@ -23,11 +33,8 @@ void BM_ExternalStep(benchmark::State &state, std::vector<std::string> command) 
   }
   state.SetLabel("3-axis step, one horizon");
 }
-BENCHMARK_CAPTURE(BM_ExternalStep, cpp, std::vector<std::string>{CHAOSTRACK_EXTERNAL_CV})
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ExternalStep, python,
-                  std::vector<std::string>{CHAOSTRACK_PYTHON, CHAOSTRACK_EXTERNAL_PY})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExternalStep, cpp, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ExternalStep, python, true)->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

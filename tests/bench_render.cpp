@@ -6,6 +6,7 @@
 #include "chaostrack/render/video_frames.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
+#include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -19,8 +20,8 @@ using namespace chaostrack;
 namespace {
 
 const scenarios::RunResult &paper_uav_run() {
-  static const auto result = scenarios::run_scenario(scenarios::load_scenario(
-      std::filesystem::path(CHAOSTRACK_SHIPPED_SCENARIOS) / "paper-uav.yaml"));
+  static const auto result = scenarios::run_scenario(
+      scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "paper-uav.yaml"));
   return result;
 }
 

@@ -2,6 +2,7 @@
 // this 2-core machine: 2 threads at least 1.8 x one): the shipped UAV sweep's
 // scenario and a mix of cheap and costly predictors, 40 cases.
 #include "chaostrack/scenarios/sweep.hpp"
+#include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -18,8 +19,9 @@ const Sweep &bench_sweep() {
     const fs::path dir = fs::temp_directory_path() / "chaostrack_bench_sweep";
     fs::create_directories(dir);
     std::ofstream(dir / "sweep.yaml")
-        << "experiment: sweep\nname: bench\nscenarios: [" CHAOSTRACK_SHIPPED_SCENARIOS
-           "/paper-uav.yaml]\n"
+        << "experiment: sweep\nname: bench\nscenarios: ["
+        << (chaostrack::test::shipped_scenarios() / "paper-uav.yaml").string()
+        << "]\n"
            "grid: {sigma: [0.1, 1]}\nseeds: {from: 1, count: 4}\npredictors:\n"
            "  - {type: ca-kalman, measurement_noise: sigma}\n"
            "  - {type: imm, measurement_noise: sigma}\n"

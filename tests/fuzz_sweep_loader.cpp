@@ -7,6 +7,7 @@
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
+#include "test_paths.hpp"
 
 #include <unistd.h>
 
@@ -34,7 +35,7 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
   dir = fs::temp_directory_path() / ("chaostrack-fuzz-sweep-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const char *name : {"turn-30.yaml", "random-maneuvers-radar.yaml"})
-    fs::copy_file(fs::path(CHAOSTRACK_SHIPPED_SCENARIOS) / name, dir / name,
+    fs::copy_file(chaostrack::test::shipped_scenarios() / name, dir / name,
                   fs::copy_options::overwrite_existing);
   return 0;
 }
