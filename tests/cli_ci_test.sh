@@ -93,6 +93,20 @@ grep -q '^pass .* persistence .* ok' out.txt || fail "compare: persistence chang
 grep -q '0 regression(s) beyond 5 % (and 0 absolute) in 4 comparisons' out.txt || fail "$(cat out.txt)"
 "$bin" compare suite one >out.txt 2>&1
 [ $? -eq 0 ] && grep -q 'scenario miss: only in new' out.txt || fail "one-sided scenario: $(cat out.txt)"
+# A predictor of the base missing from the new results is a regression
+# (exit 3) unless --allow-missing; a renamed scenario leaves nothing to
+# compare (exit 2).
+cp -r one renamed
+sed -i 's/"name": *"cv"/"name": "cv-renamed"/' renamed/metrics.json
+"$bin" compare renamed one >out.txt 2>&1
+[ $? -eq 3 ] && grep -q '1 missing from the new results' out.txt ||
+  fail "a predictor missing from the new results passed: $(cat out.txt)"
+"$bin" compare renamed one --allow-missing >out.txt 2>&1 || fail "--allow-missing: $(cat out.txt)"
+sed -i 's/"scenario": *"pass"/"scenario": "pass-renamed"/' renamed/metrics.json
+"$bin" compare renamed one >out.txt 2>err.txt
+code=$?
+[ $code -eq 2 ] && grep -q 'nothing to compare' err.txt ||
+  fail "a renamed scenario: exit $code, $(cat out.txt err.txt)"
 mkdir -p notresults
 "$bin" compare notresults one >out.txt 2>err.txt
 code=$?

@@ -37,23 +37,30 @@ double parse_tolerance(const std::string &text) {
 int compare_command(const std::vector<std::string> &args) {
   std::vector<std::string> folders, metrics;
   std::string tolerance = "5%", out;
-  double absolute = 0;
+  double absolute = 0, coverage_tolerance = 0.02;
   po::options_description d(
       "chaostrack compare NEW_DIR BASE_DIR [options]\n\n"
       "Matches scenario x predictor between two results folders (a run folder or a suite\n"
       "folder of `chaostrack run`), prints old, new and the change of each metric, flags\n"
       "each change beyond the tolerance (lower is better for every metric), and writes\n"
-      "compare.md and compare.csv. A scenario or predictor on one side only is listed.\n"
-      "exit codes: 0 no regression; 2 bad input (not a results folder, an option);\n"
-      "  3 a regression\nOptions");
+      "compare.md and compare.csv. By default: rmse_3d at every horizon, and NEES and\n"
+      "coverage_95 where a predictor states a covariance (flagged when they move away\n"
+      "from their ideal: the dimension, 0.95). A scenario or predictor of BASE missing\n"
+      "from NEW is a regression unless --allow-missing; one only in NEW is listed.\n"
+      "exit codes: 0 no regression; 2 bad input (not a results folder, an option,\n"
+      "  nothing in common to compare); 3 a regression\nOptions");
   d.add_options()("help,h", "show this help")("tolerance",
                                               po::value(&tolerance)->default_value(tolerance),
                                               "relative change flagged: 5% or 0.05")(
       "absolute", po::value(&absolute)->default_value(absolute),
       "and by more than this (the metric's unit), so a change of ~0 is not flagged")(
+      "coverage-tolerance", po::value(&coverage_tolerance)->default_value(coverage_tolerance),
+      "coverage_95 flagged when it moves further from 0.95 by more than this")(
+      "allow-missing", "a scenario or predictor of BASE missing from NEW is not a regression")(
       "metric", po::value(&metrics)->composing(),
-      "metric to compare, repeatable (default rmse_3d): rmse_3d, max_error_3d, "
-      "fraction_above_threshold, step_time_median_us, step_time_p95_us, rmse[x], mae[x]; "
+      "metric to compare, repeatable (default: rmse_3d at every horizon, nees and "
+      "coverage_95 where stated): rmse_3d, max_error_3d, fraction_above_threshold, nees, "
+      "coverage_95, step_time_median_us, step_time_p95_us, rmse[x], mae[x]; "
       "error metrics take @hN for N samples ahead, e.g. rmse_3d@h5")(
       "out", po::value(&out), "where compare.md and compare.csv go (default NEW_DIR)");
   po::options_description hidden;
@@ -75,6 +82,8 @@ int compare_command(const std::vector<std::string> &args) {
       throw po::error(fmt::format("needs NEW_DIR and BASE_DIR, got {} folder(s)", folders.size()));
     options.tolerance = parse_tolerance(tolerance);
     options.absolute = absolute;
+    options.coverage_tolerance = coverage_tolerance;
+    options.allow_missing = vm.count("allow-missing") > 0;
     if (!metrics.empty())
       options.metrics = metrics;
     options.validate();
@@ -87,6 +96,10 @@ int compare_command(const std::vector<std::string> &args) {
     const auto now = report::read_results_folder(folders[0]);
     const auto base = report::read_results_folder(folders[1]);
     const auto result = report::compare_results(now, base, options);
+    if (result.comparisons() == 0)
+      throw std::invalid_argument(fmt::format(
+          "nothing to compare: no scenario x predictor of {} is measured in {} (renamed?)",
+          folders[1], folders[0]));
     std::cout << report::compare_text(result, options);
     const fs::path dir = out.empty() ? fs::path(folders[0]) : fs::path(out);
     report::write_text_file(dir / "compare.md", report::compare_markdown(result, options));

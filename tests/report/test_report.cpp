@@ -70,12 +70,21 @@ TEST(Report, CompareFlagsChangesBeyondTheTolerance) {
   EXPECT_EQ(row(r, "new").status, ChangeStatus::only_new);
   EXPECT_EQ(row(r, "lost").status, ChangeStatus::regressed); // scored before, not now
   EXPECT_EQ(row(r, "null").status, ChangeStatus::unmeasured);
-  EXPECT_EQ(r.regressions(), 2);
+  // b and lost regressed; gone, missing from the new results, counts too.
+  EXPECT_EQ(r.missing(), 1);
+  EXPECT_EQ(r.regressions(), 3);
+  EXPECT_EQ(r.comparisons(), 4); // a, b, c, lost
+  o.allow_missing = true;
+  EXPECT_EQ(compare_results({now}, {base}, o).regressions(), 2);
+  o.allow_missing = false;
   // An absolute floor forgives b's 0.051 m.
   o.absolute = 0.01;
   EXPECT_EQ(row(compare_results({now}, {base}, o), "b").status, ChangeStatus::same);
   const auto text = compare_text(r, CompareOptions{});
-  EXPECT_NE(text.find("2 regression(s) beyond 5 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("3 regression(s) beyond 5 % (and 0 absolute) in 4 comparisons; 1 missing "
+                      "from the new results (a regression; --allow-missing accepts it)"),
+            std::string::npos)
+      << text;
   EXPECT_NE(compare_csv(r).find("s,b,\"rmse_3d\",1,1.051,"), std::string::npos) << compare_csv(r);
 }
 
@@ -85,14 +94,65 @@ TEST(Report, CompareListsScenariosOnOneSideOnly) {
   EXPECT_TRUE(r.rows.empty());
   EXPECT_EQ(r.only_new_scenarios, std::vector<std::string>{"new-only"});
   EXPECT_EQ(r.only_base_scenarios, std::vector<std::string>{"base-only"});
-  EXPECT_EQ(r.regressions(), 0);
+  EXPECT_EQ(r.comparisons(), 0); // the CLI's exit 2: nothing in common
+  EXPECT_EQ(r.regressions(), 1); // the base's scenario is missing
+  CompareOptions allowed;
+  allowed.allow_missing = true;
+  EXPECT_EQ(compare_results({record(metrics("new-only", {{"a", 1.0}}))},
+                            {record(metrics("base-only", {{"a", 1.0}}))}, allowed)
+                .regressions(),
+            0);
+}
+
+// By default every horizon's rmse_3d is compared, and NEES and coverage where
+// stated: a +9.8 % at horizon 5 fails, and consistency is judged by how far
+// it is from its ideal (NEES 3 for a 3-D error, coverage 0.95).
+TEST(Report, CompareByDefaultEveryHorizonAndConsistencyAgainstTheirIdeal) {
+  const auto run = [](double rmse5, double nees, double coverage) {
+    json m = metrics("s", {{"kf", 1.0}, {"plain", 2.0}});
+    json &kf = m["predictors"][0];
+    kf["axes"] = {{"x", json::object()}, {"y", json::object()}, {"z", json::object()}};
+    kf["horizons"][0]["consistency"] = {{"scored", 80}, {"nees", 3.0}, {"coverage_95", 0.95}};
+    kf["horizons"].push_back(
+        {{"horizon", 5},
+         {"against_truth", {{"scored", 80}, {"rmse_3d", rmse5}}},
+         {"consistency", {{"scored", 80}, {"nees", nees}, {"coverage_95", coverage}}}});
+    return record(m);
+  };
+  const auto find = [](const CompareReport &r, const std::string &metric) {
+    for (const auto &x : r.rows)
+      if (x.predictor == "kf" && x.metric == metric)
+        return x.status;
+    throw std::runtime_error("no row " + metric);
+  };
+  const auto base = run(10.0, 4.0, 0.90);
+  const auto r = compare_results({run(10.98, 4.0, 0.90)}, {base}, {});
+  EXPECT_EQ(find(r, "rmse_3d"), ChangeStatus::same);
+  EXPECT_EQ(find(r, "rmse_3d@h5"), ChangeStatus::regressed); // +9.8 %
+  EXPECT_EQ(find(r, "nees@h5"), ChangeStatus::same);
+  for (const auto &x : r.rows) // no consistency rows for a predictor without them
+    EXPECT_FALSE(x.predictor == "plain" && x.metric.rfind("nees", 0) == 0) << x.metric;
+  // NEES 4 -> 2.5: |ln(2.5/3)| = 0.18 < |ln(4/3)| = 0.29, closer to 3: improved
+  // beyond ln(1.05) = 0.049; NEES 4 -> 4.3: 0.36 - 0.29 = 0.07 > 0.049: regressed.
+  EXPECT_EQ(find(compare_results({run(10, 2.5, 0.9)}, {base}, {}), "nees@h5"),
+            ChangeStatus::improved);
+  EXPECT_EQ(find(compare_results({run(10, 4.3, 0.9)}, {base}, {}), "nees@h5"),
+            ChangeStatus::regressed);
+  // Coverage 0.90 -> 0.99 is 0.04 from 0.95 against 0.05: within 0.02, same;
+  // 0.90 -> 0.87 moves 0.03 further away: regressed.
+  EXPECT_EQ(find(compare_results({run(10, 4, 0.99)}, {base}, {}), "coverage_95@h5"),
+            ChangeStatus::same);
+  EXPECT_EQ(find(compare_results({run(10, 4, 0.87)}, {base}, {}), "coverage_95@h5"),
+            ChangeStatus::regressed);
 }
 
 TEST(Report, CompareMetricNamesAreChecked) {
   for (const char *ok :
        {"rmse_3d", "rmse_3d@h5", "max_error_3d", "rmse[z]", "mae[x]@h2", "step_time_median_us"})
     EXPECT_TRUE(is_compare_metric(ok)) << ok;
-  for (const char *bad : {"rmse", "rmse_3d[x]", "step_time_median_us@h2", "rmse_3d@h0", "nees"})
+  for (const char *ok : {"nees", "nees@h5", "coverage_95@h25"})
+    EXPECT_TRUE(is_compare_metric(ok)) << ok;
+  for (const char *bad : {"rmse", "rmse_3d[x]", "step_time_median_us@h2", "rmse_3d@h0", "nees[x]"})
     EXPECT_FALSE(is_compare_metric(bad)) << bad;
   CompareOptions o;
   o.tolerance = -1;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -55,6 +56,18 @@ std::optional<MetricName> parse_metric(const std::string &text) {
   return n;
 }
 
+bool is_consistency(const std::string &base) { return base == "nees" || base == "coverage_95"; }
+
+// The object of `section` ("against_truth", "consistency") at the metric's horizon.
+json at_horizon(const json &p, const std::string &section, int horizon) {
+  if (!p.contains("horizons"))
+    return horizon == 1 ? p.value(section, json()) : json();
+  for (const auto &h : p["horizons"])
+    if (h.value("horizon", 0) == horizon)
+      return h.value(section, json());
+  return json();
+}
+
 const json *find_predictor(const RunRecord &r, const std::string &name) {
   for (const auto &p : r.metrics["predictors"])
     if (p.value("name", "") == name)
@@ -67,15 +80,13 @@ std::optional<double> metric_of(const json &p, const MetricName &m) {
     return json_number(p.value("step_time_us", json()), "median");
   if (m.base == "step_time_p95_us")
     return json_number(p.value("step_time_us", json()), "p95");
-  json truth = p.value("against_truth", json());
-  if (p.contains("horizons")) {
-    truth = json();
-    for (const auto &h : p["horizons"])
-      if (h.value("horizon", 0) == m.horizon)
-        truth = h.value("against_truth", json());
-  } else if (m.horizon != 1) {
-    return std::nullopt;
+  if (is_consistency(m.base)) {
+    const json c = at_horizon(p, "consistency", m.horizon);
+    if (!c.is_object() || c.value("scored", 0) == 0)
+      return std::nullopt;
+    return json_number(c, m.base.c_str());
   }
+  const json truth = at_horizon(p, "against_truth", m.horizon);
   if (!truth.is_object() || truth.value("scored", 0) == 0)
     return std::nullopt;
   if (!m.axis.empty()) {
@@ -87,6 +98,48 @@ std::optional<double> metric_of(const json &p, const MetricName &m) {
   return json_number(truth, m.base.c_str());
 }
 
+// How far a consistency metric is from its ideal: |ln(NEES / n)| for the
+// NEES of an n-dimensional error, |coverage - 0.95| for the coverage.
+double distance_from_ideal(const MetricName &m, double value, int dimension) {
+  if (m.base == "nees")
+    return value > 0 ? std::abs(std::log(value / dimension))
+                     : std::numeric_limits<double>::infinity();
+  return std::abs(value - 0.95);
+}
+
+int dimension_of(const json &p) {
+  const auto axes = p.value("axes", json());
+  return axes.is_object() && !axes.empty() ? static_cast<int>(axes.size()) : 3;
+}
+
+// The default metrics of one scenario: rmse_3d at every horizon either side
+// scored, then nees and coverage_95 at every horizon where either side has them.
+std::vector<std::string> default_metrics(const RunRecord &now, const RunRecord &base) {
+  std::set<int> horizons, consistent;
+  for (const RunRecord *side : {&now, &base})
+    for (const auto &p : side->metrics["predictors"]) {
+      if (!p.contains("horizons"))
+        horizons.insert(1);
+      else
+        for (const auto &h : p["horizons"])
+          horizons.insert(h.value("horizon", 1));
+      for (const int h : horizons)
+        if (at_horizon(p, "consistency", h).is_object())
+          consistent.insert(h);
+    }
+  const auto name = [](const char *base, int h) {
+    return h == 1 ? std::string(base) : fmt::format("{}@h{}", base, h);
+  };
+  std::vector<std::string> metrics;
+  for (const int h : horizons)
+    metrics.push_back(name("rmse_3d", h));
+  for (const int h : consistent) {
+    metrics.push_back(name("nees", h));
+    metrics.push_back(name("coverage_95", h));
+  }
+  return metrics;
+}
+
 std::string percent(const std::optional<double> &c) {
   if (!c)
     return "-";
@@ -96,13 +149,10 @@ std::string percent(const std::optional<double> &c) {
 } // namespace
 
 const std::vector<std::string> &compare_metric_names() {
-  static const std::vector<std::string> names{"rmse_3d",
-                                              "max_error_3d",
-                                              "fraction_above_threshold",
-                                              "step_time_median_us",
-                                              "step_time_p95_us",
-                                              "rmse",
-                                              "mae"};
+  static const std::vector<std::string> names{
+      "rmse_3d",     "max_error_3d",        "fraction_above_threshold", "nees",
+      "coverage_95", "step_time_median_us", "step_time_p95_us",         "rmse",
+      "mae"};
   return names;
 }
 
@@ -113,13 +163,15 @@ void CompareOptions::validate() const {
     throw std::invalid_argument(fmt::format("tolerance must be >= 0, got {}", tolerance));
   if (!(absolute >= 0) || !std::isfinite(absolute))
     throw std::invalid_argument(fmt::format("absolute tolerance must be >= 0, got {}", absolute));
-  if (metrics.empty())
-    throw std::invalid_argument("no metric to compare");
+  if (!(coverage_tolerance >= 0) || !std::isfinite(coverage_tolerance))
+    throw std::invalid_argument(
+        fmt::format("coverage tolerance must be >= 0, got {}", coverage_tolerance));
   for (const auto &m : metrics)
     if (!is_compare_metric(m))
       throw std::invalid_argument(fmt::format(
           "unknown metric '{}'; expected rmse_3d, max_error_3d, fraction_above_threshold, "
-          "step_time_median_us, step_time_p95_us, rmse[AXIS] or mae[AXIS], error metrics with "
+          "nees, coverage_95, step_time_median_us, step_time_p95_us, rmse[AXIS] or mae[AXIS], "
+          "error metrics with "
           "an optional @hN (N samples ahead)",
           m));
 }
@@ -142,10 +194,26 @@ const char *status_name(ChangeStatus s) {
   return "";
 }
 
-int CompareReport::regressions() const {
+int CompareReport::comparisons() const {
   return static_cast<int>(std::count_if(rows.begin(), rows.end(), [](const CompareRow &r) {
-    return r.status == ChangeStatus::regressed;
+    return r.status == ChangeStatus::same || r.status == ChangeStatus::improved ||
+           r.status == ChangeStatus::regressed;
   }));
+}
+
+int CompareReport::missing() const {
+  std::set<std::pair<std::string, std::string>> gone;
+  for (const auto &r : rows)
+    if (r.status == ChangeStatus::only_base)
+      gone.insert({r.scenario, r.predictor});
+  return static_cast<int>(gone.size() + only_base_scenarios.size());
+}
+
+int CompareReport::regressions() const {
+  const auto regressed = std::count_if(rows.begin(), rows.end(), [](const CompareRow &r) {
+    return r.status == ChangeStatus::regressed;
+  });
+  return static_cast<int>(regressed) + (allow_missing ? 0 : missing());
 }
 
 CompareReport compare_results(const std::vector<RunRecord> &now, const std::vector<RunRecord> &base,
@@ -157,6 +225,7 @@ CompareReport compare_results(const std::vector<RunRecord> &now, const std::vect
   for (const auto &r : now)
     new_by[r.scenario] = &r;
   CompareReport report;
+  report.allow_missing = o.allow_missing;
   for (const auto &[name, r] : old_by)
     if (!new_by.count(name))
       report.only_base_scenarios.push_back(name);
@@ -172,9 +241,11 @@ CompareReport compare_results(const std::vector<RunRecord> &now, const std::vect
       for (const auto &p : side->metrics["predictors"])
         if (seen.insert(p.value("name", "")).second)
           predictors.push_back(p.value("name", ""));
+    const bool by_default = o.metrics.empty();
+    const auto metrics = by_default ? default_metrics(*r, *it->second) : o.metrics;
     for (const auto &pname : predictors) {
       const json *pn = find_predictor(*r, pname), *pb = find_predictor(*it->second, pname);
-      for (const auto &metric : o.metrics) {
+      for (const auto &metric : metrics) {
         const auto m = *parse_metric(metric);
         CompareRow row{
             name, pname, metric, std::nullopt, std::nullopt, std::nullopt, ChangeStatus::same};
@@ -184,15 +255,29 @@ CompareReport compare_results(const std::vector<RunRecord> &now, const std::vect
             row.base = metric_of(*pb, m);
           if (pn)
             row.now = metric_of(*pn, m);
+          if (by_default && !row.base && !row.now && is_consistency(m.base))
+            continue; // no covariance on the side it is on
           report.rows.push_back(row);
           continue;
         }
         row.base = metric_of(*pb, m);
         row.now = metric_of(*pn, m);
+        if (by_default && !row.base && !row.now && is_consistency(m.base))
+          continue; // a predictor that states no covariance on either side
         if (!row.now && row.base) {
           row.status = ChangeStatus::regressed; // measured before, not now
         } else if (!row.now || !row.base) {
           row.status = ChangeStatus::unmeasured;
+        } else if (is_consistency(m.base)) {
+          const double b = *row.base, n = *row.now;
+          row.change = b != 0 ? (n - b) / std::abs(b) : 0.0;
+          const int dim = dimension_of(*pn);
+          const double db = distance_from_ideal(m, b, dim), dn = distance_from_ideal(m, n, dim);
+          const double allowed = m.base == "nees" ? std::log1p(o.tolerance) : o.coverage_tolerance;
+          if (dn > db + allowed)
+            row.status = ChangeStatus::regressed;
+          else if (dn < db - allowed)
+            row.status = ChangeStatus::improved;
         } else {
           const double b = *row.base, n = *row.now;
           row.change = b != 0 ? (n - b) / std::abs(b)
@@ -226,9 +311,12 @@ std::string compare_text(const CompareReport &r, const CompareOptions &o) {
     s += fmt::format("scenario {}: only in new\n", n);
   for (const auto &n : r.only_base_scenarios)
     s += fmt::format("scenario {}: only in base\n", n);
-  s += fmt::format("{} regression(s) beyond {:g} % (and {:g} absolute) in {} comparisons\n",
-                   r.regressions(), 100 * o.tolerance, o.absolute, r.rows.size());
-  return s;
+  s += fmt::format("{} regression(s) beyond {:g} % (and {:g} absolute) in {} comparisons",
+                   r.regressions(), 100 * o.tolerance, o.absolute, r.comparisons());
+  if (r.missing())
+    s += fmt::format("; {} missing from the new results ({})", r.missing(),
+                     r.allow_missing ? "allowed" : "a regression; --allow-missing accepts it");
+  return s + "\n";
 }
 
 std::string compare_markdown(const CompareReport &r, const CompareOptions &o) {
