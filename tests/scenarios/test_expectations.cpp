@@ -36,6 +36,14 @@ std::string error_of(const std::string &expect) {
 
 } // namespace
 
+// `expect: []` says there is nothing to check: accepted, and the saved
+// scenario keeps no expectation.
+TEST(Expectations, AnEmptyListIsAccepted) {
+  const auto sc = parse_scenario(line_scenario("  []\n"), "e.yaml");
+  EXPECT_TRUE(sc.expect.empty());
+  EXPECT_TRUE(parse_scenario(save_scenario(sc), "again.yaml").expect.empty());
+}
+
 TEST(Expectations, BadEntriesAreErrorsAtTheirLine) {
   // The expect list starts on line 8; each entry is on line 8.
   EXPECT_EQ(error_of("  - {predictor: imm, metric: rmse_3d, max: 1}\n"),
