@@ -464,6 +464,13 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     result.series.warnings.push_back(
         fmt::format("{} measurements arrive more than {} samples late: never delivered",
                     delivered.undelivered, kMaxLateSamples));
+  // A delay longer than the whole run leaves no measurement on time: most
+  // likely milliseconds written as a bare number, which reads as seconds.
+  if (const auto &l = result.resolved.sensor.latency; l && n > 1 && l->delay > s.t[n - 1] - s.t[0])
+    result.series.warnings.push_back(fmt::format(
+        "latency delay {:g} s is longer than the run ({:g} s), so no measurement arrives in "
+        "time; if {:g} ms was meant, write 'delay: {:g} ms'",
+        l->delay, s.t[n - 1] - s.t[0], l->delay, l->delay));
   predictor::RunInfo info;
   info.interval = n > 1 ? s.t[1] - s.t[0] : 0.0;
   info.horizons = result.horizons;

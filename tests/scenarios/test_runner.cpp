@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -124,6 +125,25 @@ TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
   std::getline(csv, row);
   EXPECT_EQ(row.substr(0, 47), "straight,persistence,persistence,0,,,,,,,,,,,,,") << row;
   std::filesystem::remove_all(dir);
+}
+
+// `delay: 300` meant as milliseconds reads as 300 s: in a run of 39 samples
+// 0.2 s apart (7.6 s) no measurement arrives in time, and the run says why.
+TEST(Runner, ALatencyLongerThanTheRunIsWarnedAsALikelyUnitMistake) {
+  auto sc = straight_level(0.0);
+  sc.sampling.samples = 39;
+  sc.sensor.latency = LatencySpec{};
+  sc.sensor.latency->delay = 300;
+  const auto r = run_scenario(sc);
+  const std::string expected =
+      "latency delay 300 s is longer than the run (7.6 s), so no measurement arrives in time; "
+      "if 300 ms was meant, write 'delay: 300 ms'";
+  EXPECT_NE(std::find(r.series.warnings.begin(), r.series.warnings.end(), expected),
+            r.series.warnings.end())
+      << (r.series.warnings.empty() ? "no warning" : r.series.warnings[0]);
+  sc.sensor.latency->delay = 0.3; // shorter than the run: no such warning
+  for (const auto &w : run_scenario(sc).series.warnings)
+    EXPECT_EQ(w.find("latency delay"), std::string::npos) << w;
 }
 
 TEST(Runner, PredictionsBeyondOneGibibyteAreRefusedBeforeAllocation) {
