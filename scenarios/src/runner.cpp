@@ -190,7 +190,16 @@ Series make_series(const Scenario &sc, const RunOptions &options) {
                        : c.format == "gpx"
                            ? load_track_gpx(path, c.origin)
                            : load_track_csv(path, {c.columns, c.column_map, c.time_unit}, c.origin);
-    interval = sc.sampling.interval.value_or(median_step(track.t));
+    // Times read as seconds that step like milliseconds (or far finer than a
+    // tracker samples) are most likely a unit mistake: said, not guessed.
+    const double step = median_step(track.t);
+    if (c.format == "csv" && !c.time_unit_given && (step > 30 || step < 1e-3))
+      warnings.push_back(fmt::format(
+          "{}: the median time step is {:g} s, reading the times as seconds (the default); if "
+          "they are {}, give time_unit ({})",
+          path.string(), step, step > 30 ? "milliseconds" : "in another unit",
+          step > 30 ? "time_unit: ms" : "s, ms or iso8601"));
+    interval = sc.sampling.interval.value_or(step);
     if (c.resample == "none") { // the recorded times: predictors take the true elapsed time
       if (sc.sampling.interval || sc.sensor.interval)
         throw ScenarioError(fmt::format("{}: resample: none keeps the recorded times and measures "

@@ -275,8 +275,10 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   } else {
     s.columns = r.choice(node, "columns", s.columns, {"auto", "xyz", "geodetic"});
   }
-  if (format == "csv")
+  if (format == "csv") {
     s.time_unit = r.choice(node, "time_unit", s.time_unit, {"s", "ms", "iso8601"});
+    s.time_unit_given = static_cast<bool>(node["time_unit"]);
+  }
   s.resample = r.choice(node, "resample", s.resample, {"linear", "none"});
   if (const auto o = node["origin"]) {
     r.expect_map(o, "origin", {"lat", "lon", "alt"});

@@ -182,6 +182,32 @@ TEST(Iso8601, SecondsSinceTheEpochByHand) {
 }
 
 // In a scenario: a column map by name, and the recorded times kept as they are.
+// Milliseconds read as seconds step by 200 "s": warned as a likely unit
+// mistake, as is a step below 1 ms; a time_unit written says what is meant.
+TEST(RecordedTrack, ATimeStepThatLooksLikeAnotherUnitIsWarned) {
+  const auto csv = write("ms.csv", "t,x,y,z\n0,0,0,100\n200,1,0,100\n400,2,0,100\n600,3,0,100\n");
+  const auto series_of = [&](const std::string &extra) {
+    return make_series(parse_scenario("name: t\nsource: {type: csv, file: ms.csv" + extra +
+                                          "}\npredictors: [{type: persistence}]\n",
+                                      "s.yaml", csv.parent_path()));
+  };
+  const auto warned = series_of("");
+  ASSERT_EQ(warned.warnings.size(), 1u);
+  EXPECT_EQ(warned.warnings[0], csv.string() +
+                                    ": the median time step is 200 s, reading the times as seconds "
+                                    "(the default); if they are milliseconds, give time_unit "
+                                    "(time_unit: ms)");
+  EXPECT_TRUE(series_of(", time_unit: ms").warnings.empty());
+  EXPECT_TRUE(series_of(", time_unit: s").warnings.empty()); // said so: taken as written
+  const auto fine = write("us.csv", "t,x,y,z\n0,0,0,100\n0.0002,1,0,100\n0.0004,2,0,100\n");
+  const auto tiny = make_series(parse_scenario(
+      "name: t\nsource: {type: csv, file: us.csv}\npredictors: [{type: persistence}]\n", "s.yaml",
+      fine.parent_path()));
+  ASSERT_EQ(tiny.warnings.size(), 1u);
+  EXPECT_NE(tiny.warnings[0].find("the median time step is 0.0002 s"), std::string::npos)
+      << tiny.warnings[0];
+}
+
 TEST(RecordedTrack, AScenarioKeepsRecordedTimesWithResampleNone) {
   const auto csv = write("irregular.csv", "Time,East,North,Up\n0,0,0,100\n0.2,1,0,100\n"
                                           "0.5,2.5,0,100\n0.6,3,0,100\n0.8,4,0,100\n1.0,5,0,100\n");

@@ -57,7 +57,8 @@ struct CsvSource {
   // auto | xyz | geodetic | map (column_map: role -> header name or "#N"); see TrackFormat
   std::string columns = "auto";
   std::map<std::string, std::string> column_map;
-  std::string time_unit = "s"; // s | ms | iso8601
+  std::string time_unit = "s";  // s | ms | iso8601
+  bool time_unit_given = false; // written in the file (else a step that looks like ms is warned)
   // linear: onto the grid t0 + k dt by linear interpolation (dt: the sampling
   // interval, default the median step); none: the recorded times as they are.
   std::string resample = "linear";
