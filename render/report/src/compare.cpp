@@ -58,14 +58,19 @@ std::optional<MetricName> parse_metric(const std::string &text) {
 
 bool is_consistency(const std::string &base) { return base == "nees" || base == "coverage_95"; }
 
-// The object of `section` ("against_truth", "consistency") at the metric's horizon.
-json at_horizon(const json &p, const std::string &section, int horizon) {
+// The object of `section` ("against_truth", "consistency") at the metric's
+// horizon, or nullptr: a look-up, not a copy of the per-block arrays.
+const json *at_horizon(const json &p, const std::string &section, int horizon) {
+  const auto in = [&](const json &o) -> const json * {
+    const auto it = o.find(section);
+    return it != o.end() && it->is_object() ? &*it : nullptr;
+  };
   if (!p.contains("horizons"))
-    return horizon == 1 ? p.value(section, json()) : json();
+    return horizon == 1 ? in(p) : nullptr;
   for (const auto &h : p["horizons"])
     if (h.value("horizon", 0) == horizon)
-      return h.value(section, json());
-  return json();
+      return in(h);
+  return nullptr;
 }
 
 const json *find_predictor(const RunRecord &r, const std::string &name) {
@@ -81,12 +86,15 @@ std::optional<double> metric_of(const json &p, const MetricName &m) {
   if (m.base == "step_time_p95_us")
     return json_number(p.value("step_time_us", json()), "p95");
   if (is_consistency(m.base)) {
-    const json c = at_horizon(p, "consistency", m.horizon);
-    if (!c.is_object() || c.value("scored", 0) == 0)
+    const json *c = at_horizon(p, "consistency", m.horizon);
+    if (!c || c->value("scored", 0) == 0)
       return std::nullopt;
-    return json_number(c, m.base.c_str());
+    return json_number(*c, m.base.c_str());
   }
-  const json truth = at_horizon(p, "against_truth", m.horizon);
+  const json *scored = at_horizon(p, "against_truth", m.horizon);
+  if (!scored)
+    return std::nullopt;
+  const json &truth = *scored;
   if (!truth.is_object() || truth.value("scored", 0) == 0)
     return std::nullopt;
   if (!m.axis.empty()) {
@@ -118,14 +126,17 @@ std::vector<std::string> default_metrics(const RunRecord &now, const RunRecord &
   std::set<int> horizons, consistent;
   for (const RunRecord *side : {&now, &base})
     for (const auto &p : side->metrics["predictors"]) {
-      if (!p.contains("horizons"))
-        horizons.insert(1);
-      else
+      std::set<int> own{1};
+      if (p.contains("horizons")) {
+        own.clear();
         for (const auto &h : p["horizons"])
-          horizons.insert(h.value("horizon", 1));
-      for (const int h : horizons)
-        if (at_horizon(p, "consistency", h).is_object())
+          own.insert(h.value("horizon", 1));
+      }
+      for (const int h : own) {
+        horizons.insert(h);
+        if (at_horizon(p, "consistency", h))
           consistent.insert(h);
+      }
     }
   const auto name = [](const char *base, int h) {
     return h == 1 ? std::string(base) : fmt::format("{}@h{}", base, h);
