@@ -48,8 +48,11 @@ if(CHAOSTRACK_BUILD_TESTS)
   set(gtest_results ${CMAKE_CURRENT_BINARY_DIR}/gtest-results)
   set(test_environment CHAOSTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                        CHAOSTRACK_TEST_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME gtest.one-process COMMAND $<TARGET_FILE:chaostrack_tests> --results=${gtest_results}
-                                          --gtest_shuffle --gtest_random_seed=1)
+  # It passes whatever its tests do (each test's own entry reports it), so that
+  # a failing test fails by its name, not as every test "Not Run".
+  add_test(NAME gtest.one-process
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gtest_result.sh --one-process ${gtest_results}
+                   $<TARGET_FILE:chaostrack_tests> --gtest_shuffle --gtest_random_seed=1)
   add_test(NAME gtest.results-removed COMMAND ${CMAKE_COMMAND} -E rm -rf ${gtest_results})
   set_tests_properties(gtest.one-process PROPERTIES FIXTURES_SETUP gtest ENVIRONMENT
                                                     "${test_environment}")

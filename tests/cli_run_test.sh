@@ -139,6 +139,23 @@ printf 'experiment: comparison\nscenario: %s/paper-uav.yaml\nrunz: 2\n' "$shippe
 [ $? -eq 2 ] && grep -q "bad.yaml:3:1: unknown key 'runz'" "$work/stderr" ||
   fail "bad comparison file: $(cat "$work/stderr")"
 
+# A predictor that scores nothing fails the run (exit 1), its outputs written;
+# allow_unscored: true lets it pass.
+cat >"$work/unscored.yaml" <<EOF
+name: unscored
+source: {type: kinematic, model: cv}
+sampling: {interval: 0.2, samples: 30}
+predictors: [{type: cv-kalman}]
+metrics: {warmup: 100}
+outputs: {plots: false, video: false}
+EOF
+expect 1 'unscored: cv-kalman scored none of the 30 samples: .*warmup 100' "$work/unscored.yaml" \
+  --out "$work/unscored"
+[ -s "$work/unscored/metrics.json" ] && grep -q '"unscored": "cv-kalman scored none' \
+  "$work/unscored/metrics.json" || fail "an unscored run's metrics.json does not say why"
+echo "allow_unscored: true" >>"$work/unscored.yaml"
+expect 0 '' "$work/unscored.yaml" --out "$work/unscored"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures run check(s) failed"
   exit 1

@@ -6,7 +6,19 @@
 # Usage: gtest_result.sh RESULTS_DIR EXECUTABLE GTEST_ARGS...
 # (GoogleTest's gtest_discover_tests calls it as the executable's launcher:
 # its listing, --gtest_list_tests, goes straight to the executable.)
+#   gtest_result.sh --one-process RESULTS_DIR EXECUTABLE GTEST_ARGS...
+# runs the whole program once, writing the results, and exits 0 whatever
+# they are: each test's entry then passes or fails by its own name, and one
+# that has no result (the program stopped first) runs alone.
 set -u
+if [ "$1" = --one-process ]; then
+  results=$2
+  shift 2
+  "$@" --results="$results"
+  status=$?
+  [ "$status" -ne 0 ] && echo "the one-process run exited $status: each test's own entry says which failed"
+  exit 0
+fi
 results=$1
 shift
 name=

@@ -188,6 +188,10 @@ int run_command(const std::vector<std::string> &args) {
         std::cerr << fmt::format("chaostrack run: {}: warning: {}\n", sc.name, w);
       write_run_outputs(sc, result, dir);
       print_table(std::cout, result);
+      for (const auto &why : result.unscored()) { // outputs written, the run failed
+        std::cerr << fmt::format("chaostrack run: {}: {}\n", sc.name, why);
+        ++failures;
+      }
       written.emplace_back(dir, sc.name);
       const auto run_outcomes = evaluate_expectations(sc, result);
       outcomes.insert(outcomes.end(), run_outcomes.begin(), run_outcomes.end());

@@ -213,12 +213,16 @@ PYBIND11_MODULE(_chaostrack, m) {
   py::class_<scenarios::HorizonRun>(m, "HorizonRun")
       .def_readonly("horizon", &scenarios::HorizonRun::horizon)
       .def_readonly("prediction", &scenarios::HorizonRun::prediction)
+      .def_readonly("first_scored", &scenarios::HorizonRun::first_scored,
+                    "The first sample scored at this horizon")
       .def_property_readonly("predicted",
                              [](const scenarios::HorizonRun &h) { return mask(h.predicted); });
   py::class_<scenarios::PredictorRun>(m, "PredictorRun")
       .def_readonly("name", &scenarios::PredictorRun::name)
       .def_readonly("type", &scenarios::PredictorRun::type)
       .def_readonly("horizons", &scenarios::PredictorRun::horizons)
+      .def_readonly("unscored", &scenarios::PredictorRun::unscored,
+                    "Why it scored no sample (the CLI fails such a run); empty if it scored")
       .def_readonly("component_labels", &scenarios::PredictorRun::component_labels,
                     "A mixture's members or an IMM's modes; empty for other predictors")
       .def_readonly("component_weights", &scenarios::PredictorRun::component_weights,
@@ -232,6 +236,8 @@ PYBIND11_MODULE(_chaostrack, m) {
       .def_readonly("predictors", &scenarios::RunResult::predictors)
       .def_readonly("horizons", &scenarios::RunResult::horizons)
       .def_readonly("resolved", &scenarios::RunResult::resolved)
+      .def("unscored", &scenarios::RunResult::unscored,
+           "Why each predictor that scored nothing did; the CLI fails a run with any")
       .def("metrics_json",
            [](const scenarios::RunResult &r) {
              return scenarios::metrics_json(r.resolved, r).dump();

@@ -67,7 +67,6 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
   const auto &s = r.series;
   const int d = static_cast<int>(s.axes.size());
   const int block = std::max(1, r.resolved.metrics.options.block);
-  const int warmup = r.resolved.metrics.options.warmup;
   const int rows = static_cast<int>(r.horizons.size());
   const int h = size.height / std::max(rows, 1);
   // The band a block average of a consistent predictor lies in, 95 % of the time.
@@ -86,7 +85,7 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
         continue;
       const auto nees =
           metrics::nees_per_sample(hr.prediction, hr.predicted, hr.covariance, hr.covariance_valid,
-                                   s.truth, s.truth_valid, warmup);
+                                   s.truth, s.truth_valid, hr.first_scored);
       double sum = 0, t_sum = 0;
       int n = 0;
       for (std::size_t k = 0; k < nees.size(); ++k) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace chaostrack::scenarios {
 namespace {
@@ -132,10 +133,10 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
 namespace {
 
 // Each row against the best at every horizon: the loss differential of
-// squared 3-D errors at the samples (from warmup, truth valid) both predicted,
+// squared 3-D errors at the samples both score (HorizonRun::first_scored on,
+// truth valid),
 // one segment per run; Newey-West lags by the per-run length and the horizon.
-void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> &results,
-                         int warmup) {
+void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> &results) {
   if (report.rows.empty())
     return;
   for (std::size_t i = 0; i < report.rows[0].horizons.size(); ++i) {
@@ -159,7 +160,7 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
                          &b = result.predictors[*best].horizons[i];
         const auto &truth = result.series.truth;
         std::vector<double> d;
-        for (Eigen::Index k = std::max<Eigen::Index>(warmup, 0); k < truth.rows(); ++k)
+        for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < truth.rows(); ++k)
           if (result.series.truth_valid[static_cast<std::size_t>(k)] &&
               a.predicted[static_cast<std::size_t>(k)] && b.predicted[static_cast<std::size_t>(k)])
             d.push_back((a.prediction.row(k) - truth.row(k)).squaredNorm() -
@@ -201,6 +202,9 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
   };
   tbb::task_arena arena(jobs == 0 ? tbb::task_arena::automatic : jobs);
   arena.execute([&] { tbb::parallel_for(0, e.runs, run); });
+  for (int k = 0; k < e.runs; ++k) // a mean over runs that scored nothing is no verdict
+    for (const auto &why : results[k].unscored())
+      throw std::runtime_error(fmt::format("{}: run {}: {}", e.name, k + 1, why));
 
   ComparisonReport report;
   report.name = e.name;
@@ -272,7 +276,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       row.paper = it->second;
     report.rows.push_back(std::move(row));
   }
-  add_diebold_mariano(report, results, e.scenario.metrics.options.warmup);
+  add_diebold_mariano(report, results);
   return report;
 }
 

@@ -1,5 +1,6 @@
 #include "chaostrack/scenarios/recorded_track.hpp"
 
+#include "chaostrack/sim/simulator.hpp"
 #include "chaostrack/sim/units.hpp"
 
 #include "chaostrack/scenarios/scenario.hpp"
@@ -314,7 +315,7 @@ ResampledTrack resample(const RecordedTrack &track, double dt, double max_gap,
   const double tolerance = 1e-9 * std::max(1.0, std::abs(t0) + n * dt);
   std::size_t j = 0;
   for (int k = 0; k < n; ++k) {
-    const double t = t0 + k * dt;
+    const double t = sim::sample_time(t0, dt, k);
     out.t[k] = t;
     while (j + 1 < track.t.size() && track.t[j + 1] <= t + tolerance)
       ++j;

@@ -142,6 +142,7 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
   j["block"] = sc.metrics.options.block;
   j["interval_s"] = interval_of(r.series);
   j["horizons"] = r.horizons;
+  j["scoring"] = kScoringRule;
   j["predictors"] = json::array();
   const double threshold = sc.metrics.options.threshold;
   for (const auto &p : r.predictors) {
@@ -154,6 +155,8 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
       e["components"] = p.component_labels;
     const auto &next = p.next();
     e["predicted"] = std::count(next.predicted.begin(), next.predicted.end(), true);
+    if (!p.unscored.empty())
+      e["unscored"] = p.unscored; // why it scored nothing: the run failed
     e["against_truth"] = metrics_object(next.against_truth, r.series.axes, threshold);
     if (next.against_measurements)
       e["against_measurements"] =
@@ -165,6 +168,7 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
       eh["horizon"] = h.horizon;
       eh["seconds"] = h.horizon * interval_of(r.series);
       eh["predicted"] = std::count(h.predicted.begin(), h.predicted.end(), true);
+      eh["first_scored"] = h.first_scored; // the first sample this horizon scores
       eh["against_truth"] = metrics_object(h.against_truth, r.series.axes, threshold);
       if (h.against_measurements)
         eh["against_measurements"] =

@@ -333,15 +333,49 @@ std::vector<int> scored_horizons(const MetricsSpec &m, double interval) {
 
 namespace {
 
+// The row from which each horizon is scored: a prediction h samples ahead
+// counts if it was issued at or after the sample the first scored h = 1
+// prediction was issued at (that one predicts row `first`, issued at first - 1).
+void set_first_scored(PredictorRun &run, const Series &s, int warmup) {
+  const auto &next = run.next();
+  const auto n = static_cast<int>(next.predicted.size());
+  int first = warmup;
+  while (first < n && !(next.predicted[first] && s.truth_valid[first]))
+    ++first;
+  for (auto &h : run.horizons)
+    h.first_scored = h.horizon == 1 ? warmup : std::max(warmup, first - 1 + h.horizon);
+}
+
+// Why a predictor scored nothing: what it was given and the warm-up.
+std::string unscored_reason(const PredictorRun &run, const Series &s, int warmup, long inserted,
+                            long dropped, const Delivery &delivered) {
+  const auto n = static_cast<long>(s.size());
+  const long missing = std::count(s.measured_valid.begin(), s.measured_valid.end(), false);
+  const long on_time = std::count(delivered.on_time.begin(), delivered.on_time.end(), true);
+  std::string why = fmt::format("{} scored none of the {} samples: {} measurements on time, {} "
+                                "missing, {} dropped as late",
+                                run.name, n, on_time, missing, dropped);
+  // Arriving after the last step, or more than kMaxLateSamples late.
+  if (const long never = n - missing - on_time - inserted - dropped; never > 0)
+    why += fmt::format(", {} never delivered", never);
+  why += fmt::format("; warmup {}", warmup);
+  if (run.parameters.has("window"))
+    why += fmt::format("; its window of {} samples may be longer than the run",
+                       run.parameters.number("window", 0));
+  return why;
+}
+
 void score(HorizonRun &h, const Series &s, const MetricsSpec &m) {
-  h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, m.options);
+  metrics::MetricOptions options = m.options;
+  options.warmup = h.first_scored;
+  h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, options);
   if (m.against_measurements)
     h.against_measurements =
-        metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, m.options);
+        metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, options);
   if (h.covariance.size() > 0)
     h.consistency =
         metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
-                                      s.truth, s.truth_valid, m.options);
+                                      s.truth, s.truth_valid, options);
 }
 
 // Stores a prediction (and its covariance, if finite) as row `row` of `h`;
@@ -420,6 +454,14 @@ void check_prediction_memory(const std::string &scenario, std::size_t n, std::si
         "{}: {} samples x {} predictors x {} horizons of predictions need {:.1f} GiB, more than "
         "{:.0f} GiB: shorten the run (sampling, --samples) or score fewer predictors or horizons",
         scenario, n, predictors, horizons, bytes / (1 << 30), kMaxPredictionBytes / (1 << 30)));
+}
+
+std::vector<std::string> RunResult::unscored() const {
+  std::vector<std::string> out;
+  for (const auto &p : predictors)
+    if (!p.unscored.empty())
+      out.push_back(p.unscored);
+  return out;
 }
 
 RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
@@ -568,20 +610,18 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       run.counters["late_inserted"] = {static_cast<double>(inserted[p])};
       run.counters["late_dropped"] = {static_cast<double>(dropped[p])};
     }
+    set_first_scored(run, s, result.resolved.metrics.options.warmup);
     for (auto &h : run.horizons)
       score(h, s, result.resolved.metrics);
     run.step_time = metrics::summarise_times(run.step_time_us);
     run.forecast_time = metrics::summarise_times(forecast_us[p]);
-    // A window longer than the run is allowed (it predicts nothing): say so.
     if (run.next().against_truth.scored == 0) {
-      const auto &params = run.parameters;
-      result.series.warnings.push_back(
-          fmt::format("{} scored none of the {} samples (warmup {}){}: its metrics are null",
-                      run.name, n, result.resolved.metrics.options.warmup,
-                      params.has("window")
-                          ? fmt::format("; its window of {} samples may be longer than the run",
-                                        params.number("window", 0))
-                          : ""));
+      std::string why = unscored_reason(run, s, result.resolved.metrics.options.warmup, inserted[p],
+                                        dropped[p], delivered);
+      if (sc.allow_unscored)
+        result.series.warnings.push_back(why + ": its metrics are null (allow_unscored)");
+      else
+        run.unscored = why + "; write 'allow_unscored: true' in the scenario if that is expected";
     }
   }
   return result;

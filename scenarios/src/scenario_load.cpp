@@ -566,7 +566,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     throw ScenarioError(fmt::format("{}: the scenario is empty", file));
   r.expect_map(root, "the scenario",
                {"name", "description", "seed", "plugins", "source", "sampling", "sensor",
-                "predictors", "metrics", "outputs", "expect"});
+                "predictors", "metrics", "outputs", "expect", "allow_unscored"});
   Scenario s;
   s.base_directory = base_directory;
   s.plugins = detail::read_plugins(r, root["plugins"], base_directory);
@@ -580,6 +580,7 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
                        "folder)",
                        s.name));
   s.description = r.text(root, "description", "");
+  s.allow_unscored = r.boolean(root, "allow_unscored", false);
   if (const auto seed = r.optional_seed(root, "seed"))
     s.seed = *seed;
   const auto source = root["source"];

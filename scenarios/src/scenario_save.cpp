@@ -245,6 +245,8 @@ std::string save_scenario(const Scenario &s) {
   out << YAML::Key << "name" << YAML::Value << s.name;
   out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
+  if (s.allow_unscored)
+    out << YAML::Key << "allow_unscored" << YAML::Value << true;
   if (!s.plugins.empty()) { // absolute: the saved file may live elsewhere
     out << YAML::Key << "plugins" << YAML::Value << YAML::BeginSeq;
     for (const auto &p : s.plugins)

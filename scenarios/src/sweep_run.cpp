@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <mutex>
+#include <stdexcept>
 
 namespace chaostrack::scenarios {
 
@@ -63,6 +64,8 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
     options.seed = c.seed; // so `chaostrack run SCENARIO --seed SEED` repeats the case
     const RunResult run = run_scenario(case_scenario(sweep, c), options);
     const auto &p = run.predictors.at(0);
+    if (!p.unscored.empty())
+      throw std::runtime_error(p.unscored);
     const auto &m = p.next().against_truth;
     r.rmse_3d = m.rmse_3d;
     r.max_3d = m.max_error_3d;

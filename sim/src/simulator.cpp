@@ -148,6 +148,22 @@ void IntegratorOptions::validate(double sample_interval) const {
   rk4_steps_per_interval(sample_interval, rk4_step);
 }
 
+double sample_time(double t0, double interval, long long k) {
+  constexpr double kExact = 9007199254740992.0; // 2^53: integers below it are exact
+  double scale = 1;
+  for (int places = 0; places <= 9; ++places, scale *= 10) {
+    const double a = std::nearbyint(t0 * scale), b = std::nearbyint(interval * scale);
+    if (a / scale != t0 || b / scale != interval)
+      continue;
+    const double sum = a + static_cast<double>(k) * b;
+    if (std::abs(a) < kExact && std::abs(static_cast<double>(k) * b) < kExact &&
+        std::abs(sum) < kExact)
+      return sum / scale; // one rounding, of an exact integer
+    break;
+  }
+  return t0 + static_cast<double>(k) * interval;
+}
+
 void SampleGrid::validate() const {
   if (!std::isfinite(t0))
     throw std::invalid_argument(fmt::format("start time must be finite, got {}", t0));

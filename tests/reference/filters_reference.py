@@ -327,12 +327,18 @@ def check_run(directory, report):
                 for h in horizons:
                     if k + h < n:
                         want[h][k + h] = reference.forecast(h)
+        # A horizon-h prediction counts if issued at or after the sample the
+        # first scored 1-step prediction was issued at (f - 1).
+        one = columns[(name, 1)]
+        f = next((k for k in range(warmup, n) if rows[k][f"{one}_{axes[0]}"] != "" and truth_ok[k]),
+                 n)
         for i, h in enumerate(horizons):
-            check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, truth_ok,
+            start = warmup if h == 1 else max(warmup, f - 1 + h)
+            check_horizon(directory, report, rows, columns, entry, axes, start, truth, truth_ok,
                           h, entry["horizons"][i], want[h] if reference is not None else None)
 
 
-def check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, truth_ok, h,
+def check_horizon(directory, report, rows, columns, entry, axes, start, truth, truth_ok, h,
                   scores, want):
     name, n = entry["name"], len(rows)
     prefix = columns[(name, h)]
@@ -359,7 +365,7 @@ def check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, 
             f"standard deviations {worst_sd:.3g} m, {mismatched} samples predicted by one side only",
         )
     # The metrics against the truth, from the CSV.
-    scored = [k for k in range(warmup, n) if got[k] is not None and truth_ok[k]]
+    scored = [k for k in range(start, n) if got[k] is not None and truth_ok[k]]
     e = np.array([got[k] - truth[k] for k in scored])
     expect = {
         "rmse_3d": math.sqrt(float(np.mean(np.sum(e * e, axis=1)))),
@@ -373,9 +379,10 @@ def check_horizon(directory, report, rows, columns, entry, axes, warmup, truth, 
         have[f"rmse_{axis}"] = m["axes"][axis]["rmse"]
     worst = max(abs(expect[k] - have[k]) for k in expect)
     report(
-        worst <= TOLERANCE * max(1.0, expect["rmse_3d"]) and m["scored"] == len(scored),
+        worst <= TOLERANCE * max(1.0, expect["rmse_3d"]) and m["scored"] == len(scored)
+        and scores["first_scored"] == start,
         f"{where} metrics from the CSV: largest difference {worst:.3g}, "
-        f"scored {len(scored)} vs {m['scored']}",
+        f"scored {len(scored)} vs {m['scored']} from sample {start} vs {scores['first_scored']}",
     )
     if want is None or scores["consistency"] is None:
         return

@@ -67,6 +67,27 @@ metrics: {horizons: [2, 7]}
   }
 }
 
+// A long horizon scores no forecast issued before the first scored 1-step
+// prediction: with warmup 50, the 25-step forecasts count from the one made
+// after sample 49 (of sample 74), not from those made after samples 25-48.
+TEST(Horizons, ALongHorizonScoresNoForecastIssuedBeforeTheWarmUp) {
+  const auto r = run_scenario(kinematic(1.0, "[{type: cv-kalman}]", 120));
+  const auto &p = r.predictors[0];
+  ASSERT_TRUE(p.next().predicted[50]);
+  EXPECT_EQ(p.horizons[0].first_scored, 50);
+  EXPECT_EQ(p.horizons[1].first_scored, 54);
+  EXPECT_EQ(p.horizons[2].first_scored, 74);
+  const auto &h = p.horizons[2];
+  ASSERT_TRUE(h.predicted[60]); // predicted, not scored
+  double sum = 0;
+  for (int k = 74; k < 120; ++k)
+    sum += (h.prediction.row(k) - r.series.truth.row(k)).squaredNorm();
+  EXPECT_EQ(h.against_truth.scored, 46u);
+  EXPECT_NEAR(h.against_truth.rmse_3d, std::sqrt(sum / 46), 1e-12);
+  ASSERT_TRUE(h.consistency);
+  EXPECT_EQ(h.consistency->scored, 46u);
+}
+
 // Horizons leave the next sample's path alone: the one-step predictions of a
 // run with horizons are those of a run without, bit for bit.
 TEST(Horizons, DoNotChangeTheOneStepPredictions) {
@@ -169,7 +190,7 @@ TEST(Horizons, BadListsAreRefusedAtTheirLineAndColumn) {
 }
 
 TEST(Horizons, OutputsHoldEveryHorizonInFixedColumns) {
-  const auto sc = kinematic(1.0, "[{type: persistence}, {type: cv-kalman, label: kalman}]", 60);
+  const auto sc = kinematic(1.0, "[{type: persistence}, {type: cv-kalman, label: kalman}]", 100);
   const auto r = run_scenario(sc);
   const fs::path dir = fs::temp_directory_path() / "chaostrack-horizons-outputs";
   fs::remove_all(dir);

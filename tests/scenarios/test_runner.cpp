@@ -90,15 +90,18 @@ TEST(Runner, ASampleCountBeyondTheLimitIsRefusedBeforeItOverflows) {
 }
 
 TEST(Runner, NothingScoredIsNullAndADashNeverAPerfectZero) {
-  // 4 samples, 10 of warmup: no prediction is scored.
+  // 4 samples, 10 of warmup: no prediction is scored, as the scenario allows.
   auto sc = straight_level(0.0);
   sc.metrics.options.warmup = 10;
   sc.sampling.samples = 4;
+  sc.allow_unscored = true;
   const auto r = run_scenario(sc);
   ASSERT_EQ(r.predictors[0].next().against_truth.scored, 0u);
+  EXPECT_TRUE(r.unscored().empty());
   ASSERT_EQ(r.series.warnings.size(), 2u); // one per predictor
   EXPECT_EQ(r.series.warnings[0],
-            "persistence scored none of the 4 samples (warmup 10): its metrics are null");
+            "persistence scored none of the 4 samples: 4 measurements on time, 0 missing, 0 "
+            "dropped as late; warmup 10: its metrics are null (allow_unscored)");
   const auto j = metrics_json(sc, r);
   for (const auto &p : j["predictors"]) {
     EXPECT_EQ(p["scored"], 0);
@@ -144,6 +147,31 @@ TEST(Runner, ALatencyLongerThanTheRunIsWarnedAsALikelyUnitMistake) {
   sc.sensor.latency->delay = 0.3; // shorter than the run: no such warning
   for (const auto &w : run_scenario(sc).series.warnings)
     EXPECT_EQ(w.find("latency delay"), std::string::npos) << w;
+}
+
+// A predictor that scores nothing fails the run, saying what it was given;
+// `allow_unscored` makes that a warning.
+TEST(Runner, APredictorThatScoredNothingFailsTheRunWithTheReason) {
+  auto sc = straight_level(0.0);
+  sc.sampling.samples = 39;
+  sc.sensor.latency = LatencySpec{};
+  sc.sensor.latency->delay = 300; // every measurement arrives after the last step
+  const auto r = run_scenario(sc);
+  ASSERT_EQ(r.unscored().size(), 2u);
+  EXPECT_EQ(r.unscored()[0],
+            "persistence scored none of the 39 samples: 0 measurements on time, 0 missing, 0 "
+            "dropped as late, 39 never delivered; warmup 0; write 'allow_unscored: true' in the "
+            "scenario if that is expected");
+  EXPECT_EQ(metrics_json(sc, r)["predictors"][1]["unscored"], r.predictors[1].unscored);
+  sc.allow_unscored = true;
+  const auto allowed = run_scenario(sc);
+  EXPECT_TRUE(allowed.unscored().empty());
+  EXPECT_FALSE(metrics_json(sc, allowed)["predictors"][0].contains("unscored"));
+  // Scoring something, however little, is a verdict: a short warm-up passes.
+  sc.allow_unscored = false;
+  sc.sensor.latency.reset();
+  sc.metrics.options.warmup = 37;
+  EXPECT_TRUE(run_scenario(sc).unscored().empty());
 }
 
 TEST(Runner, PredictionsBeyondOneGibibyteAreRefusedBeforeAllocation) {

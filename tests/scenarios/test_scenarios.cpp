@@ -90,6 +90,14 @@ TEST(Scenario, DefaultsAreThoseDocumented) {
   EXPECT_DOUBLE_EQ(series.t[1], 0.2);
 }
 
+TEST(Scenario, AllowUnscoredIsReadAndSavedBack) {
+  const auto sc = parse_scenario(kMinimal + "allow_unscored: true\n", "s.yaml");
+  EXPECT_TRUE(sc.allow_unscored);
+  EXPECT_TRUE(parse_scenario(save_scenario(sc), "again.yaml").allow_unscored);
+  EXPECT_FALSE(parse_scenario(kMinimal, "s.yaml").allow_unscored);
+  EXPECT_EQ(error_of(kMinimal + "allow_unscored: 3\n").substr(0, 9), "s.yaml:6:");
+}
+
 TEST(Scenario, SaveLoadRoundTripIsAFixedPointAndRunsTheSame) {
   for (const auto &f : shipped()) {
     SCOPED_TRACE(f.string());
@@ -153,9 +161,8 @@ predictors: [{type: ca-kalman, process_noise: 0.5, measurement_noise: 0.01}]
 TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
   EXPECT_EQ(error_of("name: t\nsamplng: 3\n" + kMinimal.substr(8)),
             "s.yaml:2:1: unknown key 'samplng' in the scenario (did you mean 'sampling'?); "
-            "expected one of: description, expect, metrics, name, outputs, plugins, predictors, "
-            "sampling, "
-            "seed, sensor, source");
+            "expected one of: allow_unscored, description, expect, metrics, name, outputs, "
+            "plugins, predictors, sampling, seed, sensor, source");
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalman, proces_noise: 1}\n"),
             "s.yaml:7:23: predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
             "'process_noise'?); known: measurement_noise, process_noise");

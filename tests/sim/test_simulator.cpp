@@ -7,6 +7,7 @@
 #include "eigen_test_helpers.hpp"
 
 #include <boost/numeric/odeint.hpp>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <array>
@@ -284,3 +285,17 @@ TEST(LorenzSimulation, DivergenceIsAnErrorNotNaN) {
 }
 
 } // namespace
+
+// Sample times are the doubles nearest t0 + k dt in decimals, so they print as
+// a reader writes them: 51 * 0.2 would print 10.200000000000001.
+TEST(SampleGrid, TimesAreTheDoublesNearestTheDecimalTimes) {
+  const SampleGrid grid{0.0, 0.2, 400};
+  EXPECT_EQ(fmt::format("{}", grid.time(51)), "10.2");
+  EXPECT_EQ(fmt::format("{}", grid.time(348)), "69.6");
+  for (int k = 0; k < grid.count; ++k) // each the nearest double to k / 5
+    EXPECT_EQ(grid.time(k), k / 5.0) << "k = " << k;
+  EXPECT_EQ(sample_time(1.1, 0.01, 7), 1.17);
+  EXPECT_EQ(sample_time(-3.5, 0.25, 3), -2.75);
+  const double third = 1.0 / 3; // not a short decimal: t0 + k dt as before
+  EXPECT_EQ(sample_time(0.0, third, 7), 7 * third);
+}

@@ -66,6 +66,8 @@ TestSuite run_suite(const nlohmann::json &m, double seconds) {
     c.seconds = mean_us * m.value("samples", 0) * 1e-6;
     const auto rmse = json_number(p, "rmse_3d");
     c.detail = rmse ? fmt::format("3-D RMSE {:.4g} m", *rmse) : "nothing scored";
+    if (p.contains("unscored")) // a predictor that scored nothing fails its run
+      c.error = c.detail = p["unscored"].get<std::string>();
     s.cases.push_back(std::move(c));
   }
   if (m.contains("expectations"))

@@ -56,11 +56,21 @@ struct Delivery {
 };
 Delivery delivery(const Series &series);
 
+// The rule HorizonRun::first_scored follows, in words, for the outputs.
+inline constexpr const char *kScoringRule =
+    "errors from sample 'warmup' on; at a horizon of h samples a prediction counts only if "
+    "issued at or after the sample the first scored 1-step prediction was issued at, so "
+    "horizon h is scored from sample max(warmup, f - 1 + h), f the first scored 1-step sample";
+
 // A predictor's predictions h samples ahead and their scores.
 struct HorizonRun {
   int horizon = 1;
   Eigen::MatrixXd prediction; // row k: the prediction of sample k, made after sample k - h
   std::vector<bool> predicted;
+  // The first row scored. At h = 1 the warm-up's; at h > 1 also no row
+  // predicted before the first scored h = 1 prediction was issued, so that a
+  // long horizon never scores a forecast made from the warm-up's few samples.
+  int first_scored = 0;
   // Row k: the d x d covariance of prediction row k, column by column, where
   // covariance_valid[k]; empty if the predictor stated none.
   Eigen::MatrixXd covariance;
@@ -83,6 +93,10 @@ struct PredictorRun {
   Eigen::MatrixXd component_weights;
   std::vector<bool> component_weights_valid;
   bool has_components() const { return !component_labels.empty(); }
+  // Why it scored no sample, if it scored none and the scenario does not allow
+  // that (allow_unscored): the run then fails (exit 1), a verdict of nothing
+  // being none. Empty otherwise.
+  std::string unscored;
   metrics::TimingSummary step_time;
   metrics::TimingSummary forecast_time; // of the horizons beyond 1 after each step, us
   const HorizonRun &next() const { return horizons.front(); }
@@ -98,6 +112,8 @@ struct RunResult {
   Series series;
   std::vector<int> horizons; // scored, ascending, 1 first
   std::vector<PredictorRun> predictors;
+  // Why each predictor that scored nothing did, in words (PredictorRun::unscored).
+  std::vector<std::string> unscored() const;
 };
 
 struct RunOptions {

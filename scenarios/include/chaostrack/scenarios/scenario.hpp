@@ -167,7 +167,9 @@ struct Scenario {
   std::vector<predictor::PredictorSpec> predictors;
   MetricsSpec metrics;
   OutputsSpec outputs;
-  std::vector<Expectation> expect;      // bounds the run must meet (exit 3 otherwise)
+  std::vector<Expectation> expect; // bounds the run must meet (exit 3 otherwise)
+  // A predictor that scores nothing fails the run (exit 1) unless this is set.
+  bool allow_unscored = false;
   std::filesystem::path base_directory; // where relative paths resolve
   // Load warnings, "file:line:column: warning: ..." (e.g. a bank of 0.61
   // deg: radians meant?); not saved.

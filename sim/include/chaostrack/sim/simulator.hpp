@@ -36,13 +36,19 @@ const std::vector<std::string> &integrator_methods();
 IntegratorOptions integrator_options(const std::string &method, double relative_tolerance,
                                      double absolute_tolerance, double rk4_step);
 
-// Samples k = 0..N-1 at t_k = t0 + k * interval (computed, not accumulated).
+// t0 + k * interval, computed, not accumulated, and where t0 and interval
+// are decimals of at most 9 places, as the double nearest the decimal sum:
+// 51 * 0.2 is 10.200000000000001 in doubles, but (0 + 51 * 2) / 10 is 10.2,
+// so outputs print the time a reader expects.
+double sample_time(double t0, double interval, long long k);
+
+// Samples k = 0..N-1 at t_k = sample_time(t0, interval, k).
 struct SampleGrid {
   double t0 = 0.0;
   double interval = 0.2;
   int count = 300;
   void validate() const;
-  double time(int k) const { return t0 + k * interval; }
+  double time(int k) const { return sample_time(t0, interval, k); }
 };
 
 // The integrator's work for one trajectory (RK4: its steps, 4 evaluations each).
