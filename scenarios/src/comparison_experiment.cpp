@@ -153,6 +153,18 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
       h.best = report.rows[*best].name;
       if (p == *best)
         continue;
+      std::vector<double> mine, theirs; // per run: the seed-level replications
+      for (const auto &result : results) {
+        const auto &a = result.predictors[p].horizons[i].against_truth,
+                   &b = result.predictors[*best].horizons[i].against_truth;
+        if (a.scored > 0 && b.scored > 0 && a.rmse_3d > 0 && b.rmse_3d > 0) {
+          mine.push_back(a.rmse_3d);
+          theirs.push_back(b.rmse_3d);
+        }
+      }
+      h.across_runs = metrics::seed_test(mine, theirs, results[0].seed);
+      if (!h.across_runs)
+        h.verdict = fmt::format("too few seeds to tell ({} < {})", mine.size(), metrics::kMinSeeds);
       std::vector<std::vector<double>> segments;
       std::size_t longest = 0;
       for (const auto &result : results) {
@@ -168,17 +180,37 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
         longest = std::max(longest, d.size());
         segments.push_back(std::move(d));
       }
-      h.vs_best = metrics::diebold_mariano(segments, metrics::newey_west_lags(longest, h.horizon));
+      h.vs_best = metrics::diebold_mariano(segments, metrics::newey_west_lags(longest, h.horizon),
+                                           h.horizon);
     }
+  }
+  // Holm over the report's table: every predictor and horizon against its best.
+  std::vector<HorizonSpread *> tested;
+  std::vector<double> p;
+  for (auto &row : report.rows)
+    for (auto &h : row.horizons)
+      if (h.across_runs) {
+        tested.push_back(&h);
+        p.push_back(h.across_runs->t_p_value);
+      }
+  const auto adjusted = metrics::holm_adjust(p);
+  for (std::size_t k = 0; k < tested.size(); ++k) {
+    tested[k]->across_runs->holm_p_value = adjusted[k];
+    tested[k]->verdict = metrics::seed_verdict(*tested[k]->across_runs);
   }
 }
 
-// "p = 0.003 (DM 2.9)" or "-".
+// "worse, x1.8 (Holm p = 0.004; DM p = 0.003)", "best" or "-".
 std::string dm_cell(const HorizonSpread &h) {
-  if (!h.vs_best)
+  if (h.verdict.empty() && !h.vs_best)
     return h.best.empty() ? "-" : "best";
-  return fmt::format("{} (DM {:.2g})", metrics::p_value_text(h.vs_best->p_value),
-                     h.vs_best->statistic);
+  std::string cell = h.verdict.empty() ? "-" : h.verdict;
+  if (h.across_runs && h.across_runs->seeds >= metrics::kMinSeeds)
+    cell += fmt::format(", x{:.3g} (Holm {})", h.across_runs->rmse_ratio,
+                        metrics::p_value_text(h.across_runs->holm_p_value));
+  if (h.vs_best)
+    cell += fmt::format("; DM {}", metrics::p_value_text(h.vs_best->p_value));
+  return cell;
 }
 
 } // namespace
@@ -301,7 +333,7 @@ std::string comparison_markdown(const ComparisonReport &r) {
                         cell(pv.r2));
     }
   md +=
-      fmt::format("\n| predictor | 3-D RMSE (sd over runs) | against the best (Diebold-Mariano) "
+      fmt::format("\n| predictor | 3-D RMSE (sd over runs) | against the best, over the runs "
                   "| largest 3-D error (worst run) | paper | errors > {} | paper | step time, us | "
                   "paper, us |\n"
                   "|---|---|---|---|---|---|---|---|---|\n",
@@ -344,6 +376,19 @@ std::string comparison_markdown(const ComparisonReport &r) {
   return md;
 }
 
+namespace {
+
+// seeds,rmse_ratio,ratio_lower,ratio_upper,t_p_value,wilcoxon_p_value,holm_p_value,verdict
+std::string seed_columns(const HorizonSpread &h) {
+  if (const auto &t = h.across_runs)
+    return fmt::format("{},{},{},{},{},{},{},{}", t->seeds, csv(t->rmse_ratio), csv(t->ratio_lower),
+                       csv(t->ratio_upper), csv(t->t_p_value), csv(t->wilcoxon_p_value),
+                       csv(t->holm_p_value), h.verdict);
+  return ",,,,,,," + h.verdict;
+}
+
+} // namespace
+
 void write_comparison_report(const ComparisonReport &r, const std::filesystem::path &dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -380,15 +425,16 @@ void write_comparison_report(const ComparisonReport &r, const std::filesystem::p
   summary.commit();
   sim::AtomicOutputFile horizons(dir / "horizons.csv");
   horizons.stream() << "predictor,type,horizon,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,nees,"
-                       "nees_sd,coverage_95,coverage_95_sd,best,dm_statistic,dm_p_value,"
-                       "dm_samples,dm_lags\n";
+                       "nees_sd,coverage_95,coverage_95_sd,best,seeds,rmse_ratio,ratio_lower,"
+                       "ratio_upper,t_p_value,wilcoxon_p_value,holm_p_value,verdict,"
+                       "dm_statistic,dm_p_value,dm_samples,dm_lags\n";
   for (const auto &row : r.rows)
     for (const auto &h : row.horizons)
-      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                  row.name, row.type, h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd),
                  csv(h.max_3d.mean), csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "",
                  h.nees ? csv(h.nees->sd) : "", h.coverage_95 ? csv(h.coverage_95->mean) : "",
-                 h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best,
+                 h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best, seed_columns(h),
                  h.vs_best ? csv(h.vs_best->statistic) : "",
                  h.vs_best ? csv(h.vs_best->p_value) : "",
                  h.vs_best ? fmt::format("{}", h.vs_best->samples) : "",

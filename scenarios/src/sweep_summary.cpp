@@ -106,7 +106,7 @@ CurveKey curve_key(const SweepCase &c) {
 using Groups = std::map<CurveKey, std::map<double, std::vector<const CaseResult *>>>;
 
 // Each curve's points against the best predictor of their setting and sigma.
-void add_diebold_mariano(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
+void add_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
   // groups and s.curves are in the same (key) order.
   std::vector<CurveKey> keys;
   for (const auto &[key, by_sigma] : groups)
@@ -129,17 +129,38 @@ void add_diebold_mariano(const Sweep &sweep, const Groups &groups, SweepSummary 
       point.best = s.curves[*best].predictor;
       if (*best == i)
         continue;
-      std::map<std::uint64_t, double> reference; // seed -> the best's mean squared error
+      std::map<std::uint64_t, double> reference; // seed -> the best's RMSE
       for (const auto *r : groups.at(keys[*best]).at(point.sigma))
         if (r->ok && r->scored > 0)
-          reference[sweep.cases.at(r->id).seed] = r->rmse_3d * r->rmse_3d;
-      std::vector<std::vector<double>> pairs(1);
+          reference[sweep.cases.at(r->id).seed] = r->rmse_3d;
+      std::vector<double> mine, theirs;
       for (const auto *r : groups.at(keys[i]).at(point.sigma))
         if (const auto it = reference.find(sweep.cases.at(r->id).seed);
-            r->ok && r->scored > 0 && it != reference.end())
-          pairs[0].push_back(r->rmse_3d * r->rmse_3d - it->second);
-      point.vs_best = metrics::diebold_mariano(pairs, 0);
+            r->ok && r->scored > 0 && it != reference.end() && r->rmse_3d > 0 && it->second > 0) {
+          mine.push_back(r->rmse_3d);
+          theirs.push_back(it->second);
+        }
+      point.vs_best = metrics::seed_test(mine, theirs, sweep.cases.at(0).seed);
+      if (!point.vs_best)
+        point.verdict =
+            fmt::format("too few seeds to tell ({} < {})", mine.size(), metrics::kMinSeeds);
     }
+  // Holm over each table: the points of one scenario and setting.
+  std::map<std::string, std::vector<SweepPoint *>> tables;
+  for (auto &c : s.curves)
+    for (auto &p : c.points)
+      if (p.vs_best)
+        tables[c.scenario + setting_name(c)].push_back(&p);
+  for (auto &[title, points] : tables) {
+    std::vector<double> p;
+    for (const auto *q : points)
+      p.push_back(q->vs_best->t_p_value);
+    const auto adjusted = metrics::holm_adjust(p);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      points[k]->vs_best->holm_p_value = adjusted[k];
+      points[k]->verdict = metrics::seed_verdict(*points[k]->vs_best);
+    }
+  }
 }
 
 } // namespace
@@ -204,7 +225,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     }
     s.curves.push_back(std::move(curve));
   }
-  add_diebold_mariano(sweep, groups, s);
+  add_seed_tests(sweep, groups, s);
   return s;
 }
 
@@ -322,13 +343,31 @@ std::string detection_delay_markdown(const SweepSummary &s) {
   return md;
 }
 
+namespace {
+
+// " worse, x1.8 (Holm p = 0.004)", " best", " too few seeds to tell (3 < 5)".
+std::string versus_best(const SweepPoint &p, const std::string &predictor) {
+  if (p.best == predictor)
+    return " best";
+  if (p.vs_best && p.vs_best->seeds >= metrics::kMinSeeds)
+    return fmt::format(" {}, x{:.3g} (Holm {})", p.verdict, p.vs_best->rmse_ratio,
+                       metrics::p_value_text(p.vs_best->holm_p_value));
+  return p.verdict.empty() ? std::string() : " " + p.verdict;
+}
+
+} // namespace
+
 std::string sweep_summary_markdown(const SweepSummary &s) {
-  std::string md = fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
-                               "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
-                               "smallest sigma > 0 from which on the median exceeds {:g} x sigma "
-                               "at every larger sigma; p: the Diebold-Mariano test against the "
-                               "best at that sigma (its cases' squared errors, paired by seed).\n",
-                               s.name, s.completed, s.cases, s.failed, s.breakdown_factor);
+  std::string md =
+      fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
+                  "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
+                  "smallest sigma > 0 from which on the median exceeds {:g} x sigma "
+                  "at every larger sigma; against the best at that sigma, in words, "
+                  "with the pooled RMSE ratio and the paired t test of the per-seed "
+                  "log RMSE ratios, Holm-adjusted over the table (summary.csv also "
+                  "has the Wilcoxon signed-rank p and a bootstrap interval of the "
+                  "ratio); below {} seeds: too few to tell.\n",
+                  s.name, s.completed, s.cases, s.failed, s.breakdown_factor, metrics::kMinSeeds);
   std::string last;
   for (const auto &c : s.curves) {
     const std::string title = c.scenario + setting_name(c);
@@ -346,10 +385,7 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
     for (const auto &p : c.points)
       md += p.runs == 0 ? (p.failed ? fmt::format(" failed ({}) |", p.failed) : " - |")
                         : fmt::format(" {} [{}, {}]{}{} |", num(p.rmse_median), num(p.rmse_p10),
-                                      num(p.rmse_p90),
-                                      p.vs_best ? " " + metrics::p_value_text(p.vs_best->p_value)
-                                      : p.best == c.predictor ? std::string(" best")
-                                                              : std::string(),
+                                      num(p.rmse_p90), versus_best(p, c.predictor),
                                       p.failed ? fmt::format(" ({} failed)", p.failed) : "");
     md += c.breakdown_sigma ? fmt::format(" {:g} |\n", *c.breakdown_sigma) : " - |\n";
   }
@@ -368,7 +404,8 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
   csvf.stream() << "scenario,predictor,outlier_rate,dropout,detection_probability,delay,sigma,"
                    "runs,failed,rmse_median,"
                    "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma,horizon,"
-                   "nees_median,coverage_median,best,dm_statistic,dm_p_value\n";
+                   "nees_median,coverage_median,best,seeds,rmse_ratio,ratio_lower,ratio_upper,"
+                   "t_p_value,wilcoxon_p_value,holm_p_value,verdict\n";
   // One row per point and horizon (the next sample's first); breakdown_sigma
   // is the next sample's.
   for (const auto &c : s.curves)
@@ -380,15 +417,22 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         h.max_median = p.max_median, h.max_p10 = p.max_p10, h.max_p90 = p.max_p90;
         rows.push_back(h);
       }
+      // The test against the best is of the next sample's RMSE: on its row only.
+      std::string versus = ",,,,,,,";
+      if (const auto &t = p.vs_best)
+        versus = fmt::format("{},{},{},{},{},{},{},{}", t->seeds, t->rmse_ratio, t->ratio_lower,
+                             t->ratio_upper, t->t_p_value, t->wilcoxon_p_value, t->holm_p_value,
+                             p.verdict);
+      else if (!p.verdict.empty())
+        versus = ",,,,,,," + p.verdict;
       for (const auto &h : rows)
-        fmt::print(
-            csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout),
-            csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
-            csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10),
-            csv(h.max_p90), csv(c.breakdown_sigma), h.horizon, csv(h.nees_median),
-            csv(h.coverage_median), p.best, p.vs_best ? csv(p.vs_best->statistic) : std::string(),
-            p.vs_best ? csv(p.vs_best->p_value) : std::string());
+        fmt::print(csvf.stream(),
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.scenario,
+                   c.predictor, csv(c.outlier_rate), csv(c.dropout), csv(c.detection_probability),
+                   csv(c.delay), p.sigma, p.runs, p.failed, csv(h.rmse_median), csv(h.rmse_p10),
+                   csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10), csv(h.max_p90),
+                   csv(c.breakdown_sigma), h.horizon, csv(h.nees_median), csv(h.coverage_median),
+                   p.best, h.horizon == 1 ? versus : std::string(",,,,,,,"));
     }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");

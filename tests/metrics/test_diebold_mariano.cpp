@@ -14,17 +14,24 @@ TEST(DieboldMariano, HandComputedWithOneLag) {
   const auto dm = diebold_mariano({{1, 2, 3, 4}}, 1);
   ASSERT_TRUE(dm.has_value());
   EXPECT_DOUBLE_EQ(dm->mean_differential, 2.5);
-  EXPECT_NEAR(dm->statistic, 2.5 / std::sqrt(1.5625 / 4), 1e-12);
-  EXPECT_NEAR(dm->p_value, std::erfc(4.0 / std::sqrt(2.0)), 1e-15);
+  EXPECT_NEAR(dm->uncorrected, 2.5 / std::sqrt(1.5625 / 4), 1e-12); // 4
+  // HLN: DM* = 4 sqrt((4 + 1 - 2) / 4) = 2 sqrt(3), against t with 3 degrees
+  // of freedom, whose two-sided p at x sqrt(3) is 1 - (2 / pi) (x / (1 + x^2)
+  // + atan x): here x = 2.
+  EXPECT_NEAR(dm->statistic, 2 * std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(dm->p_value, 1 - 2 / M_PI * (0.4 + std::atan(2.0)), 1e-12);
+  // At h = 2: factor (4 + 1 - 4 + 2 / 4) / 4 = 3 / 8.
+  EXPECT_NEAR(diebold_mariano({{1, 2, 3, 4}}, 1, 2)->statistic, 4 * std::sqrt(3.0 / 8), 1e-12);
   EXPECT_EQ(dm->samples, 4u);
   // Two runs: lags only within a run, gamma_1 = (0.75 + 0.75) / 4.
   const auto runs = diebold_mariano({{1, 2}, {3, 4}}, 1);
-  EXPECT_NEAR(runs->statistic, 2.5 / std::sqrt((1.25 + 0.375) / 4), 1e-12);
+  EXPECT_NEAR(runs->uncorrected, 2.5 / std::sqrt((1.25 + 0.375) / 4), 1e-12);
   EXPECT_EQ(newey_west_lags(100, 1), 4);
   EXPECT_EQ(newey_west_lags(100, 25), 24);
   EXPECT_FALSE(diebold_mariano({{3, 3, 3}}, 2).has_value()); // no variance: no test
   EXPECT_FALSE(diebold_mariano({{3}}, 0).has_value());
   EXPECT_THROW(diebold_mariano({{1, NAN}}, 0), std::invalid_argument);
+  EXPECT_THROW(diebold_mariano({{1, 2}}, 0, 0), std::invalid_argument);
   EXPECT_EQ(p_value_text(0.00312), "p = 0.0031");
   EXPECT_EQ(p_value_text(0.0), "p < 1e-16"); // erfc underflows: not "p = 0"
 }
@@ -52,4 +59,29 @@ TEST(DieboldMariano, NeweyWestKeepsTheSizeUnderAutocorrelation) {
   EXPECT_LT(with, 0.12 * R) << with << " without " << without;
   EXPECT_GT(with, 0.05 * R) << with;
   EXPECT_GT(without, 0.22 * R) << without;
+}
+
+TEST(DieboldMariano, TheSmallSampleCorrectionKeepsTheSizeOfShortRuns) {
+  // Equal accuracy, 4-step differentials (MA(3)), 40 samples, lags h - 1:
+  // the normal reference rejects far more than 5 % of 4000 replications
+  // (Harvey, Leybourne and Newbold 1997, Table 1: about 11 % at T = 32,
+  // h = 4); the corrected statistic against t(T - 1) rejects fewer.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  const int T = 40, h = 4, R = 4000;
+  int corrected = 0, normal = 0;
+  for (int r = 0; r < R; ++r) {
+    std::vector<double> e(T + h - 1), d(T);
+    for (auto &v : e)
+      v = g(rng);
+    for (int t = 0; t < T; ++t)
+      d[t] = e[t] + e[t + 1] + e[t + 2] + e[t + 3];
+    const auto dm = diebold_mariano({d}, h - 1, h);
+    corrected += dm->p_value < 0.05;
+    normal += std::erfc(std::abs(dm->uncorrected) / std::sqrt(2.0)) < 0.05;
+  }
+  RecordProperty("rejections", std::to_string(corrected) + " corrected, " + std::to_string(normal) +
+                                   " normal, of " + std::to_string(R));
+  EXPECT_GT(normal, 0.09 * R) << normal;
+  EXPECT_LT(corrected, normal - 0.02 * R) << corrected << " against " << normal;
 }

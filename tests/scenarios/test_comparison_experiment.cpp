@@ -119,8 +119,14 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
     V += (k == 0 ? 1.0 : 2.0 * (1.0 - k / (L + 1.0))) * g / T;
   }
   EXPECT_EQ(worse.horizons[0].vs_best->lags, L);
-  EXPECT_NEAR(worse.horizons[0].vs_best->statistic, mean_d / std::sqrt(V / T), 1e-9);
+  EXPECT_NEAR(worse.horizons[0].vs_best->uncorrected, mean_d / std::sqrt(V / T), 1e-9);
+  EXPECT_NEAR(worse.horizons[0].vs_best->statistic,
+              mean_d / std::sqrt(V / T) * std::sqrt((T + 1 - 2) / T), 1e-9); // HLN at h = 1
   EXPECT_GT(worse.horizons[0].vs_best->statistic, 0); // its errors are the larger
+  // Across the runs: 3 seeds, too few for a verdict; the ratio is pooled.
+  ASSERT_TRUE(worse.horizons[0].across_runs.has_value());
+  EXPECT_EQ(worse.horizons[0].across_runs->seeds, 3u);
+  EXPECT_EQ(worse.horizons[0].verdict, "too few seeds to tell (3 < 5)");
   const std::string md = comparison_markdown(report);
   EXPECT_NE(
       md.find("| 3-D RMSE, h = 25 (sd) | against " + lstm.horizons[2].best + " | NEES, coverage |"),

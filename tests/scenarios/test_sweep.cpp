@@ -582,16 +582,22 @@ TEST_F(SweepTest, EachPointIsTestedAgainstTheBestPairedBySeed) {
       worse = &c.points[0];
   ASSERT_NE(worse, nullptr);
   EXPECT_EQ(worse->best, s.predictors[first.predictor].spec.display_name());
-  // d = 9 - 1, 25 - 4, 16 - 9 (paired by seed, in case order); no lags.
-  const double d[3] = {8, 21, 7}, mean = 12;
-  const double var = ((d[0] - mean) * (d[0] - mean) + (d[1] - mean) * (d[1] - mean) +
-                      (d[2] - mean) * (d[2] - mean)) /
-                     3;
-  EXPECT_NEAR(worse->vs_best->statistic, mean / std::sqrt(var / 3), 1e-12);
-  EXPECT_EQ(worse->vs_best->lags, 0);
-  EXPECT_NE(
-      sweep_summary_markdown(summary).find(fmt::format(" p = {:.2g}", worse->vs_best->p_value)),
-      std::string::npos);
+  // Log ratios ln(3 / 1), ln(5 / 2), ln(4 / 3), paired by seed in case order:
+  // the paired t test on them with 2 degrees of freedom.
+  const double x[3] = {std::log(3.0), std::log(2.5), std::log(4.0 / 3)};
+  const double mean = (x[0] + x[1] + x[2]) / 3;
+  const double var = ((x[0] - mean) * (x[0] - mean) + (x[1] - mean) * (x[1] - mean) +
+                      (x[2] - mean) * (x[2] - mean)) /
+                     2;
+  const double t = mean / std::sqrt(var / 3);
+  EXPECT_NEAR(worse->vs_best->t_statistic, t, 1e-12);
+  EXPECT_NEAR(worse->vs_best->t_p_value, 1 - t / std::sqrt(2 + t * t), 1e-12);
+  EXPECT_NEAR(worse->vs_best->rmse_ratio, std::sqrt(50.0 / 14), 1e-12);
+  EXPECT_EQ(worse->vs_best->seeds, 3u);
+  // Three seeds are too few for a verdict, whatever the p.
+  EXPECT_EQ(worse->verdict, "too few seeds to tell (3 < 5)");
+  EXPECT_NE(sweep_summary_markdown(summary).find(" too few seeds to tell (3 < 5)"),
+            std::string::npos);
 }
 
 // Issue 19: detection probability and delay as sweep axes; with a radar,

@@ -1,5 +1,6 @@
 #include "chaostrack/metrics/diebold_mariano.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,9 +15,10 @@ int newey_west_lags(std::size_t samples, int horizon) {
 }
 
 std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
-                                              int lags) {
-  if (lags < 0)
-    throw std::invalid_argument(fmt::format("Diebold-Mariano: lags {} must be >= 0", lags));
+                                              int lags, int horizon) {
+  if (lags < 0 || horizon < 1)
+    throw std::invalid_argument(fmt::format(
+        "Diebold-Mariano: lags {} must be >= 0 and the horizon {} >= 1", lags, horizon));
   double sum = 0;
   std::size_t T = 0;
   for (const auto &s : segments)
@@ -44,8 +46,13 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
     return std::nullopt;
   DieboldMariano dm;
   dm.mean_differential = mean;
-  dm.statistic = mean / std::sqrt(variance / static_cast<double>(T));
-  dm.p_value = std::erfc(std::abs(dm.statistic) / std::sqrt(2.0));
+  const double t = static_cast<double>(T), h = horizon;
+  dm.uncorrected = mean / std::sqrt(variance / t);
+  // HLN (1997), eq. (9); the factor is real for T >= 2h - 1, else left at 1.
+  const double factor = (t + 1 - 2 * h + h * (h - 1) / t) / t;
+  dm.statistic = dm.uncorrected * (factor > 0 ? std::sqrt(factor) : 1.0);
+  const boost::math::students_t student(t - 1);
+  dm.p_value = 2 * boost::math::cdf(boost::math::complement(student, std::abs(dm.statistic)));
   dm.samples = T;
   dm.lags = lags;
   return dm;

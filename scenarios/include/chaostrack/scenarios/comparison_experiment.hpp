@@ -5,6 +5,7 @@
 // the seed `seed + r`; the flight and the sensor stay those of the scenario,
 // so deterministic predictors repeat themselves (their spread is zero).
 #include "chaostrack/metrics/diebold_mariano.hpp"
+#include "chaostrack/metrics/seed_tests.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <cstdint>
@@ -50,10 +51,15 @@ struct HorizonSpread {
   int horizon = 1;
   Spread rmse_3d, max_3d;
   std::optional<Spread> nees, coverage_95;
-  // Against the predictor of least mean 3-D RMSE at this horizon (`best`):
-  // the Diebold-Mariano test of squared 3-D errors over every run's samples
-  // both predicted (none for the best itself, or with no such sample).
+  // Against the predictor of least mean 3-D RMSE at this horizon (`best`),
+  // none for the best itself: across the runs, whose seeds are the
+  // replications, the tests of metrics/seed_tests.hpp on the per-run RMSE,
+  // Holm-adjusted over the report's table, and the verdict in words; and
+  // within the runs, the Diebold-Mariano test (HLN-corrected) of squared 3-D
+  // errors over every run's samples both score.
   std::string best;
+  std::optional<metrics::SeedTest> across_runs;
+  std::string verdict;
   std::optional<metrics::DieboldMariano> vs_best;
 };
 

@@ -8,6 +8,7 @@
 // (shards) run apart and merge. The format is documented in
 // scenarios/README.md.
 #include "chaostrack/metrics/diebold_mariano.hpp"
+#include "chaostrack/metrics/seed_tests.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include <cstdint>
@@ -175,10 +176,13 @@ struct SweepPoint {
   double max_median = 0, max_p10 = 0, max_p90 = 0;
   std::vector<HorizonPoint> horizons; // every horizon the cases scored, 1 first
   // Against the predictor of least median RMSE at this setting and sigma
-  // (`best`): the Diebold-Mariano test of the cases' mean squared 3-D errors,
-  // paired by seed; the cases are independent, so no lags (a paired z-test).
+  // (`best`): tests across seeds of the cases' RMSE (metrics/seed_tests.hpp),
+  // paired by seed, Holm-adjusted over the scenario and setting's table, and
+  // the verdict in words ("worse", "indistinguishable at 5 %", "too few
+  // seeds to tell (3 < 5)").
   std::string best;
-  std::optional<metrics::DieboldMariano> vs_best;
+  std::optional<metrics::SeedTest> vs_best;
+  std::string verdict;
 };
 struct SweepCurve {
   std::string scenario, predictor;

@@ -7,8 +7,11 @@
 // with V the Newey-West (1987) long-run variance, gamma_0 + 2 sum_{k<=L}
 // (1 - k / (L + 1)) gamma_k (Bartlett weights, never negative), is
 // asymptotically standard normal. Several independent segments (the runs of
-// an experiment, the cases of a sweep) pool their autocovariances, with
-// lags taken within a segment only. p is two-sided, from the normal.
+// an experiment) pool their autocovariances, with lags taken within a
+// segment only. In samples of the size of one run the normal over-rejects:
+// the statistic is corrected by Harvey, Leybourne and Newbold (1997),
+// DM* = DM sqrt((T + 1 - 2h + h (h - 1) / T) / T) for h-step forecasts, and
+// p is two-sided from Student's t with T - 1 degrees of freedom.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -18,7 +21,8 @@ namespace chaostrack::metrics {
 
 struct DieboldMariano {
   double mean_differential = 0; // mean of d: > 0 where A's loss is the larger
-  double statistic = 0;
+  double statistic = 0;         // DM*, corrected (HLN); > 0 where A's loss is the larger
+  double uncorrected = 0;       // DM
   double p_value = 1;
   std::size_t samples = 0; // T, over all segments
   int lags = 0;            // Newey-West truncation L
@@ -30,9 +34,10 @@ struct DieboldMariano {
 int newey_west_lags(std::size_t samples, int horizon);
 
 // nullopt for fewer than 2 differentials or a zero variance (identical
-// losses). Throws std::invalid_argument for negative lags or a non-finite value.
+// losses). Throws std::invalid_argument for negative lags, a horizon < 1 or a
+// non-finite value.
 std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
-                                              int lags);
+                                              int lags, int horizon = 1);
 
 // "p = 0.0031", or "p < 1e-16" below what a double's erfc tells apart from 0.
 std::string p_value_text(double p);

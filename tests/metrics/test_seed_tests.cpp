@@ -1,0 +1,87 @@
+// Tests across seeds against closed forms: the paired t test of log RMSE
+// ratios (Student's t with 2 degrees of freedom has a closed-form CDF), the
+// exact signed-rank distribution by counting, Holm's adjustment by hand.
+#include "chaostrack/metrics/seed_tests.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+using namespace chaostrack::metrics;
+
+TEST(SeedTests, PairedTOnLogRatiosMatchesTheClosedForm) {
+  // Log ratios ln 2, ln 2, ln 4: mean 4 ln2 / 3, sd ln2 / sqrt(3).
+  const auto t = seed_test({2, 4, 8}, {1, 2, 2});
+  ASSERT_TRUE(t);
+  const double mean = 4 * std::log(2.0) / 3, sd = std::log(2.0) / std::sqrt(3.0);
+  const double stat = mean / (sd / std::sqrt(3.0)); // 4
+  EXPECT_NEAR(t->mean_log_ratio, mean, 1e-14);
+  EXPECT_NEAR(t->t_statistic, stat, 1e-12);
+  // Two degrees of freedom: two-sided p = 1 - |t| / sqrt(2 + t^2).
+  EXPECT_NEAR(t->t_p_value, 1 - stat / std::sqrt(2 + stat * stat), 1e-12);
+  EXPECT_NEAR(t->rmse_ratio, std::sqrt((4 + 16 + 64) / 9.0), 1e-14);
+  EXPECT_EQ(t->seeds, 3u);
+  EXPECT_EQ(seed_verdict(*t), "too few seeds to tell (3 < 5)");
+}
+
+TEST(SeedTests, SignedRankIsExactByCountingAndNormalWithTies) {
+  EXPECT_DOUBLE_EQ(wilcoxon_exact_p(15, 5), 2.0 / 32); // all 5 positive: one subset of 32
+  EXPECT_DOUBLE_EQ(wilcoxon_exact_p(21, 6), 2.0 / 64);
+  EXPECT_DOUBLE_EQ(wilcoxon_exact_p(1, 5), 2 * 2.0 / 32); // {} and {1}
+  EXPECT_DOUBLE_EQ(wilcoxon_exact_p(7.5, 5), 1.0);        // the middle
+  // Ratios 2, 3, 1/4, 5, 6, 7: ranks of |log| 1, 2, 3, 4, 5, 6; W+ = 18.
+  const auto t = seed_test({2, 3, 1, 5, 6, 7}, {1, 1, 4, 1, 1, 1});
+  EXPECT_EQ(t->wilcoxon_statistic, 18);
+  EXPECT_TRUE(t->wilcoxon_exact);
+  EXPECT_DOUBLE_EQ(t->wilcoxon_p_value, wilcoxon_exact_p(18, 6));
+  // Ties (three ratios of 2, two of 1/2: midranks): the normal with the
+  // tie term sum(t^3 - t) / 48 = (24 + 6) / 48 and continuity correction.
+  const auto tied = seed_test({2, 2, 2, 1, 1}, {1, 1, 1, 2, 2});
+  EXPECT_FALSE(tied->wilcoxon_exact);
+  // |log| all equal: midrank 3 each; W+ = 9; mean 7.5; var 5 * 6 * 11 / 24 - 120 / 48.
+  EXPECT_DOUBLE_EQ(tied->wilcoxon_statistic, 9);
+  const double z = (9 - 7.5 - 0.5) / std::sqrt(13.75 - 2.5);
+  EXPECT_NEAR(tied->wilcoxon_p_value, std::erfc(z / std::sqrt(2.0)), 1e-12);
+}
+
+TEST(SeedTests, TheBootstrapIsSeededAndBracketsThePooledRatio) {
+  const std::vector<double> a = {1.1, 0.9, 1.3, 1.2, 1.0, 1.4, 0.95, 1.05},
+                            b = {1.0, 1.0, 1.0, 1.1, 0.9, 1.2, 1.0, 1.0};
+  const auto one = seed_test(a, b, 11), again = seed_test(a, b, 11), other = seed_test(a, b, 12);
+  EXPECT_EQ(one->ratio_lower, again->ratio_lower);
+  EXPECT_EQ(one->ratio_upper, again->ratio_upper);
+  EXPECT_NE(one->ratio_lower, other->ratio_lower);
+  EXPECT_LT(one->ratio_lower, one->rmse_ratio);
+  EXPECT_GT(one->ratio_upper, one->rmse_ratio);
+  // Every seed the same ratio: the interval is that ratio, the t test certain.
+  const auto same = seed_test({2, 4, 6, 8, 10}, {1, 2, 3, 4, 5});
+  EXPECT_NEAR(same->ratio_lower, 2, 1e-14);
+  EXPECT_NEAR(same->ratio_upper, 2, 1e-14);
+  EXPECT_EQ(same->t_p_value, 0);
+  EXPECT_EQ(seed_verdict(*same), "worse");
+}
+
+TEST(SeedTests, HolmAdjustsStepDownAndVerdictsUseIt) {
+  const auto adjusted = holm_adjust({0.01, 0.04, 0.03});
+  ASSERT_EQ(adjusted.size(), 3u);
+  EXPECT_DOUBLE_EQ(adjusted[0], 0.03); // 3 x 0.01
+  EXPECT_DOUBLE_EQ(adjusted[2], 0.06); // 2 x 0.03
+  EXPECT_DOUBLE_EQ(adjusted[1], 0.06); // max(0.06, 1 x 0.04)
+  EXPECT_TRUE(holm_adjust({}).empty());
+  SeedTest t;
+  t.seeds = 6;
+  t.mean_log_ratio = -0.2;
+  t.holm_p_value = 0.01;
+  EXPECT_EQ(seed_verdict(t), "better");
+  t.holm_p_value = 0.2;
+  EXPECT_EQ(seed_verdict(t), "indistinguishable at 5 %");
+}
+
+TEST(SeedTests, BadInputIsRefused) {
+  EXPECT_FALSE(seed_test({1}, {2}));
+  EXPECT_THROW(seed_test({1, 2}, {1}), std::invalid_argument);
+  EXPECT_THROW(seed_test({1, 0}, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(seed_test({1, NAN}, {1, 1}), std::invalid_argument);
+  EXPECT_THROW(wilcoxon_exact_p(3, 0), std::invalid_argument);
+}
