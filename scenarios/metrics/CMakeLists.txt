@@ -1,5 +1,7 @@
-#The metrics room : accuracy, consistency(Boost.Math's chi-square quantiles)
-#and timing of any predictor's output.
+# The metrics room: accuracy, consistency (Boost.Math's chi-square quantiles)
+# and timing of any predictor's output.
 chaostrack_add_library(
-    metrics SOURCES src / metrics.cpp src / consistency.cpp src / diebold_mariano.cpp src /
-    seed_tests.cpp PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS fmt::fmt Boost::headers)
+  metrics
+  SOURCES src/metrics.cpp src/consistency.cpp src/diebold_mariano.cpp src/seed_tests.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt Boost::headers)
