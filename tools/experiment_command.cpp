@@ -2,6 +2,7 @@
 // and the comparisons of experiments 2 and 3 (Tables 3 and 4).
 #include "cli_common.hpp"
 
+#include "chaostrack/render/experiment_plots.hpp"
 #include "chaostrack/scenarios/comparison_experiment.hpp"
 #include "chaostrack/scenarios/identification_experiment.hpp"
 
@@ -85,6 +86,8 @@ int experiment_command(const std::vector<std::string> &args) {
       const auto report = run_comparison_experiment(experiment, jobs);
       const std::string dir = out.empty() ? "results/" + experiment.name : out;
       write_comparison_report(report, dir);
+      if (const auto plot = render::write_anees_plot(report, dir))
+        std::cout << fmt::format("  Monte Carlo NEES -> {}\n", plot->string());
       const std::string table = comparison_markdown(report);
       std::cout << table
                 << fmt::format("\n-> {0}/table.md, {0}/table.csv, {0}/summary.csv, "

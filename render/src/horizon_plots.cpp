@@ -21,17 +21,6 @@ double interval_of(const RunResult &r) {
 double lg(double v) { return v > 0 && std::isfinite(v) ? std::log10(v) : NAN; }
 
 // [lo, hi] of the finite values, in whole quarters of a decade, padded.
-Range log_range(const std::vector<double> &v) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-  if (!(lo <= hi))
-    return {-1, 1};
-  return {std::floor(lo * 4) / 4 - 0.1, std::ceil(hi * 4) / 4 + 0.1};
-}
 
 } // namespace
 
@@ -44,7 +33,7 @@ cv::Mat horizon_error_plot(const RunResult &r, cv::Size size) {
   for (const auto &p : r.predictors)
     for (const auto &h : p.horizons)
       all.push_back(lg(h.against_truth.scored ? h.against_truth.rmse_3d : NAN));
-  const Range xr = log_range(x), yr = log_range(all);
+  const Range xr = log10_range(x), yr = log10_range(all);
   const Axes axes({0, 0, size.width - 240, size.height}, xr, yr);
   axes.frame(image, fmt::format("{}: 3-D RMSE against horizon (log scales)", r.scenario),
              "horizon (s, log scale)", "3-D RMSE (m, log scale)", log10_ticks(xr.lo, xr.hi),
@@ -102,7 +91,7 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
         }
       }
     }
-    const Range yr = log_range(all);
+    const Range yr = log10_range(all);
     const Axes axes({0, i * h, size.width - 240, h}, {s.t.front(), s.t.back()}, yr);
     Axes::Ticks xt;
     const auto ticks = nice_ticks(s.t.front(), s.t.back());

@@ -329,4 +329,16 @@ cv::Rect legend_beside(cv::Mat &image, cv::Rect area,
   return {area.x, area.y, area.width - column, area.height};
 }
 
+Range log10_range(const std::vector<double> &v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  if (!(lo <= hi))
+    return {-1, 1};
+  return {std::floor(lo * 4) / 4 - 0.1, std::ceil(hi * 4) / 4 + 0.1};
+}
+
 } // namespace chaostrack::render

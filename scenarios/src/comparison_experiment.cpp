@@ -2,6 +2,7 @@
 
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/sim/csv_output.hpp"
+#include "chaostrack/sim/sensor.hpp"
 #include "yaml_reader.hpp"
 
 #include <fmt/format.h>
@@ -76,8 +77,8 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
   const detail::YamlReader r(file);
   const YAML::Node root = detail::load_yaml_map(r, path, "experiment");
   r.expect_map(root, "the experiment",
-               {"experiment", "name", "description", "scenario", "runs", "seed", "predictors",
-                "paper", "expect"});
+               {"experiment", "name", "description", "scenario", "runs", "seed", "vary",
+                "predictors", "paper", "expect"});
   if (r.text(root, "experiment", "") != "comparison")
     r.fail(root, "this file is not a comparison experiment (experiment: comparison)");
   ComparisonExperiment e;
@@ -92,6 +93,7 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
     r.fail(root["scenario"], fmt::format("in the scenario: {}", err.what()));
   }
   e.runs = r.whole(root, "runs", e.runs, 1, 100000);
+  e.vary = r.choice(root, "vary", e.vary, {"predictors", "all"});
   if (const auto seed = r.optional_seed(root, "seed"))
     e.seed = *seed;
   const int axes = scenario_axes(e.scenario);
@@ -200,6 +202,20 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
   }
 }
 
+// Each run's NEES per sample at predictor p's horizon i (from its
+// first_scored), averaged over the runs at each sample.
+metrics::MonteCarloNees monte_carlo_anees(const std::vector<RunResult> &results, std::size_t p,
+                                          std::size_t i) {
+  std::vector<std::vector<double>> nees;
+  for (const auto &r : results) {
+    const auto &h = r.predictors[p].horizons[i];
+    nees.push_back(metrics::nees_per_sample(h.prediction, h.predicted, h.covariance,
+                                            h.covariance_valid, r.series.truth,
+                                            r.series.truth_valid, h.first_scored));
+  }
+  return metrics::monte_carlo_nees(nees, static_cast<int>(results[0].series.axes.size()));
+}
+
 // "worse, x1.8 (Holm p = 0.004; DM p = 0.003)", "best" or "-".
 std::string dm_cell(const HorizonSpread &h) {
   if (h.verdict.empty() && !h.vs_best)
@@ -230,7 +246,10 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
                                      e.seed, i, static_cast<std::uint64_t>(k))));
     }
     s.outputs = {false, false, false, false};
-    results[k] = run_scenario(s);
+    RunOptions options;
+    if (e.vary == "all") // run k's noise and truth seeds, derived as a sweep's are
+      options.seed = sim::derive_seed(e.seed, static_cast<std::uint64_t>(k));
+    results[k] = run_scenario(s, options);
   };
   tbb::task_arena arena(jobs == 0 ? tbb::task_arena::automatic : jobs);
   arena.execute([&] { tbb::parallel_for(0, e.runs, run); });
@@ -243,6 +262,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
   report.description = e.description;
   report.runs = e.runs;
   report.threshold = e.scenario.metrics.options.threshold;
+  report.t = results[0].series.t;
   const auto axes = results[0].series.axes;
   for (std::size_t p = 0; p < results[0].predictors.size(); ++p) {
     ComparisonRow row;
@@ -285,6 +305,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       HorizonSpread h;
       h.horizon = results[0].predictors[p].horizons[i].horizon;
       std::vector<double> r3, m3, nees, coverage;
+      int inside = 0;
       for (const auto &result : results) {
         const auto &hr = result.predictors[p].horizons[i];
         if (hr.against_truth.scored > 0) {
@@ -294,6 +315,8 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
         if (hr.consistency && hr.consistency->scored > 0) {
           nees.push_back(hr.consistency->nees);
           coverage.push_back(hr.consistency->coverage_95);
+          inside += hr.consistency->nees >= hr.consistency->nees_lower &&
+                    hr.consistency->nees <= hr.consistency->nees_upper;
         }
       }
       h.rmse_3d = spread(r3);
@@ -301,7 +324,10 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       if (!nees.empty()) {
         h.nees = spread(nees);
         h.coverage_95 = spread(coverage);
+        h.nees_inside_runs = static_cast<double>(inside) / static_cast<double>(nees.size());
       }
+      if (nees.size() == results.size()) // every run states a covariance here
+        h.anees = monte_carlo_anees(results, p, i);
       row.horizons.push_back(h);
     }
     if (const auto it = e.paper.find(row.name); it != e.paper.end())
@@ -369,7 +395,11 @@ std::string comparison_markdown(const ComparisonReport &r) {
     for (const auto &h : row.horizons)
       md += fmt::format(
           " {} ({}) | {} | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd), dm_cell(h),
-          h.nees ? fmt::format("{}, {:.1f} %", cell(h.nees->mean), 100 * h.coverage_95->mean)
+          h.nees ? fmt::format("{}, {:.1f} %{}", cell(h.nees->mean), 100 * h.coverage_95->mean,
+                               h.anees && h.anees->steps > 0
+                                   ? fmt::format("; ANEES in its band at {:.0f} % of {} samples",
+                                                 100 * h.anees->inside, h.anees->steps)
+                                   : std::string())
                  : std::string("-"));
     md += "\n";
   }
@@ -427,19 +457,35 @@ void write_comparison_report(const ComparisonReport &r, const std::filesystem::p
   horizons.stream() << "predictor,type,horizon,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,nees,"
                        "nees_sd,coverage_95,coverage_95_sd,best,seeds,rmse_ratio,ratio_lower,"
                        "ratio_upper,t_p_value,wilcoxon_p_value,holm_p_value,verdict,"
-                       "dm_statistic,dm_p_value,dm_samples,dm_lags\n";
+                       "dm_statistic,dm_p_value,dm_samples,dm_lags,nees_inside_runs,"
+                       "anees_steps,anees_inside,anees_lower,anees_upper\n";
   for (const auto &row : r.rows)
     for (const auto &h : row.horizons)
-      fmt::print(horizons.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                 row.name, row.type, h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd),
-                 csv(h.max_3d.mean), csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "",
-                 h.nees ? csv(h.nees->sd) : "", h.coverage_95 ? csv(h.coverage_95->mean) : "",
-                 h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best, seed_columns(h),
-                 h.vs_best ? csv(h.vs_best->statistic) : "",
-                 h.vs_best ? csv(h.vs_best->p_value) : "",
-                 h.vs_best ? fmt::format("{}", h.vs_best->samples) : "",
-                 h.vs_best ? fmt::format("{}", h.vs_best->lags) : "");
+      fmt::print(
+          horizons.stream(),
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name,
+          row.type, h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd), csv(h.max_3d.mean),
+          csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "", h.nees ? csv(h.nees->sd) : "",
+          h.coverage_95 ? csv(h.coverage_95->mean) : "",
+          h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best, seed_columns(h),
+          h.vs_best ? csv(h.vs_best->statistic) : "", h.vs_best ? csv(h.vs_best->p_value) : "",
+          h.vs_best ? fmt::format("{}", h.vs_best->samples) : "",
+          h.vs_best ? fmt::format("{}", h.vs_best->lags) : "", csv(h.nees_inside_runs),
+          h.anees ? fmt::format("{}", h.anees->steps) : "", h.anees ? csv(h.anees->inside) : "",
+          h.anees ? csv(h.anees->lower) : "", h.anees ? csv(h.anees->upper) : "");
   horizons.commit();
+  // The average NEES over the runs at each sample, where any run scored it.
+  sim::AtomicOutputFile anees(dir / "anees.csv");
+  anees.stream() << "predictor,horizon,sample,t,runs,anees,lower,upper\n";
+  for (const auto &row : r.rows)
+    for (const auto &h : row.horizons)
+      if (h.anees)
+        for (std::size_t k = 0; k < h.anees->anees.size(); ++k)
+          if (h.anees->runs[k] > 0)
+            fmt::print(anees.stream(), "{},{},{},{},{},{},{},{}\n", row.name, h.horizon, k,
+                       k < r.t.size() ? csv(r.t[k]) : "", h.anees->runs[k], csv(h.anees->anees[k]),
+                       csv(h.anees->lower), csv(h.anees->upper));
+  anees.commit();
   sim::AtomicOutputFile md(dir / "table.md");
   md.stream() << comparison_markdown(r);
   md.commit();

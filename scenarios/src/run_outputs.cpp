@@ -80,6 +80,8 @@ json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c) {
   j["singular"] = c->singular;
   const bool any = c->scored > 0;
   j["nees"] = any ? json(c->nees) : json(nullptr);
+  j["autocorrelation_time"] = any ? json(c->autocorrelation_time) : json(nullptr);
+  j["effective_samples"] = any ? json(c->effective_samples) : json(nullptr);
   j["nees_interval_95"] = any ? json({c->nees_lower, c->nees_upper}) : json(nullptr);
   j["nees_inside_interval"] =
       any ? json(c->nees >= c->nees_lower && c->nees <= c->nees_upper) : json(nullptr);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace chaostrack::metrics;
 
@@ -82,3 +83,36 @@ TEST(Consistency, WarmupSingularAndMissingCovariancesAreLeftOut) {
 }
 
 } // namespace
+
+// Geyer's initial positive sequence by hand, and its value on AR(1).
+TEST(AutocorrelationTime, MatchesAHandComputationAndTheAr1ClosedForm) {
+  // 1, 2, 3, 4: gamma = 1.25, 0.3125, -0.375, -0.5625; the first pair sum
+  // 1 + 0.25 is positive, the next (-0.3 - 0.45) is not: tau = -1 + 2 x 1.25.
+  EXPECT_NEAR(integrated_autocorrelation_time({1, 2, 3, 4}), 1.5, 1e-12);
+  EXPECT_EQ(integrated_autocorrelation_time({5, 5, 5}), 1.0); // constant
+  EXPECT_EQ(integrated_autocorrelation_time({5}), 1.0);
+  // AR(1) with phi = 0.6: tau = (1 + phi) / (1 - phi) = 4.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<double> x(50000);
+  double v = 0;
+  for (auto &e : x)
+    e = v = 0.6 * v + g(rng);
+  EXPECT_NEAR(integrated_autocorrelation_time(x), 4.0, 0.3);
+}
+
+// The Monte Carlo band of M runs by hand (d = 1: chi2(2) / 2 for two runs).
+TEST(MonteCarloNees, AveragesEachStepOverTheRunsAgainstTheBand) {
+  const double nan = std::nan("");
+  const auto mc = monte_carlo_nees({{1, nan, 9}, {2, 3, 0.01}}, 1);
+  EXPECT_EQ(mc.full_runs, 2);
+  EXPECT_NEAR(mc.lower, -std::log(0.975), 1e-12);
+  EXPECT_NEAR(mc.upper, -std::log(0.025), 1e-12);
+  EXPECT_EQ(mc.anees[0], 1.5);
+  EXPECT_EQ(mc.anees[1], 3); // one run scored it: averaged, not tested
+  EXPECT_EQ(mc.runs[1], 1);
+  EXPECT_NEAR(mc.anees[2], 4.505, 1e-12);
+  EXPECT_EQ(mc.steps, 2u);
+  EXPECT_EQ(mc.inside, 0.5); // 1.5 inside [0.025, 3.69], 4.505 above
+  EXPECT_THROW(monte_carlo_nees({{1, 2}, {1}}, 1), std::invalid_argument);
+}

@@ -54,12 +54,14 @@ TEST(SeedTests, TheBootstrapIsSeededAndBracketsThePooledRatio) {
   EXPECT_NE(one->ratio_lower, other->ratio_lower);
   EXPECT_LT(one->ratio_lower, one->rmse_ratio);
   EXPECT_GT(one->ratio_upper, one->rmse_ratio);
-  // Every seed the same ratio: the interval is that ratio, the t test certain.
+  // Every seed the same ratio (the seeds did not vary the data): the interval
+  // is that ratio, and no verdict.
   const auto same = seed_test({2, 4, 6, 8, 10}, {1, 2, 3, 4, 5});
   EXPECT_NEAR(same->ratio_lower, 2, 1e-14);
   EXPECT_NEAR(same->ratio_upper, 2, 1e-14);
-  EXPECT_EQ(same->t_p_value, 0);
-  EXPECT_EQ(seed_verdict(*same), "worse");
+  EXPECT_TRUE(same->identical);
+  EXPECT_EQ(seed_verdict(*same),
+            "cannot tell: every seed gave the same ratio (do the seeds vary the data?)");
 }
 
 TEST(SeedTests, HolmAdjustsStepDownAndVerdictsUseIt) {

@@ -176,6 +176,34 @@ TEST(ComparisonExperiment, WritesCsvAndMarkdownBesideThePaper) {
   fs::remove_all(dir);
 }
 
+// With vary: all each run draws its own truth and noise: the deterministic
+// filters then differ run to run, and the Monte Carlo test across the runs
+// finds the matched filter inside its band, the overconfident one outside.
+TEST(ComparisonExperiment, RunsThatVaryTheDataGiveTheMonteCarloConsistencyTest) {
+  auto e = load_comparison_experiment(shipped() / "consistency-cv.yaml");
+  EXPECT_EQ(e.vary, "all");
+  e.runs = 30;
+  const auto report = run_comparison_experiment(e);
+  ASSERT_EQ(report.rows.size(), 2u);
+  const auto &matched = report.rows[0], &small = report.rows[1];
+  EXPECT_GT(matched.rmse_3d.sd, 0.0);
+  ASSERT_EQ(matched.horizons.size(), 3u);
+  const auto [lo, hi] = chaostrack::metrics::nees_interval(30, 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE("horizon " + std::to_string(matched.horizons[i].horizon));
+    const auto &a = matched.horizons[i].anees, &b = small.horizons[i].anees;
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->lower, lo);
+    EXPECT_EQ(a->upper, hi);
+    EXPECT_GT(a->steps, 800u);
+    EXPECT_GT(a->inside, 0.85);
+    EXPECT_LT(b->inside, 0.05);
+    EXPECT_GT(*matched.horizons[i].nees_inside_runs, 0.8);
+    EXPECT_EQ(*small.horizons[i].nees_inside_runs, 0.0);
+    EXPECT_EQ(small.horizons[i].verdict, "worse");
+  }
+}
+
 std::string error_of(const std::string &text) {
   const fs::path dir = fs::temp_directory_path() / "chaostrack_comparison_bad";
   fs::create_directories(dir);
@@ -204,6 +232,7 @@ TEST(ComparisonExperiment, BadFilesNameTheProblem) {
             ":4:18: parameter 'kernel_width' must be >= 0, got -1");
   EXPECT_EQ(error_of("experiment: comparison\nscenario: nowhere.yaml\n").substr(0, 17),
             ":2:11: in the sce");
+  EXPECT_EQ(error_of(head + "vary: noise\n").substr(0, 35), ":3:7: vary 'noise' is not one of al");
   EXPECT_EQ(error_of("experiment: identification\n"),
             ":1:1: this file is not a comparison experiment (experiment: comparison)");
 }

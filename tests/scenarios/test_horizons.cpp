@@ -159,6 +159,32 @@ TEST(Horizons, MatchedKalmanIsConsistentAndAnOverconfidentOneIsNot) {
   }
 }
 
+// One run's interval counts its samples as N / tau (the NEES series'
+// autocorrelation time): the matched filter's mean NEES lies inside it in
+// most seeds (with N itself: 4 of 10 at h = 1), the overconfident one's never.
+TEST(Horizons, OneRunsIntervalAllowsForErrorsCorrelatedInTime) {
+  const auto sc = kinematic(1.0, R"([{type: cv-kalman, process_noise: 1.0, measurement_noise: 1.0},
+             {type: cv-kalman, process_noise: 0.1, measurement_noise: 1.0}])");
+  constexpr int kRuns = 40;
+  int inside[2][3] = {};
+  for (int run = 0; run < kRuns; ++run) {
+    RunOptions o;
+    o.seed = 2000 + run;
+    const auto r = run_scenario(sc, o);
+    for (int p = 0; p < 2; ++p)
+      for (int i = 0; i < 3; ++i) {
+        const auto &c = *r.predictors[p].horizons[i].consistency;
+        ASSERT_GT(c.autocorrelation_time, i == 0 ? 1.0 : 2.0) << "run " << run << " h " << i;
+        EXPECT_NEAR(c.effective_samples, c.scored / c.autocorrelation_time, 1e-9);
+        inside[p][i] += c.nees >= c.nees_lower && c.nees <= c.nees_upper;
+      }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(inside[0][i], 33) << "horizon index " << i; // 95 %: 38 expected, sd 1.4
+    EXPECT_EQ(inside[1][i], 0) << "horizon index " << i;
+  }
+}
+
 TEST(Horizons, SecondsRoundToSamplesAndTheResolvedScenarioListsSamples) {
   auto sc = kinematic(1.0, "[{type: cv-kalman}]", 40);
   sc.metrics.horizons = {1};

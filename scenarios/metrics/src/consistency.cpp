@@ -4,9 +4,11 @@
 #include <boost/math/distributions/chi_squared.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 namespace chaostrack::metrics {
 namespace {
@@ -53,15 +55,79 @@ bool normalised_error(const Eigen::MatrixXd &prediction, const Eigen::MatrixXd &
 
 } // namespace
 
-std::pair<double, double> nees_interval(std::size_t samples, int dimension, double level) {
-  if (samples < 1 || dimension < 1 || !(level > 0 && level < 1))
+std::pair<double, double> nees_interval(double samples, int dimension, double level) {
+  if (!(samples >= 1) || !std::isfinite(samples) || dimension < 1 || !(level > 0 && level < 1))
     throw std::invalid_argument(fmt::format("nees_interval needs N >= 1, d >= 1 and a level in "
                                             "(0, 1), got N = {}, d = {}, level = {}",
                                             samples, dimension, level));
-  const double n = static_cast<double>(samples);
+  const double n = samples;
   const boost::math::chi_squared chi2(n * dimension);
   return {boost::math::quantile(chi2, (1 - level) / 2) / n,
           boost::math::quantile(chi2, (1 + level) / 2) / n};
+}
+
+double integrated_autocorrelation_time(const std::vector<double> &x) {
+  const std::size_t n = x.size();
+  if (n < 2)
+    return 1;
+  double mean = 0;
+  for (double v : x)
+    mean += v;
+  mean /= static_cast<double>(n);
+  const auto gamma = [&](std::size_t k) {
+    double g = 0;
+    for (std::size_t t = k; t < n; ++t)
+      g += (x[t] - mean) * (x[t - k] - mean);
+    return g / static_cast<double>(n);
+  };
+  const double g0 = gamma(0);
+  if (!(g0 > 0))
+    return 1;
+  double tau = -1, previous = INFINITY;
+  for (std::size_t m = 0; 2 * m + 1 < n; ++m) {
+    const double pair = (gamma(2 * m) + gamma(2 * m + 1)) / g0;
+    if (!(pair > 0))
+      break;
+    previous = std::min(previous, pair);
+    tau += 2 * previous;
+  }
+  return std::max(tau, 1.0 / static_cast<double>(n));
+}
+
+MonteCarloNees monte_carlo_nees(const std::vector<std::vector<double>> &nees, int dimension,
+                                double level) {
+  MonteCarloNees mc;
+  mc.full_runs = static_cast<int>(nees.size());
+  if (nees.empty())
+    return mc;
+  const std::size_t steps = nees[0].size();
+  for (const auto &run : nees)
+    if (run.size() != steps)
+      throw std::invalid_argument(
+          fmt::format("Monte Carlo NEES: runs of {} and {} steps; every run needs the same", steps,
+                      run.size()));
+  std::tie(mc.lower, mc.upper) = nees_interval(static_cast<double>(nees.size()), dimension, level);
+  mc.anees.assign(steps, std::numeric_limits<double>::quiet_NaN());
+  mc.runs.assign(steps, 0);
+  std::size_t inside = 0;
+  for (std::size_t k = 0; k < steps; ++k) {
+    double sum = 0;
+    for (const auto &run : nees)
+      if (!std::isnan(run[k])) {
+        sum += run[k];
+        ++mc.runs[k];
+      }
+    if (mc.runs[k] == 0)
+      continue;
+    mc.anees[k] = sum / mc.runs[k];
+    if (mc.runs[k] == mc.full_runs) {
+      ++mc.steps;
+      inside += mc.anees[k] >= mc.lower && mc.anees[k] <= mc.upper;
+    }
+  }
+  if (mc.steps > 0)
+    mc.inside = static_cast<double>(inside) / static_cast<double>(mc.steps);
+  return mc;
 }
 
 double ellipsoid_radius_squared(int dimension, double level) {
@@ -84,6 +150,7 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
   ConsistencyMetrics m;
   double sum = 0, sum_log = 0, block_sum = 0;
   std::size_t inside = 0;
+  std::vector<double> series; // the scored NEES in time order
   int in_block = 0;
   for (Eigen::Index k = options.warmup; k < n; ++k) {
     if (!predicted[k] || !covariance_valid[k] || !reference_valid[k])
@@ -94,6 +161,7 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
       continue;
     }
     ++m.scored;
+    series.push_back(q);
     sum += q;
     sum_log += -0.5 * (d * kLog2Pi + log_det + q);
     inside += q <= radius2;
@@ -112,7 +180,9 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
   m.nees = sum / count;
   m.log_density = sum_log / count;
   m.coverage_95 = static_cast<double>(inside) / count;
-  std::tie(m.nees_lower, m.nees_upper) = nees_interval(m.scored, d);
+  m.autocorrelation_time = integrated_autocorrelation_time(series);
+  m.effective_samples = std::clamp(count / m.autocorrelation_time, 1.0, count);
+  std::tie(m.nees_lower, m.nees_upper) = nees_interval(m.effective_samples, d);
   return m;
 }
 

@@ -141,9 +141,8 @@ std::optional<SeedTest> seed_test(const std::vector<double> &a, const std::vecto
         boost::math::statistics::one_sample_t_test(mean, variance, static_cast<double>(n), 0.0);
     t.t_statistic = stat;
     t.t_p_value = p;
-  } else { // every seed the same ratio: certain, unless that ratio is 1
-    t.t_statistic = mean == 0 ? 0 : std::copysign(INFINITY, mean);
-    t.t_p_value = mean == 0 ? 1 : 0;
+  } else { // every seed the same ratio: the seeds did not vary what differs
+    t.identical = true;
   }
   t.holm_p_value = t.t_p_value;
   signed_rank(x, t);
@@ -182,6 +181,8 @@ std::vector<double> holm_adjust(const std::vector<double> &p) {
 std::string seed_verdict(const SeedTest &t, double level) {
   if (t.seeds < kMinSeeds)
     return fmt::format("too few seeds to tell ({} < {})", t.seeds, kMinSeeds);
+  if (t.identical)
+    return "cannot tell: every seed gave the same ratio (do the seeds vary the data?)";
   if (t.holm_p_value < level)
     return t.mean_log_ratio < 0 ? "better" : "worse";
   return fmt::format("indistinguishable at {:g} %", 100 * level);

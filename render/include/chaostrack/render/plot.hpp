@@ -67,6 +67,9 @@ private:
 // ("0.01", "1e-5"); the other 1..9 x 10^k as minor ticks (empty labels: a
 // light grid line and a short mark) while it spans under 6 decades.
 Axes::Ticks log10_ticks(double lo, double hi);
+// The range of finite log10 values, out to the next quarter decade and
+// padded by 0.1 ({-1, 1} if none is finite).
+Range log10_range(const std::vector<double> &log10_values);
 
 // Draws the legend in a column at the right of `area` (outside the data) and
 // returns the rest of `area`, for the axes.

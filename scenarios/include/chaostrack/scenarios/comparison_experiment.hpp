@@ -4,6 +4,7 @@
 // beside the paper's values. Run r gives every predictor that takes a seed
 // the seed `seed + r`; the flight and the sensor stay those of the scenario,
 // so deterministic predictors repeat themselves (their spread is zero).
+#include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/metrics/seed_tests.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
@@ -34,6 +35,13 @@ struct ComparisonExperiment {
   Scenario scenario; // with the experiment's predictors
   int runs = 50;
   std::uint64_t seed = 1;
+  // What differs between runs: "predictors" (the paper's protocol: one
+  // flight and its noise, the seeded predictors reseeded each run) or "all"
+  // (each run also its own noise and kinematic truth, from
+  // sim::derive_seed(seed, run)): only then are runs replications of the
+  // data, as the Monte Carlo consistency test and tests across seeds of
+  // deterministic predictors need.
+  std::string vary = "predictors";
   std::map<std::string, PaperValues> paper; // by our predictor label
   std::vector<Expectation> expect;          // on the means over the runs
 };
@@ -51,6 +59,13 @@ struct HorizonSpread {
   int horizon = 1;
   Spread rmse_3d, max_3d;
   std::optional<Spread> nees, coverage_95;
+  // The fraction of runs whose mean NEES lies inside that run's own 95 %
+  // interval (ConsistencyMetrics: for its effective sample count).
+  std::optional<double> nees_inside_runs;
+  // The Monte Carlo test across the runs (metrics::monte_carlo_nees): the
+  // average NEES over the runs at each sample against chi2(M d) / M, where
+  // every run states a covariance at this horizon.
+  std::optional<metrics::MonteCarloNees> anees;
   // Against the predictor of least mean 3-D RMSE at this horizon (`best`),
   // none for the best itself: across the runs, whose seeds are the
   // replications, the tests of metrics/seed_tests.hpp on the per-run RMSE,
@@ -76,7 +91,8 @@ struct ComparisonRow {
 struct ComparisonReport {
   std::string name, description;
   int runs = 0;
-  double threshold = 0; // of fraction_above
+  double threshold = 0;  // of fraction_above
+  std::vector<double> t; // the runs' sample times (every run has the same)
   std::vector<ComparisonRow> rows;
 };
 

@@ -19,9 +19,15 @@ struct ConsistencyMetrics {
   std::size_t scored = 0;   // samples with a prediction, its covariance and a valid reference
   std::size_t singular = 0; // of those, left out: the covariance is not positive definite
   double nees = 0;          // average e^T P^-1 e over the scored samples
-  // The two-sided 95 % interval of that average for `scored` independent
-  // samples: chi2_{d N}(0.025) / N and chi2_{d N}(0.975) / N. Errors at a
-  // horizon > 1 overlap in time and are not independent: read it as a guide.
+  // One run's errors are correlated in time (strongly at long horizons), so
+  // N of them weigh as N / tau independent ones: tau, the integrated
+  // autocorrelation time of the NEES series, by Geyer's (1992) initial
+  // positive sequence estimator; effective_samples = N / tau, in [1, N].
+  double autocorrelation_time = 1, effective_samples = 0;
+  // The two-sided 95 % interval of the average for effective_samples
+  // independent chi-square(d) values: chi2_{d Ne}(0.025) / Ne and
+  // chi2_{d Ne}(0.975) / Ne (the chi-square with the mean and variance,
+  // 2d / Ne, of a consistent predictor's average).
   double nees_lower = 0, nees_upper = 0;
   double coverage_95 = 0;         // fraction with e^T P^-1 e <= chi2_d(0.95)
   double log_density = 0;         // mean log N(reference; prediction, P)
@@ -30,7 +36,29 @@ struct ConsistencyMetrics {
 
 // The two-sided interval [chi2_{dN}((1 - level) / 2), chi2_{dN}((1 + level) / 2)] / N
 // of the average of N independent chi-square(d) values. Needs N, d >= 1.
-std::pair<double, double> nees_interval(std::size_t samples, int dimension, double level = 0.95);
+std::pair<double, double> nees_interval(double samples, int dimension, double level = 0.95);
+// Geyer's initial positive sequence estimate of the integrated
+// autocorrelation time 1 + 2 sum_k rho_k of a series (1 if it is constant or
+// shorter than 2): the sums of adjacent autocorrelations are added while
+// positive, each at most the one before (the initial monotone sequence).
+double integrated_autocorrelation_time(const std::vector<double> &series);
+
+// The Monte Carlo consistency test (Bar-Shalom, Li and Kirubarajan 2001,
+// Section 5.4.2): at each time step k the average NEES over the M runs,
+// against the band [chi2_{M d}(0.025), chi2_{M d}(0.975)] / M of M
+// independent chi-square(d) values, runs being independent.
+struct MonteCarloNees {
+  std::vector<double> anees;   // per step, NaN where no run scored
+  std::vector<int> runs;       // per step: how many runs scored it
+  int full_runs = 0;           // M: the runs of the experiment
+  double lower = 0, upper = 0; // the band for M runs
+  std::size_t steps = 0;       // steps that every run scored
+  double inside = 0;           // of those, the fraction with ANEES inside the band
+};
+// `nees[r][k]`: run r's NEES at step k, NaN where not scored (nees_per_sample);
+// every run the same length. Throws std::invalid_argument otherwise.
+MonteCarloNees monte_carlo_nees(const std::vector<std::vector<double>> &nees, int dimension,
+                                double level = 0.95);
 // chi2_d(level): the squared radius of the `level` ellipsoid in d dimensions.
 double ellipsoid_radius_squared(int dimension, double level = 0.95);
 

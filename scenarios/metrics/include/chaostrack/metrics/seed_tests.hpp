@@ -34,6 +34,9 @@ struct SeedTest {
   double wilcoxon_p_value = 1;             // two-sided
   bool wilcoxon_exact = true;
   double holm_p_value = 1; // t_p_value, Holm-adjusted over its table (holm_adjust)
+  // Every seed gave the same ratio (two deterministic predictors on runs
+  // that vary only the predictors' seeds): no variance, no test; t_p_value 1.
+  bool identical = false;
 };
 
 // A against B, seed by seed (a[i] and b[i] of the same seed). nullopt for
@@ -52,8 +55,8 @@ std::vector<double> holm_adjust(const std::vector<double> &p_values);
 double wilcoxon_exact_p(double w_plus, std::size_t n);
 
 // In words, from the Holm-adjusted t p at `level`: "better" (A's errors
-// smaller), "worse", "indistinguishable at 5 %", or with fewer than kMinSeeds
-// seeds "too few seeds to tell (3 < 5)".
+// smaller), "worse", "indistinguishable at 5 %"; with fewer than kMinSeeds
+// seeds "too few seeds to tell (3 < 5)"; with identical ratios "cannot tell".
 std::string seed_verdict(const SeedTest &test, double level = 0.05);
 
 } // namespace chaostrack::metrics
