@@ -308,6 +308,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       int inside = 0;
       for (const auto &result : results) {
         const auto &hr = result.predictors[p].horizons[i];
+        h.rmse_3d_runs.push_back(hr.against_truth.scored > 0 ? hr.against_truth.rmse_3d : 0.0);
         if (hr.against_truth.scored > 0) {
           r3.push_back(hr.against_truth.rmse_3d);
           m3.push_back(hr.against_truth.max_error_3d);

@@ -4,10 +4,14 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
 
+#include "chaostrack/metrics/diebold_mariano.hpp"
+#include "chaostrack/metrics/seed_tests.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace chaostrack::scenarios {
 namespace {
@@ -133,11 +137,17 @@ const std::vector<ExpectationMetric> &expectation_metrics() {
       {"rmse", "m", "RMSE of one axis", true, false, {C::run, C::comparison}},
       {"mae", "m", "mean absolute error of one axis", true, false, {C::run, C::comparison}},
       {"mse", "m^2", "mean squared error of one axis", true, false, {C::run, C::comparison}},
-      {"r2", "", "coefficient of determination of one axis", true, false, {C::run, C::comparison}},
+      {"r2",
+       "",
+       "coefficient of determination of one axis",
+       true,
+       false,
+       {C::run, C::comparison},
+       false},
       {"nees", "", "mean NEES of the predicted covariance (its dimension when consistent)", false,
-       true, kAll},
+       true, kAll, false},
       {"coverage_95", "", "fraction of truths inside the predicted 95 % ellipsoid", false, true,
-       kAll},
+       kAll, false},
       {"step_time_median_us", "us", "median wall time of a step", false, false, {C::run}},
       {"step_time_p95_us", "us", "95th percentile of a step's wall time", false, false, {C::run}},
       {"step_time_mean_us",
@@ -166,19 +176,21 @@ std::string expectation_subject(const Expectation &e) {
   return s;
 }
 
-ExpectationOutcome judge(const Expectation &e, std::string scenario, std::string predictor,
-                         std::optional<double> value) {
+namespace {
+
+// `value` against [min, max], said with `subject` and `unit`.
+ExpectationOutcome bounded(const Expectation &e, std::string scenario, std::string predictor,
+                           std::string subject, std::string unit, std::optional<double> value,
+                           std::optional<double> min, std::optional<double> max,
+                           const std::string &not_measured) {
   ExpectationOutcome o;
   o.scenario = std::move(scenario);
   o.predictor = std::move(predictor);
-  o.subject = expectation_subject(e);
-  if (e.sigma)
-    o.subject += " @sigma=" + number(*e.sigma);
-  const auto *metric = find_expectation_metric(e.metric);
-  o.unit = metric ? metric->unit : "";
+  o.subject = std::move(subject);
+  o.unit = std::move(unit);
   o.value = value;
-  o.min = e.min;
-  o.max = e.max;
+  o.min = min;
+  o.max = max;
   o.line = e.line;
   // As many digits as tell the value from a bound it is close to.
   int digits = 4;
@@ -191,44 +203,245 @@ ExpectationOutcome judge(const Expectation &e, std::string scenario, std::string
     return fmt::format("{:.{}g}", v, digits) + (o.unit.empty() ? "" : " " + o.unit);
   };
   std::string bounds;
-  if (e.min)
-    bounds += "min " + show(*e.min);
-  if (e.max)
-    bounds += (bounds.empty() ? "" : ", ") + ("max " + show(*e.max));
+  if (min)
+    bounds += "min " + show(*min);
+  if (max)
+    bounds += (bounds.empty() ? "" : ", ") + ("max " + show(*max));
   if (!value || !std::isfinite(*value)) {
     o.passed = false;
-    o.message = fmt::format("not measured (nothing scored or no covariance); expected {}", bounds);
+    o.message = fmt::format("not measured ({}); expected {}", not_measured, bounds);
     return o;
   }
-  const bool low = e.min && *value < *e.min, high = e.max && *value > *e.max;
+  const bool low = min && *value < *min, high = max && *value > *max;
   o.passed = !low && !high;
   const std::string measured = show(*value);
   if (high)
-    o.message = fmt::format("{} > max {}", measured, show(*e.max));
+    o.message = fmt::format("{} > max {}", measured, show(*max));
   else if (low)
-    o.message = fmt::format("{} < min {}", measured, show(*e.min));
+    o.message = fmt::format("{} < min {}", measured, show(*min));
   else
     o.message = fmt::format("{} within {}", measured, bounds);
   return o;
 }
 
+std::string full_subject(const Expectation &e) {
+  std::string s = expectation_subject(e);
+  if (e.sigma)
+    s += " @sigma=" + number(*e.sigma);
+  return s;
+}
+
+} // namespace
+
+ExpectationOutcome judge(const Expectation &e, std::string scenario, std::string predictor,
+                         std::optional<double> value) {
+  const auto *metric = find_expectation_metric(e.metric);
+  return bounded(e, std::move(scenario), std::move(predictor), full_subject(e),
+                 metric ? metric->unit : "", value, e.min, e.max,
+                 "nothing scored or no covariance");
+}
+
+namespace {
+
+// One predictor's value of the expectation's metric, among all of one run,
+// experiment or sweep point.
+struct Candidate {
+  std::string name, type;
+  std::optional<double> value;
+};
+// The one-sided test of candidate i's errors against j's: p of "i's are not
+// larger" against "larger", or why there is none.
+struct OneSided {
+  std::optional<double> p;
+  std::string method, why_not;
+};
+using OneSidedTest = std::function<OneSided(std::size_t i, std::size_t j)>;
+
+std::optional<std::size_t> find_candidate(const std::vector<Candidate> &all,
+                                          const std::string &name) {
+  for (std::size_t j = 0; j < all.size(); ++j)
+    if (all[j].name == name)
+      return j;
+  for (std::size_t j = 0; j < all.size(); ++j)
+    if (all[j].type == name)
+      return j;
+  return std::nullopt;
+}
+
+ExpectationOutcome judge_relative(const Expectation &e, const std::string &scenario,
+                                  const std::vector<Candidate> &all, std::size_t i,
+                                  const OneSidedTest &test) {
+  const auto &me = all[i];
+  if (e.rank) {
+    std::optional<double> rank;
+    if (me.value) {
+      int below = 0;
+      for (const auto &c : all)
+        below += c.value && *c.value < *me.value;
+      rank = below + 1;
+    }
+    auto o = bounded(e, scenario, me.name, "rank of " + full_subject(e), "", rank, std::nullopt,
+                     static_cast<double>(*e.rank), "nothing scored");
+    if (rank) {
+      std::optional<std::size_t> best;
+      for (std::size_t j = 0; j < all.size(); ++j)
+        if (all[j].value && (!best || *all[j].value < *all[*best].value))
+          best = j;
+      o.message += fmt::format(" of {} (least: {} {})", all.size(), all[*best].name,
+                               number(*all[*best].value));
+    }
+    return o;
+  }
+  if (!e.of.empty()) {
+    std::optional<std::size_t> ref;
+    if (e.of == "best") {
+      for (std::size_t j = 0; j < all.size(); ++j)
+        if (all[j].value && (!ref || *all[j].value < *all[*ref].value))
+          ref = j;
+    } else {
+      ref = find_candidate(all, e.of);
+    }
+    const std::string of = ref ? all[*ref].name : e.of;
+    std::optional<double> ratio;
+    std::string why = "nothing scored";
+    if (!ref || !all[*ref].value)
+      why = fmt::format("{} has no value", of);
+    else if (me.value && *all[*ref].value > 0)
+      ratio = *me.value / *all[*ref].value;
+    else if (me.value)
+      why = fmt::format("{}'s value is 0", of);
+    auto o = bounded(e, scenario, me.name,
+                     fmt::format("{} / {}{}", full_subject(e), e.of == "best" ? "best " : "", of),
+                     "", ratio, e.min_ratio, e.max_ratio, why);
+    if (ratio)
+      o.message += fmt::format(" ({} against {})", number(*me.value), number(*all[*ref].value));
+    return o;
+  }
+  // not_worse_than
+  ExpectationOutcome o;
+  o.scenario = scenario;
+  o.predictor = me.name;
+  o.subject = fmt::format("{} not worse than {}", full_subject(e), e.not_worse_than);
+  o.line = e.line;
+  const auto j = find_candidate(all, e.not_worse_than);
+  const OneSided t = j ? test(i, *j) : OneSided{std::nullopt, "", "it did not run"};
+  if (!t.p) {
+    o.passed = false;
+    o.message = fmt::format("cannot tell: {}", t.why_not);
+    return o;
+  }
+  o.value = *t.p;
+  o.min = e.p;
+  o.passed = *t.p >= e.p;
+  o.message = o.passed ? fmt::format("not shown worse: one-sided {} p = {:.3g} >= {:g}", t.method,
+                                     *t.p, e.p)
+                       : fmt::format("worse: one-sided {} p = {:.3g} < {:g}", t.method, *t.p, e.p);
+  return o;
+}
+
+// Every expectation's outcomes for the predictors it names among `all`.
+void judge_among(const Expectation &e, const std::string &scenario,
+                 const std::vector<Candidate> &all, const OneSidedTest &test,
+                 std::vector<ExpectationOutcome> &out) {
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (matches(e.predictor, all[i].name, all[i].type))
+      out.push_back(e.relative() ? judge_relative(e, scenario, all, i, test)
+                                 : judge(e, scenario, all[i].name, all[i].value));
+}
+
+// One-sided p of "A's errors are larger" from a two-sided p and the sign of
+// the statistic (> 0 where A's are larger).
+double one_sided(double two_sided, double statistic) {
+  return statistic > 0 ? two_sided / 2 : 1 - two_sided / 2;
+}
+
+} // namespace
+
+namespace {
+
+const HorizonRun &horizon_of(const PredictorRun &p, int horizon) {
+  for (const auto &h : p.horizons)
+    if (h.horizon == horizon)
+      return h;
+  return p.horizons.front(); // the loader checked the horizon is scored
+}
+
+const HorizonSpread &spread_of(const ComparisonRow &row, int horizon) {
+  for (const auto &h : row.horizons)
+    if (h.horizon == horizon)
+      return h;
+  return row.horizons.front();
+}
+
+bool same_setting(const SweepCurve &a, const SweepCurve &b) {
+  return a.scenario == b.scenario && a.outlier_rate == b.outlier_rate && a.dropout == b.dropout &&
+         a.detection_probability == b.detection_probability && a.delay == b.delay;
+}
+
+std::string type_of(const Sweep &sweep, const std::string &name) {
+  for (const auto &p : sweep.predictors)
+    if (p.spec.display_name() == name)
+      return p.spec.type;
+  return "";
+}
+
+} // namespace
+
 std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
                                                       const RunResult &result) {
   std::vector<ExpectationOutcome> out;
-  for (const auto &e : scenario.expect)
+  for (const auto &e : scenario.expect) {
+    std::vector<Candidate> all;
     for (const auto &p : result.predictors)
-      if (matches(e.predictor, p.name, p.type))
-        out.push_back(judge(e, result.scenario, p.name, run_value(p, result.series.axes, e)));
+      all.push_back({p.name, p.type, run_value(p, result.series.axes, e)});
+    // Diebold-Mariano (HLN) on the squared 3-D errors at the samples both score.
+    const auto test = [&](std::size_t i, std::size_t j) -> OneSided {
+      const auto &a = horizon_of(result.predictors[i], e.horizon),
+                 &b = horizon_of(result.predictors[j], e.horizon);
+      const auto &s = result.series;
+      std::vector<std::vector<double>> d(1);
+      for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < s.truth.rows(); ++k)
+        if (s.truth_valid[k] && a.predicted[k] && b.predicted[k])
+          d[0].push_back((a.prediction.row(k) - s.truth.row(k)).squaredNorm() -
+                         (b.prediction.row(k) - s.truth.row(k)).squaredNorm());
+      const auto dm =
+          metrics::diebold_mariano(d, metrics::newey_west_lags(d[0].size(), e.horizon), e.horizon);
+      if (!dm)
+        return {std::nullopt, "", "no differing errors at samples both score"};
+      return {one_sided(dm->p_value, dm->statistic), "Diebold-Mariano (HLN)", ""};
+    };
+    judge_among(e, result.scenario, all, test, out);
+  }
   return out;
 }
 
 std::vector<ExpectationOutcome> evaluate_expectations(const ComparisonExperiment &experiment,
                                                       const ComparisonReport &report) {
   std::vector<ExpectationOutcome> out;
-  for (const auto &e : experiment.expect)
+  for (const auto &e : experiment.expect) {
+    std::vector<Candidate> all;
     for (const auto &row : report.rows)
-      if (matches(e.predictor, row.name, row.type))
-        out.push_back(judge(e, report.name, row.name, comparison_value(row, e)));
+      all.push_back({row.name, row.type, comparison_value(row, e)});
+    // The paired t test of the per-run log RMSE ratios: runs are the replications.
+    const auto test = [&](std::size_t i, std::size_t j) -> OneSided {
+      const auto &a = spread_of(report.rows[i], e.horizon).rmse_3d_runs,
+                 &b = spread_of(report.rows[j], e.horizon).rmse_3d_runs;
+      std::vector<double> x, y;
+      for (std::size_t k = 0; k < a.size() && k < b.size(); ++k)
+        if (a[k] > 0 && b[k] > 0) {
+          x.push_back(a[k]);
+          y.push_back(b[k]);
+        }
+      if (x.size() < metrics::kMinSeeds)
+        return {std::nullopt, "",
+                fmt::format("too few seeds ({} < {})", x.size(), metrics::kMinSeeds)};
+      const auto t = metrics::seed_test(x, y, 1, 1);
+      if (t->identical)
+        return {std::nullopt, "", "every run gave the same ratio (vary: all?)"};
+      return {one_sided(t->t_p_value, t->t_statistic), "paired t over runs", ""};
+    };
+    judge_among(e, report.name, all, test, out);
+  }
   return out;
 }
 
@@ -254,7 +467,20 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Sweep &sweep,
           continue;
         Expectation at = e;
         at.sigma = point.sigma;
-        out.push_back(judge(at, where, curve.predictor, sweep_value(point, e)));
+        if (!e.relative()) {
+          out.push_back(judge(at, where, curve.predictor, sweep_value(point, e)));
+          continue;
+        }
+        // The other predictors at the same scenario, setting and sigma; this one first.
+        std::vector<Candidate> all{{curve.predictor, type, sweep_value(point, e)}};
+        for (const auto &other : summary.curves)
+          if (&other != &curve && same_setting(other, curve))
+            for (const auto &q : other.points)
+              if (q.sigma == point.sigma)
+                all.push_back(
+                    {other.predictor, type_of(sweep, other.predictor), sweep_value(q, e)});
+        const OneSidedTest none = [](std::size_t, std::size_t) { return OneSided{}; };
+        out.push_back(judge_relative(at, where, all, 0, none));
       }
     }
   return out;

@@ -52,7 +52,9 @@ std::vector<Expectation> read_expectations(const YamlReader &r, const YAML::Node
     return list;
   r.expect_sequence(node, "expect");
   const bool sweep = t.context == ExpectationContext::sweep;
-  std::set<std::string> keys{"predictor", "metric", "axis", "horizon", "min", "max"};
+  std::set<std::string> keys{"predictor", "metric", "axis",           "horizon",
+                             "min",       "max",    "min_ratio",      "max_ratio",
+                             "of",        "rank",   "not_worse_than", "p"};
   if (sweep)
     keys.insert({"sigma", "scenario"});
   for (const auto &item : node) {
@@ -104,13 +106,64 @@ std::vector<Expectation> read_expectations(const YamlReader &r, const YAML::Node
     }
     e.min = r.optional_number(item, "min");
     e.max = r.optional_number(item, "max");
-    if (!e.min && !e.max)
-      r.fail(item, "an expectation needs a bound: max, min or both");
-    for (const char *k : {"min", "max"})
+    e.min_ratio = r.optional_number(item, "min_ratio");
+    e.max_ratio = r.optional_number(item, "max_ratio");
+    const int kinds =
+        (e.min || e.max) + (e.min_ratio || e.max_ratio) + !!item["rank"] + !!item["not_worse_than"];
+    if (kinds == 0)
+      r.fail(item, "an expectation needs a bound: max and/or min; max_ratio and/or min_ratio "
+                   "with of; rank; or not_worse_than");
+    if (kinds > 1)
+      r.fail(item, "an expectation takes one kind of bound (min/max, a ratio, rank or "
+                   "not_worse_than): write one entry per bound");
+    for (const char *k : {"min", "max", "min_ratio", "max_ratio"})
       if (item[k] && !std::isfinite(r.number(item[k], k)))
         r.fail(item[k], fmt::format("expect: {} must be finite", k));
     if (e.min && e.max && *e.min > *e.max)
       r.fail(item["min"], fmt::format("expect: min {} is above max {}", *e.min, *e.max));
+    for (const char *k : {"min_ratio", "max_ratio"})
+      if (item[k] && !(r.number(item[k], k) > 0))
+        r.fail(item[k], fmt::format("expect: {} must be > 0", k));
+    if (e.min_ratio && e.max_ratio && *e.min_ratio > *e.max_ratio)
+      r.fail(item["min_ratio"],
+             fmt::format("expect: min_ratio {} is above max_ratio {}", *e.min_ratio, *e.max_ratio));
+    if ((e.min_ratio || e.max_ratio) != !!item["of"])
+      r.fail(item, item["of"] ? "expect: 'of' goes with max_ratio or min_ratio"
+                              : "expect: a ratio needs 'of': the predictor it is a ratio to (or "
+                                "best)");
+    if (item["of"]) {
+      e.of = r.text(item, "of", "");
+      if (e.of == "best" && !metric->ranked)
+        r.fail(item["of"], fmt::format("expect: {} has no best (lower is not better)", e.metric));
+      if (e.of != "best") {
+        if (e.of == "*")
+          r.fail(item["of"], "expect: 'of' names one predictor (or best), not \"*\"");
+        check_predictor(r, item["of"], e.of, t.predictors);
+      }
+    }
+    if (item["rank"]) {
+      e.rank = r.whole(item, "rank", 1, 1, 1000);
+      if (!metric->ranked)
+        r.fail(item["rank"],
+               fmt::format("expect: {} cannot be ranked (lower is not better)", e.metric));
+    }
+    if (item["p"] && !item["not_worse_than"])
+      r.fail(item["p"], "expect: p goes with not_worse_than");
+    if (item["not_worse_than"]) {
+      if (e.metric != "rmse_3d")
+        r.fail(item["metric"], "expect: not_worse_than tests rmse_3d (the errors' squares)");
+      if (sweep)
+        r.fail(item["not_worse_than"],
+               "expect: not_worse_than is for a scenario or a comparison experiment (a sweep's "
+               "summary keeps no per-seed pairs); use max_ratio or rank");
+      e.not_worse_than = r.text(item, "not_worse_than", "");
+      if (e.not_worse_than == "*" || e.not_worse_than == "best")
+        r.fail(item["not_worse_than"], "expect: not_worse_than names one predictor");
+      check_predictor(r, item["not_worse_than"], e.not_worse_than, t.predictors);
+      e.p = r.number(item, "p", 0.05);
+      if (!(e.p > 0 && e.p < 1))
+        r.fail(item["p"], fmt::format("expect: p must be in (0, 1), got {}", e.p));
+    }
     if (sweep) {
       e.sigma = r.optional_number(item, "sigma");
       e.scenario = r.text(item, "scenario", "");

@@ -29,6 +29,17 @@ void emit_expectations(YAML::Emitter &out, const std::vector<Expectation> &list)
       out << YAML::Key << "min" << YAML::Value << num(*e.min);
     if (e.max)
       out << YAML::Key << "max" << YAML::Value << num(*e.max);
+    if (e.min_ratio)
+      out << YAML::Key << "min_ratio" << YAML::Value << num(*e.min_ratio);
+    if (e.max_ratio)
+      out << YAML::Key << "max_ratio" << YAML::Value << num(*e.max_ratio);
+    if (!e.of.empty())
+      out << YAML::Key << "of" << YAML::Value << YAML::DoubleQuoted << e.of;
+    if (e.rank)
+      out << YAML::Key << "rank" << YAML::Value << *e.rank;
+    if (!e.not_worse_than.empty())
+      out << YAML::Key << "not_worse_than" << YAML::Value << YAML::DoubleQuoted << e.not_worse_than
+          << YAML::Key << "p" << YAML::Value << num(e.p);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;

@@ -202,6 +202,27 @@ TEST(ComparisonExperiment, RunsThatVaryTheDataGiveTheMonteCarloConsistencyTest) 
     EXPECT_EQ(*small.horizons[i].nees_inside_runs, 0.0);
     EXPECT_EQ(small.horizons[i].verdict, "worse");
   }
+  // The one-sided test across the runs behind not_worse_than.
+  Expectation worse;
+  worse.predictor = "q-tenth";
+  worse.metric = "rmse_3d";
+  worse.horizon = 5;
+  worse.not_worse_than = "matched";
+  Expectation fine = worse;
+  fine.predictor = "matched";
+  fine.not_worse_than = "q-tenth";
+  e.expect = {worse, fine};
+  const auto out = evaluate_expectations(e, report);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_FALSE(out[0].passed);
+  EXPECT_EQ(out[0].message.substr(0, 37), "worse: one-sided paired t over runs p")
+      << out[0].message;
+  EXPECT_TRUE(out[1].passed) << out[1].message;
+  // Three runs are too few for the test: it cannot pass.
+  e.runs = 3;
+  const auto few = evaluate_expectations(e, run_comparison_experiment(e));
+  EXPECT_FALSE(few[1].passed);
+  EXPECT_EQ(few[1].message, "cannot tell: too few seeds (3 < 5)");
 }
 
 std::string error_of(const std::string &text) {

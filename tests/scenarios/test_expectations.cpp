@@ -61,12 +61,25 @@ TEST(Expectations, BadEntriesAreErrorsAtTheirLine) {
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, horizon: 5, max: 1}\n"),
             "e.yaml:8:47: expect: horizon 5 is not scored here (metrics horizons: 2)");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d}\n"),
-            "e.yaml:8:5: an expectation needs a bound: max, min or both");
+            "e.yaml:8:5: an expectation needs a bound: max and/or min; max_ratio and/or "
+            "min_ratio with of; rank; or not_worse_than");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, min: 2, max: 1}\n"),
             "e.yaml:8:43: expect: min 2 is above max 1");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, max: 1, sigma: 1}\n"),
             "e.yaml:8:46: unknown key 'sigma' in an expectation; expected one of: axis, horizon, "
-            "max, metric, min, predictor");
+            "max, max_ratio, metric, min, min_ratio, not_worse_than, of, p, predictor, rank");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, max_ratio: 0.9}\n"),
+            "e.yaml:8:5: expect: a ratio needs 'of': the predictor it is a ratio to (or best)");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, max_ratio: 0.9, of: imm}\n"),
+            "e.yaml:8:58: expect: no predictor 'imm' here; its predictors: cv, persistence (or "
+            "\"*\")");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: nees, rank: 1}\n"),
+            "e.yaml:8:41: expect: nees cannot be ranked (lower is not better)");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, max: 1, rank: 1}\n"),
+            "e.yaml:8:5: an expectation takes one kind of bound (min/max, a ratio, rank or "
+            "not_worse_than): write one entry per bound");
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, not_worse_than: cv, p: 1.5}\n"),
+            "e.yaml:8:61: expect: p must be in (0, 1), got 1.5");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: fraction_above_threshold, horizon: 2, max: 1}\n"),
             "e.yaml:8:64: expect: metric fraction_above_threshold is scored at horizon 1 only");
 }
@@ -149,4 +162,47 @@ TEST(Expectations, SaveAndParseGiveTheSameList) {
   EXPECT_EQ(again.expect, sc.expect);
   ASSERT_EQ(again.expect.size(), 2u);
   EXPECT_EQ(*again.expect[0].max, 7.25);
+}
+
+// Relative bounds on a noisy CV flight, where the matched CV filter is far
+// better than persistence.
+TEST(Expectations, RelativeBoundsCompareWithTheOtherPredictors) {
+  const auto sc = parse_scenario(R"(name: noisy
+source: {type: kinematic, model: cv, process_noise: 1, position: [0, 0, 0], velocity: [30, 4, 0]}
+sampling: {interval: 0.2, samples: 200}
+sensor: {gaussian: {sigma: 1}}
+predictors: [{type: persistence}, {type: cv-kalman, label: cv}]
+metrics: {horizons: [2]}
+outputs: {plots: false, video: false}
+expect:
+  - {predictor: cv, metric: rmse_3d, max_ratio: 0.5, of: persistence}
+  - {predictor: persistence, metric: rmse_3d, max_ratio: 1.1, of: best}
+  - {predictor: "*", metric: rmse_3d, rank: 1}
+  - {predictor: persistence, metric: rmse_3d, not_worse_than: cv, p: 0.05}
+  - {predictor: cv, metric: rmse_3d, horizon: 2, not_worse_than: persistence}
+)",
+                                 "e.yaml");
+  const auto r = run_scenario(sc);
+  const auto out = evaluate_expectations(sc, r);
+  ASSERT_EQ(out.size(), 6u);
+  const double cv = r.predictors[1].next().against_truth.rmse_3d;
+  const double persistence = r.predictors[0].next().against_truth.rmse_3d;
+  ASSERT_LT(cv, 0.5 * persistence);
+  EXPECT_TRUE(out[0].passed) << out[0].message;
+  EXPECT_EQ(out[0].subject, "rmse_3d / persistence");
+  EXPECT_NEAR(*out[0].value, cv / persistence, 1e-12);
+  EXPECT_FALSE(out[1].passed);
+  EXPECT_EQ(out[1].subject, "rmse_3d / best cv");
+  EXPECT_NEAR(*out[1].value, persistence / cv, 1e-9);
+  EXPECT_EQ(out[2].predictor, "persistence");
+  EXPECT_FALSE(out[2].passed);
+  EXPECT_EQ(*out[2].value, 2);
+  EXPECT_EQ(out[2].message.substr(0, 14), "2 > max 1 of 2") << out[2].message;
+  EXPECT_TRUE(out[3].passed) << out[3].message; // cv ranks first
+  EXPECT_FALSE(out[4].passed);
+  EXPECT_EQ(out[4].message.substr(0, 42), "worse: one-sided Diebold-Mariano (HLN) p =")
+      << out[4].message;
+  EXPECT_TRUE(out[5].passed) << out[5].message;
+  EXPECT_EQ(out[5].subject, "rmse_3d @h2 not worse than persistence");
+  EXPECT_EQ(parse_scenario(save_scenario(sc), "saved.yaml").expect, sc.expect);
 }

@@ -58,6 +58,7 @@ struct Spread {
 struct HorizonSpread {
   int horizon = 1;
   Spread rmse_3d, max_3d;
+  std::vector<double> rmse_3d_runs; // each run's, in run order; 0 where it scored nothing
   std::optional<Spread> nees, coverage_95;
   // The fraction of runs whose mean NEES lies inside that run's own 95 %
   // interval (ConsistencyMetrics: for its effective sample count).
