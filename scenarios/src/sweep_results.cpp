@@ -21,6 +21,15 @@ namespace {
 
 constexpr const char *kSchema = "chaostrack.sweep/1";
 
+// NaN (not scored) as null; 6 digits: the Monte Carlo test needs no more.
+nlohmann::json series_json(const std::vector<double> &series) {
+  auto out = nlohmann::json::array();
+  for (double v : series)
+    out.push_back(std::isnan(v) ? nlohmann::json(nullptr)
+                                : nlohmann::json(std::stod(fmt::format("{:.6g}", v))));
+  return out;
+}
+
 nlohmann::json header(const Sweep &s, int shard_index, int shard_count) {
   return {{"schema", kSchema},
           {"sweep", s.name},
@@ -63,7 +72,9 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
            {"max_3d", scored(h.scored, h.max_3d)},
            {"scored", h.scored},
            {"nees", h.nees ? nlohmann::json(*h.nees) : nullptr},
-           {"coverage_95", h.coverage_95 ? nlohmann::json(*h.coverage_95) : nullptr}});
+           {"coverage_95", h.coverage_95 ? nlohmann::json(*h.coverage_95) : nullptr},
+           {"nees_series", series_json(h.nees_series)}});
+    j["axes"] = r.axes;
     j["step_us"] = r.step_us;
   } else {
     j["error"] = r.error;
@@ -108,9 +119,13 @@ CaseResult from_json(const Sweep &s, const nlohmann::json &j) {
         hr.nees = h.at("nees").get<double>();
       if (!h.at("coverage_95").is_null())
         hr.coverage_95 = h.at("coverage_95").get<double>();
+      if (const auto it = h.find("nees_series"); it != h.end()) // absent before it was written
+        for (const auto &v : *it)
+          hr.nees_series.push_back(v.is_null() ? std::nan("") : v.get<double>());
       r.horizons.push_back(hr);
     }
     r.step_us = number("step_us");
+    r.axes = j.value("axes", 3);
   } else {
     r.error = j.at("error").get<std::string>();
   }

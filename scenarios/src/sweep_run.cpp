@@ -82,10 +82,14 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
       if (h.consistency && h.consistency->scored > 0) {
         hr.nees = h.consistency->nees;
         hr.coverage_95 = h.consistency->coverage_95;
+        hr.nees_series =
+            metrics::nees_per_sample(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                     run.series.truth, run.series.truth_valid, h.first_scored);
       }
       r.horizons.push_back(hr);
     }
     r.step_us = p.step_time.mean;
+    r.axes = static_cast<int>(run.series.axes.size());
     r.ok = true;
   } catch (const std::exception &e) {
     r = CaseResult{};

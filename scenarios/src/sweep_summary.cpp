@@ -58,8 +58,9 @@ void set_spreads(Point &p, std::vector<double> rmse, std::vector<double> max) {
 // Per horizon, the spread over the successful results that scored it.
 std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &rs) {
   std::map<int, std::vector<const HorizonResult *>> by;
+  int axes = 3;
   for (const auto *r : rs)
-    if (r->ok)
+    if (r->ok && (axes = r->axes, true))
       for (const auto &h : r->horizons)
         by[h.horizon].push_back(&h);
   std::vector<HorizonPoint> points;
@@ -67,6 +68,10 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
     HorizonPoint p;
     p.horizon = horizon;
     std::vector<double> rmse, max, nees, coverage;
+    std::vector<std::vector<double>> series; // per seed
+    for (const auto *h : hs)
+      if (!h->nees_series.empty())
+        series.push_back(h->nees_series);
     for (const auto *h : hs) {
       if (h->scored == 0) // a metric of nothing is no value, not a perfect 0
         continue;
@@ -84,6 +89,10 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
       p.nees_median = percentile(nees, 0.5);
     if (!coverage.empty())
       p.coverage_median = percentile(coverage, 0.5);
+    if (!series.empty() && series.size() == hs.size() &&
+        std::all_of(series.begin(), series.end(),
+                    [&](const auto &v) { return v.size() == series[0].size(); }))
+      p.anees = metrics::monte_carlo_nees(series, axes);
     points.push_back(p);
   }
   return points;
@@ -281,6 +290,8 @@ std::string horizons_markdown(const SweepSummary &s) {
           if (it->nees_median)
             md += fmt::format("; NEES {}, {:.0f} %", num(*it->nees_median),
                               100 * it->coverage_median.value_or(NAN));
+          if (it->anees && it->anees->steps > 0)
+            md += fmt::format("; ANEES in band {:.0f} %", 100 * it->anees->inside);
           md += " |";
         }
         md += "\n";
@@ -405,7 +416,8 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
                    "runs,failed,rmse_median,"
                    "rmse_p10,rmse_p90,max_median,max_p10,max_p90,breakdown_sigma,horizon,"
                    "nees_median,coverage_median,best,seeds,rmse_ratio,ratio_lower,ratio_upper,"
-                   "t_p_value,wilcoxon_p_value,holm_p_value,verdict\n";
+                   "t_p_value,wilcoxon_p_value,holm_p_value,verdict,anees_steps,anees_inside,"
+                   "anees_lower,anees_upper\n";
   // One row per point and horizon (the next sample's first); breakdown_sigma
   // is the next sample's.
   for (const auto &c : s.curves)
@@ -426,13 +438,16 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
       else if (!p.verdict.empty())
         versus = ",,,,,,," + p.verdict;
       for (const auto &h : rows)
-        fmt::print(csvf.stream(),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.scenario,
-                   c.predictor, csv(c.outlier_rate), csv(c.dropout), csv(c.detection_probability),
-                   csv(c.delay), p.sigma, p.runs, p.failed, csv(h.rmse_median), csv(h.rmse_p10),
-                   csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10), csv(h.max_p90),
-                   csv(c.breakdown_sigma), h.horizon, csv(h.nees_median), csv(h.coverage_median),
-                   p.best, h.horizon == 1 ? versus : std::string(",,,,,,,"));
+        fmt::print(
+            csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout),
+            csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
+            csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10),
+            csv(h.max_p90), csv(c.breakdown_sigma), h.horizon, csv(h.nees_median),
+            csv(h.coverage_median), p.best, h.horizon == 1 ? versus : std::string(",,,,,,,"),
+            h.anees ? fmt::format("{},{},{},{}", h.anees->steps, csv(h.anees->inside),
+                                  csv(h.anees->lower), csv(h.anees->upper))
+                    : std::string(",,,"));
     }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");

@@ -368,20 +368,28 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
       << md;
   // Horizons: medians per horizon, NEES and coverage where given.
   for (auto &r : fake) {
-    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt},
-                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9}};
+    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt, {}},
+                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9, {3.0, 100.0, std::nan("")}}};
   }
   const auto by_horizon = summarise_sweep(s, fake);
   const auto &h = by_horizon.curves.at(0).points[0].horizons;
   ASSERT_EQ(h.size(), 2u);
   EXPECT_EQ(h[0].rmse_median, 2.0);
   EXPECT_FALSE(h[0].nees_median.has_value());
+  EXPECT_FALSE(h[0].anees.has_value());
+  // The Monte Carlo test over the point's seeds: ANEES 3 (inside), 100 (not).
+  ASSERT_TRUE(h[1].anees.has_value());
+  EXPECT_EQ(h[1].anees->steps, 2u);
+  EXPECT_EQ(h[1].anees->inside, 0.5);
+  EXPECT_EQ(h[1].anees->lower, chaostrack::metrics::nees_interval(h[1].anees->full_runs, 3).first);
   EXPECT_EQ(h[1].rmse_median, 6.0);
   EXPECT_DOUBLE_EQ(h[1].rmse_p10, 3.6);
   EXPECT_EQ(*h[1].nees_median, 2.0); // of 0, 2, 4
   const std::string md5 = sweep_summary_markdown(by_horizon);
   EXPECT_NE(
-      md5.find("| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 % | 15 [12.6, 17.4]; NEES 8, 90 % |"),
+      md5.find(
+          "| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % | 15 [12.6, 17.4]; "
+          "NEES 8, 90 %; ANEES in band 50 % |"),
       std::string::npos)
       << md5;
   // Breakdown: above 3 sigma from some sigma on, at every larger one too.

@@ -7,6 +7,7 @@
 // chaostrack.sweep/1, scenarios/README.md) that a rerun resumes, and slices
 // (shards) run apart and merge. The format is documented in
 // scenarios/README.md.
+#include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/metrics/seed_tests.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
@@ -68,6 +69,9 @@ struct HorizonResult {
   double rmse_3d = 0, max_3d = 0;
   std::size_t scored = 0;
   std::optional<double> nees, coverage_95;
+  // The NEES at each sample (NaN where not scored), for the Monte Carlo test
+  // over the seeds; empty without a covariance.
+  std::vector<double> nees_series;
 };
 
 struct CaseResult {
@@ -78,6 +82,7 @@ struct CaseResult {
   std::vector<double> rmse;                           // per axis
   std::size_t scored = 0;
   std::vector<HorizonResult> horizons; // every scored horizon, 1 first
+  int axes = 3;                        // of the NEES (its chi-square degrees of freedom)
   double step_us = 0, seconds = 0;     // timing: not part of a result's identity
 };
 // One case, its failure caught and recorded.
@@ -168,6 +173,10 @@ struct HorizonPoint {
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0;
   double max_median = 0, max_p10 = 0, max_p90 = 0;
   std::optional<double> nees_median, coverage_median; // over the seeds with a covariance
+  // The Monte Carlo test over the seeds (metrics::monte_carlo_nees): the
+  // fraction of samples every seed scored at which the NEES averaged over
+  // the seeds lies inside chi2(M d) / M; where every seed states a covariance.
+  std::optional<metrics::MonteCarloNees> anees;
 };
 struct SweepPoint {
   double sigma = 0;
