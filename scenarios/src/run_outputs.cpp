@@ -72,10 +72,12 @@ json parameters_object(const predictor::Parameters &p) {
 
 std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
 
-json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c) {
+json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c,
+                        const std::string &against) {
   if (!c)
     return nullptr;
   json j;
+  j["against"] = against;
   j["scored"] = c->scored;
   j["singular"] = c->singular;
   const bool any = c->scored > 0;
@@ -163,7 +165,7 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
     if (next.against_measurements)
       e["against_measurements"] =
           metrics_object(*next.against_measurements, r.series.axes, threshold);
-    e["consistency"] = consistency_object(next.consistency);
+    e["consistency"] = consistency_object(next.consistency, next.consistency_against);
     e["horizons"] = json::array();
     for (const auto &h : p.horizons) {
       json eh;
@@ -175,7 +177,7 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
       if (h.against_measurements)
         eh["against_measurements"] =
             metrics_object(*h.against_measurements, r.series.axes, threshold);
-      eh["consistency"] = consistency_object(h.consistency);
+      eh["consistency"] = consistency_object(h.consistency, h.consistency_against);
       e["horizons"].push_back(eh);
     }
     // Flat copies of the headline numbers (the next sample, against the truth).

@@ -365,17 +365,50 @@ std::string unscored_reason(const PredictorRun &run, const Series &s, int warmup
   return why;
 }
 
-void score(HorizonRun &h, const Series &s, const MetricsSpec &m) {
+// On a recorded track the only truth is the measurement: a prediction's
+// error against it has covariance P + R, R the measurement's: the radar's
+// converted covariance where the run gives one, else the R the predictor
+// declares (its measurement_noise, a std per axis). None if it declares none.
+std::optional<Eigen::MatrixXd> with_measurement_covariance(const HorizonRun &h, const Series &s,
+                                                           const predictor::Parameters &p) {
+  const auto n = h.covariance.rows(), d = h.prediction.cols();
+  const bool radar = s.measurement_covariance.size() > 0;
+  if (!radar && !p.has("measurement_noise"))
+    return std::nullopt;
+  Eigen::MatrixXd total = h.covariance;
+  const auto sigma = p.per_axis("measurement_noise", 1.0, static_cast<int>(d));
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index a = 0; a < d; ++a)
+      if (radar && s.covariance_valid[static_cast<std::size_t>(k)])
+        for (Eigen::Index b = 0; b < d; ++b)
+          total(k, b * d + a) += s.measurement_covariance(k, b * d + a);
+      else
+        total(k, a * d + a) += sigma[static_cast<std::size_t>(a)] * sigma[a];
+  return total;
+}
+
+void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor::Parameters &p,
+           bool recorded) {
   metrics::MetricOptions options = m.options;
   options.warmup = h.first_scored;
   h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, options);
   if (m.against_measurements)
     h.against_measurements =
         metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, options);
-  if (h.covariance.size() > 0)
+  if (h.covariance.size() == 0)
+    return;
+  if (!recorded) {
     h.consistency =
         metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
                                       s.truth, s.truth_valid, options);
+    return;
+  }
+  if (const auto total = with_measurement_covariance(h, s, p)) {
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, *total, h.covariance_valid,
+                                      s.measured, s.measured_valid, options);
+    h.consistency_against = "the measurement, with P + R";
+  }
 }
 
 // Stores a prediction (and its covariance, if finite) as row `row` of `h`;
@@ -612,7 +645,8 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     }
     set_first_scored(run, s, result.resolved.metrics.options.warmup);
     for (auto &h : run.horizons)
-      score(h, s, result.resolved.metrics);
+      score(h, s, result.resolved.metrics, run.parameters,
+            std::holds_alternative<CsvSource>(result.resolved.source));
     run.step_time = metrics::summarise_times(run.step_time_us);
     run.forecast_time = metrics::summarise_times(forecast_us[p]);
     if (run.next().against_truth.scored == 0) {

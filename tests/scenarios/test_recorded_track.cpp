@@ -1,11 +1,15 @@
 // Recorded CSV tracks: parsing, bad input, geodetic conversion, resampling.
 #include "chaostrack/scenarios/recorded_track.hpp"
+#include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 
 #include "eigen_test_helpers.hpp"
 
+#include <Eigen/Dense>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -229,4 +233,40 @@ TEST(RecordedTrack, AScenarioKeepsRecordedTimesWithResampleNone) {
   EXPECT_EQ(c.columns, "map");
   EXPECT_EQ(c.column_map.at("x"), "east");
   EXPECT_EQ(c.resample, "none");
+}
+
+// On a recording the only truth is the measurement: consistency is against it
+// with P + R, R the predictor's measurement_noise (2 m here), and says so.
+TEST(RecordedTrack, ConsistencyIsAgainstTheMeasurementWithPPlusR) {
+  std::string text = "t,x,y,z\n";
+  for (int k = 0; k < 60; ++k) // a wobbling line: the filter's errors are not all zero
+    text += fmt::format("{},{},{},100\n", 0.2 * k, 3.0 * k + (k % 3 == 0 ? 0.7 : -0.35), 0.5 * k);
+  const auto csv = write("wobble.csv", text);
+  const auto sc =
+      parse_scenario("name: t\nsource: {type: csv, file: wobble.csv}\npredictors: [{type: "
+                     "cv-kalman, measurement_noise: 2}]\nmetrics: {warmup: 5}\n",
+                     "s.yaml", csv.parent_path());
+  const auto r = run_scenario(sc);
+  const auto &h = r.predictors[0].next();
+  ASSERT_TRUE(h.consistency.has_value());
+  EXPECT_EQ(h.consistency_against, "the measurement, with P + R");
+  // By hand: e' (P + 4 I)^-1 e against the measurement, from sample 5 on.
+  double sum = 0;
+  int n = 0;
+  for (int k = 5; k < 60; ++k) {
+    if (!h.predicted[k] || !h.covariance_valid[k])
+      continue;
+    Eigen::Matrix3d S;
+    for (int c = 0; c < 3; ++c)
+      for (int a = 0; a < 3; ++a)
+        S(a, c) = h.covariance(k, c * 3 + a) + (a == c ? 4.0 : 0.0);
+    const Eigen::Vector3d e = (h.prediction.row(k) - r.series.measured.row(k)).transpose();
+    sum += e.dot(S.ldlt().solve(e));
+    ++n;
+  }
+  ASSERT_GT(n, 40);
+  EXPECT_EQ(h.consistency->scored, static_cast<std::size_t>(n));
+  EXPECT_NEAR(h.consistency->nees, sum / n, 1e-9);
+  EXPECT_EQ(metrics_json(sc, r)["predictors"][0]["consistency"]["against"],
+            "the measurement, with P + R");
 }

@@ -77,7 +77,11 @@ struct HorizonRun {
   std::vector<bool> covariance_valid;
   metrics::PredictionMetrics against_truth;
   std::optional<metrics::PredictionMetrics> against_measurements;
-  std::optional<metrics::ConsistencyMetrics> consistency; // against the truth, with a covariance
+  // With a covariance P: against the truth; on a recorded track, whose only
+  // truth is the measurement, against the measurement with P + R (R the
+  // radar's, else the predictor's measurement_noise; none if it has neither).
+  std::optional<metrics::ConsistencyMetrics> consistency;
+  std::string consistency_against = "the truth";
 };
 
 struct PredictorRun {
