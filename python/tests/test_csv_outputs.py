@@ -28,7 +28,7 @@ def test_a_suite_of_one_and_three_axis_runs_writes_csvs_of_fixed_fields(shipped,
                                                                          tmp_path):
     names = ["paper-lorenz-x.yaml", "turn-30-noisy.yaml", "recorded-flight.yaml"]
     run([chaostrack_bin, "run", *[str(shipped / n) for n in names], "--out", str(tmp_path),
-         "--no-video", "--no-plots", "--samples", "120"])
+         "--no-video", "--no-plots", "--samples", "300"])  # past the Lorenz warm-up of 200
     written = check_csv_files(tmp_path)
     assert {"summary.csv", "metrics.csv", "trajectory.csv"} <= written
     with open(tmp_path / "summary.csv", newline="") as handle:

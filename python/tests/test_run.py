@@ -23,11 +23,13 @@ def without_timing(obj):
 
 @pytest.mark.parametrize("name", ["turn-30-noisy.yaml", "paper-lorenz-x.yaml"])
 def test_run_metrics_equal_the_clis_metrics_json(name, shipped, chaostrack_bin, tmp_path):
+    # 300 samples: past the Lorenz run's warm-up of 200 (a run that scores
+    # nothing fails).
     subprocess.run([chaostrack_bin, "run", str(shipped / name), "--out", str(tmp_path),
-                    "--samples", "200", "--no-expect", "--no-video", "--no-plots"], check=True,
+                    "--samples", "300", "--no-expect", "--no-video", "--no-plots"], check=True,
                    capture_output=True)
     cli = json.loads((tmp_path / "metrics.json").read_text())
-    result = ct.run(ct.load_scenario(str(shipped / name)), samples=200)
+    result = ct.run(ct.load_scenario(str(shipped / name)), samples=300)
     # The CLI was told to check none (--no-expect); Python judges the file's.
     assert cli.pop("expectations") == []
     assert len(result.metrics.pop("expectations")) >= 1

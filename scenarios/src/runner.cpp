@@ -383,7 +383,8 @@ std::optional<Eigen::MatrixXd> with_measurement_covariance(const HorizonRun &h, 
         for (Eigen::Index b = 0; b < d; ++b)
           total(k, b * d + a) += s.measurement_covariance(k, b * d + a);
       else
-        total(k, a * d + a) += sigma[static_cast<std::size_t>(a)] * sigma[a];
+        total(k, a * d + a) +=
+            sigma[static_cast<std::size_t>(a)] * sigma[static_cast<std::size_t>(a)];
   return total;
 }
 
