@@ -125,12 +125,19 @@ if(CHAOSTRACK_BUILD_TESTS)
   # Each Quick start command sets every CMake option it relies on.
   add_test(NAME quickstart.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_options_test.sh
                                            ${PROJECT_SOURCE_DIR}/quickstart)
+  # Snapshots of every seeded output (tests/snapshots/README.md): bit for bit
+  # on the toolchain that wrote them, so the release build checks them.
+  add_test(NAME snapshots
+           COMMAND ${CHAOSTRACK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/snapshots/snapshot.py check
+                   --bin $<TARGET_FILE:chaostrack>
+                   --toolchain "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}")
+  set_tests_properties(snapshots PROPERTIES TIMEOUT 600)
   # The slow end-to-end suites (the whole shipped suite, the README's blocks
-  # with their builds, the browser): the release build runs them, the
+  # with their builds, the browser, the snapshots): the release build runs them, the
   # sanitizer build does not (./quickstart test: ctest -LE end-to-end), as
   # they take no code path the GoogleTest program and the cli.* scripts miss.
-  set_tests_properties(suite.expectations readme.snippets report.browser PROPERTIES LABELS
-                                                                                end-to-end)
+  set_tests_properties(suite.expectations readme.snippets report.browser snapshots
+                       PROPERTIES LABELS end-to-end)
 endif()
 
 if(CHAOSTRACK_BUILD_BENCHMARKS)

@@ -231,3 +231,66 @@ TEST(Mixture, CalibratedShareLetsAFarBetterMemberRuleAlone) {
       EXPECT_NEAR(error, o.share / 2, 1e-6);
   }
 }
+
+namespace {
+
+// A member predicting a constant with a stated variance, now and at every horizon.
+class Stated final : public Predictor {
+public:
+  Stated(double mean, double variance)
+      : mean_(Eigen::VectorXd::Constant(1, mean)),
+        variance_(Eigen::MatrixXd::Constant(1, 1, variance)) {}
+  int dimension() const override { return 1; }
+  const Eigen::VectorXd *step(double, const Eigen::Ref<const Eigen::VectorXd> &, bool,
+                              double) override {
+    return &mean_;
+  }
+  const Eigen::MatrixXd *covariance() const override { return &variance_; }
+  bool forecast(const std::vector<double> &times, Forecast &out) override {
+    out.mean = Eigen::MatrixXd::Constant(1, static_cast<Eigen::Index>(times.size()), mean_[0]);
+    out.covariance.assign(times.size(), 4 * variance_); // a wider forecast
+    return true;
+  }
+
+private:
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd variance_;
+};
+
+} // namespace
+
+// The mixture's variance is the law of total variance over its members:
+// sum w_i (var_i + (mean_i - mean)^2), with uniform weights before any score.
+TEST(Mixture, ItsCovarianceIsTheLawOfTotalVariance) {
+  std::vector<std::unique_ptr<Predictor>> members;
+  members.push_back(std::make_unique<Stated>(1.0, 0.5));
+  members.push_back(std::make_unique<Stated>(2.0, 1.0));
+  members.push_back(std::make_unique<Stated>(6.0, 2.0));
+  MixtureOptions o;
+  o.share = 0.1;
+  MixturePredictor m(std::move(members), {"a", "b", "c"}, o);
+  const Eigen::VectorXd *next = m.step(0, one(0), true, 1);
+  ASSERT_NE(next, nullptr);
+  EXPECT_NEAR((*next)[0], 3.0, 1e-12);
+  ASSERT_NE(m.covariance(), nullptr);
+  // (0.5 + 1 + 2) / 3 + ((1 - 3)^2 + (2 - 3)^2 + (6 - 3)^2) / 3 = 3.5 / 3 + 14 / 3
+  EXPECT_NEAR((*m.covariance())(0, 0), 17.5 / 3, 1e-12);
+  // After one score the weights move; the law holds with them.
+  m.step(1, one(2.0), true, 2);
+  const Eigen::Vector3d w = m.weights();
+  const Eigen::Vector3d mu(1, 2, 6), var(0.5, 1, 2);
+  const double mean = w.dot(mu);
+  EXPECT_NEAR((*m.covariance())(0, 0), w.dot(var) + w.dot((mu.array() - mean).square().matrix()),
+              1e-12);
+  // A forecast mixes the members' forecast covariances (4 var) the same way.
+  Forecast f;
+  ASSERT_TRUE(m.forecast({3.0}, f));
+  ASSERT_EQ(f.covariance.size(), 1u);
+  const double fmean = f.mean(0, 0);
+  // Horizon 2 keeps its own weights, uniform until one of its forecasts is scored.
+  double expected = 0;
+  for (int i = 0; i < 3; ++i)
+    expected += (4 * var[i] + (mu[i] - fmean) * (mu[i] - fmean)) / 3;
+  EXPECT_NEAR(fmean, 3.0, 1e-12);
+  EXPECT_NEAR(f.covariance[0](0, 0), expected, 1e-12);
+}

@@ -1,5 +1,6 @@
 // The particle swarm identifier (Eqs. 19-20).
 #include "chaostrack/predictor/identification/identification.hpp"
+#include "chaostrack/predictor/identification/initial_population.hpp"
 #include "chaostrack/predictor/identification/particle_swarm.hpp"
 #include "chaostrack/predictor/identification/volterra.hpp"
 
@@ -7,6 +8,8 @@
 #include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
+
+#include <random>
 
 using namespace chaostrack::predictor;
 
@@ -62,6 +65,77 @@ INSTANTIATE_TEST_SUITE_P(Inits, EveryInit,
                          ::testing::Values(InitialPopulation::random, InitialPopulation::chaotic,
                                            InitialPopulation::sequence, InitialPopulation::paper),
                          [](const auto &info) { return to_string(info.param); });
+
+// Eqs. 19-20 written out on a tiny problem (4 particles, 3 iterations, the
+// deterministic sequence start): velocity w v + c1 r1 (pbest - x) + c2 r2
+// (gbest - x) with r1 then r2 from the seeded generator, clamped to
+// velocity_clamp (upper - lower); a step through a wall stops on it at rest.
+TEST(ParticleSwarm, EveryIterationMatchesAStepByStepRecomputation) {
+  const Small m = small_model();
+  PsoOptions o;
+  o.init = InitialPopulation::sequence;
+  o.population = 4;
+  o.iterations = 3;
+  o.inertia = 0.6;
+  o.c1 = 1.7;
+  o.c2 = 1.3;
+  o.lower = -1.0;
+  o.upper = 1.0;
+  o.velocity_clamp = 0.3;
+  o.seed = 21;
+  std::vector<Eigen::MatrixXd> seen;
+  ParticleSwarm pso(o);
+  pso.set_observer([&](int, double, const Eigen::MatrixXd &x) { seen.push_back(x); });
+  const IdentificationProblem problem{m.X, m.y};
+  pso.identify(problem);
+  ASSERT_EQ(seen.size(), 4u);
+
+  const QuadraticFitness q(problem);
+  const int N = 4, D = static_cast<int>(m.X.cols());
+  Eigen::MatrixXd x = sequence_population(N, SearchBox::uniform(D, -1, 1));
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(N, D), pbest = x;
+  Eigen::VectorXd f(N), pf(N);
+  q.evaluate(x, pf);
+  Eigen::Index g = 0;
+  pf.minCoeff(&g);
+  Eigen::RowVectorXd gbest = x.row(g);
+  double gf = pf[g];
+  EXPECT_EIGEN_NEAR(seen[0], x, 0.0);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double vmax = 0.3 * 2.0;
+  int walls = 0;
+  for (int t = 1; t <= 3; ++t) {
+    for (int i = 0; i < N; ++i)
+      for (int d = 0; d < D; ++d) {
+        const double r1 = unit(rng), r2 = unit(rng);
+        double vel =
+            0.6 * v(i, d) + 1.7 * r1 * (pbest(i, d) - x(i, d)) + 1.3 * r2 * (gbest[d] - x(i, d));
+        vel = std::min(std::max(vel, -vmax), vmax);
+        double pos = x(i, d) + vel;
+        if (pos < -1 || pos > 1) {
+          pos = pos < -1 ? -1.0 : 1.0;
+          vel = 0;
+          ++walls;
+        }
+        v(i, d) = vel;
+        x(i, d) = pos;
+      }
+    q.evaluate(x, f);
+    for (int i = 0; i < N; ++i)
+      if (f[i] < pf[i]) {
+        pf[i] = f[i];
+        pbest.row(i) = x.row(i);
+        if (f[i] < gf) {
+          gf = f[i];
+          gbest = x.row(i);
+        }
+      }
+    SCOPED_TRACE("iteration " + std::to_string(t));
+    EXPECT_EIGEN_NEAR(seen[static_cast<std::size_t>(t)], x, 1e-15);
+  }
+  RecordProperty("walls", walls);
+}
 
 TEST(ParticleSwarm, WarmStartAtTheOptimumStaysThere) {
   const Small m = small_model();

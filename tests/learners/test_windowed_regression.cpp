@@ -221,6 +221,59 @@ TEST(Klms, FirstUpdateByHand) {
   EXPECT_NEAR(klms.predict(q), 0.5 * 2.0 * std::exp(-0.25), 1e-15);
 }
 
+// Quantised KLMS (Chen, Zhao, Zhu and Principe 2012) written out step by step
+// on 6 samples and 2 passes: a sample within delta_1 of a centre updates that
+// centre's coefficient instead of adding one. Nine of the twelve updates here
+// merge, so the quantised branch is what is checked.
+TEST(Klms, QuantisedUpdatesMatchAStepByStepRecomputation) {
+  KlmsOptions o;
+  o.kernel_width = 1.0; // gamma = 1/2
+  o.novelty_distance = 0.9;
+  o.step_size = 0.4;
+  o.passes = 2;
+  Eigen::MatrixXd X(6, 2);
+  X << 0, 0, 0.3, 0.1, 2, 1, 2.2, 1.1, -1, 0.5, 0.1, -0.2;
+  Eigen::VectorXd y(6);
+  y << 1, 1.2, -0.5, -0.4, 0.8, 0.9;
+  Klms klms(o);
+  klms.fit(X, y);
+
+  std::vector<Eigen::RowVectorXd> centres;
+  std::vector<double> a;
+  const double gamma = 0.5, delta2 = 0.9 * 0.9 * 1.0; // (delta_1 s)^2
+  const auto f = [&](const Eigen::RowVectorXd &x) {
+    double v = 0;
+    for (std::size_t j = 0; j < centres.size(); ++j)
+      v += a[j] * std::exp(-gamma * (centres[j] - x).squaredNorm());
+    return v;
+  };
+  int merged = 0;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int l = 0; l < 6; ++l) {
+      const Eigen::RowVectorXd x = X.row(l);
+      const double e = y[l] - f(x);
+      if (std::abs(e) <= 1e-3)
+        continue;
+      std::size_t nearest = 0;
+      for (std::size_t j = 1; j < centres.size(); ++j)
+        if ((centres[j] - x).squaredNorm() < (centres[nearest] - x).squaredNorm())
+          nearest = j;
+      if (centres.empty() || (centres[nearest] - x).squaredNorm() > delta2) {
+        centres.push_back(x);
+        a.push_back(0.4 * e);
+      } else {
+        a[nearest] += 0.4 * e;
+        ++merged;
+      }
+    }
+  EXPECT_EQ(klms.dictionary_size(), static_cast<int>(centres.size()));
+  EXPECT_EQ(merged, 9);
+  const std::vector<Eigen::RowVectorXd> queries = {X.row(0), X.row(3),
+                                                   Eigen::RowVectorXd::Constant(2, 0.7)};
+  for (const auto &q : queries)
+    EXPECT_NEAR(klms.predict(q), f(q), 1e-14);
+}
+
 TEST(MedianDistance, ByHand) {
   Eigen::MatrixXd X(3, 1);
   X << 0, 1, 3; // distances 1, 3, 2

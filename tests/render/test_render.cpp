@@ -424,6 +424,48 @@ TEST(VideoFrames, TheFollowViewShowsEachMissAtItsScale) {
   }
 }
 
+// The error trace draws each sample's 3-D error where it belongs: errors of
+// 0.1 x 3^(k mod 4) m (a jump of half a decade each step), recomputed from the
+// predictions and the truth; at each sample's column of the trace panel the
+// predictor's line passes within a pixel of that error's height.
+TEST(VideoFrames, TheErrorTraceDrawsEachSamplesErrorAtItsHeight) {
+  auto r = line_run(1);
+  auto &next = r.predictors[0].next();
+  const auto n = r.series.truth.rows();
+  std::vector<double> logs;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    next.predicted[k] = k > 0;
+    next.prediction.row(k) =
+        r.series.truth.row(k) + Eigen::RowVector3d(0, 0, 0.1 * std::pow(3.0, k % 4));
+    if (next.predicted[k])
+      logs.push_back(std::log10((next.prediction.row(k) - r.series.truth.row(k)).norm()));
+  }
+  render::VideoFrames frames(r, {1280, 720});
+  cv::Mat m;
+  const std::size_t k = 50;
+  frames.draw(k, m);
+  const auto &s = r.series;
+  const double dt = (s.t.back() - s.t.front()) / (n - 1);
+  const render::Axes trace(frames.layout().trace, {s.t[k] - 100 * dt, s.t[k] + 1e-9},
+                           render::data_range(logs));
+  const cv::Scalar c = render::predictor_colour(0);
+  int near = 0, checked = 0;
+  for (std::size_t j = 5; j <= k; ++j) {
+    const double e = (next.prediction.row(j) - s.truth.row(j)).norm();
+    const auto at = trace.to_pixel(s.t[j], std::log10(e));
+    const int x = static_cast<int>(std::lround(at.x));
+    double best = 1e9;
+    for (int y = trace.box().y; y < trace.box().y + trace.box().height; ++y) {
+      const auto &px = m.at<cv::Vec3b>(y, x);
+      if (std::abs(px[0] - c[0]) + std::abs(px[1] - c[1]) + std::abs(px[2] - c[2]) < 90)
+        best = std::min(best, std::abs(y - at.y));
+    }
+    ++checked;
+    near += best <= 1.5;
+  }
+  EXPECT_EQ(near, checked);
+}
+
 TEST(VideoFrames, TheOverviewHasEqualAspect) {
   const auto r = short_run(60);
   render::VideoFrames frames(r, {1280, 720});

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 
@@ -143,6 +145,63 @@ TEST(Report, CompareByDefaultEveryHorizonAndConsistencyAgainstTheirIdeal) {
   EXPECT_EQ(find(compare_results({run(10, 4, 0.99)}, {base}, {}), "coverage_95@h5"),
             ChangeStatus::same);
   EXPECT_EQ(find(compare_results({run(10, 4, 0.87)}, {base}, {}), "coverage_95@h5"),
+            ChangeStatus::regressed);
+}
+
+// Each tolerance at its exact boundary: a change of exactly the tolerance is
+// no regression (inclusive), the next double past it is; for RMSE at 5 % plus
+// an absolute floor, for NEES its distance ln(1.05) from 3, for coverage 0.02.
+TEST(Report, CompareToleranceBoundariesAreExact) {
+  const auto status = [](const json &base_m, const json &now_m, const std::string &metric,
+                         CompareOptions o) {
+    const auto r = compare_results({record(now_m)}, {record(base_m)}, o);
+    for (const auto &x : r.rows)
+      if (x.predictor == "a" && x.metric == metric)
+        return x.status;
+    throw std::runtime_error("no row " + metric);
+  };
+  CompareOptions o;
+  o.absolute = 0.01;
+  const double b = 2.0, edge = b + o.tolerance * std::abs(b) + o.absolute;
+  const double low = b - o.tolerance * std::abs(b) - o.absolute;
+  const auto base = metrics("s", {{"a", b}});
+  EXPECT_EQ(status(base, metrics("s", {{"a", edge}}), "rmse_3d", o), ChangeStatus::same);
+  EXPECT_EQ(status(base, metrics("s", {{"a", std::nextafter(edge, 9.0)}}), "rmse_3d", o),
+            ChangeStatus::regressed);
+  EXPECT_EQ(status(base, metrics("s", {{"a", low}}), "rmse_3d", o), ChangeStatus::same);
+  EXPECT_EQ(status(base, metrics("s", {{"a", std::nextafter(low, 0.0)}}), "rmse_3d", o),
+            ChangeStatus::improved);
+  // max_error_3d, asked for by name, follows the same rule (metrics() writes
+  // it equal to rmse_3d).
+  o.metrics = {"max_error_3d"};
+  EXPECT_EQ(status(base, metrics("s", {{"a", std::nextafter(edge, 9.0)}}), "max_error_3d", o),
+            ChangeStatus::regressed);
+  EXPECT_EQ(status(base, metrics("s", {{"a", edge}}), "max_error_3d", o), ChangeStatus::same);
+
+  const auto with = [](double nees, double coverage) {
+    json m = metrics("s", {{"a", 1.0}});
+    m["predictors"][0]["axes"] = {
+        {"x", json::object()}, {"y", json::object()}, {"z", json::object()}};
+    m["predictors"][0]["horizons"][0]["consistency"] = {
+        {"scored", 80}, {"nees", nees}, {"coverage_95", coverage}};
+    return m;
+  };
+  const CompareOptions plain;
+  // NEES from 3 (the ideal): allowed ln(1.05) away, either side; 1e-9 past it regresses.
+  const double up = 3 * std::exp(std::log1p(plain.tolerance)), down = 3 / 1.05;
+  EXPECT_EQ(status(with(3, 0.95), with(up * (1 - 1e-9), 0.95), "nees", plain), ChangeStatus::same);
+  EXPECT_EQ(status(with(3, 0.95), with(up * (1 + 1e-9), 0.95), "nees", plain),
+            ChangeStatus::regressed);
+  EXPECT_EQ(status(with(3, 0.95), with(down * (1 + 1e-9), 0.95), "nees", plain),
+            ChangeStatus::same);
+  EXPECT_EQ(status(with(3, 0.95), with(down * (1 - 1e-9), 0.95), "nees", plain),
+            ChangeStatus::regressed);
+  // Coverage from 0.95: 0.02 away either side.
+  EXPECT_EQ(status(with(3, 0.95), with(3, 0.93 + 1e-9), "coverage_95", plain), ChangeStatus::same);
+  EXPECT_EQ(status(with(3, 0.95), with(3, 0.93 - 1e-9), "coverage_95", plain),
+            ChangeStatus::regressed);
+  EXPECT_EQ(status(with(3, 0.95), with(3, 0.97 - 1e-9), "coverage_95", plain), ChangeStatus::same);
+  EXPECT_EQ(status(with(3, 0.95), with(3, 0.97 + 1e-9), "coverage_95", plain),
             ChangeStatus::regressed);
 }
 

@@ -1,12 +1,17 @@
 // Expectations: parsing with line:column errors, judging against hand
 // computations, and evaluation on a run whose errors are known in closed form.
+#include "chaostrack/scenarios/comparison_experiment.hpp"
 #include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <tuple>
 
 using namespace chaostrack::scenarios;
 
@@ -205,4 +210,108 @@ expect:
   EXPECT_TRUE(out[5].passed) << out[5].message;
   EXPECT_EQ(out[5].subject, "rmse_3d @h2 not worse than persistence");
   EXPECT_EQ(parse_scenario(save_scenario(sc), "saved.yaml").expect, sc.expect);
+}
+
+// Consistency metrics by name, at their exact boundaries: a bound equal to the
+// value passes (bounds are inclusive), the next double past it fails, and each
+// name reads its own number at its own horizon.
+TEST(Expectations, ConsistencyBoundsAreJudgedAtTheirExactValues) {
+  auto sc = parse_scenario(R"(name: noisy
+source: {type: kinematic, model: cv, process_noise: 1, position: [0, 0, 0], velocity: [30, 4, 0]}
+sampling: {interval: 0.2, samples: 120}
+sensor: {gaussian: {sigma: 1}}
+predictors: [{type: cv-kalman, label: cv}]
+metrics: {warmup: 10, horizons: [5]}
+outputs: {plots: false, video: false}
+)",
+                           "e.yaml");
+  const auto r = run_scenario(sc);
+  for (const int horizon : {1, 5}) {
+    const auto &c = *r.predictors[0].horizons[horizon == 1 ? 0 : 1].consistency;
+    for (const std::string metric : {"nees", "coverage_95"}) {
+      SCOPED_TRACE(metric + " @h" + std::to_string(horizon));
+      const double value = metric == "nees" ? c.nees : c.coverage_95;
+      const auto outcome = [&](std::optional<double> min, std::optional<double> max) {
+        Expectation e;
+        e.predictor = "cv";
+        e.metric = metric;
+        e.horizon = horizon;
+        e.min = min;
+        e.max = max;
+        sc.expect = {e};
+        const auto out = evaluate_expectations(sc, r);
+        EXPECT_EQ(out.size(), 1u);
+        EXPECT_EQ(*out[0].value, value);
+        return out[0].passed;
+      };
+      EXPECT_TRUE(outcome(std::nullopt, value));
+      EXPECT_TRUE(outcome(value, std::nullopt));
+      EXPECT_FALSE(outcome(std::nullopt, std::nextafter(value, 0.0)));
+      EXPECT_FALSE(outcome(std::nextafter(value, 10.0), std::nullopt));
+    }
+  }
+}
+
+// In an experiment (means over runs) and a sweep (medians over seeds) each
+// consistency name reads its own number at its own horizon.
+TEST(Expectations, ConsistencyNamesReadTheirOwnNumbersInExperimentsAndSweeps) {
+  ComparisonReport report;
+  report.name = "x";
+  ComparisonRow row;
+  row.name = "cv";
+  row.type = "cv-kalman";
+  row.axes = {"x", "y", "z"};
+  for (const auto &[h, nees, coverage] :
+       std::vector<std::tuple<int, double, double>>{{1, 3.1, 0.94}, {5, 3.7, 0.91}}) {
+    HorizonSpread s;
+    s.horizon = h;
+    s.nees = Spread{nees, 0, nees, nees};
+    s.coverage_95 = Spread{coverage, 0, coverage, coverage};
+    row.horizons.push_back(s);
+  }
+  report.rows.push_back(row);
+  ComparisonExperiment e;
+  SweepSummary summary;
+  SweepCurve curve;
+  curve.scenario = "s";
+  curve.predictor = "cv";
+  SweepPoint point;
+  point.sigma = 1;
+  point.runs = 5;
+  for (const auto &h : row.horizons) {
+    HorizonPoint p;
+    p.horizon = h.horizon;
+    p.nees_median = h.nees->mean;
+    p.coverage_median = h.coverage_95->mean;
+    point.horizons.push_back(p);
+  }
+  curve.points.push_back(point);
+  summary.curves.push_back(curve);
+  Sweep sweep;
+  for (const auto &[metric, horizon, value] :
+       std::vector<std::tuple<std::string, int, double>>{{"nees", 1, 3.1},
+                                                         {"nees", 5, 3.7},
+                                                         {"coverage_95", 1, 0.94},
+                                                         {"coverage_95", 5, 0.91}}) {
+    SCOPED_TRACE(metric + " @h" + std::to_string(horizon));
+    Expectation x;
+    x.predictor = "cv";
+    x.metric = metric;
+    x.horizon = horizon;
+    x.max = value;
+    e.expect = {x};
+    sweep.expect = {x};
+    const auto in_experiment = evaluate_expectations(e, report);
+    const auto in_sweep = evaluate_expectations(sweep, summary);
+    ASSERT_EQ(in_experiment.size(), 1u);
+    ASSERT_EQ(in_sweep.size(), 1u);
+    EXPECT_EQ(*in_experiment[0].value, value);
+    EXPECT_EQ(*in_sweep[0].value, value);
+    EXPECT_TRUE(in_experiment[0].passed && in_sweep[0].passed);
+    x.max = std::nextafter(value, 0.0);
+    e.expect = {x};
+    sweep.expect = {x};
+    EXPECT_FALSE(evaluate_expectations(e, report)[0].passed);
+    EXPECT_FALSE(evaluate_expectations(sweep, summary)[0].passed);
+  }
 }

@@ -141,9 +141,13 @@ void ParticleSwarm::identify_into(const IdentificationProblem &problem, Identifi
   for (int t = 1; t <= options_.iterations; ++t) {
     for (int i = 0; i < N; ++i)
       for (int d = 0; d < D; ++d) {
-        // Eq. 19, then the clamp; Eq. 20, then the walls.
-        double vel = w * v_(i, d) + c1 * unit(rng_) * (pbest_(i, d) - x_(i, d)) +
-                     c2 * unit(rng_) * (gbest[d] - x_(i, d));
+        // Eq. 19, then the clamp; Eq. 20, then the walls. r1 before r2, in
+        // statements of their own: the order of two calls in one expression
+        // is the compiler's, and the same seed must give the same bits.
+        const double r1 = unit(rng_);
+        const double r2 = unit(rng_);
+        double vel =
+            w * v_(i, d) + c1 * r1 * (pbest_(i, d) - x_(i, d)) + c2 * r2 * (gbest[d] - x_(i, d));
         vel = std::clamp(vel, -vmax, vmax);
         double pos = x_(i, d) + vel;
         if (pos < options_.lower || pos > options_.upper) {
