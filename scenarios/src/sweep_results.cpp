@@ -21,12 +21,12 @@ namespace {
 
 constexpr const char *kSchema = "chaostrack.sweep/1";
 
-// NaN (not scored) as null; 6 digits: the Monte Carlo test needs no more.
+// NaN (not scored) as null, every other value in full: a summary of a resumed
+// sweep, read back from this file, is then the summary of a fresh one.
 nlohmann::json series_json(const std::vector<double> &series) {
   auto out = nlohmann::json::array();
   for (double v : series)
-    out.push_back(std::isnan(v) ? nlohmann::json(nullptr)
-                                : nlohmann::json(std::stod(fmt::format("{:.6g}", v))));
+    out.push_back(std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v));
   return out;
 }
 

@@ -166,6 +166,26 @@ TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
   while (std::getline(in, line))
     ++lines;
   EXPECT_EQ(lines, static_cast<int>(s.cases.size()) + 1);
+  // The summary read back from the file is the uninterrupted run's, bit for
+  // bit, the Monte Carlo test over the NEES series too.
+  const auto fresh = summarise_sweep(s, uninterrupted), back = summarise_sweep(s, on_disk);
+  ASSERT_EQ(fresh.curves.size(), back.curves.size());
+  int tested = 0;
+  for (std::size_t c = 0; c < fresh.curves.size(); ++c)
+    for (std::size_t p = 0; p < fresh.curves[c].points.size(); ++p) {
+      const auto &a = fresh.curves[c].points[p], &b = back.curves[c].points[p];
+      EXPECT_EQ(a.rmse_median, b.rmse_median);
+      for (std::size_t h = 0; h < a.horizons.size(); ++h)
+        if (a.horizons[h].anees) {
+          ASSERT_TRUE(b.horizons[h].anees);
+          const auto &x = a.horizons[h].anees->anees, &y = b.horizons[h].anees->anees;
+          ASSERT_EQ(x.size(), y.size());
+          for (std::size_t k = 0; k < x.size(); ++k) // NaN where no seed scored: equal too
+            EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << k;
+          ++tested;
+        }
+    }
+  EXPECT_GT(tested, 0);
   // A rerun of a finished sweep runs nothing.
   SweepResults again(file, s);
   EXPECT_EQ(run_sweep(s, again, {}), 0);

@@ -54,9 +54,13 @@ def cases():
                     ["experiment", "comparison", str(experiments / f"consistency-{m}.yaml"),
                      "--runs", "5"], ["horizons.csv", "anees.csv"]))
     for path in sorted((shipped / "sweeps").glob("*.yaml")):
+        # The first cases with their summary, and every 40th case (all predictors).
         out.append((f"sweep-{path.stem}",
                     ["sweep", str(path), "--limit", "24", "--threads", "1", "--no-plots"],
                     ["results.jsonl", "summary.csv"]))
+        out.append((f"sweep-{path.stem}-every-40th",
+                    ["sweep", str(path), "--shard", "0/40", "--threads", "1", "--no-plots"],
+                    ["results.shard-0-of-40.jsonl"]))
     return out
 
 
