@@ -97,6 +97,8 @@ TEST(FlightLogs, IgcBadRecordsNameTheirLineAndColumn) {
             ":1:8: position 4799000N 00830000E is not a latitude and longitude");
   EXPECT_EQ(igc_error("B1200004730000N00830000EA0050000600\nB1200004730000N00830000EA0050000600\n"),
             ":2: time 12:00:00 repeats the previous fix's (12:00:00): times must increase");
+  EXPECT_EQ(igc_error("B2461584730000N00830000EA0050000600\n"),
+            ":1:2: time 246158 is not a time of day");
   EXPECT_EQ(igc_error("HFDTE260322\n"), ": needs at least 2 valid B records (fixes), has 0");
 }
 
