@@ -63,6 +63,15 @@ TEST(Expectations, BadEntriesAreErrorsAtTheirLine) {
             "e.yaml:8:5: expect: metric rmse is per axis: give axis (x, y, z)");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse, axis: w, max: 1}\n"),
             "e.yaml:8:41: expect: axis 'w' is not one of x, y, z");
+  // Horizon 1 written out is the default; 0 is refused.
+  EXPECT_EQ(
+      parse_scenario(line_scenario("  - {predictor: cv, metric: rmse_3d, horizon: 1, max: 1}\n"),
+                     "e.yaml")
+          .expect.at(0)
+          .horizon,
+      1);
+  EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, horizon: 0, max: 1}\n"),
+            "e.yaml:8:47: horizon = 0 is out of range [1, 10000]");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d, horizon: 5, max: 1}\n"),
             "e.yaml:8:47: expect: horizon 5 is not scored here (metrics horizons: 2)");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse_3d}\n"),

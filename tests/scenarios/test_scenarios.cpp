@@ -188,6 +188,11 @@ TEST(ScenarioErrors, WrongTypesAndRanges) {
             "s.yaml:6:22: interval = -0.2 s is out of range (0, inf]");
   EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 1.5}}\n"),
             "s.yaml:6:33: probability = 1.5 is out of range [0, 1)");
+  // A burst at its limit is read; one sample more is refused.
+  EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 0.1, burst: 1000000}}\n"),
+            "(no error)");
+  EXPECT_EQ(error_of(kMinimal + "sensor: {dropout: {probability: 0.1, burst: 1000001}}\n"),
+            "s.yaml:6:45: burst = 1000001 is out of range [1, 1000000]");
   EXPECT_EQ(error_of(kMinimal + "sensor: {gaussian: {sigma: [1, 2]}}\n"),
             "s.yaml:6:28: sigma must be a number or a list of three numbers");
   EXPECT_EQ(error_of(kMinimal + "seed: -3\n"),
