@@ -185,6 +185,16 @@ TEST(Horizons, OneRunsIntervalAllowsForErrorsCorrelatedInTime) {
   }
 }
 
+// The printed consistency table keeps 22 characters of a name, then the horizon.
+TEST(Horizons, TheConsistencyTableKeepsTwentyTwoCharactersOfAName) {
+  const auto r =
+      run_scenario(kinematic(1.0, "[{type: cv-kalman, label: abcdefghijklmnopqrstuvwxyz}]", 80));
+  std::ostringstream table;
+  print_table(table, r);
+  EXPECT_NE(table.str().find("  abcdefghijklmnopqrstuv       1 "), std::string::npos)
+      << table.str();
+}
+
 TEST(Horizons, SecondsRoundToSamplesAndTheResolvedScenarioListsSamples) {
   auto sc = kinematic(1.0, "[{type: cv-kalman}]", 40);
   sc.metrics.horizons = {1};

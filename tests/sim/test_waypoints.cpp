@@ -206,6 +206,13 @@ TEST(Waypoints, BadRoutesAreRefusedNamingTheValue) {
   auto bank = r;
   bank.max_bank = 90 * kDeg;
   EXPECT_NE(message(bank).find("max_bank 90 deg must be in (0, 85] deg"), std::string::npos);
+  // Both angles at their limit, 85 deg, are accepted; a degree more is not.
+  auto steep = r;
+  steep.max_bank = steep.max_flight_path = 85 * kDeg;
+  EXPECT_EQ(message(steep), "");
+  steep.max_flight_path = 86 * kDeg;
+  EXPECT_NE(message(steep).find("max_gamma 86 deg must be in (0, 85] deg"), std::string::npos)
+      << message(steep);
   auto both = r;
   both.points[0].speed = 30.0;
   both.points[0].time = 10.0;
