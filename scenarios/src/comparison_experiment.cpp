@@ -170,15 +170,8 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
       std::vector<std::vector<double>> segments;
       std::size_t longest = 0;
       for (const auto &result : results) {
-        const HorizonRun &a = result.predictors[p].horizons[i],
-                         &b = result.predictors[*best].horizons[i];
-        const auto &truth = result.series.truth;
-        std::vector<double> d;
-        for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < truth.rows(); ++k)
-          if (result.series.truth_valid[static_cast<std::size_t>(k)] &&
-              a.predicted[static_cast<std::size_t>(k)] && b.predicted[static_cast<std::size_t>(k)])
-            d.push_back((a.prediction.row(k) - truth.row(k)).squaredNorm() -
-                        (b.prediction.row(k) - truth.row(k)).squaredNorm());
+        auto d = squared_error_differential(result.predictors[p].horizons[i],
+                                            result.predictors[*best].horizons[i], result.series);
         longest = std::max(longest, d.size());
         segments.push_back(std::move(d));
       }

@@ -398,12 +398,7 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
     const auto test = [&](std::size_t i, std::size_t j) -> OneSided {
       const auto &a = horizon_of(result.predictors[i], e.horizon),
                  &b = horizon_of(result.predictors[j], e.horizon);
-      const auto &s = result.series;
-      std::vector<std::vector<double>> d(1);
-      for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < s.truth.rows(); ++k)
-        if (s.truth_valid[k] && a.predicted[k] && b.predicted[k])
-          d[0].push_back((a.prediction.row(k) - s.truth.row(k)).squaredNorm() -
-                         (b.prediction.row(k) - s.truth.row(k)).squaredNorm());
+      const std::vector<std::vector<double>> d = {squared_error_differential(a, b, result.series)};
       const auto dm =
           metrics::diebold_mariano(d, metrics::newey_west_lags(d[0].size(), e.horizon), e.horizon);
       if (!dm)

@@ -490,6 +490,17 @@ void check_prediction_memory(const std::string &scenario, std::size_t n, std::si
         scenario, n, predictors, horizons, bytes / (1 << 30), kMaxPredictionBytes / (1 << 30)));
 }
 
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &s) {
+  std::vector<double> d;
+  for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < s.truth.rows(); ++k)
+    if (s.truth_valid[static_cast<std::size_t>(k)] && a.predicted[static_cast<std::size_t>(k)] &&
+        b.predicted[static_cast<std::size_t>(k)])
+      d.push_back((a.prediction.row(k) - s.truth.row(k)).squaredNorm() -
+                  (b.prediction.row(k) - s.truth.row(k)).squaredNorm());
+  return d;
+}
+
 std::vector<std::string> RunResult::unscored() const {
   std::vector<std::string> out;
   for (const auto &p : predictors)

@@ -140,6 +140,11 @@ Scenario resolve_seeds(const Scenario &scenario, const RunOptions &options = {})
 // once), for a series sampled every `interval` seconds.
 std::vector<int> scored_horizons(const MetricsSpec &metrics, double interval);
 RunResult run_scenario(const Scenario &scenario, const RunOptions &options = {});
+// The Diebold-Mariano loss differential of two predictors at one horizon:
+// |a - truth|^2 - |b - truth|^2 at every sample both score (each from its
+// first_scored, truth valid), in time order.
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &series);
 // Throws ScenarioError if n samples x `predictors` x `horizons` of d-axis
 // predictions with covariances need more than kMaxPredictionBytes.
 void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
