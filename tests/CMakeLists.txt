@@ -127,9 +127,12 @@ if(CHAOSTRACK_BUILD_TESTS)
                                            ${PROJECT_SOURCE_DIR}/quickstart)
   # Snapshots of every seeded output (tests/snapshots/README.md): bit for bit
   # on the toolchain that wrote them, so the release build checks them.
+  add_executable(snapshot_image_tiles snapshots/image_tiles.cpp)
+  target_link_libraries(snapshot_image_tiles PRIVATE opencv_imgcodecs)
+  chaostrack_configure_target(snapshot_image_tiles)
   add_test(NAME snapshots
            COMMAND ${CHAOSTRACK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/snapshots/snapshot.py check
-                   --bin $<TARGET_FILE:chaostrack>
+                   --bin $<TARGET_FILE:chaostrack> --tiles $<TARGET_FILE:snapshot_image_tiles>
                    --toolchain "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}")
   set_tests_properties(snapshots PROPERTIES TIMEOUT 600)
   # The slow end-to-end suites (the whole shipped suite, the README's blocks

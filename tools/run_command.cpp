@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -42,7 +43,7 @@ struct Options {
   std::string out, junit, summary_md;
   std::uint64_t seed = 0;
   int samples = 0;
-  std::string video_size = "1280x720", codec = "auto", error_scale = "robust";
+  std::string video_size = "1280x720", codec = "auto", error_scale = "robust", video_frames;
   std::string preset = render::VideoOptions{}.preset;
   int crf = render::VideoOptions{}.crf;
   double fps = 30.0;
@@ -81,7 +82,10 @@ int run_command(const std::vector<std::string> &args) {
       "play mp4v)")("video-preset", po::value(&o.preset)->default_value(o.preset),
                     "H.264 speed preset, ultrafast ... veryslow (slower: smaller files)")(
       "video-crf", po::value(&o.crf)->default_value(o.crf),
-      "H.264 constant rate factor, 0 (lossless) ... 51 (23: x264's default quality)");
+      "H.264 constant rate factor, 0 (lossless) ... 51 (23: x264's default quality)")(
+      "video-frames", po::value(&o.video_frames),
+      "also write these frames of the video as PNG stills (frame-K.png; K,K,... sample "
+      "indices from 0), at --video-size; with --no-video, only them");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value(&o.scenarios));
   po::options_description all;
@@ -90,6 +94,7 @@ int run_command(const std::vector<std::string> &args) {
   positional.add("scenario", -1);
   po::variables_map vm;
   render::VideoOptions video;
+  std::vector<std::size_t> stills;
   try {
     po::store(po::command_line_parser(args).options(all).positional(positional).run(), vm);
     po::notify(vm);
@@ -111,6 +116,22 @@ int run_command(const std::vector<std::string> &args) {
       video.validate();
     } catch (const std::invalid_argument &e) {
       throw po::error(std::string("--video-*/--fps: ") + e.what());
+    }
+    if (vm.count("video-frames")) {
+      std::stringstream list(o.video_frames);
+      for (std::string item; std::getline(list, item, ',');) {
+        std::size_t used = 0;
+        unsigned long k = 0;
+        try {
+          k = std::stoul(item, &used);
+        } catch (const std::exception &) {
+          used = 0;
+        }
+        if (used == 0 || used != item.size() || item[0] == '-')
+          throw po::error(fmt::format(
+              "--video-frames must be sample indices K,K,... (from 0), got '{}'", o.video_frames));
+        stills.push_back(k);
+      }
     }
   } catch (const po::error &e) {
     std::cerr << "chaostrack run: " << option_error(e, d) << " (see --help)\n";
@@ -201,6 +222,10 @@ int run_command(const std::vector<std::string> &args) {
         render::write_run_plots(result, dir,
                                 o.error_scale == "full" ? render::ErrorScale::full
                                                         : render::ErrorScale::robust);
+      if (!stills.empty())
+        for (const auto &png :
+             render::write_video_frames(result, dir, stills, {video.width, video.height}))
+          std::cout << fmt::format("  still: {}\n", png.string());
       if (sc.outputs.video && !vm.count("no-video")) {
         try {
           const auto v = render::write_run_video(result, dir / "video.mp4", video);

@@ -122,4 +122,27 @@ VideoReport write_run_video(const RunResult &r, const std::filesystem::path &pat
   return {path, settings.codec, encoder.description(), frames};
 }
 
+std::vector<std::filesystem::path> write_video_frames(const RunResult &r,
+                                                      const std::filesystem::path &directory,
+                                                      const std::vector<std::size_t> &frames,
+                                                      cv::Size size) {
+  VideoOptions check;
+  check.width = size.width;
+  check.height = size.height;
+  check.validate();
+  for (const auto k : frames)
+    if (k >= r.series.size())
+      throw std::invalid_argument(
+          fmt::format("video frame {} is past the run's last sample ({})", k, r.series.size() - 1));
+  VideoFrames frames_of(r, size);
+  std::vector<std::filesystem::path> written;
+  cv::Mat frame;
+  for (const auto k : frames) {
+    frames_of.draw(k, frame);
+    written.push_back(directory / fmt::format("frame-{:05d}.png", k));
+    write_png(written.back(), frame);
+  }
+  return written;
+}
+
 } // namespace chaostrack::render

@@ -146,8 +146,12 @@ VideoFrames::VideoFrames(const scenarios::RunResult &r, cv::Size size)
         if (std::isfinite(e)) {
           error_[p][k] = e;
           logs.push_back(std::log10(std::max(e, 1e-9)));
-          sum += e * e;
-          ++n;
+          // The RMSE list is the metrics' 3-D RMSE so far: the warm-up is
+          // traced, not scored.
+          if (k >= static_cast<std::size_t>(next.first_scored)) {
+            sum += e * e;
+            ++n;
+          }
         }
       }
       if (n)

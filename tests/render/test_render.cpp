@@ -466,6 +466,32 @@ TEST(VideoFrames, TheErrorTraceDrawsEachSamplesErrorAtItsHeight) {
   EXPECT_EQ(near, checked);
 }
 
+// The RMSE list is the metrics' 3-D RMSE so far: nothing before the first
+// scored sample (the warm-up is traced, not scored), a hand sum of squared
+// errors from there at a middle frame, and metrics.json's value at the last.
+TEST(VideoFrames, TheRunningRmseIsTheMetricsRmseOverTheScoredSamples) {
+  const auto r = short_run(120);
+  const render::VideoFrames frames(r, {1280, 720});
+  const auto &s = r.series;
+  for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+    const auto &next = r.predictors[p].next();
+    const auto first = static_cast<std::size_t>(next.first_scored);
+    ASSERT_GT(first, 1u);
+    EXPECT_TRUE(std::isnan(frames.running_rmse(p, first - 1))) << r.predictors[p].name;
+    const std::size_t k = 70;
+    double sum = 0;
+    int n = 0;
+    for (std::size_t j = first; j <= k; ++j)
+      if (next.predicted[j] && s.truth_valid[j]) {
+        sum += (next.prediction.row(j) - s.truth.row(j)).squaredNorm();
+        ++n;
+      }
+    EXPECT_NEAR(frames.running_rmse(p, k), std::sqrt(sum / n), 1e-12) << r.predictors[p].name;
+    EXPECT_NEAR(frames.running_rmse(p, s.size() - 1), next.against_truth.rmse_3d, 1e-12)
+        << r.predictors[p].name;
+  }
+}
+
 TEST(VideoFrames, TheOverviewHasEqualAspect) {
   const auto r = short_run(60);
   render::VideoFrames frames(r, {1280, 720});

@@ -3,13 +3,18 @@
 the experiments at a few runs and each shipped sweep at a few cases are run,
 and what they write is compared with a stored snapshot, value by value.
 
-  snapshot.py check  --bin build/release/tools/chaostrack --toolchain "GNU 12.2.0"
-  snapshot.py update --bin build/release/tools/chaostrack --toolchain "GNU 12.2.0"
+  snapshot.py check  --bin build/release/tools/chaostrack --tiles TILES --toolchain "GNU 12.2.0"
+  snapshot.py update --bin build/release/tools/chaostrack --tiles TILES --toolchain "GNU 12.2.0"
 
+(TILES: the image_tiles helper the build makes, build/release/tests/snapshot_image_tiles.)
 check: exit 0 if every value matches, 1 with the first values that differ
 (file, path, stored, now). Values must match bit for bit when the toolchain
 is the one the snapshot was written with, else within 1e-9 relative (and
-1e-12 absolute near zero). Timings are left out. update: writes the
+1e-12 absolute near zero). Timings are left out. Images (the plots and
+video stills, as 64-pixel tiles: a hash and the mean colour) and the
+Markdown tables, whose numbers are rounded for reading, are checked on the
+snapshot's toolchain only: elsewhere a last-bit difference may move a pixel
+or flip a rounded digit, and they are skipped with a line saying so. update: writes the
 snapshot anew and prints which values moved and by how much; use it when a
 change of results is meant, and say why in the commit.
 Standard library only; the snapshot is tests/snapshots/data/*.json.gz."""
@@ -46,18 +51,30 @@ def cases():
     experiments = shipped / "experiments"
     for which, runs in [("table3", 2), ("table4", 2)]:
         out.append((f"experiment-{which}", ["experiment", which, "--runs", str(runs)],
-                    ["summary.csv", "horizons.csv", "table.csv"]))
+                    ["summary.csv", "horizons.csv", "table.csv", "table.md", "anees.png"]))
     out.append(("experiment-identification", ["experiment", "identification", "--runs", "2"],
                 ["*.csv"]))
     for m in ("cv", "ca"):
         out.append((f"experiment-consistency-{m}",
                     ["experiment", "comparison", str(experiments / f"consistency-{m}.yaml"),
-                     "--runs", "5"], ["horizons.csv", "anees.csv"]))
+                     "--runs", "5"], ["horizons.csv", "anees.csv", "table.md", "anees.png"]))
+    # The pictures: every plot but step_time.png (wall times), and video stills,
+    # of a 3-D run with an IMM (modes' weights, NEES), a one-axis run (Lorenz
+    # x) and a mixture whose members also run alone (their colours).
+    plots = ["*.png"]
+    for stem, samples, frames in [("turn-60-noisy", 150, "0,40,75,149"),
+                                  ("paper-lorenz-x", 260, "5,150,259")]:
+        out.append((f"images-{stem}",
+                    ["run", str(shipped / f"{stem}.yaml"), "--samples", str(samples), "--no-video",
+                     "--no-report", "--no-expect", "--video-frames", frames], plots))
+    out.append(("images-mixture",
+                ["run", str(Path(__file__).resolve().parent / "mixture.yaml"), "--no-video",
+                 "--no-report", "--no-expect", "--video-frames", "60,119"], plots))
     for path in sorted((shipped / "sweeps").glob("*.yaml")):
         # The first cases with their summary, and every 40th case (all predictors).
         out.append((f"sweep-{path.stem}",
-                    ["sweep", str(path), "--limit", "24", "--threads", "1", "--no-plots"],
-                    ["results.jsonl", "summary.csv"]))
+                    ["sweep", str(path), "--limit", "24", "--threads", "1"],
+                    ["results.jsonl", "summary.csv", "summary.md", "*.png"]))
         out.append((f"sweep-{path.stem}-every-40th",
                     ["sweep", str(path), "--shard", "0/40", "--threads", "1", "--no-plots"],
                     ["results.shard-0-of-40.jsonl"]))
@@ -72,9 +89,37 @@ def without_timings(value):
     return value
 
 
-def read_file(path):
-    """A file as JSON-ready data: JSON as is, JSON lines as a list, CSV as rows of cells."""
+def markdown_without_timings(text):
+    """Markdown as lines, with the cells of a table's wall-time columns (a
+    header naming a time) blanked."""
+    lines, timing = [], set()
+    for line in text.splitlines():
+        if not line.startswith("|"):
+            timing = set()
+            lines.append(line)
+            continue
+        cells = line.strip().strip("|").split("|")
+        if not timing and not lines[-1].startswith("|"):  # a table's header row
+            timing = {i for i, c in enumerate(cells) if "time" in c.lower()} or {-1}
+        lines.append("|".join("" if i in timing else c for i, c in enumerate(cells)))
+    return lines
+
+
+# Checked on the snapshot's toolchain only (see the top).
+EXACT_ONLY = (".png", ".md")
+
+
+def read_file(path, tiles):
+    """A file as JSON-ready data: JSON as is, JSON lines as a list, CSV as rows of
+    cells, Markdown as lines, an image as its tiles."""
+    if path.suffix == ".png":
+        done = subprocess.run([tiles, str(path)], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise SystemExit(f"snapshot: {tiles} {path}: {done.stderr.strip()}")
+        return json.loads(done.stdout)
     text = path.read_text()
+    if path.suffix == ".md":
+        return markdown_without_timings(text)
     if path.suffix == ".json":
         return without_timings(json.loads(text))
     if path.suffix == ".jsonl":
@@ -84,7 +129,7 @@ def read_file(path):
     return [[row[i] for i in keep if i < len(row)] for row in rows]
 
 
-def run_case(binary, name, args, files, work):
+def run_case(binary, tiles, name, args, files, work):
     out = work / name
     done = subprocess.run([binary, *args, "--out", str(out)], capture_output=True, text=True)
     if done.returncode not in (0, 3):  # 3: an expectation failed on a shortened run
@@ -96,7 +141,8 @@ def run_case(binary, name, args, files, work):
         if not matches:
             raise SystemExit(f"snapshot {name}: it wrote no {f}")
         for path in matches:
-            found[str(path.relative_to(out))] = read_file(path)
+            if path.name != "step_time.png":  # wall times
+                found[str(path.relative_to(out))] = read_file(path, tiles)
     return found
 
 
@@ -145,6 +191,7 @@ def main():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("mode", choices=["check", "update"])
     parser.add_argument("--bin", required=True, help="the chaostrack executable")
+    parser.add_argument("--tiles", required=True, help="the image_tiles helper")
     parser.add_argument("--toolchain", required=True, help="compiler id and version")
     parser.add_argument("--only", default="", help="cases whose name contains this")
     o = parser.parse_args()
@@ -154,7 +201,7 @@ def main():
         for name, args, files in cases():
             if o.only not in name:
                 continue
-            now = run_case(o.bin, name, args, files, Path(tmp))
+            now = run_case(o.bin, o.tiles, name, args, files, Path(tmp))
             stored_path = DATA / f"{name}.json.gz"
             stored = (json.loads(gzip.decompress(stored_path.read_bytes()))
                       if stored_path.exists() else None)
@@ -178,6 +225,13 @@ def main():
                 failed += 1
                 continue
             exact = stored["toolchain"] == o.toolchain
+            skipped = [] if exact else [f for f in stored["files"] if f.endswith(EXACT_ONLY)]
+            if skipped:
+                print(f"     {name}: {len(skipped)} images and Markdown tables not checked: "
+                      f"written on {stored['toolchain']}, this is {o.toolchain}")
+                for f in skipped:
+                    stored["files"].pop(f)
+                    now.pop(f, None)
             diff = differences(stored["files"], now, exact)
             if diff:
                 failed += 1

@@ -79,4 +79,13 @@ struct VideoReport {
 VideoReport write_run_video(const scenarios::RunResult &result, const std::filesystem::path &path,
                             const VideoOptions &options = {});
 
+// Stills of the error video: frame k (the run after sample k) of each of
+// `frames` as frame-KKKKK.png in `directory`, at the video's size; for a
+// report, a README, or a test that pins the pixels. Throws
+// std::invalid_argument naming a frame past the run's last sample.
+std::vector<std::filesystem::path> write_video_frames(const scenarios::RunResult &result,
+                                                      const std::filesystem::path &directory,
+                                                      const std::vector<std::size_t> &frames,
+                                                      cv::Size size = {1280, 720});
+
 } // namespace chaostrack::render

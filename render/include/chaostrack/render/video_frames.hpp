@@ -29,6 +29,10 @@ public:
   };
   const Layout &layout() const { return layout_; }
   const Axes &overview() const { return *overview_; }
+  // The RMSE list's value for predictor p at frame k: the 3-D RMSE of its
+  // next-sample predictions over the scored samples up to k (NaN before the
+  // first); at the last frame, metrics.json's rmse_3d at horizon 1.
+  double running_rmse(std::size_t p, std::size_t k) const { return running_rmse_[p][k]; }
 
   // The follow view of frame k: centred on the true position at k + 1,
   // `half_width` metres from the centre to the edge of its square box (a
