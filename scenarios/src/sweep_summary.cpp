@@ -195,11 +195,19 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     curve.detection_probability = c.detection_probability;
     curve.delay = c.delay;
   }
-  for (const auto &r : results) {
-    const SweepCase &c = sweep.cases.at(r.id);
-    groups[curve_key(c)][c.sigma].push_back(&r);
+  // In case order, not the order threads finished them: sums over seeds (the
+  // ANEES) and the seeded bootstrap then give the same bits however the
+  // cases ran.
+  std::vector<const CaseResult *> in_order;
+  for (const auto &r : results)
+    in_order.push_back(&r);
+  std::stable_sort(in_order.begin(), in_order.end(),
+                   [](const CaseResult *a, const CaseResult *b) { return a->id < b->id; });
+  for (const CaseResult *r : in_order) {
+    const SweepCase &c = sweep.cases.at(r->id);
+    groups[curve_key(c)][c.sigma].push_back(r);
     ++s.completed;
-    s.failed += r.ok ? 0 : 1;
+    s.failed += r->ok ? 0 : 1;
   }
   for (auto &[key, by_sigma] : groups) {
     SweepCurve curve = curves[key];

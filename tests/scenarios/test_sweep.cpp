@@ -191,6 +191,39 @@ TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
   EXPECT_EQ(run_sweep(s, again, {}), 0);
 }
 
+// Threads finish cases in any order: the summary of the results in reverse
+// order is the summary in case order, bit for bit (sums over seeds, the
+// seeded bootstrap).
+TEST_F(SweepTest, TheSummaryDoesNotDependOnTheOrderCasesFinished) {
+  const Sweep s = write_and_load();
+  SweepResults all(dir_ / "all.jsonl", s);
+  run_sweep(s, all, {});
+  auto results = all.results();
+  std::sort(results.begin(), results.end(),
+            [](const CaseResult &a, const CaseResult &b) { return a.id < b.id; });
+  const auto forward = summarise_sweep(s, results);
+  std::reverse(results.begin(), results.end());
+  const auto backward = summarise_sweep(s, results);
+  ASSERT_EQ(forward.curves.size(), backward.curves.size());
+  int tested = 0;
+  for (std::size_t c = 0; c < forward.curves.size(); ++c)
+    for (std::size_t p = 0; p < forward.curves[c].points.size(); ++p) {
+      const auto &a = forward.curves[c].points[p], &b = backward.curves[c].points[p];
+      EXPECT_EQ(a.rmse_median, b.rmse_median);
+      EXPECT_EQ(a.verdict, b.verdict);
+      for (std::size_t h = 0; h < a.horizons.size(); ++h)
+        if (a.horizons[h].anees) {
+          ASSERT_TRUE(b.horizons[h].anees);
+          const auto &x = a.horizons[h].anees->anees, &y = b.horizons[h].anees->anees;
+          ASSERT_EQ(x.size(), y.size());
+          for (std::size_t k = 0; k < x.size(); ++k)
+            EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << k;
+          ++tested;
+        }
+    }
+  EXPECT_GT(tested, 0);
+}
+
 TEST_F(SweepTest, TheFingerprintChangesWithEveryInputThatDecidesACase) {
   // A resumed file must never hold results of another sweep: every input
   // that changes what a case computes changes the fingerprint; the breakdown
