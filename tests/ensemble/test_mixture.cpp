@@ -181,6 +181,31 @@ TEST(Mixture, HorizonsKeepTheirOwnWeights) {
   EXPECT_LT(far_error, 0.05); // three ahead: "far", by its own weights
 }
 
+// A forecast that includes the next sample (h = 1) learns nothing twice: the
+// step's own prediction of it is already waiting for its loss, so the h = 1
+// weights after asking are bit for bit those of a mixture never asked.
+TEST(Mixture, AForecastOfTheNextSampleIsNotScoredTwice) {
+  const auto make = [] {
+    std::vector<std::unique_ptr<Predictor>> members;
+    members.push_back(std::make_unique<AheadScripted>([](double a) { return 0.3 * a; }));
+    members.push_back(std::make_unique<AheadScripted>([](double a) { return -0.1 * a * a; }));
+    return std::make_unique<MixturePredictor>(std::move(members),
+                                              std::vector<std::string>{"a", "b"}, MixtureOptions{});
+  };
+  auto asked = make(), never = make();
+  Forecast f, g;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::VectorXd z = one(std::sin(k));
+    ASSERT_TRUE(asked->step(k, z, true, k + 1));
+    ASSERT_TRUE(never->step(k, z, true, k + 1));
+    ASSERT_TRUE(asked->forecast({k + 1.0, k + 2.0}, f));
+    ASSERT_TRUE(never->forecast({k + 2.0}, g));
+    EXPECT_EQ(f.mean(0, 1), g.mean(0, 0)) << k; // the h = 2 weights agree too
+  }
+  EXPECT_EQ(asked->weights(), never->weights());
+  EXPECT_LT(never->weights()[0], 0.99); // both members still count: a loss twice shows
+}
+
 TEST(Mixture, BuiltFromSpecsWithTheirSeedsAndErrorsNamingTheMember) {
   Parameters p;
   p.set("members",

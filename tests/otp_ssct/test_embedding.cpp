@@ -1,9 +1,12 @@
 // Delay (average mutual information) and dimension (Cao) selection.
 #include "chaostrack/predictor/otp_ssct/embedding.hpp"
+#include "chaostrack/predictor/otp_ssct/window_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <stdexcept>
 
 using namespace chaostrack::predictor;
 
@@ -64,3 +67,31 @@ TEST(Embedding, CaoDimensionOfHenonAndLorenzInKnownRanges) {
 }
 
 } // namespace
+
+// On a short history the automatic m is Cao's choice among every dimension
+// the history allows (Cao needs 10 points past the largest embedding): the
+// cap is found here by trying dimensions until Cao refuses, not by the
+// formula choose_embedding uses. White noise never saturates E1 on so few
+// points, so the choice is the cap itself, not the fallback m = 2.
+TEST(Embedding, AShortHistoryCapsTheDimensionAtTheLargestCaoAllows) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  for (const int n : {30, 40, 57}) {
+    Eigen::VectorXd x(n);
+    for (auto &v : x)
+      v = normal(rng);
+    int largest = 0;
+    for (int d = 1; d < n; ++d) {
+      try {
+        select_dimension(x, 1, d);
+        largest = d;
+      } catch (const std::invalid_argument &) {
+        break;
+      }
+    }
+    ASSERT_GT(largest, 2) << n;
+    const Embedding e = choose_embedding(x, 1, 0, 16, 64);
+    EXPECT_EQ(e.memory, select_dimension(x, 1, largest)) << n;
+    EXPECT_NE(e.memory, 2) << n << ": the fallback";
+  }
+}

@@ -687,3 +687,81 @@ TEST(Plot, TheTopViewOfTheTrajectoryPlotIsRound) {
   ASSERT_GT(width, 50);
   EXPECT_NEAR(width / height, 1.0, 0.04) << width << " x " << height;
 }
+
+// The step-time plot: each bar's label reads in ms from 1000 us (its ink is
+// that of the expected text drawn alone: "999 us", "1 ms", "2 ms"), the
+// median bar is the predictor's colour and the p95 bar that colour x 0.6, as
+// the key shows with a grey swatch and the same grey x 0.6.
+TEST(Plot, TheStepTimePlotLabelsMillisecondsFromAThousandMicrosecondsAndKeysItsBars) {
+  auto r = line_run(3);
+  const std::vector<std::pair<double, double>> times = {{999, 3000}, {1000, 5000}, {2000, 9000}};
+  for (std::size_t p = 0; p < 3; ++p)
+    r.predictors[p].step_time = {times[p].first, times[p].second, times[p].first, times[p].second};
+  const cv::Mat m = render::step_time_plot(r);
+  const auto same = [](const cv::Vec3b &px, const cv::Scalar &c) {
+    for (int i = 0; i < 3; ++i)
+      if (px[i] != cv::saturate_cast<uchar>(c[i]))
+        return false;
+    return true;
+  };
+  const auto pixels_of = [&](const cv::Scalar &c) {
+    std::vector<cv::Point> at;
+    for (int y = 0; y < m.rows; ++y)
+      for (int x = 0; x < m.cols; ++x)
+        if (same(m.at<cv::Vec3b>(y, x), c))
+          at.emplace_back(x, y);
+    return at;
+  };
+  // Columns with dark ink in a box: the first and the last.
+  const auto ink = [](const cv::Mat &image, cv::Rect box) {
+    box &= cv::Rect(0, 0, image.cols, image.rows);
+    int lo = image.cols, hi = -1;
+    for (int y = box.y; y < box.y + box.height; ++y)
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        const auto &px = image.at<cv::Vec3b>(y, x);
+        if (px[0] < 150 && px[1] < 150 && px[2] < 150)
+          lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+    return hi - lo + 1;
+  };
+  const char *labels[] = {"999 us", "1 ms", "2 ms"};
+  for (std::size_t p = 0; p < 3; ++p) {
+    const auto bar = pixels_of(render::predictor_colour(p));
+    ASSERT_FALSE(bar.empty()) << p;
+    EXPECT_FALSE(pixels_of(render::predictor_colour(p) * 0.6).empty()) << p;
+    int right = 0, bottom = 0;
+    for (const auto &q : bar)
+      right = std::max(right, q.x), bottom = std::max(bottom, q.y);
+    cv::Mat alone(40, 200, CV_8UC3, cv::Scalar(255, 255, 255));
+    render::draw_text(alone, labels[p], {10, 25}, 0.38, cv::Scalar(40, 40, 40));
+    EXPECT_EQ(ink(m, {right + 1, bottom - 14, 160, 18}), ink(alone, {0, 0, 200, 40})) << labels[p];
+    // The name, left of the bars between them, whole: names are cut only
+    // beyond a quarter of the width (250 px), and this one is shorter.
+    const auto p95 = pixels_of(render::predictor_colour(p) * 0.6);
+    int left = m.cols, top = m.rows;
+    for (const auto &q : bar)
+      left = std::min(left, q.x);
+    for (const auto &q : p95)
+      top = std::min(top, q.y);
+    const std::string &name = r.predictors[p].name;
+    ASSERT_LT(render::text_width(name, 0.42), 250) << name;
+    cv::Mat whole(40, 400, CV_8UC3, cv::Scalar(255, 255, 255));
+    render::draw_text(whole, name, {10, 25}, 0.42, cv::Scalar(40, 40, 40));
+    EXPECT_EQ(ink(m, {0, bottom, left - 1, top - bottom}), ink(whole, {0, 0, 400, 40})) << name;
+  }
+  // The key, above the plot box: two swatches of 15 x 10 pixels.
+  const auto has_swatch = [&](const cv::Scalar &c) {
+    for (int y = 0; y + 10 <= 40; ++y)
+      for (int x = 0; x + 15 <= m.cols; ++x) {
+        bool all = true;
+        for (int dy = 0; dy < 10 && all; ++dy)
+          for (int dx = 0; dx < 15 && all; ++dx)
+            all = same(m.at<cv::Vec3b>(y + dy, x + dx), c);
+        if (all)
+          return true;
+      }
+    return false;
+  };
+  EXPECT_TRUE(has_swatch(cv::Scalar(120, 120, 120)));
+  EXPECT_TRUE(has_swatch(cv::Scalar(120, 120, 120) * 0.6));
+}

@@ -136,6 +136,29 @@ TEST_F(SweepTest, ACaseIsTheScenarioRunWithItsSeed) {
   EXPECT_EQ(identity(back), identity({r}));
 }
 
+// Two summaries agree bit for bit: each point's median, verdict and ANEES
+// series (NaN where no seed scored: equal too).
+void expect_same_summary(const SweepSummary &fresh, const SweepSummary &back) {
+  ASSERT_EQ(fresh.curves.size(), back.curves.size());
+  int tested = 0;
+  for (std::size_t c = 0; c < fresh.curves.size(); ++c)
+    for (std::size_t p = 0; p < fresh.curves[c].points.size(); ++p) {
+      const auto &a = fresh.curves[c].points[p], &b = back.curves[c].points[p];
+      EXPECT_EQ(a.rmse_median, b.rmse_median);
+      EXPECT_EQ(a.verdict, b.verdict);
+      for (std::size_t h = 0; h < a.horizons.size(); ++h)
+        if (a.horizons[h].anees) {
+          ASSERT_TRUE(b.horizons[h].anees);
+          const auto &x = a.horizons[h].anees->anees, &y = b.horizons[h].anees->anees;
+          ASSERT_EQ(x.size(), y.size());
+          for (std::size_t k = 0; k < x.size(); ++k)
+            EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << k;
+          ++tested;
+        }
+    }
+  EXPECT_GT(tested, 0);
+}
+
 TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
   const Sweep s = write_and_load();
   std::vector<CaseResult> uninterrupted;
@@ -168,24 +191,7 @@ TEST_F(SweepTest, ResumesAfterAKillLosingAndDuplicatingNothing) {
   EXPECT_EQ(lines, static_cast<int>(s.cases.size()) + 1);
   // The summary read back from the file is the uninterrupted run's, bit for
   // bit, the Monte Carlo test over the NEES series too.
-  const auto fresh = summarise_sweep(s, uninterrupted), back = summarise_sweep(s, on_disk);
-  ASSERT_EQ(fresh.curves.size(), back.curves.size());
-  int tested = 0;
-  for (std::size_t c = 0; c < fresh.curves.size(); ++c)
-    for (std::size_t p = 0; p < fresh.curves[c].points.size(); ++p) {
-      const auto &a = fresh.curves[c].points[p], &b = back.curves[c].points[p];
-      EXPECT_EQ(a.rmse_median, b.rmse_median);
-      for (std::size_t h = 0; h < a.horizons.size(); ++h)
-        if (a.horizons[h].anees) {
-          ASSERT_TRUE(b.horizons[h].anees);
-          const auto &x = a.horizons[h].anees->anees, &y = b.horizons[h].anees->anees;
-          ASSERT_EQ(x.size(), y.size());
-          for (std::size_t k = 0; k < x.size(); ++k) // NaN where no seed scored: equal too
-            EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << k;
-          ++tested;
-        }
-    }
-  EXPECT_GT(tested, 0);
+  expect_same_summary(summarise_sweep(s, uninterrupted), summarise_sweep(s, on_disk));
   // A rerun of a finished sweep runs nothing.
   SweepResults again(file, s);
   EXPECT_EQ(run_sweep(s, again, {}), 0);
@@ -203,25 +209,7 @@ TEST_F(SweepTest, TheSummaryDoesNotDependOnTheOrderCasesFinished) {
             [](const CaseResult &a, const CaseResult &b) { return a.id < b.id; });
   const auto forward = summarise_sweep(s, results);
   std::reverse(results.begin(), results.end());
-  const auto backward = summarise_sweep(s, results);
-  ASSERT_EQ(forward.curves.size(), backward.curves.size());
-  int tested = 0;
-  for (std::size_t c = 0; c < forward.curves.size(); ++c)
-    for (std::size_t p = 0; p < forward.curves[c].points.size(); ++p) {
-      const auto &a = forward.curves[c].points[p], &b = backward.curves[c].points[p];
-      EXPECT_EQ(a.rmse_median, b.rmse_median);
-      EXPECT_EQ(a.verdict, b.verdict);
-      for (std::size_t h = 0; h < a.horizons.size(); ++h)
-        if (a.horizons[h].anees) {
-          ASSERT_TRUE(b.horizons[h].anees);
-          const auto &x = a.horizons[h].anees->anees, &y = b.horizons[h].anees->anees;
-          ASSERT_EQ(x.size(), y.size());
-          for (std::size_t k = 0; k < x.size(); ++k)
-            EXPECT_TRUE(x[k] == y[k] || (std::isnan(x[k]) && std::isnan(y[k]))) << k;
-          ++tested;
-        }
-    }
-  EXPECT_GT(tested, 0);
+  expect_same_summary(forward, summarise_sweep(s, results));
 }
 
 TEST_F(SweepTest, TheFingerprintChangesWithEveryInputThatDecidesACase) {

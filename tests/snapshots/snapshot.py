@@ -62,7 +62,7 @@ def cases():
     # of a 3-D run with an IMM (modes' weights, NEES), a one-axis run (Lorenz
     # x) and a mixture whose members also run alone (their colours).
     plots = ["*.png"]
-    for stem, samples, frames in [("turn-60-noisy", 150, "0,40,75,149"),
+    for stem, samples, frames in [("turn-60-noisy", 150, "0,20,40,75,149"),
                                   ("paper-lorenz-x", 260, "5,150,259")]:
         out.append((f"images-{stem}",
                     ["run", str(shipped / f"{stem}.yaml"), "--samples", str(samples), "--no-video",
