@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 using namespace chaostrack::scenarios;
 namespace fs = std::filesystem;
@@ -72,3 +73,26 @@ TEST(IdentificationExperiment, BadFilesNameTheProblem) {
 }
 
 } // namespace
+
+// The printed Table 1, written out by hand for a report of two kernels and
+// one method: each row its own kernel's name, true value, H* and E.
+TEST(IdentificationExperiment, ThePrintedTableHasEachKernelOnItsRow) {
+  IdentificationReport r;
+  r.kernel_names = {"h1(0)", "h2(0,1)"};
+  r.truth = Eigen::Vector2d(1.5, -0.25);
+  MethodSummary m;
+  m.method = "ga";
+  m.mean_kernels = Eigen::Vector2d(1.4, -0.2);
+  m.error = Eigen::Vector2d(0.1, 0.05);
+  r.methods.push_back(m);
+  std::ostringstream out;
+  print_identification_report(out, r);
+  std::istringstream lines(out.str());
+  std::string header, first, second;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(header, "kernel           true |     ga H*         E");
+  EXPECT_EQ(first, "h1(0)             1.5 |    1.4000  1.00e-01");
+  EXPECT_EQ(second, "h2(0,1)         -0.25 |   -0.2000  5.00e-02");
+}

@@ -209,6 +209,29 @@ TEST(Radar, RangeRateIsTheRadialVelocity) {
   EXPECT_NEAR(std::sqrt(s2), 0.5, 5 * 0.5 / std::sqrt(2.0 * noisy.size()));
 }
 
+// Accelerating radially, r = 2000 + a t^2 / 2: the range rate is a t. The
+// truth's velocity is a central difference, exact for a quadratic, at every
+// sample but the two ends (one-sided there); a one-sided one everywhere
+// would be a dt / 2 behind.
+TEST(Radar, RangeRateOfAnAcceleratingTargetIsExactBetweenTheEnds) {
+  const Eigen::Vector3d site(100, -200, 10), dir = Eigen::Vector3d(3, 4, 1).normalized();
+  const double a = 4, dt = 0.5;
+  Trajectory truth;
+  truth.state_names = {"x", "y", "z"};
+  truth.states.resize(30, 3);
+  for (int k = 0; k < 30; ++k) {
+    const double t = k * dt;
+    truth.t.push_back(t);
+    truth.states.row(k) = (site + (2000 + 0.5 * a * t * t) * dir).transpose();
+  }
+  auto m = radar_sensor(dt);
+  m.radar->range_rate_sigma = 0.0;
+  const auto out = sense(m, truth);
+  ASSERT_EQ(out.size(), 30u);
+  for (std::size_t k = 1; k + 1 < out.size(); ++k)
+    EXPECT_NEAR(*out[k].radar->range_rate, a * truth.t[k], 1e-9) << k;
+}
+
 TEST(Latency, ArrivalIsTheTimeTakenPlusTheDelay) {
   const auto truth = straight({1000, 0, 0}, {10, 0, 0}, 5000, 0.2);
   SensorModel m;
