@@ -213,7 +213,8 @@ def main():
                         worst = sorted(diff, key=lambda d: -d[3])
                         print(f"{name}: {len(diff)} values moved; the largest:")
                         for path, x, y, change in worst[:8]:
-                            print(f"  {path}: {x} -> {y} ({change:.3g} relative)")
+                            how = f" ({change:.3g} relative)" if math.isfinite(change) else ""
+                            print(f"  {path}: {x} -> {y}{how}")
                 else:
                     print(f"{name}: new")
                 blob = json.dumps({"toolchain": o.toolchain, "args": args, "files": now},
