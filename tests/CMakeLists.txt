@@ -25,7 +25,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
     scenarios/test_expectations.cpp report/test_report.cpp
-    render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp plugins/test_plugins.cpp
+    render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp external/test_external_protocol.cpp plugins/test_plugins.cpp
     main.cpp test_paths.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # The tests' own code at -O1 (the libraries they test keep their build's

@@ -23,7 +23,10 @@ void BM_ExternalStep(benchmark::State &state, bool python) {
   ExternalOptions o;
   o.command = child(python);
   ExternalPredictor p(o, 3);
-  p.prepare(RunInfo{0.2, {1}, {"x", "y", "z"}});
+  RunInfo info;
+  info.interval = 0.2;
+  info.axes = {"x", "y", "z"};
+  p.prepare(info);
   Eigen::Vector3d z(0, 0, 1000);
   double t = 0;
   for (auto _ : state) {

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""A constant-velocity extrapolator over chaostrack.external/1 (standard
-library only): the velocity from the last two observations, each horizon
-x + v (time - t), and a covariance growing with the horizon from the
-parameter `sigma` (m). The protocol: scenarios/README.md."""
+"""A constant-velocity extrapolator over chaostrack.external, version 2
+(standard library only): the velocity from the two newest observations by
+time, each horizon x + v (time - t), and a covariance growing with the
+horizon from the parameter `sigma` (m). It takes late measurements: one
+that arrives late still counts if it is among the two newest. The
+protocol: scenarios/README.md."""
 import json
 import sys
 
@@ -13,25 +15,34 @@ def send(obj):
 
 
 hello = json.loads(sys.stdin.readline())
-if hello.get("protocol") != "chaostrack.external" or hello.get("version") != 1:
-    send({"error": "this predictor speaks chaostrack.external version 1"})
+if hello.get("protocol") != "chaostrack.external" or 2 not in hello.get("versions", [1]):
+    send({"error": "this predictor speaks chaostrack.external version 2"})
     sys.exit(0)
 d = hello["dimension"]
 sigma = float(hello["parameters"].get("sigma", 1.0))
-send({"name": "cv_extrapolator.py", "version": "1"})
-previous = last = None  # (t, position)
+send({"name": "cv_extrapolator.py", "version": "2", "protocol_version": 2, "takes": ["late"]})
+newest = []  # the two newest (t, position) by time
+
+
+def observe(t, z):
+    global newest
+    newest = sorted(newest + [(t, z)])[-2:]
+
+
 for line in sys.stdin:
-    request = json.loads(line)
-    t, z = request["t"], request["observation"]
-    if z is not None:
-        previous, last = last, (t, z)
-    if previous is None:
+    message = json.loads(line)
+    if "late" in message:  # before the next request; no answer
+        observe(message["late"]["t"], message["late"]["observation"])
+        continue
+    if message["observation"] is not None:
+        observe(message["t"], message["observation"])
+    if len(newest) < 2:
         send({"predictions": None})
         continue
-    (t0, z0), (t1, z1) = previous, last
+    (t0, z0), (t1, z1) = newest
     v = [(b - a) / (t1 - t0) for a, b in zip(z0, z1)]
     out = []
-    for time in request["times"]:
+    for time in message["times"]:
         ahead = time - t1
         # Two noisy positions: variance sigma^2 (1 + 2 (ahead / dt)^2 + 2 ahead / dt).
         k = ahead / (t1 - t0)

@@ -585,7 +585,10 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   };
   std::vector<long> inserted(predictors.size(), 0), dropped(predictors.size(), 0);
   for (std::size_t p = 0; p < predictors.size(); ++p) {
+    info.label = result.predictors[p].name;
     predictors[p]->prepare(info);
+    for (auto &w : predictors[p]->warnings())
+      result.series.warnings.push_back(std::move(w));
     auto &run = result.predictors[p];
     run.component_labels = predictors[p]->component_labels();
     run.component_weights =

@@ -42,8 +42,19 @@ MixturePredictor::MixturePredictor(std::vector<std::unique_ptr<Predictor>> membe
 }
 
 void MixturePredictor::prepare(const RunInfo &info) {
-  for (auto &m : members_)
-    m->prepare(info);
+  RunInfo own = info;
+  for (std::size_t i = 0; i < members_.size(); ++i) {
+    own.label = info.label.empty() ? labels_[i] : info.label + "/" + labels_[i];
+    members_[i]->prepare(own);
+  }
+}
+
+std::vector<std::string> MixturePredictor::warnings() const {
+  std::vector<std::string> all;
+  for (const auto &m : members_)
+    for (auto &w : m->warnings())
+      all.push_back(std::move(w));
+  return all;
 }
 
 bool MixturePredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {

@@ -69,6 +69,7 @@ struct RunInfo {
   std::vector<int> horizons = {1}; // samples ahead the run scores, ascending, 1 first
   std::vector<std::string> axes;   // e.g. x, y, z
   int late_samples = 0;            // the most samples a measurement arrives late (0: in order)
+  std::string label;               // its name in this run's outputs (messages name it so)
 };
 
 class Predictor {
@@ -76,6 +77,9 @@ public:
   virtual ~Predictor() = default;
   // Called once before the first step (an external process starts here).
   virtual void prepare(const RunInfo &) {}
+  // After prepare: what it wants the user told once about this run, e.g.
+  // that it takes no late measurements though some will arrive late.
+  virtual std::vector<std::string> warnings() const { return {}; }
   virtual int dimension() const = 0;
   virtual Counters counters() const { return {}; }
   // `observation` holds dimension() values, meaningful only if `valid`.

@@ -57,6 +57,7 @@ public:
   MixturePredictor(std::vector<std::unique_ptr<Predictor>> members, std::vector<std::string> labels,
                    MixtureOptions options);
   void prepare(const RunInfo &info) override;
+  std::vector<std::string> warnings() const override;
   int dimension() const override { return dimension_; }
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override;
