@@ -24,7 +24,23 @@ class Predictor:
 
     z is a numpy array of the sample's coordinates (meaningful only if valid);
     return the prediction of the target at t_next as a sequence of numbers,
-    or None while it cannot predict."""
+    or None while it cannot predict.
+
+    Optional, each used where present:
+      name            its label in the outputs (default: the class's name,
+                      then name-2, name-3 for further instances);
+      covariance()    after a step that predicted: None or the d x d
+                      covariance of that prediction (scored: NEES, coverage,
+                      log score);
+      forecast(times) after a step that predicted: the predictions at
+                      `times` (the run's horizons beyond the next sample,
+                      ascending), None, or one entry per time, each a mean
+                      (d numbers) or {"mean": ..., "covariance": d x d}
+                      (covariances for every time or none); without it only
+                      horizon 1 is scored;
+      insert(t, z)    a late measurement (below).
+    A value that is not finite, or of the wrong size, ends the run with one
+    message naming the predictor, the sample and the method."""
 
     def step(self, t, z, valid, t_next):
         raise NotImplementedError("a chaostrack.Predictor overrides step(t, z, valid, t_next)")
@@ -48,10 +64,16 @@ class Result:
         self.predictors = {p.name: p for p in raw.predictors}
         self.metrics = _json.loads(raw.metrics_json())
 
+    def _run(self, name):
+        if name not in self.predictors:
+            raise KeyError(f"no predictor {name!r} in this run; its predictors: "
+                           f"{', '.join(self.predictors)}")
+        return self.predictors[name]
+
     def prediction(self, name, horizon=1):
         """The predictions of `name` h samples ahead, row k for sample k (NaN where none)."""
         import numpy as np
-        for h in self.predictors[name].horizons:
+        for h in self._run(name).horizons:
             if h.horizon == horizon:
                 p = np.array(h.prediction, dtype=float)
                 p[~h.predicted] = np.nan
@@ -69,7 +91,7 @@ class Result:
         """(labels, weights) of a mixture's members or an IMM's modes: row k after
         the step on sample k (NaN where none was stated); ([], n x 0) for other types."""
         import numpy as np
-        run = self.predictors[name]
+        run = self._run(name)
         w = np.array(run.component_weights, dtype=float).reshape(len(self.series.t), -1)
         if w.shape[1]:
             w[~run.component_weights_valid] = np.nan

@@ -21,6 +21,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <filesystem>
+#include <map>
 #include <type_traits>
 
 namespace py = pybind11;
@@ -46,7 +47,8 @@ scenarios::RunOptions options(std::optional<std::uint64_t> seed, std::optional<i
 // predictors=: dicts as in a file's list, or chaostrack.Predictor objects.
 void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObjects &held) {
   s.predictors.clear();
-  s.expect.clear(); // the file's expectations name the file's predictors
+  std::map<std::string, int> defaults; // instances of one class without a name: -2, -3, ...
+  s.expect.clear();                    // the file's expectations name the file's predictors
   for (const auto &item : predictors) {
     if (py::isinstance<py::dict>(item)) {
       // Read as a file's list entry, checked for this scenario's axes.
@@ -60,8 +62,13 @@ void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObj
               .predictors.at(0));
     } else if (py::hasattr(item, "step")) {
       predictor::PredictorSpec spec{"python", "", {}};
-      spec.label =
-          py::str(py::hasattr(item, "name") ? item.attr("name") : item.get_type().attr("__name__"));
+      if (py::hasattr(item, "name")) {
+        spec.label = py::str(item.attr("name"));
+      } else {
+        spec.label = py::str(item.get_type().attr("__name__"));
+        if (const int n = ++defaults[spec.label]; n > 1)
+          spec.label += fmt::format("-{}", n);
+      }
       spec.parameters.set("handle",
                           static_cast<double>(held.hold(py::reinterpret_borrow<py::object>(item))));
       s.predictors.push_back(spec);

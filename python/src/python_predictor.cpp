@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
+#include <pybind11/stl.h>
 
 #include <cmath>
 #include <map>
@@ -20,9 +21,47 @@ std::string python_error_line(const py::error_already_set &e) {
   return end == std::string::npos ? what : what.substr(0, end);
 }
 
+namespace {
+
+// A sequence of `n` finite numbers (numpy arrays too), or why not.
+Eigen::VectorXd numbers(const py::handle &value, Eigen::Index n, const std::string &what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 1 || a.shape(0) != n)
+    throw std::invalid_argument(fmt::format("{} must be {} numbers", what, n));
+  Eigen::VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    v[i] = a.at(i);
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(fmt::format("{} holds a non-finite value ({})", what, v[i]));
+  }
+  return v;
+}
+
+// A d x d matrix of finite numbers (nested sequences or a 2-D array).
+Eigen::MatrixXd square(const py::handle &value, Eigen::Index d, const std::string &what) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 2 || a.shape(0) != d || a.shape(1) != d)
+    throw std::invalid_argument(fmt::format("{} must be {} x {} numbers", what, d, d));
+  Eigen::MatrixXd m(d, d);
+  for (Eigen::Index r = 0; r < d; ++r)
+    for (Eigen::Index c = 0; c < d; ++c) {
+      m(r, c) = a.at(r, c);
+      if (!std::isfinite(m(r, c)))
+        throw std::invalid_argument(fmt::format("{} holds a non-finite value ({})", what, m(r, c)));
+    }
+  return m;
+}
+
+} // namespace
+
 PythonPredictor::PythonPredictor(py::object object, int dimension, std::string name)
     : object_(std::move(object)), dimension_(dimension), name_(std::move(name)),
-      prediction_(dimension) {}
+      prediction_(dimension), covariance_(dimension, dimension) {}
+
+std::runtime_error PythonPredictor::failure(const std::string &what, const std::string &why) const {
+  return std::runtime_error(fmt::format("python predictor '{}' at sample {} (t = {}), {}: {}",
+                                        name_, samples_ - 1, t_, what, why));
+}
 
 PythonPredictor::~PythonPredictor() {
   py::gil_scoped_acquire gil;
@@ -33,6 +72,8 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
                                              const Eigen::Ref<const Eigen::VectorXd> &observation,
                                              bool valid, double t_next) {
   const long sample = samples_++;
+  t_ = t;
+  has_covariance_ = false;
   const auto fail = [&](const std::string &why) {
     return std::runtime_error(
         fmt::format("python predictor '{}' at sample {} (t = {}): {}", name_, sample, t, why));
@@ -58,9 +99,70 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
         throw fail(fmt::format("step returned a non-finite value ({}) for axis {}", v, a));
       prediction_[a] = v;
     }
-    return &prediction_;
   } catch (const py::error_already_set &e) {
     throw fail(python_error_line(e));
+  }
+  if (!py::hasattr(object_, "covariance"))
+    return &prediction_;
+  try {
+    const py::object c = object_.attr("covariance")();
+    if (!c.is_none()) {
+      covariance_ = square(c, dimension_, "its covariance()");
+      has_covariance_ = true;
+    }
+  } catch (const py::error_already_set &e) {
+    throw failure("covariance()", python_error_line(e));
+  } catch (const std::invalid_argument &e) {
+    throw failure("covariance()", e.what());
+  }
+  return &prediction_;
+}
+
+const Eigen::MatrixXd *PythonPredictor::covariance() const {
+  return has_covariance_ ? &covariance_ : nullptr;
+}
+
+bool PythonPredictor::forecast(const std::vector<double> &times, predictor::Forecast &out) {
+  py::gil_scoped_acquire gil;
+  if (!py::hasattr(object_, "forecast"))
+    return false;
+  try {
+    const py::object answer = object_.attr("forecast")(py::cast(times));
+    if (answer.is_none())
+      return false;
+    if (!py::isinstance<py::sequence>(answer) || py::len(answer) != times.size())
+      throw std::invalid_argument(
+          fmt::format("it must return None or {} entries, one per time", times.size()));
+    const auto T = static_cast<Eigen::Index>(times.size());
+    out.mean.resize(dimension_, T);
+    out.covariance.clear();
+    const py::sequence entries = answer;
+    for (Eigen::Index j = 0; j < T; ++j) {
+      const py::object entry = entries[static_cast<std::size_t>(j)];
+      const std::string which = fmt::format("entry {} (t = {})", j, times[j]);
+      if (entry.is_none())
+        return false; // no prediction at one of the times: none is scored
+      if (py::isinstance<py::dict>(entry)) {
+        const py::dict d = entry;
+        if (!d.contains("mean"))
+          throw std::invalid_argument(which + " is a dict without \"mean\"");
+        out.mean.col(j) = numbers(d["mean"], dimension_, which + "'s mean");
+        const bool has = d.contains("covariance") && !d["covariance"].is_none();
+        if (j > 0 && has != !out.covariance.empty())
+          throw std::invalid_argument("covariances must be given for every time or none");
+        if (has)
+          out.covariance.push_back(square(d["covariance"], dimension_, which + "'s covariance"));
+      } else {
+        if (!out.covariance.empty())
+          throw std::invalid_argument("covariances must be given for every time or none");
+        out.mean.col(j) = numbers(entry, dimension_, which);
+      }
+    }
+    return true;
+  } catch (const py::error_already_set &e) {
+    throw failure("forecast()", python_error_line(e));
+  } catch (const std::invalid_argument &e) {
+    throw failure("forecast()", e.what());
   }
 }
 

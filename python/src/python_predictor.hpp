@@ -1,8 +1,9 @@
 #pragma once
 // A predictor written in Python, run by the C++ run loop: each step takes the
-// GIL and calls the object's step(t, z, valid, t_next), a late measurement its
-// insert(t, z) if it has one. What it raises or returns wrong ends the run
-// with one message (never a crash).
+// GIL and calls the object's step(t, z, valid, t_next), then, if it has them,
+// covariance() (of that prediction) and forecast(times) (the horizons beyond
+// the next sample); a late measurement its insert(t, z). What it raises or
+// returns wrong ends the run with one message (never a crash).
 #include "chaostrack/predictor/predictor.hpp"
 
 #include <pybind11/pybind11.h>
@@ -22,13 +23,22 @@ public:
                               bool valid, double t_next) override;
   // insert(t, z): taken unless it returns False; none without the method.
   bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
+  // covariance(): None or d x d, asked after each step that predicted.
+  const Eigen::MatrixXd *covariance() const override;
+  // forecast(times): None, or one entry per time, each a mean (d numbers) or
+  // {"mean": ..., "covariance": d x d}; covariances for all times or none.
+  bool forecast(const std::vector<double> &times, predictor::Forecast &out) override;
 
 private:
+  std::runtime_error failure(const std::string &what, const std::string &why) const;
   pybind11::object object_;
   int dimension_;
   std::string name_;
   Eigen::VectorXd prediction_;
+  Eigen::MatrixXd covariance_;
+  bool has_covariance_ = false;
   long samples_ = 0;
+  double t_ = 0;
 };
 
 // "ValueError: bad value" from the Python error being handled: its last line.

@@ -250,3 +250,55 @@ def test_late_measurements_reach_a_python_predictors_insert(shipped):
     assert m["Hold"]["counters"]["late_inserted"] == [0]
     assert m["Hold"]["counters"]["late_dropped"][0] == m["LatestByTime"]["counters"][
         "late_inserted"][0]
+
+
+class HoldWithForecast(Hold):
+    """Hold, forecasting the last measurement at every time asked, with a
+    covariance of 4 m^2 per axis at the next sample and (1 + h) m^2 ahead."""
+
+    def covariance(self):
+        return np.eye(3) * 4.0
+
+    def forecast(self, times):
+        if self.last is None:
+            return None
+        return [{"mean": self.last, "covariance": np.eye(3) * (1.0 + h)}
+                for h, _ in enumerate(times, start=1)]
+
+
+def test_a_python_predictors_forecasts_and_covariances_are_scored(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    r = ct.run(s, samples=150, predictors=[{"type": "persistence"}, HoldWithForecast(),
+                                           HoldWithForecast()])
+    assert list(r.predictors) == ["persistence", "HoldWithForecast", "HoldWithForecast-2"]
+    for h in r.horizons:  # every horizon scored, the built-in persistence's values
+        assert np.array_equal(r.prediction("HoldWithForecast", h),
+                              r.prediction("persistence", h), equal_nan=True)
+    m = {p["name"]: p for p in r.metrics["predictors"]}
+    ours = {h["horizon"]: h for h in m["HoldWithForecast"]["horizons"]}
+    # NEES at horizon 1 recomputed from the errors: |e|^2 / 4 over the scored samples.
+    e = r.errors("HoldWithForecast", 1)[ours[1]["first_scored"]:]
+    e = e[~np.isnan(e).any(axis=1)]
+    assert ours[1]["consistency"]["nees"] == pytest.approx(np.mean((e ** 2).sum(axis=1) / 4.0),
+                                                           rel=1e-12)
+    # Beyond: the covariance of the forecast's own entry (1 + index) m^2 per axis.
+    five = r.errors("HoldWithForecast", 5)[ours[5]["first_scored"]:]
+    five = five[~np.isnan(five).any(axis=1)]
+    assert ours[5]["consistency"]["nees"] == pytest.approx(
+        np.mean((five ** 2).sum(axis=1) / 2.0), rel=1e-12)
+
+
+class BadForecast(Hold):
+    def forecast(self, times):
+        return None if self.last is None else [[1.0, 2.0]] * len(times)
+
+
+def test_a_wrong_forecast_and_an_unknown_name_say_what_is_wrong(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    with pytest.raises(RuntimeError, match=r"python predictor 'BadForecast' at sample 0 "
+                                           r"\(t = 0\), forecast\(\): entry 0 \(t = 1\) must be "
+                                           r"3 numbers"):
+        ct.run(s, samples=50, predictors=[BadForecast()])
+    r = ct.run(s, samples=50, predictors=[Hold()])
+    with pytest.raises(KeyError, match=r"no predictor 'x' in this run; its predictors: Hold"):
+        r.errors("x")
