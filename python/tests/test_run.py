@@ -302,3 +302,23 @@ def test_a_wrong_forecast_and_an_unknown_name_say_what_is_wrong(shipped):
     r = ct.run(s, samples=50, predictors=[Hold()])
     with pytest.raises(KeyError, match=r"no predictor 'x' in this run; its predictors: Hold"):
         r.errors("x")
+
+
+def test_the_external_example_over_the_protocol_and_in_process_agree_bit_for_bit():
+    # examples/python/cv_extrapolator_in_process.py: late measurements,
+    # covariances and every horizon, one way through a child process.
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
+    sys.path.insert(0, str(examples))
+    try:
+        import cv_extrapolator_in_process as twin
+    finally:
+        sys.path.remove(str(examples))
+    r = twin.both(samples=200)
+    child, ours = (next(p for p in r.metrics["predictors"] if p["name"] == n)
+                   for n in ("over-the-protocol", "in-process"))
+    assert child["counters"]["late_inserted"][0] > 100
+    assert child["counters"]["late_inserted"] == ours["counters"]["late_inserted"]
+    assert [h["horizon"] for h in child["horizons"]] == [1, 5, 25]
+    for a, b in zip(child["horizons"], ours["horizons"]):
+        assert without_timing(a) == without_timing(b)
+        assert a["consistency"]["nees"] > 0  # covariances scored both ways

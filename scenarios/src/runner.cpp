@@ -572,6 +572,7 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   info.horizons = result.horizons;
   info.axes = s.axes;
   info.late_samples = delivered.late_samples;
+  info.sample_times = s.t;
   const bool covariances = s.measurement_covariance.size() > 0;
   Eigen::MatrixXd R(d, d);
   Eigen::VectorXd late_z(d); // the run loop allocates nothing per sample

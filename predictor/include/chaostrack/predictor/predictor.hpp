@@ -65,11 +65,13 @@ public:
 
 // What a run tells its predictors before the first step.
 struct RunInfo {
-  double interval = 0;             // s between samples
-  std::vector<int> horizons = {1}; // samples ahead the run scores, ascending, 1 first
-  std::vector<std::string> axes;   // e.g. x, y, z
-  int late_samples = 0;            // the most samples a measurement arrives late (0: in order)
-  std::string label;               // its name in this run's outputs (messages name it so)
+  double interval = 0;              // s between samples
+  std::vector<int> horizons = {1};  // samples ahead the run scores, ascending, 1 first
+  std::vector<std::string> axes;    // e.g. x, y, z
+  int late_samples = 0;             // the most samples a measurement arrives late (0: in order)
+  std::string label;                // its name in this run's outputs (messages name it so)
+  std::vector<double> sample_times; // every sample's time, where the run knows them (a
+                                    // forecast's times are these, not t + h dt)
 };
 
 class Predictor {
