@@ -63,6 +63,12 @@ class Result:
         self.horizons = list(raw.horizons)
         self.predictors = {p.name: p for p in raw.predictors}
         self.metrics = _json.loads(raw.metrics_json())
+        # The scenario's expect:, judged as `chaostrack run` judges them (of
+        # the full run: a samples= run judges a shortened one). With
+        # predictors=, those on a predictor it does not run are not checked,
+        # and series.warnings says so.
+        self.expectations = list(raw.expectations())
+        self.passed = all(e["passed"] for e in self.expectations)
 
     def _run(self, name):
         if name not in self.predictors:

@@ -4,6 +4,7 @@
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/render/run_render.hpp"
+#include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
@@ -45,10 +46,30 @@ scenarios::RunOptions options(std::optional<std::uint64_t> seed, std::optional<i
 }
 
 // predictors=: dicts as in a file's list, or chaostrack.Predictor objects.
+// The scenario's expectations on a predictor none of its predictors is (by
+// name, label or type; "*" is each): not checked, and said so.
+std::vector<std::string> keep_applicable_expectations(Scenario &s) {
+  std::vector<std::string> dropped;
+  std::vector<scenarios::Expectation> kept;
+  for (const auto &e : s.expect) {
+    bool applies = e.predictor == "*";
+    for (const auto &p : s.predictors)
+      applies = applies || e.predictor == p.display_name() || e.predictor == p.label ||
+                e.predictor == p.type;
+    if (applies)
+      kept.push_back(e);
+    else
+      dropped.push_back(fmt::format("expect: {} of '{}' (line {}) is not checked: predictors= "
+                                    "does not run it",
+                                    scenarios::expectation_subject(e), e.predictor, e.line));
+  }
+  s.expect = std::move(kept);
+  return dropped;
+}
+
 void replace_predictors(Scenario &s, const py::list &predictors, python::HeldObjects &held) {
   s.predictors.clear();
   std::map<std::string, int> defaults; // instances of one class without a name: -2, -3, ...
-  s.expect.clear();                    // the file's expectations name the file's predictors
   for (const auto &item : predictors) {
     if (py::isinstance<py::dict>(item)) {
       // Read as a file's list entry, checked for this scenario's axes.
@@ -162,6 +183,8 @@ PYBIND11_MODULE(_chaostrack, m) {
 
   py::class_<scenarios::Series>(m, "Series", "A run's samples: times, truth, measurements")
       .def_readonly("axes", &scenarios::Series::axes)
+      .def_readonly("warnings", &scenarios::Series::warnings,
+                    "What the run warns of, as chaostrack run prints them")
       .def_property_readonly("t",
                              [](const scenarios::Series &s) {
                                return py::array_t<double>(static_cast<py::ssize_t>(s.t.size()),
@@ -250,6 +273,25 @@ PYBIND11_MODULE(_chaostrack, m) {
              return scenarios::metrics_json(r.resolved, r).dump();
            })
       .def(
+          "expectations",
+          [](const scenarios::RunResult &r) {
+            py::list out;
+            for (const auto &o : scenarios::evaluate_expectations(r.resolved, r)) {
+              py::dict d;
+              d["predictor"] = o.predictor;
+              d["subject"] = o.subject;
+              d["value"] = o.value ? py::cast(*o.value) : py::none();
+              d["min"] = o.min ? py::cast(*o.min) : py::none();
+              d["max"] = o.max ? py::cast(*o.max) : py::none();
+              d["passed"] = o.passed;
+              d["line"] = o.line;
+              d["message"] = o.message;
+              out.append(d);
+            }
+            return out;
+          },
+          "The scenario's expect: judged on this run, as chaostrack run judges them")
+      .def(
           "write",
           [](const scenarios::RunResult &r, const std::filesystem::path &dir, bool plots,
              bool video) {
@@ -312,13 +354,18 @@ PYBIND11_MODULE(_chaostrack, m) {
          std::optional<py::list> predictors, std::optional<int> samples) {
         Scenario s = given;
         python::HeldObjects held; // released on return or throw, the GIL held again
-        if (predictors)
+        std::vector<std::string> dropped;
+        if (predictors) {
           replace_predictors(s, *predictors, held);
+          dropped = keep_applicable_expectations(s);
+        }
         scenarios::RunResult result;
         {
           py::gil_scoped_release release;
           result = scenarios::run_scenario(s, options(seed, samples));
         }
+        for (auto &d : dropped)
+          result.series.warnings.push_back(std::move(d));
         return result;
       },
       py::arg("scenario"), py::arg("seed") = py::none(), py::arg("predictors") = py::none(),

@@ -322,3 +322,17 @@ def test_the_external_example_over_the_protocol_and_in_process_agree_bit_for_bit
     for a, b in zip(child["horizons"], ours["horizons"]):
         assert without_timing(a) == without_timing(b)
         assert a["consistency"]["nees"] > 0  # covariances scored both ways
+
+
+def test_predictors_keep_the_expectations_on_the_predictors_they_run(shipped):
+    s = ct.load_scenario(str(shipped / "turn-30-noisy.yaml"))
+    whole = ct.run(s)  # the scenario as shipped: its expectations judged as the CLI does
+    assert whole.expectations and whole.passed
+    assert {e["predictor"] for e in whole.expectations} == {"imm"}
+    kept = ct.run(s, predictors=[{"type": "imm", "measurement_noise": 1.0}, Hold()])
+    assert [e["subject"] for e in kept.expectations] == [e["subject"] for e in whole.expectations]
+    assert [e["value"] for e in kept.expectations] == [e["value"] for e in whole.expectations]
+    gone = ct.run(s, predictors=[Hold()])
+    assert gone.expectations == []
+    assert any("of 'imm'" in w and "is not checked: predictors= does not run it" in w
+               for w in gone.series.warnings), gone.series.warnings
