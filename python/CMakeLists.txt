@@ -11,7 +11,7 @@ message(STATUS "chaostrack Python module for ${Python3_EXECUTABLE} (Python ${Pyt
 # its link 13 s of serial time in every build, a warm compiler cache's too.
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_chaostrack src/module.cpp src/yaml_objects.cpp src/python_predictor.cpp)
-target_link_libraries(_chaostrack PRIVATE chaostrack::render chaostrack::scenarios
+target_link_libraries(_chaostrack PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios
                                           chaostrack::factory yaml-cpp fmt::fmt
                                           nlohmann_json::nlohmann_json)
 chaostrack_configure_target(_chaostrack)

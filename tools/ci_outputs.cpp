@@ -15,7 +15,6 @@ namespace chaostrack::cli {
 
 int write_ci_outputs(const CiOutputs &o) {
   const auto outcomes = scenarios::expectations_json(o.outcomes);
-  report::write_text_file(o.folder / "expectations.json", outcomes.dump(2) + "\n");
   report::write_folder_index(o.folder, {o.title, o.description, o.tables, outcomes});
   if (!o.junit.empty()) {
     report::TestSuite suite;

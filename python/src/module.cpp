@@ -4,6 +4,8 @@
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/render/run_render.hpp"
+#include "chaostrack/render/sweep_plots.hpp"
+#include "chaostrack/report/html_report.hpp"
 #include "chaostrack/scenarios/expectations.hpp"
 #include "chaostrack/scenarios/run_outputs.hpp"
 #include "chaostrack/scenarios/runner.hpp"
@@ -301,6 +303,9 @@ PYBIND11_MODULE(_chaostrack, m) {
               render::write_run_plots(r, dir);
             if (video)
               render::write_run_video(r, dir / "video.mp4");
+            // Last, as chaostrack run writes it: it links the files that exist.
+            report::write_run_report(
+                {r.resolved.name, dir, scenarios::metrics_json(r.resolved, r)});
           },
           py::arg("directory"), py::arg("plots") = true, py::arg("video") = true);
 
@@ -343,6 +348,17 @@ PYBIND11_MODULE(_chaostrack, m) {
           scenarios::run_sweep(sweep, results, o);
           summary = scenarios::summarise_sweep(sweep, results.results());
           scenarios::write_sweep_summary(summary, out);
+          // What chaostrack sweep writes beside them: the plots, and, once
+          // every case is done, the expectations with index.html.
+          render::write_sweep_plots(summary, out);
+          report::write_folder_index(
+              out,
+              {sweep.name,
+               sweep.description,
+               {"summary.csv"},
+               summary.completed == summary.cases
+                   ? scenarios::expectations_json(scenarios::evaluate_expectations(sweep, summary))
+                   : nlohmann::json::array()});
         }
         return summary_dict(summary);
       },

@@ -109,6 +109,23 @@ def test_result_write_writes_the_clis_files(shipped, tmp_path):
     r.write(tmp_path, plots=False, video=False)
     assert json.loads((tmp_path / "metrics.json").read_text()) == r.metrics
     assert (tmp_path / "trajectory.csv").exists() and (tmp_path / "metrics.csv").exists()
+    assert "straight-level" in (tmp_path / "report.html").read_text()
+
+
+def test_sweep_writes_what_the_cli_writes(shipped, chaostrack_bin, tmp_path):
+    (tmp_path / "sweep.yaml").write_text(
+        f"experiment: sweep\nname: files\nscenarios: [{shipped / 'straight-level.yaml'}]\n"
+        "grid: {sigma: [0, 1]}\nseeds: [1, 2]\npredictors: [{type: persistence}]\n"
+        "expect: [{predictor: persistence, metric: rmse_3d, max: 100}]\n")
+    ct.sweep(tmp_path / "sweep.yaml", threads=1, out=tmp_path / "python")
+    subprocess.run([chaostrack_bin, "sweep", str(tmp_path / "sweep.yaml"), "--threads", "1",
+                    "--out", str(tmp_path / "cli")], check=True, capture_output=True)
+    files = lambda d: sorted(p.name for p in (tmp_path / d).iterdir())
+    assert files("python") == files("cli")
+    assert {"index.html", "expectations.json", "summary.md"} <= set(files("python"))
+    assert any(name.endswith(".png") for name in files("python"))
+    assert (json.loads((tmp_path / "python" / "expectations.json").read_text()) ==
+            json.loads((tmp_path / "cli" / "expectations.json").read_text()))
 
 
 class Scaled(ct.Predictor):

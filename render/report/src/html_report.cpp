@@ -241,6 +241,7 @@ void write_suite_index(const fs::path &root, const std::vector<RunRecord> &runs,
 }
 
 void write_folder_index(const fs::path &folder, const FolderPage &p) {
+  write_text_file(folder / "expectations.json", p.expectations.dump(2) + "\n");
   std::string b = fmt::format("<h1>{}</h1>\n", html_escape(p.title));
   if (!p.description.empty())
     b += fmt::format("<p>{}</p>\n", html_escape(p.description));

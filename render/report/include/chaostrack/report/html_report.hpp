@@ -19,7 +19,8 @@ void write_suite_index(const std::filesystem::path &root, const std::vector<RunR
                        const std::vector<FailedRun> &failed, const std::string &title);
 
 // index.html of an experiment or a sweep folder: its CSV tables, expectation
-// outcomes (expectations_json) and every PNG in the folder.
+// outcomes (expectations_json) and every PNG in the folder; and the outcomes
+// as expectations.json beside it.
 struct FolderPage {
   std::string title, description;
   std::vector<std::string> tables; // CSV file names in the folder
