@@ -13,6 +13,7 @@ add_subdirectory(learners)       # chaostrack::learners (dlib, libsvm)
 add_subdirectory(reservoir)      # chaostrack::reservoir (NG-RC)
 add_subdirectory(ensemble)       # chaostrack::ensemble (the mixture)
 add_subdirectory(external)       # chaostrack::external (a child process)
+add_subdirectory(calibration)    # chaostrack::calibration (adaptive conformal regions)
 
 # Every built-in type in one registry: chaostrack::factory.
 # Every built-in type in one registry, and run-time plugins (dlopen) adding to it.

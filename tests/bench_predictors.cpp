@@ -8,12 +8,14 @@
 // (issue 19): each step is a missing sample after one late insert, so its
 // cost over BM_Step is that of re-filtering (the filters) or inserting (the
 // window predictors).
+#include "chaostrack/predictor/calibration/adaptive_conformal.hpp"
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/sim/paper_cases.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <random>
 
 using namespace chaostrack;
 
@@ -169,5 +171,18 @@ BENCHMARK_CAPTURE(BM_StepAndForecast, cv_kalman, std::string("cv-kalman"))
     ->Unit(benchmark::kMicrosecond);
 
 } // namespace
+
+// Adaptive conformal calibration: one outcome and the next radius per
+// horizon per step, over a window of 200 scores.
+void BM_AdaptiveConformal(benchmark::State &state) {
+  chaostrack::predictor::AdaptiveConformal a(0.95, 0.005, 200);
+  std::mt19937_64 rng(3);
+  std::exponential_distribution<double> score(1.0);
+  for (auto _ : state) {
+    a.update(score(rng));
+    benchmark::DoNotOptimize(a.radius());
+  }
+}
+BENCHMARK(BM_AdaptiveConformal);
 
 BENCHMARK_MAIN();
