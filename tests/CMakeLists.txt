@@ -122,6 +122,10 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_test(NAME readme.snippets COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets_test.sh
                                         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(readme.snippets PROPERTIES TIMEOUT 900)
+  # Every hand fault of tests/mutation/faults.tsv still applies (its text is
+  # in the source once): the mutation check itself is not in CI.
+  add_test(NAME mutation.faults_apply
+           COMMAND ${CHAOSTRACK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mutation/run --check)
   # Each Quick start command sets every CMake option it relies on.
   add_test(NAME quickstart.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/quickstart_options_test.sh
                                            ${PROJECT_SOURCE_DIR}/quickstart)
