@@ -56,7 +56,9 @@ Eigen::MatrixXd square(const py::handle &value, Eigen::Index d, const std::strin
 
 PythonPredictor::PythonPredictor(py::object object, int dimension, std::string name)
     : object_(std::move(object)), dimension_(dimension), name_(std::move(name)),
-      prediction_(dimension), covariance_(dimension, dimension) {}
+      prediction_(dimension), covariance_(dimension, dimension),
+      has_covariance_method_(py::hasattr(object_, "covariance")),
+      has_forecast_method_(py::hasattr(object_, "forecast")) {}
 
 std::runtime_error PythonPredictor::failure(const std::string &what, const std::string &why) const {
   return std::runtime_error(fmt::format("python predictor '{}' at sample {} (t = {}), {}: {}",
@@ -102,7 +104,7 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
   } catch (const py::error_already_set &e) {
     throw fail(python_error_line(e));
   }
-  if (!py::hasattr(object_, "covariance"))
+  if (!has_covariance_method_)
     return &prediction_;
   try {
     const py::object c = object_.attr("covariance")();
@@ -123,9 +125,9 @@ const Eigen::MatrixXd *PythonPredictor::covariance() const {
 }
 
 bool PythonPredictor::forecast(const std::vector<double> &times, predictor::Forecast &out) {
+  if (!has_forecast_method_)
+    return false; // without the GIL: nothing to ask
   py::gil_scoped_acquire gil;
-  if (!py::hasattr(object_, "forecast"))
-    return false;
   try {
     const py::object answer = object_.attr("forecast")(py::cast(times));
     if (answer.is_none())

@@ -37,6 +37,8 @@ private:
   Eigen::VectorXd prediction_;
   Eigen::MatrixXd covariance_;
   bool has_covariance_ = false;
+  // Looked up once (the GIL is held at construction), not at every step.
+  bool has_covariance_method_, has_forecast_method_;
   long samples_ = 0;
   double t_ = 0;
 };
