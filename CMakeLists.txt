@@ -91,13 +91,14 @@ add_subdirectory(sim)
 add_subdirectory(predictor)
 add_subdirectory(scenarios)
 add_subdirectory(render)
-add_subdirectory(tools)
-option(CHAOSTRACK_PYTHON_MODULE "Build the Python module (pybind11)" ON)
+option(CHAOSTRACK_PYTHON_MODULE
+       "Build the Python module (pybind11), and `chaostrack --python FILE.py` with it" ON)
 set(CHAOSTRACK_PYTHON /usr/bin/python3 CACHE FILEPATH
     "The Python the module is built for and the tests run (Debian's, which python3-numpy serves)")
 if(CHAOSTRACK_PYTHON_MODULE AND NOT CHAOSTRACK_FUZZ)
-  add_subdirectory(python)
+  add_subdirectory(python) # before tools: the CLI embeds the interpreter
 endif()
+add_subdirectory(tools)
 
 if(CHAOSTRACK_BUILD_TESTS OR CHAOSTRACK_BUILD_BENCHMARKS OR CHAOSTRACK_FUZZ)
   enable_testing()

@@ -50,7 +50,7 @@ for block in "$work"/block-*.sh; do
 done
 outs="out/external/metrics.json out/external-cpp/metrics.json out/plugin/metrics.json"
 outs="$outs out/consumer/metrics.json"
-[ "$python" = 1 ] && outs="$outs out/python/metrics.json"
+[ "$python" = 1 ] && outs="$outs out/python/metrics.json out/python-cli/metrics.json"
 for out in $outs; do
   [ -s "$work/$out" ] || { echo "FAIL: the blocks wrote no $out"; failures=$((failures + 1)); }
 done

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,6 +46,15 @@ constexpr const char *kPluginHelp =
     "load predictor types from a plugin (a shared library); repeatable";
 // Loads each plugin; a PluginError (bad input) names the file and the reason.
 void load_plugins(const std::vector<std::string> &paths);
+
+// --python FILE.py (repeatable) of run, sweep, experiment and predictors.
+constexpr const char *kPythonHelp =
+    "run a Python file first; the predictor types it registers with "
+    "chaostrack.register_predictor are usable by name; repeatable";
+// Starts the embedded interpreter and runs the files (nothing without any);
+// hold what it returns while the command runs. Bad input (a file missing or
+// raising, or a chaostrack built without Python) throws invalid_argument.
+std::shared_ptr<void> load_python_files(const std::vector<std::string> &paths);
 
 // Where the shipped scenarios are: $CHAOSTRACK_SCENARIOS, the source tree this
 // binary was built from, or the installed copy; throws std::runtime_error

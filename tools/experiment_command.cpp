@@ -21,7 +21,7 @@ namespace chaostrack::cli {
 
 int experiment_command(const std::vector<std::string> &args) {
   std::string which, file, out, junit, summary_md;
-  std::vector<std::string> plugins;
+  std::vector<std::string> plugins, python_files;
   int runs = 0, jobs = 0;
   std::uint64_t seed = 0;
   po::options_description d(
@@ -41,7 +41,8 @@ int experiment_command(const std::vector<std::string> &args) {
       "runs", po::value(&runs), "runs (default: the file's)")("seed", po::value(&seed),
                                                               "master seed (default: the file's)")(
       "jobs", po::value(&jobs), "comparison runs at a time (default: one per core)")(
-      "plugin", po::value(&plugins)->composing(), kPluginHelp)(
+      "plugin", po::value(&plugins)->composing(),
+      kPluginHelp)("python", po::value(&python_files)->composing(), kPythonHelp)(
       "junit", po::value(&junit), kJunitHelp)("summary-md", po::value(&summary_md), kSummaryHelp);
   po::options_description hidden;
   hidden.add_options()("which", po::value(&which))("file", po::value(&file));
@@ -65,8 +66,12 @@ int experiment_command(const std::vector<std::string> &args) {
     std::cout << d << '\n';
     return kExitOk;
   }
-  if (const int status =
-          report_errors("experiment", [&] { return load_plugins(plugins), kExitOk; }))
+  std::shared_ptr<void> python;
+  if (const int status = report_errors("experiment", [&] {
+        load_plugins(plugins);
+        python = load_python_files(python_files);
+        return kExitOk;
+      }))
     return status;
   const std::filesystem::path shipped = shipped_directory() / "experiments";
   if (which == "table3" || which == "table4" || which == "comparison") {

@@ -11,23 +11,26 @@ namespace chaostrack::cli {
 
 int predictors_command(const std::vector<std::string> &given) {
   return report_errors("predictors", [&] {
-    std::vector<std::string> args, plugins;
+    std::vector<std::string> args, plugins, python_files;
     for (std::size_t i = 0; i < given.size(); ++i)
-      if (given[i] == "--plugin") {
+      if (given[i] == "--plugin" || given[i] == "--python") {
         if (i + 1 == given.size())
-          throw std::invalid_argument("--plugin needs a PATH");
-        plugins.push_back(given[++i]);
+          throw std::invalid_argument(given[i] + " needs a PATH");
+        auto &paths = given[i] == "--plugin" ? plugins : python_files;
+        paths.push_back(given[++i]);
       } else {
         args.push_back(given[i]);
       }
     load_plugins(plugins);
+    const auto python = load_python_files(python_files);
     const auto &registry = predictor::predictor_registry();
     if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
       std::cout << "usage: chaostrack predictors            every type, one line each\n"
                    "       chaostrack predictors TYPE       its parameters (Markdown table)\n"
                    "       chaostrack predictors --markdown every type's table, as in "
                    "predictor/README.md\n"
-                   "       --plugin PATH (repeatable)       with a plugin's types too\n";
+                   "       --plugin PATH (repeatable)       with a plugin's types too\n"
+                   "       --python FILE.py (repeatable)    with the types it registers too\n";
       return kExitOk;
     }
     if (args.empty()) {

@@ -39,7 +39,7 @@ std::vector<fs::path> shipped_scenarios() {
 }
 
 struct Options {
-  std::vector<std::string> scenarios, plugins;
+  std::vector<std::string> scenarios, plugins, python;
   std::string out, junit, summary_md;
   std::uint64_t seed = 0;
   int samples = 0;
@@ -67,7 +67,8 @@ int run_command(const std::vector<std::string> &args) {
       "samples", po::value(&o.samples),
       "shorten each run to at most N samples")("list", "list the shipped scenarios and exit")(
       "list-predictors", "list the predictor types (built-in and registered) and exit")(
-      "plugin", po::value(&o.plugins)->composing(), kPluginHelp)("no-video", "write no video")(
+      "plugin", po::value(&o.plugins)->composing(), kPluginHelp)(
+      "python", po::value(&o.python)->composing(), kPythonHelp)("no-video", "write no video")(
       "no-plots", "write no plots")("no-report", "write no report.html / index.html")(
       "error-scale", po::value(&o.error_scale)->default_value(o.error_scale),
       "errors.png: robust (fit every predictor within 10x of the median one, clip and name "
@@ -141,7 +142,12 @@ int run_command(const std::vector<std::string> &args) {
     std::cout << d << '\n';
     return kExitOk;
   }
-  if (const int status = report_errors("run", [&] { return load_plugins(o.plugins), kExitOk; }))
+  std::shared_ptr<void> python;
+  if (const int status = report_errors("run", [&] {
+        load_plugins(o.plugins);
+        python = load_python_files(o.python);
+        return kExitOk;
+      }))
     return status;
   if (vm.count("list-predictors")) {
     const auto &registry = predictor::predictor_registry();

@@ -236,7 +236,7 @@ int run_mpi(const Settings &s) {
 
 int sweep_command(const std::vector<std::string> &args) {
   Settings s;
-  std::vector<std::string> plugins;
+  std::vector<std::string> plugins, python_files;
   po::options_description d(
       "chaostrack sweep SWEEP.yaml [options]\n"
       "chaostrack sweep merge SWEEP.yaml [--out DIR]\n\n"
@@ -255,8 +255,9 @@ int sweep_command(const std::vector<std::string> &args) {
       "shard", po::value(&s.shard), "run slice i of N (0 <= i < N), e.g. 3/8")(
       "limit", po::value(&s.limit), "stop after this many new cases (a rerun continues)")(
       "no-plots", "no PNG plots")("plugin", po::value(&plugins)->composing(), kPluginHelp)(
-      "junit", po::value(&s.junit), kJunitHelp)("summary-md", po::value(&s.summary_md),
-                                                kSummaryHelp);
+      "python", po::value(&python_files)->composing(),
+      kPythonHelp)("junit", po::value(&s.junit), kJunitHelp)("summary-md", po::value(&s.summary_md),
+                                                             kSummaryHelp);
   std::vector<std::string> positional_args;
   po::options_description hidden;
   hidden.add_options()("args", po::value(&positional_args));
@@ -299,7 +300,12 @@ int sweep_command(const std::vector<std::string> &args) {
     return kExitBadInput;
   }
   // Every rank loads them (under mpirun each rank is this process).
-  if (const int status = report_errors("sweep", [&] { return load_plugins(plugins), kExitOk; }))
+  std::shared_ptr<void> python;
+  if (const int status = report_errors("sweep", [&] {
+        load_plugins(plugins);
+        python = load_python_files(python_files);
+        return kExitOk;
+      }))
     return status;
 #ifdef CHAOSTRACK_HAVE_MPI
   if (!s.merge && mpi_size_from_environment() > 1)

@@ -38,7 +38,12 @@ class Predictor:
                       (d numbers) or {"mean": ..., "covariance": d x d}
                       (covariances for every time or none); without it only
                       horizon 1 is scored;
-      insert(t, z)    a late measurement (below).
+      insert(t, z)    a late measurement (below);
+      measurement_covariance(R)
+                      the d x d covariance of the measurement the next
+                      step() or insert() gets, where the sensor states one
+                      (a radar's, converted to x, y, z); return False to
+                      decline it.
     A value that is not finite, or of the wrong size, ends the run with one
     message naming the predictor, the sample and the method."""
 

@@ -1,6 +1,10 @@
-// The chaostrack Python module (_chaostrack; the package chaostrack wraps
-// it): scenarios as dicts and YAML, simulation and runs with numpy arrays,
-// predictors written in Python. The GIL is released while C++ runs.
+// The chaostrack Python module's contents (_chaostrack; the package
+// chaostrack wraps it): scenarios as dicts and YAML, simulation and runs with
+// numpy arrays, predictors written in Python. The GIL is released while C++
+// runs. Defined once, for the extension module and for the interpreter the
+// chaostrack command embeds.
+#include "define_module.hpp"
+
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/render/run_render.hpp"
@@ -152,7 +156,7 @@ py::dict summary_dict(const scenarios::SweepSummary &s) {
 
 } // namespace
 
-PYBIND11_MODULE(_chaostrack, m) {
+void chaostrack::python::define_module(py::module_ &m) {
   m.doc() = "chaostrack: online trajectory prediction of maneuvering targets (C++ underneath)";
   py::register_exception<scenarios::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
   python::register_python_types();

@@ -58,7 +58,8 @@ PythonPredictor::PythonPredictor(py::object object, int dimension, std::string n
     : object_(std::move(object)), dimension_(dimension), name_(std::move(name)),
       prediction_(dimension), covariance_(dimension, dimension),
       has_covariance_method_(py::hasattr(object_, "covariance")),
-      has_forecast_method_(py::hasattr(object_, "forecast")) {}
+      has_forecast_method_(py::hasattr(object_, "forecast")),
+      has_measurement_covariance_method_(py::hasattr(object_, "measurement_covariance")) {}
 
 std::runtime_error PythonPredictor::failure(const std::string &what, const std::string &why) const {
   return std::runtime_error(fmt::format("python predictor '{}' at sample {} (t = {}), {}: {}",
@@ -181,6 +182,23 @@ bool PythonPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &
   } catch (const py::error_already_set &e) {
     throw std::runtime_error(fmt::format("python predictor '{}', late measurement at t = {}: {}",
                                          name_, t, python_error_line(e)));
+  }
+}
+
+bool PythonPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  if (!has_measurement_covariance_method_)
+    return false; // without the GIL: nothing to tell
+  py::gil_scoped_acquire gil;
+  try {
+    py::array_t<double> r({dimension_, dimension_});
+    for (int a = 0; a < dimension_; ++a)
+      for (int b = 0; b < dimension_; ++b)
+        r.mutable_at(a, b) = R(a, b);
+    const py::object answer = object_.attr("measurement_covariance")(r);
+    return answer.is_none() || py::bool_(answer);
+  } catch (const py::error_already_set &e) {
+    throw std::runtime_error(fmt::format("python predictor '{}', measurement_covariance(): {}",
+                                         name_, python_error_line(e)));
   }
 }
 

@@ -2,7 +2,8 @@
 // A predictor written in Python, run by the C++ run loop: each step takes the
 // GIL and calls the object's step(t, z, valid, t_next), then, if it has them,
 // covariance() (of that prediction) and forecast(times) (the horizons beyond
-// the next sample); a late measurement its insert(t, z). What it raises or
+// the next sample); a late measurement its insert(t, z); the sensor's stated
+// measurement covariance its measurement_covariance(R). What it raises or
 // returns wrong ends the run with one message (never a crash).
 #include "chaostrack/predictor/predictor.hpp"
 
@@ -28,6 +29,9 @@ public:
   // forecast(times): None, or one entry per time, each a mean (d numbers) or
   // {"mean": ..., "covariance": d x d}; covariances for all times or none.
   bool forecast(const std::vector<double> &times, predictor::Forecast &out) override;
+  // measurement_covariance(R): the d x d covariance of the measurement the
+  // next step() or insert() gets (a radar's); taken unless it returns False.
+  bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
 
 private:
   std::runtime_error failure(const std::string &what, const std::string &why) const;
@@ -38,7 +42,7 @@ private:
   Eigen::MatrixXd covariance_;
   bool has_covariance_ = false;
   // Looked up once (the GIL is held at construction), not at every step.
-  bool has_covariance_method_, has_forecast_method_;
+  bool has_covariance_method_, has_forecast_method_, has_measurement_covariance_method_;
   long samples_ = 0;
   double t_ = 0;
 };

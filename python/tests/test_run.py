@@ -353,3 +353,28 @@ def test_predictors_keep_the_expectations_on_the_predictors_they_run(shipped):
     assert gone.expectations == []
     assert any("of 'imm'" in w and "is not checked: predictors= does not run it" in w
                for w in gone.series.warnings), gone.series.warnings
+
+
+def test_a_python_predictor_gets_the_radars_measurement_covariance(shipped):
+    class Seen(ct.Predictor):
+        def __init__(self):
+            self.given = []
+
+        def measurement_covariance(self, R):
+            self.given.append(np.array(R))
+
+        def step(self, t, z, valid, t_next):
+            return z if valid else None
+
+    radar, gaussian = Seen(), Seen()
+    ct.run(ct.load_scenario(str(shipped / "random-maneuvers-radar.yaml")), samples=60,
+           predictors=[radar])
+    ct.run(ct.load_scenario(str(shipped / "turn-30-noisy.yaml")), samples=60,
+           predictors=[gaussian])
+    assert gaussian.given == []  # a sensor that states none tells none
+    assert 40 <= len(radar.given) <= 60  # one per detection (p_D = 0.9)
+    for R in radar.given:
+        assert R.shape == (3, 3) and np.allclose(R, R.T)
+        assert np.linalg.eigvalsh(R).min() > 0
+        # Range sigma 5 m: the largest variance is at least 25 m^2 (along the line of sight).
+        assert np.linalg.eigvalsh(R).max() >= 25 * 0.99

@@ -1,0 +1,8 @@
+#pragma once
+// The contents of the module _chaostrack, which the package chaostrack
+// (python/chaostrack/__init__.py) wraps.
+#include <pybind11/pybind11.h>
+
+namespace chaostrack::python {
+void define_module(pybind11::module_ &m);
+} // namespace chaostrack::python
