@@ -8,7 +8,7 @@ chaostrack_add_library(
           src/comparison_experiment.cpp src/sweep_load.cpp src/sweep_run.cpp src/sweep_eta.cpp
           src/sweep_results.cpp src/sweep_summary.cpp
   PUBLIC_DEPS chaostrack::sim chaostrack::factory chaostrack::identification chaostrack::metrics nlohmann_json::nlohmann_json
-  PRIVATE_DEPS yaml-cpp fmt::fmt TBB::tbb)
+  PRIVATE_DEPS chaostrack::calibration yaml-cpp fmt::fmt TBB::tbb)
 
 # The shipped scenarios, for `chaostrack run` with no scenario and for tests.
 install(DIRECTORY shipped/ DESTINATION ${CMAKE_INSTALL_DATADIR}/chaostrack/scenarios)

@@ -9,6 +9,7 @@
 // cost over BM_Step is that of re-filtering (the filters) or inserting (the
 // window predictors).
 #include "chaostrack/predictor/calibration/adaptive_conformal.hpp"
+#include "chaostrack/predictor/calibration/calibrated_predictor.hpp"
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/sim/paper_cases.hpp"
 #include "chaostrack/sim/simulator.hpp"
@@ -184,5 +185,48 @@ void BM_AdaptiveConformal(benchmark::State &state) {
   }
 }
 BENCHMARK(BM_AdaptiveConformal);
+
+// A run's calibration of one predictor (3-D, horizons 1, 5 and 25, window
+// 200): per step every outcome resolved, every region issued (shape, its
+// factor, the window's scores again, the quantile). Under it persistence of
+// the measurement; arg 0 is persistence alone (what the calibration adds is
+// the difference), 1 with ACI, 2 with AgACI. Reported per horizon.
+void BM_CalibratedPredictor(benchmark::State &state) {
+  using namespace chaostrack::predictor;
+  CalibrationSpec spec;
+  spec.method = state.range(0) == 2 ? "agaci" : "aci";
+  std::unique_ptr<Predictor> p = make_predictor({"persistence"}, 3);
+  if (state.range(0) > 0)
+    p = std::make_unique<CalibratedPredictor>(std::move(p), spec);
+  RunInfo info;
+  info.interval = 1;
+  info.horizons = {1, 5, 25};
+  p->prepare(info);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd z(3);
+  Forecast f;
+  double t = 0;
+  const std::vector<double> times = {5, 25};
+  std::vector<double> ahead(2);
+  const auto advance = [&] {
+    z = Eigen::Vector3d(n01(rng), n01(rng), n01(rng)) + Eigen::Vector3d::Constant(t);
+    p->step(t, z, true, t + 1);
+    ahead[0] = t + times[0];
+    ahead[1] = t + times[1];
+    p->forecast(ahead, f);
+    t += 1;
+  };
+  for (int k = 0; k < 400; ++k) // past the window: every region stated
+    advance();
+  for (auto _ : state) {
+    advance();
+    benchmark::DoNotOptimize(f.covariance.data());
+  }
+  state.counters["per_horizon"] =
+      benchmark::Counter(3.0 * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_CalibratedPredictor)->Arg(0)->Arg(1)->Arg(2)->ArgName("none_aci_agaci");
 
 BENCHMARK_MAIN();

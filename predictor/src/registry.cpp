@@ -98,6 +98,9 @@ BuiltPredictor PredictorRegistry::build(const PredictorSpec &spec, int dimension
 }
 
 Parameters as_member(const PredictorSpec &spec) {
+  if (spec.calibrate != CalibrationSpec{})
+    throw ParameterError("calibrate", "a member predictor has no 'calibrate': a run calibrates "
+                                      "the predictors it scores, not their members");
   Parameters p = spec.parameters;
   p.set("type", spec.type);
   if (!spec.label.empty())
@@ -115,6 +118,21 @@ PredictorSpec member_spec(const Parameters &member) {
     if (key != "type" && key != "label")
       spec.parameters.set(key, value);
   return spec;
+}
+
+} // namespace chaostrack::predictor
+
+namespace chaostrack::predictor {
+
+void CalibrationSpec::validate() const {
+  if (!(coverage > 0 && coverage < 1))
+    throw ParameterError("calibrate.coverage", fmt::format("must be in (0, 1), got {}", coverage));
+  if (window < 10)
+    throw ParameterError("calibrate.window", fmt::format("must be >= 10 errors, got {}", window));
+  if (method != "aci" && method != "agaci")
+    throw ParameterError("calibrate.method", fmt::format("must be aci or agaci, got '{}'", method));
+  if (!(gamma > 0 && gamma < 1))
+    throw ParameterError("calibrate.gamma", fmt::format("must be in (0, 1), got {}", gamma));
 }
 
 } // namespace chaostrack::predictor

@@ -72,9 +72,11 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
       const auto &hr = r.predictors[p].horizons[i];
       if (hr.covariance.size() == 0)
         continue;
-      const auto nees =
-          metrics::nees_per_sample(hr.prediction, hr.predicted, hr.covariance, hr.covariance_valid,
-                                   s.truth, s.truth_valid, hr.first_scored);
+      // A calibrated region is one for the measurement: scored against it.
+      const auto nees = metrics::nees_per_sample(
+          hr.prediction, hr.predicted, hr.covariance, hr.covariance_valid,
+          hr.calibrated ? s.measured : s.truth, hr.calibrated ? s.measured_valid : s.truth_valid,
+          hr.first_scored);
       double sum = 0, t_sum = 0;
       int n = 0;
       for (std::size_t k = 0; k < nees.size(); ++k) {

@@ -154,6 +154,15 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
     e["name"] = p.name;
     e["type"] = p.type;
     e["parameters"] = parameters_object(p.parameters);
+    // Where a horizon's region is the calibrated one, these settings made it.
+    const auto &c = p.calibrate;
+    e["calibrate"] = {{"mode", c.mode == predictor::CalibrationSpec::Mode::always  ? "always"
+                               : c.mode == predictor::CalibrationSpec::Mode::never ? "never"
+                                                                                   : "automatic"},
+                      {"coverage", c.coverage},
+                      {"window", c.window},
+                      {"method", c.method},
+                      {"gamma", c.gamma}};
     e["counters"] = p.counters;
     if (p.has_components()) // their weights over time: weights.csv
       e["components"] = p.component_labels;

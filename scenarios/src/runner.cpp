@@ -1,5 +1,7 @@
 #include "chaostrack/scenarios/runner.hpp"
 
+#include "chaostrack/predictor/calibration/calibrated_predictor.hpp"
+
 #include "chaostrack/scenarios/flight_logs.hpp"
 #include "chaostrack/scenarios/recorded_track.hpp"
 #include "chaostrack/sim/errors.hpp"
@@ -398,6 +400,13 @@ void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor
         metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, options);
   if (h.covariance.size() == 0)
     return;
+  if (h.calibrated) { // a region for the measurement, from errors against it
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                      s.measured, s.measured_valid, options);
+    h.consistency_against = "the measurement (calibrated region)";
+    return;
+  }
   if (!recorded) {
     h.consistency =
         metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
@@ -537,14 +546,26 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
                           H, d);
 
   std::vector<std::unique_ptr<predictor::Predictor>> predictors;
+  // Each predictor under its calibration (unless `calibrate: false`): kept
+  // typed to ask, after the run, which horizons' regions it calibrated.
+  std::vector<const predictor::CalibratedPredictor *> calibrations;
   for (auto &spec : result.resolved.predictors) {
     auto built = predictor::predictor_registry().build(spec, d);
+    if (spec.calibrate.mode == predictor::CalibrationSpec::Mode::never) {
+      calibrations.push_back(nullptr);
+    } else {
+      auto calibrated = std::make_unique<predictor::CalibratedPredictor>(std::move(built.predictor),
+                                                                         spec.calibrate);
+      calibrations.push_back(calibrated.get());
+      built.predictor = std::move(calibrated);
+    }
     predictors.push_back(std::move(built.predictor));
     spec.parameters = built.in_force;
     PredictorRun run;
     run.name = spec.display_name();
     run.type = spec.type;
     run.parameters = spec.parameters;
+    run.calibrate = spec.calibrate;
     for (int h : result.horizons) {
       HorizonRun hr;
       hr.horizon = h;
@@ -660,9 +681,12 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
       run.counters["late_dropped"] = {static_cast<double>(dropped[p])};
     }
     set_first_scored(run, s, result.resolved.metrics.options.warmup);
-    for (auto &h : run.horizons)
+    for (std::size_t i = 0; i < run.horizons.size(); ++i) {
+      auto &h = run.horizons[i];
+      h.calibrated = calibrations[p] && calibrations[p]->calibrated(i) && h.covariance.size() > 0;
       score(h, s, result.resolved.metrics, run.parameters,
             std::holds_alternative<CsvSource>(result.resolved.source));
+    }
     run.step_time = metrics::summarise_times(run.step_time_us);
     run.forecast_time = metrics::summarise_times(forecast_us[p]);
     if (run.next().against_truth.scored == 0) {

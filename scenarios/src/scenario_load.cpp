@@ -398,6 +398,27 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
   return s;
 }
 
+// calibrate: false (off), true (on, the defaults) or {coverage, window,
+// method, gamma} (on); absent: on where the predictor states no covariance.
+predictor::CalibrationSpec read_calibration(const YamlReader &r, const YAML::Node &c) {
+  predictor::CalibrationSpec spec;
+  if (c.IsScalar()) {
+    bool on = false;
+    if (!YAML::convert<bool>::decode(c, on))
+      r.fail(c, "calibrate is true, false or a map {coverage, window, method, gamma}");
+    spec.mode =
+        on ? predictor::CalibrationSpec::Mode::always : predictor::CalibrationSpec::Mode::never;
+    return spec;
+  }
+  r.expect_map(c, "calibrate", {"coverage", "window", "method", "gamma"});
+  spec.mode = predictor::CalibrationSpec::Mode::always;
+  spec.coverage = r.bounded(c, "coverage", spec.coverage, 0, 1, true, true);
+  spec.window = r.whole(c, "window", spec.window, 10, 1000000);
+  spec.method = r.choice(c, "method", spec.method, {"aci", "agaci"});
+  spec.gamma = r.bounded(c, "gamma", spec.gamma, 0, 1, true, true);
+  return spec;
+}
+
 } // namespace
 
 predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML::Node &item,
@@ -415,13 +436,15 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
                        predictor::did_you_mean(spec.type, predictor::predictor_types()), list));
   }
   spec.label = r.text(item, "label", "");
+  if (const auto c = item["calibrate"])
+    spec.calibrate = read_calibration(r, c);
   std::vector<std::pair<std::string, YAML::Node>> entries;
   for (const auto &kv : item) {
     const std::string key = kv.first.Scalar();
     if (key == "parameters" && kv.second.IsMap()) {
       for (const auto &inner : kv.second)
         entries.emplace_back("parameters." + inner.first.Scalar(), inner.second);
-    } else if (key != "type" && key != "label") {
+    } else if (key != "type" && key != "label" && key != "calibrate") {
       entries.emplace_back(key, kv.second);
     }
   }

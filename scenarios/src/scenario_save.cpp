@@ -220,6 +220,15 @@ void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
   out << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value << p.type;
   if (!p.label.empty())
     out << YAML::Key << "label" << YAML::Value << YAML::DoubleQuoted << p.label;
+  if (p.calibrate.mode == predictor::CalibrationSpec::Mode::never) {
+    out << YAML::Key << "calibrate" << YAML::Value << false;
+  } else if (p.calibrate.mode == predictor::CalibrationSpec::Mode::always) {
+    const auto &c = p.calibrate;
+    out << YAML::Key << "calibrate" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "coverage" << YAML::Value << num(c.coverage) << YAML::Key << "window" << YAML::Value
+        << c.window << YAML::Key << "method" << YAML::Value << c.method << YAML::Key << "gamma"
+        << YAML::Value << num(c.gamma) << YAML::EndMap;
+  }
   for (const auto &[key, value] : p.parameters.values()) {
     out << YAML::Key << key << YAML::Value;
     if (const auto *d = std::get_if<double>(&value))

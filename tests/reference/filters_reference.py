@@ -15,7 +15,13 @@ not from the library's code:
 - the metrics at every horizon: RMSE per axis, 3-D RMSE and largest 3-D
   error against the truth, recomputed from the CSV, and for the filters the
   NEES, the coverage of the 95 % ellipsoid and the mean log density from the
-  reference's own covariances.
+  reference's own covariances;
+- the calibrated region of a predictor that states no covariance (adaptive
+  conformal inference, Gibbs and Candes 2021, Eq. 2, over the second moment
+  of its last errors against the measurements; predictor/README.md,
+  "Calibration"), recomputed row by row from its predictions and the
+  measurements in the CSV, and its NEES, coverage and log density against
+  the measurement.
 
 Usage: filters_reference.py RUN_DIR [RUN_DIR ...]; prints one line per check
 and "N passed, M failed"; exits 1 on any failure.
@@ -384,6 +390,11 @@ def check_horizon(directory, report, rows, columns, entry, axes, start, truth, t
         f"{where} metrics from the CSV: largest difference {worst:.3g}, "
         f"scored {len(scored)} vs {m['scored']} from sample {start} vs {scores['first_scored']}",
     )
+    if scores["consistency"] is not None and scores["consistency"]["against"].startswith(
+            "the measurement (calibrated"):
+        check_calibrated(report, where, rows, axes, prefix, got, start, h, entry["calibrate"],
+                         scores["consistency"])
+        return
     if want is None or scores["consistency"] is None:
         return
     # NEES, coverage and log density from the reference's own covariances.
@@ -403,6 +414,73 @@ def check_horizon(directory, report, rows, columns, entry, axes, start, truth, t
         f"{where} NEES {np.mean(nees):.6g} vs {c['nees']:.6g}, coverage {coverage:.4g} vs "
         f"{c['coverage_95']:.4g}, log density {np.mean(logd):.6g} vs {c['log_density']:.6g}",
     )
+
+
+def calibrated_regions(got, meas, h, spec):
+    """Row k's region (a covariance) for the prediction of sample k made at
+    step k - h, or None: at each step the outcome of row k first (its score
+    under the S it was issued with moves the level), then the region of row
+    k + h from the last `window` errors."""
+    n, d = len(got), len(got[0] if got[0] is not None else next(g for g in got if g is not None))
+    coverage, window, gamma = spec["coverage"], spec["window"], spec["gamma"]
+    chi2 = {1: 3.841458820694124, 3: CHI2_3_95}[d] if coverage == 0.95 else None
+    min_errors = max(2 * d, 10, math.ceil((1 - (1 - coverage)) / (1 - coverage)))
+    errors, level, issued, regions = [], 1 - coverage, {}, [None] * n
+    for k in range(n):
+        if k in issued and meas[k] is not None:  # the outcome of row k
+            e = meas[k] - got[k]
+            S_inv, radius = issued[k]
+            if S_inv is not None:
+                level += gamma * ((1 - coverage) - (0.0 if e @ S_inv @ e <= radius else 1.0))
+            errors = (errors + [e])[-window:]
+        if k + h >= n or k + 1 >= n or got[k + h] is None:
+            continue
+        if len(errors) < min_errors:
+            issued[k + h] = (None, None)
+            continue
+        E = np.array(errors)
+        S = E.T @ E / len(errors)
+        S += np.eye(d) * (1e-9 * np.trace(S) / d + 1e-300)
+        S_inv = np.linalg.inv(S)
+        scores = sorted(float(x @ S_inv @ x) for x in E)
+        rank = math.ceil((1 - level) * (len(scores) + 1))
+        if level >= 1:
+            radius = -math.inf
+        elif level <= 0 or rank > len(scores):
+            radius = math.inf
+        else:
+            radius = scores[max(rank, 1) - 1]
+        issued[k + h] = (S_inv, radius)
+        r = 1e6 * max(1.0, scores[-1]) if radius == math.inf else radius
+        regions[k + h] = S * (max(r, 1e-12) / chi2)
+    return regions
+
+
+def check_calibrated(report, where, rows, axes, prefix, got, start, h, spec, c):
+    meas = [np.array([cell(r, f"meas_{a}") for a in axes]) if r["meas_valid"] == "1" else None
+            for r in rows]
+    regions = calibrated_regions(got, meas, h, spec)
+    worst, mismatched = 0.0, 0
+    for k, P in enumerate(regions):
+        stated = rows[k][f"{prefix}_sd_{axes[0]}"] != ""
+        if (P is not None) != stated:
+            mismatched += 1
+        elif P is not None:
+            sd = np.array([cell(rows[k], f"{prefix}_sd_{a}") for a in axes])
+            worst = max(worst, float(np.max(np.abs(np.sqrt(np.diag(P)) / sd - 1))))
+    report(worst <= 1e-7 and mismatched == 0,
+           f"{where} calibrated region row by row: largest relative difference of the standard "
+           f"deviations {worst:.3g}, {mismatched} rows with a region on one side only")
+    scored = [k for k in range(start, len(rows))
+              if regions[k] is not None and meas[k] is not None]
+    nees = [float((meas[k] - got[k]) @ np.linalg.solve(regions[k], meas[k] - got[k]))
+            for k in scored]
+    coverage = sum(q <= CHI2_3_95 for q in nees) / len(nees)
+    report(abs(np.mean(nees) - c["nees"]) <= 1e-6 * max(1.0, c["nees"])
+           and coverage == c["coverage_95"] and c["scored"] == len(scored),
+           f"{where} calibrated NEES {np.mean(nees):.6g} vs {c['nees']:.6g}, coverage "
+           f"{coverage:.4g} vs {c['coverage_95']:.4g} against the measurement, scored "
+           f"{len(scored)} vs {c['scored']}")
 
 
 def main(directories):

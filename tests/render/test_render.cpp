@@ -131,7 +131,9 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
   EXPECT_EQ(files[5].filename(), "nees.png");
   EXPECT_EQ(files[6].filename(), "weights.png"); // the IMM's modes
   const int n = static_cast<int>(r.predictors.size());
-  ASSERT_EQ(r.predictors[0].type, "persistence"); // no covariance: not in nees.png
+  // Persistence states no covariance: in nees.png through its calibrated region.
+  ASSERT_EQ(r.predictors[0].type, "persistence");
+  ASSERT_TRUE(r.predictors[0].next().calibrated);
   for (const auto &f : files) {
     SCOPED_TRACE(f.string());
     const cv::Mat m = cv::imread(f.string());
@@ -143,12 +145,8 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
         EXPECT_GT(pixels_of(m, render::predictor_colour(n + c), n + 2), 40) << "mode " << c;
       continue;
     }
-    const bool nees = f.filename() == "nees.png";
-    for (int p = nees ? 1 : 0; p < n; ++p)
+    for (int p = 0; p < n; ++p)
       EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
-    if (nees) {
-      EXPECT_EQ(pixels_of(m, render::predictor_colour(0), n), 0);
-    }
   }
   const cv::Mat trajectory = cv::imread((dir / "trajectory.png").string());
   EXPECT_GT(pixels_of(trajectory, render::truth_colour(), n), 500);       // the true track

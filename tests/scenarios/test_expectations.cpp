@@ -23,7 +23,7 @@ std::string line_scenario(const std::string &expect) {
   return R"(name: line
 source: {type: kinematic, model: cv, process_noise: 0, position: [0, 0, 0], velocity: [3, 4, 0]}
 sampling: {interval: 0.5, samples: 40}
-predictors: [{type: persistence}, {type: cv-kalman, label: cv}]
+predictors: [{type: persistence, calibrate: false}, {type: cv-kalman, label: cv}]
 metrics: {horizons: [2]}
 outputs: {plots: false, video: false}
 expect:
@@ -185,7 +185,7 @@ TEST(Expectations, RelativeBoundsCompareWithTheOtherPredictors) {
 source: {type: kinematic, model: cv, process_noise: 1, position: [0, 0, 0], velocity: [30, 4, 0]}
 sampling: {interval: 0.2, samples: 200}
 sensor: {gaussian: {sigma: 1}}
-predictors: [{type: persistence}, {type: cv-kalman, label: cv}]
+predictors: [{type: persistence, calibrate: false}, {type: cv-kalman, label: cv}]
 metrics: {horizons: [2]}
 outputs: {plots: false, video: false}
 expect:

@@ -50,7 +50,7 @@ TEST(Horizons, PersistenceIsOffBySpeedTimesHorizon) {
   auto sc = parse_scenario(R"(name: line
 source: {type: kinematic, model: cv, process_noise: 0, position: [0, 0, 0], velocity: [3, 4, 0]}
 sampling: {interval: 0.5, samples: 40}
-predictors: [{type: persistence}]
+predictors: [{type: persistence, calibrate: false}]
 metrics: {horizons: [2, 7]}
 )",
                            "line.yaml");
@@ -63,7 +63,7 @@ metrics: {horizons: [2, 7]}
     EXPECT_NEAR(h.against_truth.rmse_3d, 5.0 * 0.5 * h.horizon, 1e-9);
     for (int k = h.horizon; k < 40; ++k) // made after sample k - h: that sample's value
       EXPECT_EQ(h.prediction.row(k), r.series.truth.row(k - h.horizon)) << "k = " << k;
-    EXPECT_FALSE(h.consistency.has_value()); // persistence states no covariance
+    EXPECT_FALSE(h.consistency.has_value()); // no covariance of its own, none calibrated
   }
 }
 
@@ -226,7 +226,8 @@ TEST(Horizons, BadListsAreRefusedAtTheirLineAndColumn) {
 }
 
 TEST(Horizons, OutputsHoldEveryHorizonInFixedColumns) {
-  const auto sc = kinematic(1.0, "[{type: persistence}, {type: cv-kalman, label: kalman}]", 100);
+  const auto sc = kinematic(
+      1.0, "[{type: persistence, calibrate: false}, {type: cv-kalman, label: kalman}]", 100);
   const auto r = run_scenario(sc);
   const fs::path dir = fs::temp_directory_path() / "chaostrack-horizons-outputs";
   fs::remove_all(dir);

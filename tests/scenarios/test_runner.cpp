@@ -395,3 +395,63 @@ TEST(Runner, RadarCovarianceKeepsAKalmanFilterConsistent) {
   std::cout << "NEES: given " << nees << ", given and late " << late_nees << ", assumed 1 m "
             << assumed.predictors[0].next().consistency->nees << "\n";
 }
+
+// calibrate: absent, a predictor without a covariance gets a calibrated
+// region scored against the measurement; one with its own keeps it unless
+// asked; false gives none. The settings are read, saved and refused as said.
+TEST(Calibration, OnWhereAPredictorStatesNoneAndAsAsked) {
+  const auto sc = parse_scenario(R"(name: calibrated
+source: {type: kinematic, model: cv, process_noise: 0.5, seed: 3}
+sampling: {interval: 0.2, samples: 200}
+sensor: {gaussian: {sigma: 1.0}}
+predictors:
+  - {type: persistence}
+  - {type: persistence, label: off, calibrate: false}
+  - {type: cv-kalman}
+  - {type: cv-kalman, label: replaced, calibrate: {coverage: 0.9, window: 50, method: agaci}}
+metrics: {horizons: [5]}
+outputs: {plots: false, video: false}
+)",
+                                 "c.yaml");
+  EXPECT_EQ(sc.predictors[3].calibrate.mode, chaostrack::predictor::CalibrationSpec::Mode::always);
+  EXPECT_EQ(sc.predictors[3].calibrate.coverage, 0.9);
+  EXPECT_EQ(sc.predictors[3].calibrate.window, 50);
+  EXPECT_EQ(sc.predictors[3].calibrate.method, "agaci");
+  EXPECT_EQ(parse_scenario(save_scenario(sc), "again.yaml").predictors, sc.predictors);
+  const auto r = run_scenario(sc);
+  const auto against = [&](std::size_t p, std::size_t h) {
+    const auto &hr = r.predictors[p].horizons[h];
+    return hr.consistency ? hr.consistency_against : std::string("none");
+  };
+  for (std::size_t h = 0; h < 2; ++h) {
+    EXPECT_EQ(against(0, h), "the measurement (calibrated region)");
+    EXPECT_EQ(against(1, h), "none");
+    EXPECT_EQ(against(2, h), "the truth");
+    EXPECT_EQ(against(3, h), "the measurement (calibrated region)");
+    EXPECT_TRUE(r.predictors[0].horizons[h].calibrated && r.predictors[3].horizons[h].calibrated);
+    EXPECT_FALSE(r.predictors[2].horizons[h].calibrated);
+  }
+  const auto json = metrics_json(sc, r);
+  EXPECT_EQ(json["predictors"][3]["calibrate"]["mode"], "always");
+  EXPECT_EQ(json["predictors"][0]["calibrate"]["mode"], "automatic");
+  EXPECT_EQ(json["predictors"][0]["horizons"][1]["consistency"]["against"],
+            "the measurement (calibrated region)");
+
+  const auto error_of = [](const std::string &calibrate) {
+    try {
+      parse_scenario("name: c\nsource: {type: kinematic}\npredictors:\n  - {type: persistence, "
+                     "calibrate: " +
+                         calibrate + "}\n",
+                     "c.yaml");
+    } catch (const ScenarioError &e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error_of("{coverage: 1.5}"), "c.yaml:4:47: coverage = 1.5 is out of range (0, 1)");
+  EXPECT_EQ(error_of("{window: 3}"), "c.yaml:4:45: window = 3 is out of range [10, 1000000]");
+  EXPECT_EQ(error_of("maybe"),
+            "c.yaml:4:36: calibrate is true, false or a map {coverage, window, method, gamma}");
+  EXPECT_NE(error_of("{gama: 0.1}").find("did you mean 'gamma'"), std::string::npos)
+      << error_of("{gama: 0.1}");
+}

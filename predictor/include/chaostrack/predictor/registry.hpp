@@ -3,6 +3,7 @@
 // (type erasure, as pagmo's algorithms): a room registers its types
 // (register_filters, register_otp_ssct, register_learners) and the factory
 // (factory.hpp) holds every built-in one.
+#include "chaostrack/predictor/calibration_spec.hpp"
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 #include "chaostrack/predictor/seeds.hpp"
@@ -18,17 +19,25 @@
 namespace chaostrack::predictor {
 
 struct PredictorSpec {
+  PredictorSpec() = default;
+  PredictorSpec(std::string type_, std::string label_ = "", Parameters parameters_ = {},
+                CalibrationSpec calibrate_ = {})
+      : type(std::move(type_)), label(std::move(label_)), parameters(std::move(parameters_)),
+        calibrate(std::move(calibrate_)) {}
   std::string type;  // e.g. "cv-kalman"
   std::string label; // shown in tables and plots; defaults to the type
   Parameters parameters;
+  CalibrationSpec calibrate; // the run's, not the type's: no parameter
   std::string display_name() const { return label.empty() ? type : label; }
   bool operator==(const PredictorSpec &o) const {
-    return type == o.type && label == o.label && parameters == o.parameters;
+    return type == o.type && label == o.label && parameters == o.parameters &&
+           calibrate == o.calibrate;
   }
 };
 
 // A spec as a member of a list (ParameterList): its parameters with "type"
-// and, where given, "label"; and back (throws ParameterError without a type).
+// and, where given, "label"; and back (throws ParameterError without a type,
+// and for a member's `calibrate`, which only a run's predictors have).
 Parameters as_member(const PredictorSpec &spec);
 PredictorSpec member_spec(const Parameters &member);
 

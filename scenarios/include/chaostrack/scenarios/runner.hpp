@@ -80,13 +80,17 @@ struct HorizonRun {
   // With a covariance P: against the truth; on a recorded track, whose only
   // truth is the measurement, against the measurement with P + R (R the
   // radar's, else the predictor's measurement_noise; none if it has neither).
+  // A calibrated region (predictor/calibration) is one for the measurement:
+  // scored against it, as it is, on every run.
   std::optional<metrics::ConsistencyMetrics> consistency;
   std::string consistency_against = "the truth";
+  bool calibrated = false; // the covariance is the calibrated region's
 };
 
 struct PredictorRun {
   std::string name, type;
   predictor::Parameters parameters; // every parameter in force, seed included
+  predictor::CalibrationSpec calibrate;
   predictor::Counters counters;     // after the last step
   std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
   std::vector<double> step_time_us; // wall time of each step

@@ -16,6 +16,24 @@
 
 namespace chaostrack::predictor {
 
+// The last `window` scores, in arrival order and sorted beside them.
+class ScoreWindow {
+public:
+  explicit ScoreWindow(std::size_t window) : window_(window) {}
+  void add(double score); // a non-finite score is not kept
+  std::size_t size() const { return sorted_.size(); }
+  // The ceil(level (n + 1))-th smallest of the n scores, split conformal's
+  // finite-sample quantile: +inf past the n-th (or with none), -inf at a
+  // level <= 0.
+  double quantile(double level) const;
+  double largest() const { return sorted_.empty() ? 0.0 : sorted_.back(); }
+
+private:
+  std::size_t window_;
+  std::deque<double> scores_;
+  std::vector<double> sorted_;
+};
+
 class AdaptiveConformal {
 public:
   // coverage = 1 - alpha in (0, 1); gamma > 0 the step; window >= 1 the
@@ -27,17 +45,59 @@ public:
   // The outcome of the region radius() gave: returns whether it missed, then
   // updates the level and keeps the score.
   bool update(double score);
+  // A score kept for the quantile without an outcome (no region was given:
+  // a calibration set before the first region); the level stays.
+  void add_score(double score) { scores_.add(score); }
+  std::size_t scores() const { return scores_.size(); }
+  double largest_score() const { return scores_.largest(); }
   double level() const { return alpha_t_; } // alpha_t
   long outcomes() const { return outcomes_; }
   long misses() const { return misses_; }
 
 private:
   double alpha_, gamma_;
-  std::size_t window_;
   double alpha_t_;
-  std::deque<double> scores_;  // the last `window`, oldest first
-  std::vector<double> sorted_; // the same, ascending
+  ScoreWindow scores_;
   long outcomes_ = 0, misses_ = 0;
 };
+
+// The levels of adaptive conformal inference over scores recomputed at each
+// step (Gibbs and Candes' S_t: the calibration scores under the current
+// score function), for one gamma (ACI, with Prop. 4.1's guarantee) or
+// several, AgACI (Zaffran, Feron, Goude, Josse and Dieuleveut, "Adaptive
+// conformal predictions for time series", ICML 2022, Sec. 5): one ACI
+// expert per gamma, their radii aggregated online by Bernstein online
+// aggregation (Wintenberger 2017, with opera's adaptive learning rates and
+// the gradient trick) on the pinball loss at level 1 - alpha. For the
+// aggregation an expert's infinite radius counts as twice the largest score
+// (a region covering them all), as the paper bounds infinite intervals.
+// AgACI has no guarantee; its experts' gamma is learnt instead of chosen.
+class ConformalLevels {
+public:
+  // Throws std::invalid_argument naming a coverage outside (0, 1), no gamma
+  // or a gamma <= 0.
+  ConformalLevels(double coverage, std::vector<double> gammas);
+  std::size_t experts() const { return gammas_.size(); }
+  // Each expert's radius over `scores` (reordered in place) into `radii`,
+  // and the region's: the one expert's (+-inf possible), or the aggregate.
+  double radius(std::vector<double> &scores, std::vector<double> &radii) const;
+  // The outcome `score` of a region issued with `radii` and `radius`: each
+  // expert's level moves by Eq. (2), and with several their weights. Returns
+  // whether the region missed.
+  bool update(double score, const std::vector<double> &radii, double radius);
+  const std::vector<double> &levels() const { return levels_; }
+  const std::vector<double> &weights() const { return weights_; }
+  long outcomes() const { return outcomes_; }
+  long misses() const { return misses_; }
+
+private:
+  double coverage_;
+  std::vector<double> gammas_, levels_; // each expert's gamma and alpha_t
+  std::vector<double> weights_, eta_inv2_, regularised_regret_, log_w_;
+  long outcomes_ = 0, misses_ = 0;
+};
+
+// AgACI's default experts: eight gammas from 0.001 to 0.2.
+std::vector<double> aggregated_gammas();
 
 } // namespace chaostrack::predictor
