@@ -27,6 +27,10 @@ sensor:
   latency: {delay: 0.4 s, jitter: 0.2 s, distribution: uniform}
 predictors:
   - {type: cv-kalman-py, process_noise: 3.0, measurement_noise: 5.0}
+  # The same filter's region calibrated from its own errors, in place of its
+  # own covariance (too small here: process_noise 3 for random maneuvers).
+  - {type: cv-kalman-py, label: cv-kalman-py-calibrated, process_noise: 3.0,
+     measurement_noise: 5.0, calibrate: {coverage: 0.95, window: 200}}
   - {type: cv-kalman, process_noise: 3.0, measurement_noise: 5.0}
   - {type: imm, measurement_noise: 5.0}
 metrics: {warmup: 20, threshold: 5.0, block: 20, horizons: [1, 5, 25]}
@@ -38,3 +42,8 @@ expect:
   - {predictor: cv-kalman-py, metric: rmse_3d, horizon: 5, max: 47.6}   # 39.64 m
   - {predictor: cv-kalman-py, metric: rmse_3d, horizon: 25, max: 183.7} # 153.1 m
   - {predictor: cv-kalman-py, metric: rmse_3d, max_ratio: 1.0, of: cv-kalman} # 0.963 today
+  # Its calibrated region covers the measurement 95 % of the time (0.956,
+  # 0.959 and 0.927 today; its own covariance 0.345 to 0.389).
+  - {predictor: cv-kalman-py-calibrated, metric: coverage_95, min: 0.93}
+  - {predictor: cv-kalman-py-calibrated, metric: coverage_95, horizon: 5, min: 0.93}
+  - {predictor: cv-kalman-py-calibrated, metric: coverage_95, horizon: 25, min: 0.9}

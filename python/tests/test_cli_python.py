@@ -29,12 +29,17 @@ def test_a_registered_python_type_runs_in_the_cli_as_in_python(chaostrack_bin, t
     metrics = json.loads((out / "metrics.json").read_text())
     mine = next(p for p in metrics["predictors"] if p["name"] == "cv-kalman-py")
     assert [h["horizon"] for h in mine["horizons"]] == [1, 5, 25]
-    assert all(h["consistency"]["nees"] > 0 for h in mine["horizons"])  # its covariances
+    assert all(h["consistency"]["against"] == "the truth" for h in mine["horizons"])  # its own
+    calibrated = next(p for p in metrics["predictors"] if p["name"] == "cv-kalman-py-calibrated")
+    assert all(h["consistency"]["against"] == "the measurement (calibrated region)"
+               for h in calibrated["horizons"])
     assert mine["counters"]["late_inserted"][0] > 100  # late measurements taken
     # JUnit: one case per predictor run and per expectation, none failed.
     suite = ET.parse(junit).getroot()
     cases = [c.get("name") for c in suite.iter("testcase")]
-    assert "run cv-kalman-py" in cases and sum("cv-kalman-py" in c for c in cases) == 5
+    assert "run cv-kalman-py" in cases and "run cv-kalman-py-calibrated" in cases
+    # Four runs; the four on type cv-kalman-py judge both of its entries, and three more.
+    assert len(cases) == 4 + 2 * 4 + 3
     assert suite.get("failures") == "0" and suite.get("errors") == "0"
 
     # In-process: the same file imported registers the type in the module;

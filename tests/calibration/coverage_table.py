@@ -52,7 +52,7 @@ def main():
     a = argparse.ArgumentParser()
     a.add_argument("--flights", type=pathlib.Path)
     a.add_argument("--method", default="aci")
-    a.add_argument("--gamma", type=float, default=0.05)
+    a.add_argument("--gamma", type=float, default=0.1)  # the defaults of calibrate:
     a.add_argument("--window", type=int, default=200)
     a.add_argument("--only", help="scenario names containing this")
     o = a.parse_args()
