@@ -1,7 +1,7 @@
 add_executable(chaostrack main.cpp simulate_command.cpp run_command.cpp experiment_command.cpp
                           sweep_command.cpp
                           predictors_command.cpp compare_command.cpp ci_outputs.cpp
-                          shipped_directory.cpp python_files.cpp)
+                          shipped_directory.cpp python_files.cpp tune_command.cpp)
 target_link_libraries(chaostrack PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                          Boost::program_options
                                          fmt::fmt)

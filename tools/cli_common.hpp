@@ -88,5 +88,6 @@ int experiment_command(const std::vector<std::string> &args);
 int sweep_command(const std::vector<std::string> &args);
 int predictors_command(const std::vector<std::string> &args);
 int compare_command(const std::vector<std::string> &args);
+int tune_command(const std::vector<std::string> &args);
 
 } // namespace chaostrack::cli

@@ -90,6 +90,7 @@ void usage(std::ostream &out) {
          "             (and across machines with mpirun); 'sweep merge' joins shards\n"
          "  predictors the predictor types and every parameter each declares\n"
          "  compare    compare two results folders, flag regressions (exit 3)\n"
+         "  tune       fit a predictor's parameters on training seeds, report on test seeds\n"
          "  simulate   simulate a model (UAV 3-DOF or Lorenz) and write truth and\n"
          "             measurement CSV; with no model options, the paper's cases\n\n"
          "Run 'chaostrack <command> --help' for the command's options.\n";
@@ -120,6 +121,8 @@ int main(int argc, char **argv) {
     return sweep_command(args);
   if (command == "compare")
     return compare_command(args);
+  if (command == "tune")
+    return tune_command(args);
   std::cerr << fmt::format("chaostrack: unknown command '{}'\n", command);
   usage(std::cerr);
   return kExitBadInput;

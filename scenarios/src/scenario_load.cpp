@@ -581,6 +581,18 @@ static detail::ExpectationTargets expectation_targets(const Scenario &s) {
   return t;
 }
 
+predictor::PredictorSpec parse_predictor_spec(const std::string &text, const std::string &what,
+                                              int axes) {
+  const YamlReader r(what);
+  const YAML::Node node = r.load(text);
+  if (node && node.IsScalar()) { // a bare type name
+    YAML::Node map;
+    map["type"] = node.Scalar();
+    return detail::read_predictor(r, map, axes, ".");
+  }
+  return detail::read_predictor(r, node, axes, ".");
+}
+
 Scenario parse_scenario(const std::string &text, const std::string &file,
                         const std::filesystem::path &base_directory) {
   const YamlReader r(file);

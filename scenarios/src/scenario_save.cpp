@@ -259,6 +259,12 @@ void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
 
 } // namespace
 
+std::string predictor_yaml(const predictor::PredictorSpec &spec) {
+  YAML::Emitter out;
+  emit_predictor(out, spec);
+  return out.c_str();
+}
+
 std::string save_scenario(const Scenario &s) {
   YAML::Emitter out;
   out << YAML::BeginMap;

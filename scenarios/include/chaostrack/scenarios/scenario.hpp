@@ -186,5 +186,11 @@ Scenario load_scenario(const std::filesystem::path &path);
 // YAML that parse_scenario reads back to the same scenario, with every
 // default written out.
 std::string save_scenario(const Scenario &scenario);
+// One predictor entry from YAML (`{type: imm, measurement_noise: 2}`, or a
+// bare type name), read as a scenario's entries are; errors name `what`.
+predictor::PredictorSpec parse_predictor_spec(const std::string &text, const std::string &what,
+                                              int axes = 3);
+// One predictor entry as a YAML flow map, as save_scenario writes it.
+std::string predictor_yaml(const predictor::PredictorSpec &spec);
 
 } // namespace chaostrack::scenarios
