@@ -14,9 +14,10 @@ from ._chaostrack import (HorizonRun, PredictorRun, RunResult, Scenario, Scenari
                           sense, simulate)
 from ._chaostrack import run as _run
 from ._chaostrack import sweep as _sweep
+from ._chaostrack import tune as _tune
 
 __all__ = ["Predictor", "Result", "Scenario", "ScenarioError", "Series", "load_plugin",
-           "load_scenario", "predictor_types", "register_predictor", "run", "sense", "simulate", "sweep"]
+           "load_scenario", "predictor_types", "register_predictor", "run", "sense", "simulate", "sweep", "tune"]
 
 
 class Predictor:
@@ -122,6 +123,23 @@ def run(scenario, seed=None, predictors=None, samples=None):
         scenario = load_scenario(str(scenario))
     return Result(_run(scenario, seed, list(predictors) if predictors is not None else None,
                        samples))
+
+
+def tune(scenario, predictor, params, objective="rmse_3d@1", train_seeds=range(1, 11),
+         test_seeds=range(11, 31), split=0.5, algorithm="bobyqa", budget=60, bounds=None,
+         out=None):
+    """`chaostrack tune` from Python: fits `params` (names) of `predictor` (a
+    dict as in a file's list, or a type name) on `scenario`, and returns what
+    tune.json holds, as a dict: every evaluation, the parameters given and
+    tuned, and the test of both on `test_seeds` (a recorded track: `split`).
+    `bounds`: {name: (lo, hi)}. `out`: a folder that also gets tune.json."""
+    text = _tune(scenario, predictor, list(params), objective, list(train_seeds),
+                 list(test_seeds), float(split), algorithm, int(budget), dict(bounds or {}))
+    if out is not None:
+        import pathlib
+        pathlib.Path(out).mkdir(parents=True, exist_ok=True)
+        (pathlib.Path(out) / "tune.json").write_text(text)
+    return _json.loads(text)
 
 
 def sweep(path, threads=0, out=None):

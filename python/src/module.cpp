@@ -15,6 +15,7 @@
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/tuning.hpp"
 #include "chaostrack/sim/sensor.hpp"
 
 #include "python_predictor.hpp"
@@ -367,6 +368,37 @@ void chaostrack::python::define_module(py::module_ &m) {
         return summary_dict(summary);
       },
       py::arg("path"), py::arg("out"), py::arg("threads") = 0);
+
+  m.def(
+      "tune",
+      [](const Scenario &scenario, const py::object &predictor,
+         const std::vector<std::string> &params, const std::string &objective,
+         const std::vector<std::uint64_t> &train_seeds,
+         const std::vector<std::uint64_t> &test_seeds, double split, const std::string &algorithm,
+         int budget, const std::map<std::string, std::pair<double, double>> &bounds) {
+        scenarios::TuneSettings t;
+        t.predictor =
+            py::isinstance<py::str>(predictor)
+                ? scenarios::parse_predictor_spec(predictor.cast<std::string>(), "predictor")
+                : scenarios::parse_predictor_spec(python::python_to_yaml(predictor), "predictor");
+        t.params = params;
+        t.objective = objective;
+        t.train_seeds = train_seeds;
+        t.test_seeds = test_seeds;
+        t.split = split;
+        t.algorithm = algorithm;
+        t.budget = budget;
+        t.bounds = bounds;
+        std::string json;
+        {
+          py::gil_scoped_release release;
+          json = scenarios::tune_json(scenarios::tune(scenario, t), t);
+        }
+        return json;
+      },
+      py::arg("scenario"), py::arg("predictor"), py::arg("params"), py::arg("objective"),
+      py::arg("train_seeds"), py::arg("test_seeds"), py::arg("split"), py::arg("algorithm"),
+      py::arg("budget"), py::arg("bounds"));
 
   m.def(
       "run",

@@ -162,8 +162,10 @@ std::vector<TunedParameter> search_space(const TuneSettings &t) {
       throw std::invalid_argument(
           fmt::format("{} has no parameter '{}'; its parameters: {}", t.predictor.type, key, keys));
     }
+    // "any": a registered type's own key, tuned where its value is a number.
     if (declared && info->kind != predictor::ParameterKind::number &&
-        info->kind != predictor::ParameterKind::integer)
+        info->kind != predictor::ParameterKind::integer &&
+        info->kind != predictor::ParameterKind::any)
       throw std::invalid_argument(fmt::format("{}'s '{}' is a {}, not a number: it cannot be tuned",
                                               t.predictor.type, key, to_string(info->kind)));
     TunedParameter p;
