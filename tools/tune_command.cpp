@@ -2,6 +2,7 @@
 // numeric parameters fitted on training seeds and reported on others.
 #include "cli_common.hpp"
 
+#include "chaostrack/render/tune_plots.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
 #include "chaostrack/scenarios/tuning.hpp"
 
@@ -20,37 +21,12 @@ namespace fs = std::filesystem;
 namespace chaostrack::cli {
 namespace {
 
-// "1-10", "1,3,5-7": whole numbers, ascending ranges.
 std::vector<std::uint64_t> parse_seeds(const std::string &option, const std::string &text) {
-  std::vector<std::uint64_t> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, end - start);
-    const auto dash = item.find('-', 1);
-    const auto whole = [&](const std::string &s) {
-      std::size_t used = 0;
-      unsigned long long v = 0;
-      try {
-        v = std::stoull(s, &used);
-      } catch (const std::exception &) {
-        used = 0;
-      }
-      if (s.empty() || used != s.size() || s[0] == '-')
-        throw std::invalid_argument(
-            fmt::format("--{}: '{}' is not a seed or a range of seeds (e.g. 1-10)", option, item));
-      return static_cast<std::uint64_t>(v);
-    };
-    const std::uint64_t a = whole(item.substr(0, dash));
-    const std::uint64_t b = dash == std::string::npos ? a : whole(item.substr(dash + 1));
-    if (b < a || b - a > 100000)
-      throw std::invalid_argument(
-          fmt::format("--{}: '{}' is an empty or inverted range", option, item));
-    for (std::uint64_t s = a; s <= b; ++s)
-      out.push_back(s);
-    start = end + 1;
+  try {
+    return scenarios::parse_seed_list(text);
+  } catch (const std::invalid_argument &e) {
+    throw std::invalid_argument(fmt::format("--{}: {}", option, e.what()));
   }
-  return out;
 }
 
 std::vector<std::string> split_words(const std::string &text) {
@@ -80,7 +56,8 @@ int tune_command(const std::vector<std::string> &args) {
       "in log space for positive scales, of the objective averaged over the training seeds\n"
       "(a recorded track: its first part). Then the tuned and the given settings are scored\n"
       "side by side on the test seeds (the rest of the track) with the seed-level test.\n"
-      "Writes DIR/tuned.yaml (a predictors: entry) and DIR/tune.json (every evaluation).\n" +
+      "Writes DIR/tuned.yaml (a predictors: entry), DIR/tune.json (every evaluation) and\n"
+      "DIR/convergence.png.\n" +
       std::string(kExitCodesHelp) + "\nOptions");
   d.add_options()("help,h", "show this help")(
       "predictor", po::value(&predictor),
@@ -89,7 +66,7 @@ int tune_command(const std::vector<std::string> &args) {
       "params", po::value(&params), "the parameters to tune, e.g. process_noise,measurement_noise")(
       "objective", po::value(&objective)->default_value(objective),
       "metric@H (H samples, or Hs seconds), or a weighted sum 0.5*rmse_3d@1s+0.5*rmse_3d@5s; "
-      "metrics: rmse_3d, max_error_3d, log_score, coverage_error")(
+      "metrics: rmse_3d, max_error_3d, mae, log_score, coverage_error")(
       "train-seeds", po::value(&train)->default_value(train), "the seeds the search averages over")(
       "test-seeds", po::value(&test)->default_value(test), "the seeds the result is reported on")(
       "split", po::value(&split)->default_value(split), "a recorded track: the share it trains on")(
@@ -181,6 +158,7 @@ int tune_command(const std::vector<std::string> &args) {
       if (!y || !j)
         throw std::runtime_error(fmt::format("cannot write {}", dir.string()));
     }
+    render::write_tune_plot(report, dir / "convergence.png");
     std::cout << fmt::format("{}: {} on {} ({} evaluations in {:.1f} s, stopped by {})\n",
                              scenario.name, report.given.display_name(), report.objective,
                              report.evaluations.size(), report.seconds, report.stop_reason);
@@ -200,7 +178,7 @@ int tune_command(const std::vector<std::string> &args) {
                                              : fmt::format("{} seeds", report.test_seeds.size()),
                              given / m, tuned / m, report.verdict);
     std::cout << "  -> " << (dir / "tuned.yaml").string() << ", " << (dir / "tune.json").string()
-              << '\n';
+              << ", " << (dir / "convergence.png").string() << '\n';
     return kExitOk;
   });
 }

@@ -98,6 +98,9 @@ BuiltPredictor PredictorRegistry::build(const PredictorSpec &spec, int dimension
 }
 
 Parameters as_member(const PredictorSpec &spec) {
+  if (spec.tune)
+    throw ParameterError("tune", "a member predictor has no 'tune': tune the mixture's members "
+                                 "as predictors of their own, then give their settings");
   if (spec.calibrate != CalibrationSpec{})
     throw ParameterError("calibrate", "a member predictor has no 'calibrate': a run calibrates "
                                       "the predictors it scores, not their members");

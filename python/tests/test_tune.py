@@ -68,6 +68,7 @@ def test_the_tune_command_writes_its_files_and_refuses_bad_input(chaostrack_bin,
     tuned = ct.Scenario.from_yaml((out / "tuned.yaml").read_text().replace(
         "- {", "name: t\nsource: {type: kinematic}\npredictors:\n  - {", 1))
     assert tuned.to_dict()["predictors"][0]["type"] == "cv-kalman"
+    assert (out / "convergence.png").stat().st_size > 1000 and (out / "tune.json").exists()
     assert "# Objective: rmse_3d@1, the mean over training seeds 1-5." in (
         out / "tuned.yaml").read_text()
     for args, message in [

@@ -154,6 +154,8 @@ json metrics_json(const Scenario &sc, const RunResult &r) {
     e["name"] = p.name;
     e["type"] = p.type;
     e["parameters"] = parameters_object(p.parameters);
+    // Tuned before the run (`tune:`): on what, and from which values.
+    e["tuned"] = p.tuned.empty() ? json(nullptr) : json::parse(p.tuned);
     // Where a horizon's region is the calibrated one, these settings made it.
     const auto &c = p.calibrate;
     e["calibrate"] = {{"mode", c.mode == predictor::CalibrationSpec::Mode::always  ? "always"

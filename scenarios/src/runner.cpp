@@ -1,6 +1,7 @@
 #include "chaostrack/scenarios/runner.hpp"
 
 #include "chaostrack/predictor/calibration/calibrated_predictor.hpp"
+#include "chaostrack/scenarios/tuning.hpp"
 
 #include "chaostrack/scenarios/flight_logs.hpp"
 #include "chaostrack/scenarios/recorded_track.hpp"
@@ -523,6 +524,13 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   result.scenario = sc.name;
   result.seed = options.seed.value_or(sc.seed);
   result.resolved = resolve_seeds(sc, options);
+  // A `tune:` entry is fitted first, on its training seeds (never this
+  // run's): the resolved scenario holds the tuned values, so that it
+  // repeats this run without tuning again.
+  std::vector<std::string> tuned(result.resolved.predictors.size());
+  for (std::size_t i = 0; i < tuned.size(); ++i)
+    if (auto &spec = result.resolved.predictors[i]; spec.tune)
+      spec = tune_for_run(sc, spec, result.seed, tuned[i]);
   // Everything from here on reads only the resolved scenario.
   RunOptions shortened;
   shortened.max_samples = options.max_samples;
@@ -566,6 +574,7 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
     run.type = spec.type;
     run.parameters = spec.parameters;
     run.calibrate = spec.calibrate;
+    run.tuned = tuned[result.predictors.size()];
     for (int h : result.horizons) {
       HorizonRun hr;
       hr.horizon = h;

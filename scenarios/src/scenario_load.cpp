@@ -1,4 +1,5 @@
 #include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/tuning.hpp"
 
 #include "chaostrack/predictor/plugin.hpp"
 #include "chaostrack/sim/maneuver.hpp"
@@ -419,6 +420,45 @@ predictor::CalibrationSpec read_calibration(const YamlReader &r, const YAML::Nod
   return spec;
 }
 
+// tune: {params: [a, b], objective, train_seeds: "101-110" or [101, ...],
+// algorithm, budget, bounds: {a: [lo, hi]}}.
+predictor::TuneRequest read_tune_request(const YamlReader &r, const YAML::Node &t) {
+  r.expect_map(t, "tune", {"params", "objective", "train_seeds", "algorithm", "budget", "bounds"});
+  predictor::TuneRequest q;
+  if (!t["params"] || !t["params"].IsSequence() || t["params"].size() == 0)
+    r.fail(t, "tune needs params: a list of the parameters to tune, e.g. [process_noise]");
+  for (const auto &p : t["params"])
+    q.params.push_back(r.text(p, "tune params"));
+  q.objective = r.text(t, "objective", q.objective);
+  if (const auto s = t["train_seeds"]) {
+    q.train_seeds.clear();
+    if (s.IsSequence()) {
+      for (const auto &x : s)
+        q.train_seeds.push_back(static_cast<std::uint64_t>(r.integer(x, "a training seed")));
+    } else {
+      try {
+        q.train_seeds = parse_seed_list(r.text(s, "train_seeds"));
+      } catch (const std::invalid_argument &e) {
+        r.fail(s, std::string("train_seeds: ") + e.what());
+      }
+    }
+  }
+  q.algorithm = r.choice(t, "algorithm", q.algorithm,
+                         {"bobyqa", "neldermead", "sbplx", "cobyla", "direct", "crs"});
+  q.budget = r.whole(t, "budget", q.budget, 1, 100000);
+  if (const auto b = t["bounds"]) {
+    if (!b.IsMap())
+      r.fail(b, "tune bounds is a map {name: [lo, hi]}");
+    for (const auto &kv : b) {
+      if (!kv.second.IsSequence() || kv.second.size() != 2)
+        r.fail(kv.second, "a tune bound is [lo, hi]");
+      q.bounds[kv.first.Scalar()] = {r.number(kv.second[0], "a lower bound"),
+                                     r.number(kv.second[1], "an upper bound")};
+    }
+  }
+  return q;
+}
+
 } // namespace
 
 predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML::Node &item,
@@ -438,13 +478,15 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
   spec.label = r.text(item, "label", "");
   if (const auto c = item["calibrate"])
     spec.calibrate = read_calibration(r, c);
+  if (const auto t = item["tune"])
+    spec.tune = read_tune_request(r, t);
   std::vector<std::pair<std::string, YAML::Node>> entries;
   for (const auto &kv : item) {
     const std::string key = kv.first.Scalar();
     if (key == "parameters" && kv.second.IsMap()) {
       for (const auto &inner : kv.second)
         entries.emplace_back("parameters." + inner.first.Scalar(), inner.second);
-    } else if (key != "type" && key != "label" && key != "calibrate") {
+    } else if (key != "type" && key != "label" && key != "calibrate" && key != "tune") {
       entries.emplace_back(key, kv.second);
     }
   }
@@ -452,7 +494,11 @@ predictor::PredictorSpec detail::read_predictor(const YamlReader &r, const YAML:
     if (v.IsSequence() && v.size() > 0 && v[0].IsMap()) { // member predictors (a mixture's)
       predictor::ParameterList members;
       for (const auto &x : v)
-        members.push_back(predictor::as_member(read_predictor(r, x, axes, base)));
+        try {
+          members.push_back(predictor::as_member(read_predictor(r, x, axes, base)));
+        } catch (const predictor::ParameterError &e) { // calibrate or tune on a member
+          r.fail(x, e.what());
+        }
       spec.parameters.set(key, members);
       continue;
     }

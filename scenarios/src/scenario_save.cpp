@@ -229,6 +229,23 @@ void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
         << c.window << YAML::Key << "method" << YAML::Value << c.method << YAML::Key << "gamma"
         << YAML::Value << num(c.gamma) << YAML::EndMap;
   }
+  if (p.tune) {
+    const auto &t = *p.tune;
+    out << YAML::Key << "tune" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "params" << YAML::Value << YAML::Flow << t.params;
+    out << YAML::Key << "objective" << YAML::Value << t.objective;
+    out << YAML::Key << "train_seeds" << YAML::Value << YAML::Flow << t.train_seeds;
+    out << YAML::Key << "algorithm" << YAML::Value << t.algorithm;
+    out << YAML::Key << "budget" << YAML::Value << t.budget;
+    if (!t.bounds.empty()) {
+      out << YAML::Key << "bounds" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const auto &[key, b] : t.bounds)
+        out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq << num(b.first)
+            << num(b.second) << YAML::EndSeq;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
   for (const auto &[key, value] : p.parameters.values()) {
     out << YAML::Key << key << YAML::Value;
     if (const auto *d = std::get_if<double>(&value))

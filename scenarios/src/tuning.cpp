@@ -11,8 +11,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 
@@ -42,10 +45,17 @@ std::optional<double> term_value(const RunResult &r, const ObjectiveTerm &term) 
                               [&](const HorizonRun &x) { return x.horizon == term.horizon; });
   if (h == p.horizons.end())
     return std::nullopt;
-  if (term.metric == "rmse_3d" || term.metric == "max_error_3d") {
-    if (h->against_truth.scored == 0)
+  if (term.metric == "rmse_3d" || term.metric == "max_error_3d" || term.metric == "mae") {
+    const auto &t = h->against_truth;
+    if (t.scored == 0)
       return std::nullopt;
-    return term.metric == "rmse_3d" ? h->against_truth.rmse_3d : h->against_truth.max_error_3d;
+    if (term.metric == "mae") {
+      double sum = 0;
+      for (const auto &a : t.axes)
+        sum += a.mae;
+      return sum / static_cast<double>(std::max<std::size_t>(t.axes.size(), 1));
+    }
+    return term.metric == "rmse_3d" ? t.rmse_3d : t.max_error_3d;
   }
   if (!h->consistency || h->consistency->scored == 0)
     return std::nullopt;
@@ -56,10 +66,42 @@ std::optional<double> term_value(const RunResult &r, const ObjectiveTerm &term) 
 
 } // namespace
 
+std::vector<std::uint64_t> parse_seed_list(const std::string &text) {
+  std::vector<std::uint64_t> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    const auto dash = item.find('-', 1);
+    const auto whole = [&](const std::string &s) {
+      std::size_t used = 0;
+      unsigned long long v = 0;
+      try {
+        v = std::stoull(s, &used);
+      } catch (const std::exception &) {
+        used = 0;
+      }
+      if (s.empty() || used != s.size() || s[0] == '-' || v > predictor::kMaxSeed)
+        throw std::invalid_argument(
+            fmt::format("'{}' is not a seed or a range of seeds (e.g. 1-10)", item));
+      return static_cast<std::uint64_t>(v);
+    };
+    const std::uint64_t a = whole(item.substr(0, dash));
+    const std::uint64_t b = dash == std::string::npos ? a : whole(item.substr(dash + 1));
+    if (b < a || b - a > 100000)
+      throw std::invalid_argument(fmt::format("'{}' is an empty or inverted range", item));
+    for (std::uint64_t s = a; s <= b; ++s)
+      out.push_back(s);
+    start = end + 1;
+  }
+  return out;
+}
+
 const std::vector<std::pair<std::string, std::string>> &objective_metrics() {
   static const std::vector<std::pair<std::string, std::string>> list{
       {"rmse_3d", "3-D RMSE against the truth (m)"},
       {"max_error_3d", "largest 3-D error (m)"},
+      {"mae", "mean absolute error, the mean over the axes (m)"},
       {"log_score", "minus the mean log density of the truth under the stated covariance"},
       {"coverage_error", "|coverage of the 95 % region - 0.95|"}};
   return list;
@@ -532,6 +574,128 @@ std::string tune_json(const TuneReport &r, const TuneSettings &t) {
   }
   j["test"] = test;
   return j.dump(2) + "\n";
+}
+
+namespace {
+
+// FNV-1a, 64 bits: a cache file's name from its key (the key itself is kept
+// in the file and compared, so a collision only costs a tuning).
+std::uint64_t fnv1a(const std::string &text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text)
+    h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+// Only where asked: the key holds what defines the result but not
+// chaostrack's own code, so a cache kept across versions could hold stale
+// values.
+std::filesystem::path tune_cache_directory() {
+  if (const char *d = std::getenv("CHAOSTRACK_TUNE_CACHE"); d && *d)
+    return d;
+  return {};
+}
+
+std::mutex cache_mutex;
+std::map<std::string, std::pair<std::string, std::string>> &memory_cache() {
+  static std::map<std::string, std::pair<std::string, std::string>> held; // key -> spec, record
+  return held;
+}
+
+} // namespace
+
+predictor::PredictorSpec tune_for_run(const Scenario &scenario,
+                                      const predictor::PredictorSpec &spec,
+                                      std::uint64_t scored_seed, std::string &record) {
+  const auto &request = *spec.tune;
+  if (recorded(scenario))
+    throw std::invalid_argument(fmt::format(
+        "predictor {}: tune: on a recorded track the run would score the data it was tuned on; "
+        "tune with chaostrack tune --split and give the values it finds",
+        spec.display_name()));
+  if (std::find(request.train_seeds.begin(), request.train_seeds.end(), scored_seed) !=
+      request.train_seeds.end())
+    throw std::invalid_argument(fmt::format(
+        "predictor {}: tune: the training seeds include {}, the seed this run is scored on; "
+        "choose seeds disjoint from it",
+        spec.display_name(), scored_seed));
+  TuneSettings t;
+  t.predictor = spec;
+  t.predictor.tune.reset();
+  t.params = request.params;
+  t.objective = request.objective;
+  t.train_seeds = request.train_seeds;
+  // The run itself is the test: one seed that is not a training seed.
+  t.test_seeds = {scored_seed};
+  t.algorithm = request.algorithm;
+  t.budget = request.budget;
+  t.bounds = request.bounds;
+  // What defines the result: everything but the predictors, expectations,
+  // outputs and the seed scored on (the search never sees it).
+  Scenario defining = scenario;
+  defining.predictors = {spec};
+  defining.expect.clear();
+  defining.outputs = {};
+  defining.seed = 0;
+  const std::string key = "chaostrack.tune/1\n" + save_scenario(defining);
+  {
+    const std::lock_guard<std::mutex> lock(cache_mutex);
+    if (const auto it = memory_cache().find(key); it != memory_cache().end()) {
+      record = it->second.second;
+      return parse_predictor_spec(it->second.first, "the tune cache");
+    }
+  }
+  const auto dir = tune_cache_directory();
+  const auto file =
+      dir.empty() ? std::filesystem::path() : dir / fmt::format("{:016x}.json", fnv1a(key));
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      std::ifstream in(file);
+      const auto j = nlohmann::json::parse(in);
+      if (j.at("key").get<std::string>() == key) {
+        auto tuned = parse_predictor_spec(j.at("predictor").get<std::string>(), file.string());
+        record = j.at("record").dump();
+        const std::lock_guard<std::mutex> lock(cache_mutex);
+        memory_cache()[key] = {j.at("predictor").get<std::string>(), record};
+        return tuned;
+      }
+    } catch (const std::exception &) {
+      // an unreadable cache file: tuned again, and written over
+    }
+  }
+  t.validate();
+  TuneSettings search = t;
+  // The search's own test is skipped: the run scores the tuned setting.
+  const TuneReport report = tune(scenario, search);
+  nlohmann::json r;
+  r["params"] = request.params;
+  r["objective"] = request.objective;
+  r["train_seeds"] = request.train_seeds;
+  r["algorithm"] = request.algorithm;
+  r["evaluations"] = report.evaluations.size();
+  r["stop"] = report.stop_reason;
+  r["train_objective"] = report.evaluations[report.best].objective;
+  for (const auto &p : report.parameters)
+    r["values"][p.key] = {{"given", p.start}, {"tuned", p.tuned}};
+  record = r.dump();
+  const std::string yaml = predictor_yaml(report.tuned);
+  {
+    const std::lock_guard<std::mutex> lock(cache_mutex);
+    memory_cache()[key] = {yaml, record};
+  }
+  if (!file.empty()) { // written whole or not at all
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const auto partial = file.string() + fmt::format(".partial-{}", fnv1a(record));
+    {
+      std::ofstream out(partial);
+      out << nlohmann::json{{"key", key}, {"predictor", yaml}, {"record", r}}.dump(1) << '\n';
+    }
+    std::filesystem::rename(partial, file, ec);
+    if (ec)
+      std::filesystem::remove(partial, ec);
+  }
+  return report.tuned;
 }
 
 } // namespace chaostrack::scenarios

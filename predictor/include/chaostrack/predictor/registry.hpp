@@ -7,11 +7,13 @@
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 #include "chaostrack/predictor/seeds.hpp"
+#include "chaostrack/predictor/tune_request.hpp"
 
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -27,11 +29,12 @@ struct PredictorSpec {
   std::string type;  // e.g. "cv-kalman"
   std::string label; // shown in tables and plots; defaults to the type
   Parameters parameters;
-  CalibrationSpec calibrate; // the run's, not the type's: no parameter
+  CalibrationSpec calibrate;       // the run's, not the type's: no parameter
+  std::optional<TuneRequest> tune; // fitted before the run (scenarios::tune)
   std::string display_name() const { return label.empty() ? type : label; }
   bool operator==(const PredictorSpec &o) const {
     return type == o.type && label == o.label && parameters == o.parameters &&
-           calibrate == o.calibrate;
+           calibrate == o.calibrate && tune == o.tune;
   }
 };
 

@@ -91,6 +91,7 @@ struct PredictorRun {
   std::string name, type;
   predictor::Parameters parameters; // every parameter in force, seed included
   predictor::CalibrationSpec calibrate;
+  std::string tuned;                // JSON: what its `tune:` fitted it on; empty if not tuned
   predictor::Counters counters;     // after the last step
   std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
   std::vector<double> step_time_us; // wall time of each step

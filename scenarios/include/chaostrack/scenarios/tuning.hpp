@@ -22,7 +22,7 @@ namespace chaostrack::scenarios {
 // One term of an objective: weight x metric at a horizon (samples).
 struct ObjectiveTerm {
   double weight = 1;
-  std::string metric; // rmse_3d, max_error_3d, log_score, coverage_error
+  std::string metric; // rmse_3d, max_error_3d, mae, log_score, coverage_error
   int horizon = 1;
 };
 // "rmse_3d@5s", "log_score@1", "0.5*rmse_3d@1s+0.5*rmse_3d@5s": a horizon in
@@ -32,6 +32,10 @@ struct ObjectiveTerm {
 std::vector<ObjectiveTerm> parse_objective(const std::string &text, double interval);
 // The metrics an objective may name, with what each is.
 const std::vector<std::pair<std::string, std::string>> &objective_metrics();
+
+// "1-10", "1,3,5-7": seeds, ascending ranges; throws std::invalid_argument
+// naming the item.
+std::vector<std::uint64_t> parse_seed_list(const std::string &text);
 
 struct TuneSettings {
   predictor::PredictorSpec predictor; // the starting point; its other parameters stay
@@ -90,6 +94,20 @@ struct TuneReport {
 // settings, same bits. `progress` sees each evaluation as it is made.
 TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
                 const std::function<void(const TuneEvaluation &, std::size_t made)> &progress = {});
+
+// A scenario entry's `tune:` carried out before its run: the request's
+// parameters fitted on `scenario` over its training seeds, which must not
+// include `scored_seed`, the run's own (std::invalid_argument otherwise, and
+// on a recorded track, whose run would score the data it was tuned on).
+// Returns the spec with the tuned values and no `tune`, and in `record`
+// (JSON text) what it was tuned on. Cached by the content that defines the
+// result (the scenario but its predictors, expectations, outputs and seed;
+// the spec; the request): in memory for the process (a sweep tunes once per
+// grid point), and on disk in $CHAOSTRACK_TUNE_CACHE if set (written whole
+// or not at all; clear it when chaostrack changes: its code is not in the key).
+predictor::PredictorSpec tune_for_run(const Scenario &scenario,
+                                      const predictor::PredictorSpec &spec,
+                                      std::uint64_t scored_seed, std::string &record);
 
 // The tuned spec as a `predictors:` entry (YAML), with the objective, seeds,
 // algorithm, budget and what the test gave written in as comments.
