@@ -1,4 +1,5 @@
 #include "chaostrack/scenarios/comparison_experiment.hpp"
+#include "chaostrack/scenarios/tuning.hpp"
 
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/sim/csv_output.hpp"
@@ -7,6 +8,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -256,6 +258,11 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
   report.runs = e.runs;
   report.threshold = e.scenario.metrics.options.threshold;
   report.t = results[0].series.t;
+  for (const auto &p : e.scenario.predictors)
+    if (const auto &t = p.tune)
+      report.tuned.push_back(fmt::format("{}: {} tuned for {} on seeds {} before each run",
+                                         p.display_name(), fmt::join(t->params, ", "), t->objective,
+                                         seed_list_text(t->train_seeds)));
   const auto axes = results[0].series.axes;
   for (std::size_t p = 0; p < results[0].predictors.size(); ++p) {
     ComparisonRow row;
@@ -339,6 +346,12 @@ std::string comparison_markdown(const ComparisonReport &r) {
   md += fmt::format("Means over {} seeded runs; the paper's values in the columns marked "
                     "\"paper\" (- where it gives none).\n\n",
                     r.runs);
+  if (!r.tuned.empty()) {
+    md += "Baselines declared tuned (`tune:`, on seeds disjoint from the scored ones):\n\n";
+    for (const auto &t : r.tuned)
+      md += "- " + t + "\n";
+    md += "\n";
+  }
   md += "| axis | predictor | MSE | paper | RMSE | paper | MAPE | paper | R2 | paper |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t a = 0; a < (r.rows.empty() ? 0 : r.rows[0].axes.size()); ++a)

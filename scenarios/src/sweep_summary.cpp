@@ -1,10 +1,12 @@
 // The sweep's summary: per predictor, error against noise level with the
 // spread over seeds, and where each predictor breaks down.
 #include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/tuning.hpp"
 #include "chaostrack/sim/csv_output.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -179,6 +181,11 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   s.name = sweep.name;
   s.cases = static_cast<int>(sweep.cases.size());
   s.breakdown_factor = sweep.breakdown_factor;
+  for (const auto &p : sweep.predictors)
+    if (const auto &t = p.spec.tune)
+      s.tuned.push_back(fmt::format("{}: {} tuned for {} on seeds {} before each case",
+                                    p.spec.display_name(), fmt::join(t->params, ", "), t->objective,
+                                    seed_list_text(t->train_seeds)));
   // (scenario, outlier, dropout, predictor) -> sigma -> results: curves of one
   // setting next to each other.
   using Key = CurveKey;
@@ -407,6 +414,11 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
                                       num(p.rmse_p90), versus_best(p, c.predictor),
                                       p.failed ? fmt::format(" ({} failed)", p.failed) : "");
     md += c.breakdown_sigma ? fmt::format(" {:g} |\n", *c.breakdown_sigma) : " - |\n";
+  }
+  if (!s.tuned.empty()) {
+    md += "\nBaselines declared tuned (`tune:`, on seeds disjoint from the scored ones):\n\n";
+    for (const auto &t : s.tuned)
+      md += "- " + t + "\n";
   }
   md += horizons_markdown(s);
   md += detection_delay_markdown(s);

@@ -66,6 +66,19 @@ std::optional<double> term_value(const RunResult &r, const ObjectiveTerm &term) 
 
 } // namespace
 
+std::string seed_list_text(const std::vector<std::uint64_t> &s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::size_t j = i;
+    while (j + 1 < s.size() && s[j + 1] == s[j] + 1)
+      ++j;
+    out += (out.empty() ? "" : ",") +
+           (j > i ? fmt::format("{}-{}", s[i], s[j]) : fmt::format("{}", s[i]));
+    i = j;
+  }
+  return out;
+}
+
 std::vector<std::uint64_t> parse_seed_list(const std::string &text) {
   std::vector<std::uint64_t> out;
   std::size_t start = 0;
@@ -488,18 +501,6 @@ double mean(const std::vector<double> &v) {
     s += x;
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
-std::string seeds_text(const std::vector<std::uint64_t> &s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    std::size_t j = i;
-    while (j + 1 < s.size() && s[j + 1] == s[j] + 1)
-      ++j;
-    out += (out.empty() ? "" : ",") +
-           (j > i ? fmt::format("{}-{}", s[i], s[j]) : fmt::format("{}", s[i]));
-    i = j;
-  }
-  return out;
-}
 } // namespace
 
 std::string tuned_yaml(const TuneReport &r, const TuneSettings &t) {
@@ -508,12 +509,12 @@ std::string tuned_yaml(const TuneReport &r, const TuneSettings &t) {
                   r.scenario, r.evaluations.size(), r.algorithm, r.stop_reason);
   out += fmt::format("# Objective: {}, the mean over ", r.objective);
   out += r.recorded ? fmt::format("the first {:g} % of the track.\n", 100 * t.split)
-                    : fmt::format("training seeds {}.\n", seeds_text(t.train_seeds));
+                    : fmt::format("training seeds {}.\n", seed_list_text(t.train_seeds));
   for (const auto &p : r.parameters)
     out += fmt::format("#   {}: {:.6g} (given {:.6g}; searched [{:.6g}, {:.6g}]{})\n", p.key,
                        p.tuned, p.start, p.lo, p.hi, p.log_scale ? " in log space" : "");
   out += fmt::format("# Test ({}): objective {:.6g} tuned, {:.6g} given; {}.\n",
-                     r.recorded ? "the rest of the track" : "seeds " + seeds_text(r.test_seeds),
+                     r.recorded ? "the rest of the track" : "seeds " + seed_list_text(r.test_seeds),
                      mean(r.test_objective_tuned), mean(r.test_objective_given), r.verdict);
   out += "- " + predictor_yaml(r.tuned) + "\n";
   return out;

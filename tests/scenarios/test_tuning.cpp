@@ -7,11 +7,14 @@
 
 #include "chaostrack/scenarios/runner.hpp"
 #include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace chaostrack::scenarios;
 
@@ -162,4 +165,30 @@ predictors: [{type: mixture, members: [{type: cv-kalman, tune: {params: [process
 )",
                               "m.yaml"),
                ScenarioError);
+}
+
+// A sweep's summary says which of its predictors are declared tuned, and on what.
+TEST(Tune, ASweepSaysWhichPredictorsAreTuned) {
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack-tune-sweep";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "s.yaml") << save_scenario(cv_truth());
+    std::ofstream(dir / "sweep.yaml") << R"(experiment: sweep
+name: tuned-sweep
+scenarios: [s.yaml]
+grid: {sigma: [1, 2]}
+seeds: {from: 1, count: 2}
+predictors:
+  - {type: cv-kalman}
+  - {type: cv-kalman, label: cv-tuned, tune: {params: [process_noise], train_seeds: "101-103"}}
+)";
+  }
+  const auto sweep = load_sweep(dir / "sweep.yaml");
+  const auto md = sweep_summary_markdown(summarise_sweep(sweep, {}));
+  EXPECT_NE(md.find("- cv-tuned: process_noise tuned for rmse_3d@1 on seeds 101-103 before each "
+                    "case\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("- cv-kalman:"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }

@@ -95,6 +95,7 @@ struct ComparisonReport {
   double threshold = 0;  // of fraction_above
   std::vector<double> t; // the runs' sample times (every run has the same)
   std::vector<ComparisonRow> rows;
+  std::vector<std::string> tuned; // predictors declared tuned (`tune:`), in words
 };
 
 // `jobs` runs at a time (0 = one per core); results do not depend on it.

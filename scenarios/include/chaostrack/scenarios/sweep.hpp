@@ -206,6 +206,8 @@ struct SweepSummary {
   int cases = 0, completed = 0, failed = 0;
   double breakdown_factor = 3.0;
   std::vector<SweepCurve> curves;
+  // Predictors declared tuned (`tune:`), each in words: what, on what.
+  std::vector<std::string> tuned;
 };
 SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &results);
 std::string sweep_summary_markdown(const SweepSummary &summary);

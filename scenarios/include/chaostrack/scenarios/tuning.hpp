@@ -36,6 +36,8 @@ const std::vector<std::pair<std::string, std::string>> &objective_metrics();
 // "1-10", "1,3,5-7": seeds, ascending ranges; throws std::invalid_argument
 // naming the item.
 std::vector<std::uint64_t> parse_seed_list(const std::string &text);
+// The other way: "1-10,12".
+std::string seed_list_text(const std::vector<std::uint64_t> &seeds);
 
 struct TuneSettings {
   predictor::PredictorSpec predictor; // the starting point; its other parameters stay
