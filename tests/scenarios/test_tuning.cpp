@@ -113,6 +113,8 @@ TEST(Tune, BadSettingsAreNamed) {
   t.predictor = {"otp-ssct"};
   t.params = {"normalise"};
   EXPECT_NE(message(t).find("not a number"), std::string::npos) << message(t);
+  t = cv_settings("rmse_3d@500"); // 400 samples: nothing 500 ahead
+  EXPECT_EQ(message(t), "the run does not score rmse_3d at horizon 500");
   t = cv_settings("nees@1");
   EXPECT_EQ(message(t), "objective 'nees@1': unknown metric 'nees'; known: rmse_3d, max_error_3d, "
                         "mae, log_score, coverage_error");
