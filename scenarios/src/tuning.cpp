@@ -1,26 +1,23 @@
+// The search (NLopt over the runs of the training seeds) and the test of
+// its result on the test seeds.
 #include "chaostrack/scenarios/tuning.hpp"
 
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/scenarios/runner.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <nlopt.hpp>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <limits>
-#include <mutex>
 #include <set>
 #include <stdexcept>
 
 namespace chaostrack::scenarios {
-
 namespace {
 constexpr double kFailed = std::numeric_limits<double>::infinity();
 
@@ -65,110 +62,6 @@ std::optional<double> term_value(const RunResult &r, const ObjectiveTerm &term) 
 }
 
 } // namespace
-
-std::string seed_list_text(const std::vector<std::uint64_t> &s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    std::size_t j = i;
-    while (j + 1 < s.size() && s[j + 1] == s[j] + 1)
-      ++j;
-    out += (out.empty() ? "" : ",") +
-           (j > i ? fmt::format("{}-{}", s[i], s[j]) : fmt::format("{}", s[i]));
-    i = j;
-  }
-  return out;
-}
-
-std::vector<std::uint64_t> parse_seed_list(const std::string &text) {
-  std::vector<std::uint64_t> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, end - start);
-    const auto dash = item.find('-', 1);
-    const auto whole = [&](const std::string &s) {
-      std::size_t used = 0;
-      unsigned long long v = 0;
-      try {
-        v = std::stoull(s, &used);
-      } catch (const std::exception &) {
-        used = 0;
-      }
-      if (s.empty() || used != s.size() || s[0] == '-' || v > predictor::kMaxSeed)
-        throw std::invalid_argument(
-            fmt::format("'{}' is not a seed or a range of seeds (e.g. 1-10)", item));
-      return static_cast<std::uint64_t>(v);
-    };
-    const std::uint64_t a = whole(item.substr(0, dash));
-    const std::uint64_t b = dash == std::string::npos ? a : whole(item.substr(dash + 1));
-    if (b < a || b - a > 100000)
-      throw std::invalid_argument(fmt::format("'{}' is an empty or inverted range", item));
-    for (std::uint64_t s = a; s <= b; ++s)
-      out.push_back(s);
-    start = end + 1;
-  }
-  return out;
-}
-
-const std::vector<std::pair<std::string, std::string>> &objective_metrics() {
-  static const std::vector<std::pair<std::string, std::string>> list{
-      {"rmse_3d", "3-D RMSE against the truth (m)"},
-      {"max_error_3d", "largest 3-D error (m)"},
-      {"mae", "mean absolute error, the mean over the axes (m)"},
-      {"log_score", "minus the mean log density of the truth under the stated covariance"},
-      {"coverage_error", "|coverage of the 95 % region - 0.95|"}};
-  return list;
-}
-
-std::vector<ObjectiveTerm> parse_objective(const std::string &text, double interval) {
-  std::vector<ObjectiveTerm> terms;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto end = std::min(text.find('+', start), text.size());
-    const std::string item = text.substr(start, end - start);
-    ObjectiveTerm term;
-    std::string rest = item;
-    if (const auto star = rest.find('*'); star != std::string::npos) {
-      char *stop = nullptr;
-      term.weight = std::strtod(rest.substr(0, star).c_str(), &stop);
-      if (star == 0 || *stop != '\0' || !std::isfinite(term.weight) || term.weight <= 0)
-        throw std::invalid_argument(
-            fmt::format("objective '{}': the weight in '{}' must be a number > 0", text, item));
-      rest = rest.substr(star + 1);
-    }
-    const auto at = rest.find('@');
-    term.metric = rest.substr(0, at);
-    bool known = false;
-    for (const auto &[name, what] : objective_metrics())
-      known = known || name == term.metric;
-    if (!known) {
-      std::string names;
-      for (const auto &[name, what] : objective_metrics())
-        names += (names.empty() ? "" : ", ") + name;
-      throw std::invalid_argument(
-          fmt::format("objective '{}': unknown metric '{}'; known: {}", text, term.metric, names));
-    }
-    if (at != std::string::npos) {
-      std::string h = rest.substr(at + 1);
-      const bool seconds = !h.empty() && h.back() == 's';
-      if (seconds)
-        h.pop_back();
-      char *stop = nullptr;
-      const double v = std::strtod(h.c_str(), &stop);
-      const double samples = seconds ? v / interval : v;
-      if (h.empty() || *stop != '\0' || !(samples >= 1) ||
-          std::abs(samples - std::round(samples)) > 1e-9 * samples)
-        throw std::invalid_argument(fmt::format(
-            "objective '{}': the horizon in '{}' must be a whole number of samples >= 1 "
-            "(or of {:g} s intervals, with 's')",
-            text, item, interval));
-      term.horizon = static_cast<int>(std::lround(samples));
-    }
-    terms.push_back(term);
-    start = end + 1;
-  }
-  return terms;
-}
 
 void TuneSettings::validate() const {
   if (params.empty())
@@ -492,211 +385,6 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
     report.verdict = "too few seeds to tell";
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return report;
-}
-
-namespace {
-double mean(const std::vector<double> &v) {
-  double s = 0;
-  for (double x : v)
-    s += x;
-  return v.empty() ? 0 : s / static_cast<double>(v.size());
-}
-} // namespace
-
-std::string tuned_yaml(const TuneReport &r, const TuneSettings &t) {
-  std::string out =
-      fmt::format("# Tuned by chaostrack tune on {} ({} evaluations, {}; stopped by {}).\n",
-                  r.scenario, r.evaluations.size(), r.algorithm, r.stop_reason);
-  out += fmt::format("# Objective: {}, the mean over ", r.objective);
-  out += r.recorded ? fmt::format("the first {:g} % of the track.\n", 100 * t.split)
-                    : fmt::format("training seeds {}.\n", seed_list_text(t.train_seeds));
-  for (const auto &p : r.parameters)
-    out += fmt::format("#   {}: {:.6g} (given {:.6g}; searched [{:.6g}, {:.6g}]{})\n", p.key,
-                       p.tuned, p.start, p.lo, p.hi, p.log_scale ? " in log space" : "");
-  out += fmt::format("# Test ({}): objective {:.6g} tuned, {:.6g} given; {}.\n",
-                     r.recorded ? "the rest of the track" : "seeds " + seed_list_text(r.test_seeds),
-                     mean(r.test_objective_tuned), mean(r.test_objective_given), r.verdict);
-  out += "- " + predictor_yaml(r.tuned) + "\n";
-  return out;
-}
-
-std::string tune_json(const TuneReport &r, const TuneSettings &t) {
-  using nlohmann::json;
-  json j;
-  j["schema"] = "chaostrack.tune/1";
-  j["scenario"] = r.scenario;
-  j["predictor"] = r.given.type;
-  j["objective"] = r.objective;
-  j["algorithm"] = r.algorithm;
-  j["budget"] = t.budget;
-  j["stop"] = r.stop_reason;
-  j["seconds"] = r.seconds;
-  if (r.recorded)
-    j["split"] = t.split;
-  else {
-    j["train_seeds"] = t.train_seeds;
-    j["test_seeds"] = t.test_seeds;
-  }
-  for (const auto &p : r.parameters)
-    j["parameters"].push_back({{"key", p.key},
-                               {"lo", p.lo},
-                               {"hi", p.hi},
-                               {"log_scale", p.log_scale},
-                               {"given", p.start},
-                               {"tuned", p.tuned}});
-  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  for (const auto &e : r.evaluations) {
-    json x{{"values", e.values}, {"objective", number(e.objective)}, {"seconds", e.seconds}};
-    for (double v : e.per_seed)
-      x["per_seed"].push_back(number(v));
-    if (!e.failure.empty())
-      x["failure"] = e.failure;
-    j["evaluations"].push_back(x);
-  }
-  j["best"] = r.best;
-  json test{{"verdict", r.verdict}};
-  const auto numbers = [&](const std::vector<double> &v) {
-    json a = json::array();
-    for (double x : v)
-      a.push_back(number(x));
-    return a;
-  };
-  test["objective_given"] = numbers(r.test_objective_given);
-  test["objective_tuned"] = numbers(r.test_objective_tuned);
-  test["rmse_3d_given"] = numbers(r.test_rmse_given);
-  test["rmse_3d_tuned"] = numbers(r.test_rmse_tuned);
-  if (r.seed_test) {
-    const auto &s = *r.seed_test;
-    test["seed_test"] = {{"seeds", s.seeds},
-                         {"rmse_ratio", s.rmse_ratio},
-                         {"ratio_interval_95", {s.ratio_lower, s.ratio_upper}},
-                         {"t_p_value", s.t_p_value},
-                         {"wilcoxon_p_value", s.wilcoxon_p_value}};
-  }
-  j["test"] = test;
-  return j.dump(2) + "\n";
-}
-
-namespace {
-
-// FNV-1a, 64 bits: a cache file's name from its key (the key itself is kept
-// in the file and compared, so a collision only costs a tuning).
-std::uint64_t fnv1a(const std::string &text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text)
-    h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
-// Only where asked: the key holds what defines the result but not
-// chaostrack's own code, so a cache kept across versions could hold stale
-// values.
-std::filesystem::path tune_cache_directory() {
-  if (const char *d = std::getenv("CHAOSTRACK_TUNE_CACHE"); d && *d)
-    return d;
-  return {};
-}
-
-std::mutex cache_mutex;
-std::map<std::string, std::pair<std::string, std::string>> &memory_cache() {
-  static std::map<std::string, std::pair<std::string, std::string>> held; // key -> spec, record
-  return held;
-}
-
-} // namespace
-
-predictor::PredictorSpec tune_for_run(const Scenario &scenario,
-                                      const predictor::PredictorSpec &spec,
-                                      std::uint64_t scored_seed, std::string &record) {
-  const auto &request = *spec.tune;
-  if (recorded(scenario))
-    throw std::invalid_argument(fmt::format(
-        "predictor {}: tune: on a recorded track the run would score the data it was tuned on; "
-        "tune with chaostrack tune --split and give the values it finds",
-        spec.display_name()));
-  if (std::find(request.train_seeds.begin(), request.train_seeds.end(), scored_seed) !=
-      request.train_seeds.end())
-    throw std::invalid_argument(fmt::format(
-        "predictor {}: tune: the training seeds include {}, the seed this run is scored on; "
-        "choose seeds disjoint from it",
-        spec.display_name(), scored_seed));
-  TuneSettings t;
-  t.predictor = spec;
-  t.predictor.tune.reset();
-  t.params = request.params;
-  t.objective = request.objective;
-  t.train_seeds = request.train_seeds;
-  // The run itself is the test: one seed that is not a training seed.
-  t.test_seeds = {scored_seed};
-  t.algorithm = request.algorithm;
-  t.budget = request.budget;
-  t.bounds = request.bounds;
-  // What defines the result: everything but the predictors, expectations,
-  // outputs and the seed scored on (the search never sees it).
-  Scenario defining = scenario;
-  defining.predictors = {spec};
-  defining.expect.clear();
-  defining.outputs = {};
-  defining.seed = 0;
-  const std::string key = "chaostrack.tune/1\n" + save_scenario(defining);
-  {
-    const std::lock_guard<std::mutex> lock(cache_mutex);
-    if (const auto it = memory_cache().find(key); it != memory_cache().end()) {
-      record = it->second.second;
-      return parse_predictor_spec(it->second.first, "the tune cache");
-    }
-  }
-  const auto dir = tune_cache_directory();
-  const auto file =
-      dir.empty() ? std::filesystem::path() : dir / fmt::format("{:016x}.json", fnv1a(key));
-  if (!file.empty() && std::filesystem::exists(file)) {
-    try {
-      std::ifstream in(file);
-      const auto j = nlohmann::json::parse(in);
-      if (j.at("key").get<std::string>() == key) {
-        auto tuned = parse_predictor_spec(j.at("predictor").get<std::string>(), file.string());
-        record = j.at("record").dump();
-        const std::lock_guard<std::mutex> lock(cache_mutex);
-        memory_cache()[key] = {j.at("predictor").get<std::string>(), record};
-        return tuned;
-      }
-    } catch (const std::exception &) {
-      // an unreadable cache file: tuned again, and written over
-    }
-  }
-  t.validate();
-  TuneSettings search = t;
-  // The search's own test is skipped: the run scores the tuned setting.
-  const TuneReport report = tune(scenario, search);
-  nlohmann::json r;
-  r["params"] = request.params;
-  r["objective"] = request.objective;
-  r["train_seeds"] = request.train_seeds;
-  r["algorithm"] = request.algorithm;
-  r["evaluations"] = report.evaluations.size();
-  r["stop"] = report.stop_reason;
-  r["train_objective"] = report.evaluations[report.best].objective;
-  for (const auto &p : report.parameters)
-    r["values"][p.key] = {{"given", p.start}, {"tuned", p.tuned}};
-  record = r.dump();
-  const std::string yaml = predictor_yaml(report.tuned);
-  {
-    const std::lock_guard<std::mutex> lock(cache_mutex);
-    memory_cache()[key] = {yaml, record};
-  }
-  if (!file.empty()) { // written whole or not at all
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    const auto partial = file.string() + fmt::format(".partial-{}", fnv1a(record));
-    {
-      std::ofstream out(partial);
-      out << nlohmann::json{{"key", key}, {"predictor", yaml}, {"record", r}}.dump(1) << '\n';
-    }
-    std::filesystem::rename(partial, file, ec);
-    if (ec)
-      std::filesystem::remove(partial, ec);
-  }
-  return report.tuned;
 }
 
 } // namespace chaostrack::scenarios
