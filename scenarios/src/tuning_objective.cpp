@@ -74,8 +74,9 @@ std::vector<ObjectiveTerm> parse_objective(const std::string &text, double inter
     ObjectiveTerm term;
     std::string rest = item;
     if (const auto star = rest.find('*'); star != std::string::npos) {
+      const std::string weight = rest.substr(0, star); // strtod's `stop` points into it
       char *stop = nullptr;
-      term.weight = std::strtod(rest.substr(0, star).c_str(), &stop);
+      term.weight = std::strtod(weight.c_str(), &stop);
       if (star == 0 || *stop != '\0' || !std::isfinite(term.weight) || term.weight <= 0)
         throw std::invalid_argument(
             fmt::format("objective '{}': the weight in '{}' must be a number > 0", text, item));
