@@ -530,7 +530,7 @@ RunResult run_scenario(const Scenario &sc, const RunOptions &options) {
   std::vector<std::string> tuned(result.resolved.predictors.size());
   for (std::size_t i = 0; i < tuned.size(); ++i)
     if (auto &spec = result.resolved.predictors[i]; spec.tune)
-      spec = tune_for_run(sc, spec, result.seed, tuned[i]);
+      spec = tune_for_run(sc, spec, result.seed, tuned[i], options.max_samples);
   // Everything from here on reads only the resolved scenario.
   RunOptions shortened;
   shortened.max_samples = options.max_samples;

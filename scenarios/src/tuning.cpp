@@ -229,7 +229,7 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
   base.metrics.horizons.assign(horizons.begin(), horizons.end());
   base.metrics.horizons_s.clear();
   // A recorded track trains on its first part and is tested on the rest.
-  std::optional<int> train_samples;
+  std::optional<int> train_samples = settings.max_samples;
   int test_from = 0;
   if (report.recorded) {
     const int n = static_cast<int>(series.size());
@@ -365,8 +365,9 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
     const bool tuned = j >= m;
     try {
       (tuned ? report.test_objective_tuned : report.test_objective_given)[i] =
-          objective_of(base, tuned ? report.tuned : report.given, terms, test[i], std::nullopt,
-                       test_from, &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i]);
+          objective_of(base, tuned ? report.tuned : report.given, terms, test[i],
+                       report.recorded ? std::nullopt : settings.max_samples, test_from,
+                       &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i]);
     } catch (const std::exception &) {
       // stays +inf: said in the verdict
     }

@@ -42,7 +42,8 @@ std::map<std::string, std::pair<std::string, std::string>> &memory_cache() {
 
 predictor::PredictorSpec tune_for_run(const Scenario &scenario,
                                       const predictor::PredictorSpec &spec,
-                                      std::uint64_t scored_seed, std::string &record) {
+                                      std::uint64_t scored_seed, std::string &record,
+                                      std::optional<int> max_samples) {
   const auto &request = *spec.tune;
   if (std::holds_alternative<CsvSource>(scenario.source))
     throw std::invalid_argument(fmt::format(
@@ -66,6 +67,7 @@ predictor::PredictorSpec tune_for_run(const Scenario &scenario,
   t.algorithm = request.algorithm;
   t.budget = request.budget;
   t.bounds = request.bounds;
+  t.max_samples = max_samples;
   // What defines the result: everything but the predictors, expectations,
   // outputs and the seed scored on (the search never sees it).
   Scenario defining = scenario;
@@ -73,7 +75,8 @@ predictor::PredictorSpec tune_for_run(const Scenario &scenario,
   defining.expect.clear();
   defining.outputs = {};
   defining.seed = 0;
-  const std::string key = "chaostrack.tune/1\n" + save_scenario(defining);
+  const std::string key = fmt::format("chaostrack.tune/1 samples {}\n", max_samples.value_or(0)) +
+                          save_scenario(defining);
   {
     const std::lock_guard<std::mutex> lock(cache_mutex);
     if (const auto it = memory_cache().find(key); it != memory_cache().end()) {

@@ -101,23 +101,31 @@ const Eigen::MatrixXd *CalibratedPredictor::issue(Horizon &h, double target,
   llt_.solveInPlace(slot.shape_inverse);
   // The kept errors' scores under this S, e^T S^-1 e, column by column.
   scores_.resize(static_cast<std::size_t>(n));
-  // A loop, not a product: d is small, and GEMM's packing costs more. The
-  // form is symmetric: each pair a < b once, doubled.
+  // A loop over raw columns, not a product: d is small, and GEMM's packing
+  // costs more. The form is symmetric: each pair a < b once, doubled.
   const Eigen::MatrixXd &W = slot.shape_inverse;
-  for (long c = 0; c < n; ++c) {
-    const double *e = h.errors.col(c).data();
-    double score = 0;
-    if (d == 3) // the usual x, y, z, unrolled
-      score = W(0, 0) * e[0] * e[0] + W(1, 1) * e[1] * e[1] + W(2, 2) * e[2] * e[2] +
-              2 * (W(1, 0) * e[0] * e[1] + W(2, 0) * e[0] * e[2] + W(2, 1) * e[1] * e[2]);
-    else
+  const double *E = h.errors.data(); // column-major: error c at E + c d
+  double *out = scores_.data();
+  if (d == 3) { // the usual x, y, z, unrolled
+    const double w00 = W(0, 0), w11 = W(1, 1), w22 = W(2, 2), w10 = W(1, 0), w20 = W(2, 0),
+                 w21 = W(2, 1);
+    for (long c = 0; c < n; ++c) {
+      const double *e = E + 3 * c;
+      out[c] = w00 * e[0] * e[0] + w11 * e[1] * e[1] + w22 * e[2] * e[2] +
+               2 * (w10 * e[0] * e[1] + w20 * e[0] * e[2] + w21 * e[1] * e[2]);
+    }
+  } else {
+    for (long c = 0; c < n; ++c) {
+      const double *e = E + d * c;
+      double score = 0;
       for (Eigen::Index a = 0; a < d; ++a) {
         double row = W(a, a) * e[a];
         for (Eigen::Index b = 0; b < a; ++b)
           row += 2 * W(a, b) * e[b];
         score += e[a] * row;
       }
-    scores_[static_cast<std::size_t>(c)] = score;
+      out[c] = score;
+    }
   }
   slot.radius = h.levels.radius(scores_, slot.radii);
   double r = slot.radius;

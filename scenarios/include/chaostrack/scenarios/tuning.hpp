@@ -51,6 +51,7 @@ struct TuneSettings {
   std::string algorithm = "bobyqa"; // bobyqa, neldermead, sbplx, cobyla, direct, crs
   int budget = 60;                  // evaluations at most
   double xtol_rel = 1e-4;           // stop when the step is this small (relative)
+  std::optional<int> max_samples;   // every run shortened so (a shortened run tunes so too)
   // Throws std::invalid_argument naming the problem (see tune()).
   void validate() const;
 };
@@ -109,7 +110,8 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
 // or not at all; clear it when chaostrack changes: its code is not in the key).
 predictor::PredictorSpec tune_for_run(const Scenario &scenario,
                                       const predictor::PredictorSpec &spec,
-                                      std::uint64_t scored_seed, std::string &record);
+                                      std::uint64_t scored_seed, std::string &record,
+                                      std::optional<int> max_samples = std::nullopt);
 
 // The tuned spec as a `predictors:` entry (YAML), with the objective, seeds,
 // algorithm, budget and what the test gave written in as comments.
