@@ -199,6 +199,46 @@ double objective_of(const Scenario &base, const predictor::PredictorSpec &spec,
   return total;
 }
 
+// The test: both settings on the test seeds, or the rest of the track.
+void test_settings(TuneReport &report, const TuneSettings &settings, const Scenario &base,
+                   const std::vector<ObjectiveTerm> &terms, int test_from) {
+  const std::vector<std::optional<std::uint64_t>> test =
+      report.recorded ? std::vector<std::optional<std::uint64_t>>{std::nullopt}
+                      : std::vector<std::optional<std::uint64_t>>(settings.test_seeds.begin(),
+                                                                  settings.test_seeds.end());
+  if (!report.recorded)
+    report.test_seeds = settings.test_seeds;
+  const std::size_t m = test.size();
+  report.test_objective_given.assign(m, kFailed);
+  report.test_objective_tuned.assign(m, kFailed);
+  report.test_rmse_given.assign(m, kFailed);
+  report.test_rmse_tuned.assign(m, kFailed);
+  tbb::parallel_for(std::size_t{0}, 2 * m, [&](std::size_t j) {
+    const std::size_t i = j % m;
+    const bool tuned = j >= m;
+    try {
+      (tuned ? report.test_objective_tuned : report.test_objective_given)[i] =
+          objective_of(base, tuned ? report.tuned : report.given, terms, test[i],
+                       report.recorded ? std::nullopt : settings.max_samples, test_from,
+                       &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i]);
+    } catch (const std::exception &) {
+      // stays +inf: said in the verdict
+    }
+  });
+  const bool all = std::all_of(report.test_rmse_given.begin(), report.test_rmse_given.end(),
+                               [](double v) { return std::isfinite(v) && v > 0; }) &&
+                   std::all_of(report.test_rmse_tuned.begin(), report.test_rmse_tuned.end(),
+                               [](double v) { return std::isfinite(v) && v > 0; });
+  if (report.recorded)
+    report.verdict = "one track: no seeds to test on (the rest of the track, one number each)";
+  else if (!all)
+    report.verdict = "a test run failed: no seed test";
+  else if ((report.seed_test = metrics::seed_test(report.test_rmse_tuned, report.test_rmse_given)))
+    report.verdict = metrics::seed_verdict(*report.seed_test);
+  else
+    report.verdict = "too few seeds to tell";
+}
+
 } // namespace
 
 TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
@@ -348,42 +388,10 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
     report.parameters[i].tuned = best_it->values[i];
   report.tuned = with_values(settings.predictor, report.parameters, best_it->values, registry);
 
-  // The test: both settings on the test seeds, or the rest of the track.
-  const std::vector<std::optional<std::uint64_t>> test =
-      report.recorded ? std::vector<std::optional<std::uint64_t>>{std::nullopt}
-                      : std::vector<std::optional<std::uint64_t>>(settings.test_seeds.begin(),
-                                                                  settings.test_seeds.end());
-  if (!report.recorded)
-    report.test_seeds = settings.test_seeds;
-  const std::size_t m = test.size();
-  report.test_objective_given.assign(m, kFailed);
-  report.test_objective_tuned.assign(m, kFailed);
-  report.test_rmse_given.assign(m, kFailed);
-  report.test_rmse_tuned.assign(m, kFailed);
-  tbb::parallel_for(std::size_t{0}, 2 * m, [&](std::size_t j) {
-    const std::size_t i = j % m;
-    const bool tuned = j >= m;
-    try {
-      (tuned ? report.test_objective_tuned : report.test_objective_given)[i] =
-          objective_of(base, tuned ? report.tuned : report.given, terms, test[i],
-                       report.recorded ? std::nullopt : settings.max_samples, test_from,
-                       &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i]);
-    } catch (const std::exception &) {
-      // stays +inf: said in the verdict
-    }
-  });
-  const bool all = std::all_of(report.test_rmse_given.begin(), report.test_rmse_given.end(),
-                               [](double v) { return std::isfinite(v) && v > 0; }) &&
-                   std::all_of(report.test_rmse_tuned.begin(), report.test_rmse_tuned.end(),
-                               [](double v) { return std::isfinite(v) && v > 0; });
-  if (report.recorded)
-    report.verdict = "one track: no seeds to test on (the rest of the track, one number each)";
-  else if (!all)
-    report.verdict = "a test run failed: no seed test";
-  else if ((report.seed_test = metrics::seed_test(report.test_rmse_tuned, report.test_rmse_given)))
-    report.verdict = metrics::seed_verdict(*report.seed_test);
+  if (settings.test)
+    test_settings(report, settings, base, terms, test_from);
   else
-    report.verdict = "too few seeds to tell";
+    report.verdict = "not tested: the run it was tuned for scores it";
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return report;
 }

@@ -103,9 +103,8 @@ predictor::PredictorSpec tune_for_run(const Scenario &scenario,
     }
   }
   t.validate();
-  TuneSettings search = t;
-  // The search's own test is skipped: the run scores the tuned setting.
-  const TuneReport report = tune(scenario, search);
+  t.test = false; // the run itself scores the tuned setting on its seed
+  const TuneReport report = tune(scenario, t);
   nlohmann::json r;
   r["params"] = request.params;
   r["objective"] = request.objective;

@@ -52,6 +52,7 @@ struct TuneSettings {
   int budget = 60;                  // evaluations at most
   double xtol_rel = 1e-4;           // stop when the step is this small (relative)
   std::optional<int> max_samples;   // every run shortened so (a shortened run tunes so too)
+  bool test = true;                 // score both settings on the test seeds after the search
   // Throws std::invalid_argument naming the problem (see tune()).
   void validate() const;
 };
