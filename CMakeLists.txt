@@ -83,6 +83,7 @@ find_package(dlib 19.24 REQUIRED CONFIG) # KRLS
 find_package(LIBSVM 3.24 REQUIRED)       # epsilon-SVR; cmake/FindLIBSVM.cmake
 find_package(TBB 2021 REQUIRED CONFIG)   # runs and sweep cases in parallel
 find_package(NLopt 2.7 REQUIRED CONFIG)  # chaostrack tune: derivative-free searches (libnlopt-cxx-dev)
+find_package(nanoflann 1.4 REQUIRED CONFIG) # analog's k-d tree (libnanoflann-dev)
 find_package(FFmpeg 59 REQUIRED)          # the video's encoder; cmake/FindFFmpeg.cmake
 if(CHAOSTRACK_WITH_MPI)
   find_package(MPI COMPONENTS CXX) # optional: sweeps across machines (the C API from C++)
@@ -129,6 +130,7 @@ find_package(dlib 19.24 CONFIG QUIET)
 find_package(LIBSVM 3.24 QUIET)
 find_dependency(TBB 2021 CONFIG)
 find_dependency(NLopt 2.7 CONFIG) # chaostrack::scenarios' tuning
+find_dependency(nanoflann 1.4 CONFIG) # chaostrack::analogues' k-d tree
 find_dependency(FFmpeg 59) # chaostrack::render's encoder
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackTargets.cmake")
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackPlugin.cmake") # chaostrack_add_plugin

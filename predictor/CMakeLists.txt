@@ -11,6 +11,7 @@ add_subdirectory(identification) # chaostrack::identification
 add_subdirectory(otp_ssct)       # chaostrack::otp_ssct
 add_subdirectory(learners)       # chaostrack::learners (dlib, libsvm)
 add_subdirectory(reservoir)      # chaostrack::reservoir (NG-RC)
+add_subdirectory(analogues)      # chaostrack::analogues (nanoflann)
 add_subdirectory(ensemble)       # chaostrack::ensemble (the mixture)
 add_subdirectory(external)       # chaostrack::external (a child process)
 add_subdirectory(calibration)    # chaostrack::calibration (adaptive conformal regions)
@@ -22,6 +23,7 @@ chaostrack_add_library(
   SOURCES src/factory.cpp src/plugins.cpp
   PUBLIC_DEPS chaostrack::predictor
   PRIVATE_DEPS chaostrack::filters chaostrack::otp_ssct chaostrack::learners chaostrack::reservoir
+               chaostrack::analogues
                chaostrack::ensemble chaostrack::external
                fmt::fmt ${CMAKE_DL_LIBS}
   NO_HEADERS)

@@ -18,7 +18,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp otp_ssct/test_robust_otp_ssct.cpp
     otp_ssct/test_window_support.cpp
-    learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
+    learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp analogues/test_analog.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     metrics/test_seed_tests.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp
@@ -35,7 +35,7 @@ if(CHAOSTRACK_BUILD_TESTS)
   endif()
   target_link_libraries(chaostrack_tests PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios chaostrack::sim
                                                  chaostrack::filters chaostrack::otp_ssct
-                                                 chaostrack::learners chaostrack::reservoir chaostrack::ensemble chaostrack::calibration chaostrack::factory chaostrack::external GTest::gtest fmt::fmt
+                                                 chaostrack::learners chaostrack::reservoir chaostrack::analogues chaostrack::ensemble chaostrack::calibration chaostrack::factory chaostrack::external GTest::gtest fmt::fmt
                                                  Boost::headers opencv_videoio FFmpeg::FFmpeg)
   # No absolute path is compiled in (test_paths.hpp finds the files at run
   # time), so that a compiler cache serves a clone at another path.

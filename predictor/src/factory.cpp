@@ -1,5 +1,6 @@
 #include "chaostrack/predictor/factory.hpp"
 
+#include "chaostrack/predictor/analogues/analog.hpp"
 #include "chaostrack/predictor/ensemble/mixture.hpp"
 #include "chaostrack/predictor/external/external.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
@@ -113,6 +114,7 @@ const PredictorRegistry &builtin_predictors() {
     register_otp_ssct(r);
     register_learners(r);
     register_reservoir(r);
+    register_analogues(r);
     r.add(mixture_type());
     register_external(r);
     return r;

@@ -1,0 +1,507 @@
+#include "chaostrack/predictor/analogues/analog.hpp"
+#include "chaostrack/predictor/otp_ssct/window_support.hpp"
+
+#include <fmt/format.h>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace chaostrack::predictor {
+namespace {
+// Windows searched by hand until the tree is rebuilt: at least 64, and an
+// eighth of the library, so that the rebuilds (O(N log N)) cost about as
+// much per step as the hand search (O(N / 8)).
+constexpr int kPendingWindows = 64;
+int pending_limit(int live) { return std::max(kPendingWindows, live / 8); }
+
+// The K nearest of the windows still in the library (nanoflann's result-set
+// interface): the tree may still index windows dropped since its last build.
+class LiveNeighbours {
+public:
+  LiveNeighbours(const std::vector<char> &alive, int k, std::vector<int> &index,
+                 std::vector<double> &distance)
+      : alive_(alive), k_(k), index_(index), distance_(distance) {
+    index_.clear();
+    distance_.clear();
+  }
+  std::size_t size() const { return index_.size(); }
+  bool full() const { return static_cast<int>(index_.size()) == k_; }
+  double worstDist() const {
+    return full() ? distance_.back() : std::numeric_limits<double>::infinity();
+  }
+  bool addPoint(double d2, int i) {
+    if (!alive_[static_cast<std::size_t>(i)] || d2 >= worstDist())
+      return true;
+    if (full()) {
+      index_.pop_back();
+      distance_.pop_back();
+    }
+    auto at = std::upper_bound(distance_.begin(), distance_.end(), d2);
+    const auto offset = at - distance_.begin();
+    distance_.insert(at, d2);
+    index_.insert(index_.begin() + offset, i);
+    return true;
+  }
+
+private:
+  const std::vector<char> &alive_;
+  int k_;
+  std::vector<int> &index_;
+  std::vector<double> &distance_;
+};
+} // namespace
+
+// The windows (features) and their futures, one column each, in time order;
+// the first `indexed` columns are in the k-d tree, the rest searched by hand.
+struct AnalogPredictor::Library {
+  Library(int features, int futures, int capacity)
+      : F(features, capacity), D(futures, capacity), alive(static_cast<std::size_t>(capacity), 0) {}
+  Eigen::MatrixXd F, D;
+  std::vector<char> alive;
+  int used = 0, indexed = 0, live = 0, oldest = 0;
+  long rebuilds = 0;
+
+  // nanoflann's dataset interface.
+  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(indexed); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return F(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(i));
+  }
+  template <class Box> bool kdtree_get_bbox(Box &) const { return false; }
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Library>,
+                                                   Library, -1, int>;
+  std::unique_ptr<Tree> tree;
+
+  // Drops dead columns (keeping the order) and indexes every column.
+  void rebuild() {
+    int to = 0;
+    for (int from = 0; from < used; ++from)
+      if (alive[static_cast<std::size_t>(from)]) {
+        if (to != from) {
+          F.col(to) = F.col(from);
+          D.col(to) = D.col(from);
+        }
+        alive[static_cast<std::size_t>(to++)] = 1;
+      }
+    std::fill(alive.begin() + to, alive.end(), 0);
+    used = indexed = live = to;
+    oldest = 0;
+    if (!tree)
+      tree = std::make_unique<Tree>(static_cast<int>(F.rows()), *this,
+                                    nanoflann::KDTreeSingleIndexAdaptorParams(128));
+    if (indexed > 0)
+      tree->buildIndex();
+    ++rebuilds;
+  }
+
+  void add(const Eigen::Ref<const Eigen::VectorXd> &features,
+           const Eigen::Ref<const Eigen::VectorXd> &futures, int limit,
+           AnalogOptions::Forget forget) {
+    if (used == F.cols())
+      rebuild();
+    F.col(used) = features;
+    D.col(used) = futures;
+    alive[static_cast<std::size_t>(used++)] = 1;
+    ++live;
+    if (live > limit) {
+      if (forget == AnalogOptions::Forget::oldest) {
+        while (!alive[static_cast<std::size_t>(oldest)])
+          ++oldest;
+        alive[static_cast<std::size_t>(oldest++)] = 0;
+        --live;
+      } else { // every other window of the older half
+        int seen = 0;
+        const int half = live / 2;
+        for (int i = 0; i < used && seen < half; ++i)
+          if (alive[static_cast<std::size_t>(i)] && seen++ % 2 == 1) {
+            alive[static_cast<std::size_t>(i)] = 0;
+            --live;
+          }
+        rebuild();
+        return;
+      }
+    }
+    if (used - indexed >= pending_limit(live))
+      rebuild();
+  }
+
+  // The k nearest live windows to q: the tree's, then the pending columns'.
+  void nearest(const Eigen::VectorXd &q, int k, std::vector<int> &index,
+               std::vector<double> &distance) const {
+    LiveNeighbours found(alive, k, index, distance);
+    if (tree && indexed > 0)
+      tree->findNeighbors(found, q.data(), nanoflann::SearchParams());
+    for (int i = indexed; i < used; ++i)
+      found.addPoint((F.col(i) - q).squaredNorm(), i);
+  }
+};
+
+const ParameterTable<AnalogOptions> &AnalogOptions::parameters() {
+  using O = AnalogOptions;
+  static const auto table =
+      ParameterTable<O>()
+          .add(
+              "windows", [](O &o) -> int & { return o.windows; }, Range::between(1, 100), "",
+              "m, increments in the delay embedding")
+          .add(
+              "skip", [](O &o) -> int & { return o.skip; }, Range::between(1, 100), "samples",
+              "s, samples per increment")
+          .add(
+              "neighbours", [](O &o) -> int & { return o.neighbours; }, Range::between(1, 1000), "",
+              "K, the nearest windows a prediction averages")
+          .choice(
+              "weighting", {"simplex", "inverse", "uniform"},
+              [](const O &o) {
+                return std::string(o.weighting == Weighting::simplex   ? "simplex"
+                                   : o.weighting == Weighting::inverse ? "inverse"
+                                                                       : "uniform");
+              },
+              [](O &o, const std::string &v) {
+                o.weighting = v == "simplex"   ? Weighting::simplex
+                              : v == "inverse" ? Weighting::inverse
+                                               : Weighting::uniform;
+              },
+              "neighbour weights: exp(-d / d_nearest) (simplex projection), 1 / d, or equal")
+          .choice(
+              "invariance", {"auto", "heading", "position"},
+              [](const O &o) {
+                return std::string(o.invariance == Invariance::automatic ? "auto"
+                                   : o.invariance == Invariance::heading ? "heading"
+                                                                         : "position");
+              },
+              [](O &o, const std::string &v) {
+                o.invariance = v == "auto"      ? Invariance::automatic
+                               : v == "heading" ? Invariance::heading
+                                                : Invariance::position;
+              },
+              "windows compared up to position (increments), and heading (rotated about the "
+              "vertical); auto: heading with 2 axes or more")
+          .add(
+              "decay", [](O &o) -> double & { return o.decay; }, Range::open(0, 1.0000001), "",
+              "the k-th newest increment's weight in the distance is decay^k")
+          .add(
+              "mirror", [](O &o) -> bool & { return o.mirror; }, Range::any(), "",
+              "heading: each window also enters mirrored (a left turn as a right one)")
+          .add(
+              "library", [](O &o) -> int & { return o.library; }, Range::between(1, 1000000),
+              "windows", "the most windows kept")
+          .choice(
+              "forget", {"oldest", "thin"},
+              [](const O &o) {
+                return std::string(o.forget == Forget::oldest ? "oldest" : "thin");
+              },
+              [](O &o, const std::string &v) {
+                o.forget = v == "oldest" ? Forget::oldest : Forget::thin;
+              },
+              "when the library is full: drop the oldest window, or every other of the older "
+              "half");
+  return table;
+}
+
+void AnalogOptions::validate() const {
+  parameters().check(*this);
+  if (neighbours > library)
+    throw ParameterError("neighbours", fmt::format("neighbours {} exceeds the library's {} windows",
+                                                   neighbours, library));
+}
+
+AnalogPredictor::AnalogPredictor(AnalogOptions options, int dimension)
+    : o_(options), dimension_(dimension) {
+  o_.validate();
+  if (dimension < 1)
+    throw std::invalid_argument(fmt::format("analog: dimension {} must be at least 1", dimension));
+  if (o_.invariance == AnalogOptions::Invariance::heading && dimension < 2)
+    throw std::invalid_argument(fmt::format(
+        "analog: invariance heading needs 2 axes or more (x, y), the source has {}", dimension));
+  heading_ = o_.invariance == AnalogOptions::Invariance::heading ||
+             (o_.invariance == AnalogOptions::Invariance::automatic && dimension >= 2);
+  span_ = o_.windows * o_.skip;
+  features_ = dimension_ * o_.windows;
+  query_.resize(features_);
+  prediction_.resize(dimension_);
+  prepare(RunInfo{});
+}
+
+AnalogPredictor::~AnalogPredictor() = default;
+AnalogPredictor::AnalogPredictor(AnalogPredictor &&) noexcept = default;
+AnalogPredictor &AnalogPredictor::operator=(AnalogPredictor &&) noexcept = default;
+
+void AnalogPredictor::prepare(const RunInfo &info) {
+  horizon_ = info.horizons.empty() ? 1 : std::max(1, info.horizons.back());
+  late_ = std::max(0, info.late_samples);
+  // Kept samples: a window, its futures, and the late ones that may still change.
+  const int keep = span_ + horizon_ + late_ + 2;
+  history_.setZero(dimension_, 2 * keep);
+  observed_.assign(static_cast<std::size_t>(history_.cols()), 0);
+  count_ = 0;
+  library_ = std::make_unique<Library>(features_, dimension_ * horizon_,
+                                       o_.library + pending_limit(o_.library) + 2);
+  means_.setZero(dimension_, horizon_);
+  spreads_.assign(static_cast<std::size_t>(horizon_),
+                  Eigen::MatrixXd::Zero(dimension_, dimension_));
+  predicted_ = false;
+  fallbacks_ = 0;
+}
+
+int AnalogPredictor::library_size() const { return library_->live; }
+
+void AnalogPredictor::push(const Eigen::Ref<const Eigen::VectorXd> &x, bool observed) {
+  if (count_ == history_.cols()) { // keep the newest half
+    const auto half = history_.cols() / 2;
+    history_.leftCols(half) = history_.rightCols(half).eval();
+    std::copy(observed_.begin() + half, observed_.end(), observed_.begin());
+    count_ = static_cast<int>(half);
+  }
+  history_.col(count_) = x;
+  observed_[static_cast<std::size_t>(count_++)] = observed ? 1 : 0;
+}
+
+bool AnalogPredictor::embed(int end, Eigen::Ref<Eigen::VectorXd> features, double &c,
+                            double &s) const {
+  if (end - span_ < 0)
+    return false;
+  for (int k = 0; k < o_.windows; ++k)
+    features.segment(k * dimension_, dimension_) =
+        history_.col(end - k * o_.skip) - history_.col(end - (k + 1) * o_.skip);
+  c = 1, s = 0;
+  if (heading_) {
+    // The newest increment with a horizontal heading (a hover has none).
+    // (A chord over more samples is less noisy but measured worse: the
+    // newest increment says most about where the target turns next.)
+    for (int k = 0; k < o_.windows; ++k) {
+      const double x = features[k * dimension_], y = features[k * dimension_ + 1];
+      const double r = std::hypot(x, y);
+      if (r > 1e-9) {
+        c = x / r, s = y / r;
+        break;
+      }
+    }
+    for (int k = 0; k < o_.windows; ++k) { // rotate by -heading: newest along +x
+      double &x = features[k * dimension_], &y = features[k * dimension_ + 1];
+      const double rx = c * x + s * y, ry = -s * x + c * y;
+      x = rx, y = ry;
+    }
+  }
+  if (o_.decay != 1.0)
+    for (int k = 1; k < o_.windows; ++k)
+      features.segment(k * dimension_, dimension_) *= std::pow(o_.decay, k);
+  return true;
+}
+
+void AnalogPredictor::learn() {
+  // The window ending at j has futures to j + horizon_; it enters once no
+  // late measurement can change it. Its features may hold stand-ins (the
+  // predictor's own predictions for missing samples); a future whose sample
+  // or anchor was missing is NaN, and that neighbour sits out that horizon.
+  const int j = count_ - 1 - horizon_ - late_;
+  if (j - span_ < 0 || !observed_[static_cast<std::size_t>(j)])
+    return;
+  Eigen::VectorXd features(features_), futures(dimension_ * horizon_);
+  double c, s;
+  embed(j, features, c, s);
+  for (int h = 1; h <= horizon_; ++h) {
+    Eigen::Ref<Eigen::VectorXd> d = futures.segment((h - 1) * dimension_, dimension_);
+    if (!observed_[static_cast<std::size_t>(j + h)]) {
+      d.setConstant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    d = history_.col(j + h) - history_.col(j);
+    if (heading_) {
+      const double rx = c * d[0] + s * d[1], ry = -s * d[0] + c * d[1];
+      d[0] = rx, d[1] = ry;
+    }
+  }
+  library_->add(features, futures, o_.library, o_.forget);
+  if (o_.mirror && heading_) { // the same window flown the other way round
+    for (int k = 0; k < o_.windows; ++k)
+      features[k * dimension_ + 1] = -features[k * dimension_ + 1];
+    for (int h = 0; h < horizon_; ++h)
+      futures[h * dimension_ + 1] = -futures[h * dimension_ + 1];
+    library_->add(features, futures, o_.library, o_.forget);
+  }
+}
+
+void AnalogPredictor::extrapolate() {
+  // Too few analogues: the least-squares velocity of the newest observed
+  // samples (a single increment would carry twice the noise), extrapolated
+  // from the newest sample, with its own spread as the covariance.
+  Eigen::VectorXd v(dimension_);
+  for (int a = 0; a < dimension_; ++a) {
+    int newest = 0;
+    v[a] = newest_slope(
+        count_, observed_.data(), [&](int i) { return history_(a, i); }, newest);
+  }
+  for (int h = 1; h <= horizon_; ++h) {
+    means_.col(h - 1) = h * v;
+    spreads_[static_cast<std::size_t>(h - 1)] =
+        Eigen::MatrixXd::Identity(dimension_, dimension_) * (h * v.squaredNorm() + 1e-12);
+  }
+}
+
+void AnalogPredictor::predict() {
+  const int n = count_ - 1;
+  predicted_ = true;
+  if (!embed(n, query_, cos_, sin_)) { // a window's worth of samples not seen yet
+    extrapolate();
+    ++fallbacks_;
+    prediction_ = history_.col(n) + means_.col(0);
+    return;
+  }
+  std::vector<int> &index = neighbour_index_;
+  std::vector<double> &distance = neighbour_distance_;
+  library_->nearest(query_, o_.neighbours, index, distance);
+  if (static_cast<int>(index.size()) < o_.neighbours) {
+    extrapolate();
+    ++fallbacks_;
+    heading_back_ = false; // the extrapolation is in the world frame already
+  } else {
+    heading_back_ = heading_;
+    const int K = o_.neighbours;
+    Eigen::VectorXd w(K);
+    const double nearest = std::sqrt(distance[0]);
+    for (int i = 0; i < K; ++i) {
+      const double d = std::sqrt(distance[static_cast<std::size_t>(i)]);
+      switch (o_.weighting) {
+      case AnalogOptions::Weighting::simplex:
+        w[i] = nearest > 0 ? std::exp(-d / nearest) : (d == 0 ? 1.0 : 0.0);
+        break;
+      case AnalogOptions::Weighting::inverse:
+        w[i] = nearest > 0 ? 1.0 / d : (d == 0 ? 1.0 : 0.0);
+        break;
+      case AnalogOptions::Weighting::uniform:
+        w[i] = 1.0;
+        break;
+      }
+    }
+    for (int h = 1; h <= horizon_; ++h) {
+      // The neighbours whose future at h was measured, their weights renormalised.
+      double total = 0, squares = 0;
+      auto mean = means_.col(h - 1);
+      mean.setZero();
+      for (int i = 0; i < K; ++i) {
+        const auto d = library_->D.col(index[static_cast<std::size_t>(i)])
+                           .segment((h - 1) * dimension_, dimension_);
+        if (std::isnan(d[0]))
+          continue;
+        mean += w[i] * d;
+        total += w[i];
+        squares += w[i] * w[i];
+      }
+      Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h - 1)];
+      if (!(total > 0)) {
+        means_.col(h - 1).setConstant(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      mean /= total;
+      S.setZero();
+      for (int i = 0; i < K; ++i) {
+        const auto d = library_->D.col(index[static_cast<std::size_t>(i)])
+                           .segment((h - 1) * dimension_, dimension_);
+        if (std::isnan(d[0]))
+          continue;
+        const Eigen::VectorXd e = d - mean;
+        S.noalias() += (w[i] / total) * e * e.transpose();
+      }
+      // The weighted spread, unbiased for reliability weights: / (1 - sum w^2).
+      const double effective = 1.0 - squares / (total * total);
+      if (effective > 1e-12)
+        S /= effective;
+      S.diagonal().array() += 1e-12 * (1.0 + mean.squaredNorm()); // never singular
+    }
+  }
+  if (heading_back_) // back to the world frame
+    for (int h = 0; h < horizon_; ++h) {
+      auto m = means_.col(h);
+      if (std::isnan(m[0]))
+        continue;
+      const double x = cos_ * m[0] - sin_ * m[1], y = sin_ * m[0] + cos_ * m[1];
+      m[0] = x, m[1] = y;
+      Eigen::MatrixXd R = Eigen::MatrixXd::Identity(dimension_, dimension_);
+      R(0, 0) = cos_, R(0, 1) = -sin_, R(1, 0) = sin_, R(1, 1) = cos_;
+      Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h)];
+      S = (R * S * R.transpose()).eval();
+    }
+  // A horizon no neighbour has a measured future for: extrapolated (rare).
+  for (int h = 1; h <= horizon_; ++h)
+    if (std::isnan(means_(0, h - 1))) {
+      const Eigen::MatrixXd keep = means_;
+      const std::vector<Eigen::MatrixXd> spreads = spreads_;
+      extrapolate();
+      for (int g = 1; g <= horizon_; ++g)
+        if (!std::isnan(keep(0, g - 1))) {
+          means_.col(g - 1) = keep.col(g - 1);
+          spreads_[static_cast<std::size_t>(g - 1)] = spreads[static_cast<std::size_t>(g - 1)];
+        }
+      break;
+    }
+  prediction_ = history_.col(n) + means_.col(0);
+}
+const Eigen::VectorXd *AnalogPredictor::step(double t,
+                                             const Eigen::Ref<const Eigen::VectorXd> &observation,
+                                             bool valid, double t_next) {
+  t_ = t;
+  t_next_ = t_next;
+  const bool observed = valid && observation.allFinite();
+  if (!observed && count_ == 0)
+    return nullptr;
+  // A missing sample's stand-in is the last prediction (or the last sample).
+  push(observed ? Eigen::VectorXd(observation)
+                : Eigen::VectorXd(predicted_ ? prediction_ : history_.col(count_ - 1)),
+       observed);
+  learn();
+  predict();
+  return predicted_ ? &prediction_ : nullptr;
+}
+
+const Eigen::MatrixXd *AnalogPredictor::covariance() const {
+  return predicted_ ? &spreads_[0] : nullptr;
+}
+
+bool AnalogPredictor::forecast(const std::vector<double> &times, Forecast &out) {
+  if (!predicted_ || times.empty() || samples_ahead(t_, t_next_, times.back()) > horizon_)
+    return false;
+  const auto T = static_cast<Eigen::Index>(times.size());
+  out.mean.resize(dimension_, T);
+  out.covariance.resize(times.size());
+  for (Eigen::Index j = 0; j < T; ++j) {
+    const int h = samples_ahead(t_, t_next_, times[static_cast<std::size_t>(j)]);
+    out.mean.col(j) = history_.col(count_ - 1) + means_.col(h - 1);
+    out.covariance[static_cast<std::size_t>(j)] = spreads_[static_cast<std::size_t>(h - 1)];
+  }
+  return true;
+}
+
+bool AnalogPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) {
+  if (count_ == 0 || !observation.allFinite())
+    return false;
+  const std::optional<int> offset = late_offset(t_, t_next_, t);
+  if (!offset)
+    return false;
+  const int at = count_ - 1 - *offset;
+  if (at < 0 || observed_[static_cast<std::size_t>(at)])
+    return false;
+  history_.col(at) = observation;
+  observed_[static_cast<std::size_t>(at)] = 1;
+  predict(); // the next step's windows see it; the library takes it when it is due
+  return true;
+}
+
+Counters AnalogPredictor::counters() const {
+  return {{"library", {static_cast<double>(library_->live)}},
+          {"fallbacks", {static_cast<double>(fallbacks_)}},
+          {"rebuilds", {static_cast<double>(library_->rebuilds)}}};
+}
+
+void register_analogues(PredictorRegistry &registry) {
+  registry.add(whole_type("analog",
+                          "Forecasting by analogues: the K nearest past windows of increments "
+                          "(k-d tree), every horizon from their own futures",
+                          AnalogOptions::parameters(),
+                          [](const AnalogOptions &o, int axes) -> std::unique_ptr<Predictor> {
+                            return std::make_unique<AnalogPredictor>(o, axes);
+                          }));
+}
+
+} // namespace chaostrack::predictor
