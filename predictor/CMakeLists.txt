@@ -3,6 +3,7 @@
 chaostrack_add_library(
   predictor
   SOURCES src/predictor.cpp src/parameters.cpp src/registry.cpp src/seeds.cpp
+          src/online_aggregation.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 

@@ -22,39 +22,56 @@ namespace {
 PredictorType mixture_type() {
   PredictorType t;
   t.name = "mixture";
-  t.summary = "Online expert mixture of its members (Fixed-Share weights per horizon)";
+  t.summary = "Online expert mixture of its members (BOA, ML-Poly or Fixed-Share weights per "
+              "horizon)";
   ParameterInfo members;
   members.key = "members";
   members.kind = ParameterKind::any;
-  members.doc = "the member predictors, each a full spec ({type: ..., ...}); default cv-kalman, "
-                "ca-kalman, otp-ssct-robust";
+  members.doc = "the member predictors, each a full spec ({type: ..., ...}); default analog, "
+                "imm (3 axes), otp-ssct-robust, cv-kalman, ca-kalman, singer";
+  ParameterInfo rule;
+  rule.key = "rule";
+  rule.kind = ParameterKind::choice;
+  rule.choices = {"boa", "ml-poly", "fixed-share"};
+  rule.default_value = std::string("boa");
+  rule.doc = "the weights: Bernstein online aggregation or ML-Poly (second-order bounds, the "
+             "gradient trick), or Fixed-Share";
   ParameterInfo share;
   share.key = "share";
   share.range = Range::between(0, 0.999);
   share.default_value = MixtureOptions{}.share;
-  share.doc = "alpha, the Fixed-Share rate (0: no sharing, exponential weights)";
+  share.doc = "fixed-share: alpha, the rate (0: no sharing, exponential weights)";
   ParameterInfo eta;
   eta.key = "eta";
   eta.kind = ParameterKind::choice;
   eta.choices = {"calibrated", "bound"};
   eta.default_value = std::string("calibrated");
-  eta.doc = "the learning rate: 1 / (2 B^2), the exp-concavity bound, or the best of 4^j times it";
+  eta.doc = "fixed-share: the learning rate, 1 / (2 B^2) (the exp-concavity bound) or the best of "
+            "4^j times it";
   ParameterInfo memory;
   memory.key = "calibration_memory";
   memory.range = Range::at_least(0);
   memory.unit = "samples";
   memory.default_value = MixtureOptions{}.calibration_memory;
-  memory.doc = "calibrated: each eta's error discounted over this many samples (0: never)";
+  memory.doc =
+      "fixed-share, calibrated: each eta's error discounted over this many samples (0: never)";
   ParameterInfo calibrate_share;
   calibrate_share.key = "calibrate_share";
   calibrate_share.kind = ParameterKind::flag;
   calibrate_share.default_value = MixtureOptions{}.calibrate_share;
-  calibrate_share.doc = "calibrated: each eta also with share / 10, share / 100 and 0";
-  t.parameters = {members, share, eta, memory, calibrate_share, seed_parameter()};
+  calibrate_share.doc = "fixed-share, calibrated: each eta also with share / 10, share / 100 and 0";
+  t.parameters = {members, rule, share, eta, memory, calibrate_share, seed_parameter()};
   t.build = [](const Parameters &p, int dimension) {
     MixtureOptions o;
     o.share = p.number("share", o.share);
     o.calibration_memory = p.number("calibration_memory", o.calibration_memory);
+    const std::string weights = p.text("rule", "boa");
+    if (weights != "boa" && weights != "ml-poly" && weights != "fixed-share")
+      throw ParameterError("rule",
+                           fmt::format("rule '{}' is not boa, ml-poly or fixed-share", weights));
+    o.rule = weights == "boa"       ? MixtureOptions::Rule::boa
+             : weights == "ml-poly" ? MixtureOptions::Rule::ml_poly
+                                    : MixtureOptions::Rule::fixed_share;
     const std::string rule = p.text("eta", "calibrated");
     if (rule != "calibrated" && rule != "bound")
       throw ParameterError("eta", fmt::format("eta '{}' is not calibrated or bound", rule));
@@ -66,8 +83,10 @@ PredictorType mixture_type() {
     const auto seed = static_cast<std::uint64_t>(seed_value);
     ParameterList specs = p.specs("members");
     if (!p.has("members"))
-      for (const char *type : {"cv-kalman", "ca-kalman", "otp-ssct-robust"})
-        specs.push_back(as_member({type, "", {}}));
+      for (const char *type :
+           {"analog", "imm", "otp-ssct-robust", "cv-kalman", "ca-kalman", "singer"})
+        if (std::string(type) != "imm" || dimension == 3) // the IMM needs x, y, z
+          specs.push_back(as_member({type, "", {}}));
     if (specs.empty())
       throw ParameterError("members", "a mixture needs at least one member");
     std::vector<std::unique_ptr<Predictor>> built;
@@ -94,6 +113,7 @@ PredictorType mixture_type() {
         labels[i] += fmt::format("#{}", i + 1);
     Parameters force;
     force.set("members", in_force);
+    force.set("rule", weights);
     force.set("share", o.share);
     force.set("eta", rule);
     force.set("calibration_memory", o.calibration_memory);

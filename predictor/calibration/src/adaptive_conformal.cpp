@@ -102,7 +102,8 @@ std::vector<double> aggregated_gammas() {
 }
 
 ConformalLevels::ConformalLevels(double coverage, std::vector<double> gammas)
-    : coverage_(coverage), gammas_(std::move(gammas)) {
+    : coverage_(coverage), gammas_(std::move(gammas)),
+      aggregation_(std::max<std::size_t>(gammas_.size(), 1)) {
   check_coverage(coverage);
   if (gammas_.empty())
     throw std::invalid_argument("conformal levels need at least one gamma");
@@ -111,10 +112,7 @@ ConformalLevels::ConformalLevels(double coverage, std::vector<double> gammas)
       throw std::invalid_argument(fmt::format("gamma must be > 0, got {}", g));
   const std::size_t K = gammas_.size();
   levels_.assign(K, 1 - coverage);
-  weights_.assign(K, 1.0 / static_cast<double>(K));
-  eta_inv2_.assign(K, 0.0);
-  regularised_regret_.assign(K, 0.0);
-  log_w_.assign(K, 0.0);
+  regret_.assign(K, 0.0);
 }
 
 double ConformalLevels::radius(std::vector<double> &scores, std::vector<double> &radii) const {
@@ -135,7 +133,9 @@ double ConformalLevels::radius(std::vector<double> &scores, std::vector<double> 
   const double largest = n == 0 ? 0.0 : *std::max_element(scores.begin(), scores.end());
   double r = 0;
   for (std::size_t k = 0; k < K; ++k)
-    r += weights_[k] * (radii[k] == kInf ? 2 * largest : radii[k] == -kInf ? 0.0 : radii[k]);
+    r += aggregation_.weights()[k] * (radii[k] == kInf    ? 2 * largest
+                                      : radii[k] == -kInf ? 0.0
+                                                          : radii[k]);
   return n == 0 ? kInf : r;
 }
 
@@ -153,33 +153,13 @@ bool ConformalLevels::update(double score, const std::vector<double> &radii, dou
       if (std::isfinite(r))
         largest = std::max(largest, r);
     const double g = (score < radius ? 1.0 : 0.0) - coverage_;
-    double top = -kInf;
     for (std::size_t k = 0; k < K; ++k) {
       const double rk = radii[k] == kInf    ? std::max(2 * largest, radius)
                         : radii[k] == -kInf ? 0.0
                                             : radii[k];
-      const double r = g * (radius - rk);
-      eta_inv2_[k] += 2.2 * r * r;
-      if (eta_inv2_[k] > 0) {
-        regularised_regret_[k] += r - r * r / std::sqrt(eta_inv2_[k]);
-        // w_k proportional to eta_k exp(eta_k R_k), eta_k = eta_inv2_k^(-1/2).
-        log_w_[k] =
-            -0.5 * std::log(eta_inv2_[k]) + regularised_regret_[k] / std::sqrt(eta_inv2_[k]);
-        top = std::max(top, log_w_[k]);
-      }
+      regret_[k] = g * (radius - rk);
     }
-    if (std::isfinite(top)) {
-      // Experts without regret yet keep the prior's share (opera's BOA).
-      double active = 0, sum = 0;
-      for (std::size_t k = 0; k < K; ++k)
-        if (eta_inv2_[k] > 0) {
-          active += 1.0 / static_cast<double>(K);
-          sum += std::exp(log_w_[k] - top);
-        }
-      for (std::size_t k = 0; k < K; ++k)
-        weights_[k] = eta_inv2_[k] > 0 ? active * std::exp(log_w_[k] - top) / sum
-                                       : 1.0 / static_cast<double>(K);
-    }
+    aggregation_.update(regret_);
   }
   for (std::size_t k = 0; k < K; ++k) // each expert's own outcome, Eq. (2)
     levels_[k] += gammas_[k] * ((1 - coverage_) - (score <= radii[k] ? 0.0 : 1.0));

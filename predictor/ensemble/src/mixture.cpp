@@ -77,7 +77,11 @@ MixturePredictor::Horizon &MixturePredictor::horizon(int h) {
     const auto N = static_cast<Eigen::Index>(members_.size());
     const auto K = static_cast<Eigen::Index>(candidates_.size());
     Horizon fresh{Eigen::MatrixXd::Constant(N, K, 1.0 / static_cast<double>(N)),
-                  Eigen::VectorXd::Zero(K), 0.0};
+                  Eigen::VectorXd::Zero(K), 0.0, nullptr};
+    if (o_.rule == MixtureOptions::Rule::boa)
+      fresh.aggregation = std::make_shared<BernsteinAggregation>(members_.size());
+    else if (o_.rule == MixtureOptions::Rule::ml_poly)
+      fresh.aggregation = std::make_shared<PolynomialAggregation>(members_.size());
     it = horizons_.emplace(h, std::move(fresh)).first;
   }
   return it->second;
@@ -94,12 +98,28 @@ Eigen::VectorXd MixturePredictor::weights_at(int h) const {
   if (it == horizons_.end())
     return Eigen::VectorXd::Constant(static_cast<Eigen::Index>(members_.size()),
                                      1.0 / static_cast<double>(members_.size()));
+  if (it->second.aggregation) {
+    const std::vector<double> &w = it->second.aggregation->weights();
+    return Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
+  }
   return it->second.w.col(best_candidate(it->second));
 }
 
 Eigen::VectorXd MixturePredictor::mix(int h, const Eigen::MatrixXd &predictions,
                                       const std::vector<char> &has, Pending &pending) {
   Horizon &H = horizon(h);
+  if (H.aggregation) { // the awake members, their weights renormalised
+    const std::vector<double> &w = H.aggregation->weights();
+    pending.mixed.setZero(dimension_, 1);
+    double total = 0;
+    for (std::size_t i = 0; i < members_.size(); ++i)
+      if (has[i]) {
+        pending.mixed.col(0) += w[i] * predictions.col(static_cast<Eigen::Index>(i));
+        total += w[i];
+      }
+    pending.mixed.col(0) /= total; // > 0: the weights stay positive
+    return pending.mixed.col(0);
+  }
   const auto K = H.w.cols();
   pending.mixed.setZero(dimension_, K);
   for (Eigen::Index k = 0; k < K; ++k) {
@@ -128,6 +148,17 @@ void MixturePredictor::score(const Eigen::VectorXd &z) {
       continue;
     }
     Horizon &H = horizon(it->horizon);
+    if (H.aggregation) { // the gradient trick: r_i = 2 (p - z) . (p - p_i), 0 asleep
+      const Eigen::VectorXd p = it->mixed.col(0);
+      const Eigen::VectorXd g = 2 * (p - z);
+      regret_.assign(members_.size(), 0.0);
+      for (Eigen::Index i = 0; i < N; ++i)
+        if (it->has[static_cast<std::size_t>(i)])
+          regret_[static_cast<std::size_t>(i)] = g.dot(p - it->predictions.col(i));
+      H.aggregation->update(regret_);
+      it = pending_.erase(it);
+      continue;
+    }
     for (Eigen::Index i = 0; i < N; ++i)
       if (it->has[static_cast<std::size_t>(i)])
         loss[static_cast<std::size_t>(i)] = (it->predictions.col(i) - z).squaredNorm();
@@ -267,7 +298,7 @@ Counters MixturePredictor::counters() const {
       c[labels_[i] + "." + key] = values;
   }
   const auto it = horizons_.find(1);
-  if (it != horizons_.end())
+  if (it != horizons_.end() && !it->second.aggregation)
     c["eta_index"] = {static_cast<double>(best_candidate(it->second))};
   return c;
 }

@@ -10,6 +10,8 @@
 // scores (+inf for alpha_t <= 0, -inf, nothing covered, for alpha_t >= 1).
 // Whatever the scores, the long-run miss rate then obeys their Prop. 4.1:
 //   |(1/T) sum err_t - alpha| <= (max(alpha_1, 1 - alpha_1) + gamma) / (gamma T).
+#include "chaostrack/predictor/online_aggregation.hpp"
+
 #include <cstddef>
 #include <deque>
 #include <vector>
@@ -86,14 +88,15 @@ public:
   // whether the region missed.
   bool update(double score, const std::vector<double> &radii, double radius);
   const std::vector<double> &levels() const { return levels_; }
-  const std::vector<double> &weights() const { return weights_; }
+  const std::vector<double> &weights() const { return aggregation_.weights(); }
   long outcomes() const { return outcomes_; }
   long misses() const { return misses_; }
 
 private:
   double coverage_;
   std::vector<double> gammas_, levels_; // each expert's gamma and alpha_t
-  std::vector<double> weights_, eta_inv2_, regularised_regret_, log_w_;
+  BernsteinAggregation aggregation_;    // over the experts
+  std::vector<double> regret_;
   long outcomes_ = 0, misses_ = 0;
 };
 

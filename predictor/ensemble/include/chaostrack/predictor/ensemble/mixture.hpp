@@ -1,7 +1,18 @@
 #pragma once
 // Room ensemble: predictors made of predictors.
 // An online expert mixture: the weighted mean of its members' predictions,
-// the weights from the exponentially weighted average forecaster with
+// kept per horizon, with one of three weighting rules.
+//
+// `rule: boa` (default) and `rule: ml-poly`: Bernstein online aggregation
+// (Wintenberger 2017) or ML-Poly (Gaillard, Stoltz and van Erven 2014), as
+// opera implements them (online_aggregation.hpp), on the squared error
+// |p - z|^2 with the gradient trick: member i's instantaneous regret is
+//   r_i = 2 (p - z) . (p - p_i),  p the mixture's own prediction,
+// so the second-order bound holds against the best fixed convex combination
+// of the members, which can be better than every member; there is no
+// learning rate to choose.
+//
+// `rule: fixed-share`: the exponentially weighted average forecaster with
 // Fixed-Share (Herbster and Warmuth 1998, "Tracking the best expert"):
 // after each measurement z,
 //   w_i <- w_i exp(-eta |p_i - z|^2) / sum, then w_i <- (1 - alpha) w_i + alpha / N,
@@ -26,6 +37,7 @@
 // the least squared error, discounted over `calibration_memory` samples: the
 // bound then holds for each of them but not for the pick (a
 // follow-the-leader over eta and alpha).
+#include "chaostrack/predictor/online_aggregation.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 
 #include <Eigen/Core>
@@ -39,6 +51,9 @@
 namespace chaostrack::predictor {
 
 struct MixtureOptions {
+  enum class Rule { boa, ml_poly, fixed_share };
+  Rule rule = Rule::boa;
+  // Fixed-Share only, from here on.
   double share = 0.01; // alpha, in [0, 1)
   bool calibrated = true;
   // Calibrated: each eta's squared error is discounted by 1 - 1 / memory per
@@ -79,9 +94,10 @@ public:
 private:
   // The forecasters of one horizon: one weight vector per eta candidate.
   struct Horizon {
-    Eigen::MatrixXd w;        // members x candidates
-    Eigen::VectorXd loss;     // each candidate's own squared error so far
-    double largest_error = 0; // B^2 so far
+    Eigen::MatrixXd w;                              // fixed-share: members x candidates
+    Eigen::VectorXd loss;                           // each candidate's own squared error so far
+    double largest_error = 0;                       // B^2 so far
+    std::shared_ptr<OnlineAggregation> aggregation; // boa, ml-poly
   };
   struct Pending { // predictions waiting for the sample they were for
     double time;
@@ -98,6 +114,7 @@ private:
   Eigen::VectorXd mix(int h, const Eigen::MatrixXd &predictions, const std::vector<char> &has,
                       Pending &pending);
   void score(const Eigen::VectorXd &z);
+  std::vector<double> regret_; // boa, ml-poly: one outcome's, per member
 
   std::vector<std::unique_ptr<Predictor>> members_;
   std::vector<std::string> labels_;
