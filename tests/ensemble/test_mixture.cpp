@@ -1,4 +1,5 @@
-// The Fixed-Share mixture against hand computations with scripted members.
+// The mixture against hand computations with scripted members: Fixed-Share,
+// and BOA / ML-Poly with the gradient trick.
 #include "chaostrack/predictor/ensemble/mixture.hpp"
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/predictor/parameters.hpp"
@@ -55,6 +56,7 @@ mixture(std::vector<std::function<std::optional<double>(double)>> fs, double sha
     labels.push_back("m" + std::to_string(i));
   }
   MixtureOptions o;
+  o.rule = MixtureOptions::Rule::fixed_share;
   o.share = share;
   o.calibrated = calibrated;
   return std::make_unique<MixturePredictor>(std::move(members), labels, o);
@@ -242,6 +244,7 @@ TEST(Mixture, CalibratedShareLetsAFarBetterMemberRuleAlone) {
     members.push_back(std::make_unique<AheadScripted>([](double) { return 0.0; }));
     members.push_back(std::make_unique<AheadScripted>([](double) { return 1.0; }));
     MixtureOptions o;
+    o.rule = MixtureOptions::Rule::fixed_share;
     o.calibrate_share = calibrate_share;
     MixturePredictor m(std::move(members), {"exact", "off"}, o);
     double error = 0;
@@ -318,4 +321,76 @@ TEST(Mixture, ItsCovarianceIsTheLawOfTotalVariance) {
     expected += (4 * var[i] + (mu[i] - fmean) * (mu[i] - fmean)) / 3;
   EXPECT_NEAR(fmean, 3.0, 1e-12);
   EXPECT_NEAR(f.covariance[0](0, 0), expected, 1e-12);
+}
+
+namespace {
+std::unique_ptr<MixturePredictor> aggregate(std::vector<double> constants,
+                                            MixtureOptions::Rule rule) {
+  std::vector<std::unique_ptr<Predictor>> members;
+  std::vector<std::string> labels;
+  for (double c : constants) {
+    members.push_back(std::make_unique<Stated>(c, 1.0));
+    labels.push_back(std::to_string(c));
+  }
+  MixtureOptions o;
+  o.rule = rule;
+  return std::make_unique<MixturePredictor>(std::move(members), labels, o);
+}
+} // namespace
+
+TEST(Mixture, BoaUpdatesByTheGradientTrickByHand) {
+  // Members 1 and 4, truth 2 at t = 1: p = 2.5, g = 2 (p - z) = 1, regrets
+  // r = g (p - p_i) = 1.5 and -1.5; BOA: eta^-2 = 2.2 r^2 = 4.95, regularised
+  // regret r - r^2 / sqrt(4.95), w_i ~ eta_i exp(eta_i R_i).
+  auto m = aggregate({1, 4}, MixtureOptions::Rule::boa);
+  EXPECT_NEAR((*m->step(0, one(0), true, 1))[0], 2.5, 1e-12);
+  const Eigen::VectorXd *next = m->step(1, one(2), true, 2);
+  const double e2 = 2.2 * 1.5 * 1.5, root = std::sqrt(e2);
+  const double R0 = 1.5 - 2.25 / root, R1 = -1.5 - 2.25 / root;
+  const double w0 = std::exp(R0 / root), w1 = std::exp(R1 / root); // equal eta
+  EXPECT_NEAR(m->weights()[0], w0 / (w0 + w1), 1e-12);
+  EXPECT_NEAR((*next)[0], (w0 * 1 + w1 * 4) / (w0 + w1), 1e-12);
+}
+
+TEST(Mixture, MlPolyUpdatesByHand) {
+  // The same outcome: R = (1.5, -1.5), B = 2.25, eta_i^-1 = 0 + r^2 + B = 4.5:
+  // w ~ eta max(R, 0) puts all weight on member 1.
+  auto m = aggregate({1, 4}, MixtureOptions::Rule::ml_poly);
+  m->step(0, one(0), true, 1);
+  const Eigen::VectorXd *next = m->step(1, one(2), true, 2);
+  EXPECT_NEAR(m->weights()[0], 1.0, 1e-12);
+  EXPECT_NEAR((*next)[0], 1.0, 1e-12);
+}
+
+TEST(Mixture, BoaConvexCombinationBeatsEveryMember) {
+  // Members 1 off either way: each alone errs by 1 at every sample; the
+  // half-half combination is exact, and BOA finds it (Fixed-Share's
+  // weights go to one member or the other, no better than it).
+  for (auto rule : {MixtureOptions::Rule::boa, MixtureOptions::Rule::ml_poly}) {
+    auto m = aggregate({-1, 1}, rule);
+    double late = 0;
+    for (int k = 0; k < 400; ++k) {
+      const Eigen::VectorXd next = *m->step(k, one(0), true, k + 1);
+      if (k >= 300)
+        late += next[0] * next[0];
+    }
+    EXPECT_LT(std::sqrt(late / 100), 0.05)
+        << (rule == MixtureOptions::Rule::boa ? "boa" : "ml-poly");
+  }
+}
+
+TEST(Mixture, LateMeasurementsTeachTheWeights) {
+  // Every measurement arrives a sample late: the weights learn from the
+  // inserts as from on-time samples, and the exact member takes over.
+  auto m = aggregate({0, 3}, MixtureOptions::Rule::boa);
+  RunInfo info;
+  info.horizons = {1};
+  info.late_samples = 1;
+  m->prepare(info);
+  for (int k = 0; k < 200; ++k) {
+    if (k > 0)
+      m->insert(k - 1, one(0));
+    m->step(k, one(0), false, k + 1);
+  }
+  EXPECT_GT(m->weights()[0], 0.99);
 }

@@ -300,7 +300,8 @@ void AnalogPredictor::learn() {
     return;
   Eigen::VectorXd features(features_), futures(dimension_ * horizon_);
   double c, s;
-  embed(j, features, c, s);
+  if (!embed(j, features, c, s) || !features.allFinite())
+    return; // a stand-in from before the first measurement
   for (int h = 1; h <= horizon_; ++h) {
     Eigen::Ref<Eigen::VectorXd> d = futures.segment((h - 1) * dimension_, dimension_);
     if (!observed_[static_cast<std::size_t>(j + h)]) {
@@ -342,8 +343,10 @@ void AnalogPredictor::extrapolate() {
 
 void AnalogPredictor::predict() {
   const int n = count_ - 1;
-  predicted_ = true;
-  if (!embed(n, query_, cos_, sin_)) { // a window's worth of samples not seen yet
+  predicted_ = history_.col(n).allFinite();
+  if (!predicted_)
+    return;                                                   // nothing measured yet
+  if (!embed(n, query_, cos_, sin_) || !query_.allFinite()) { // a window not seen yet
     extrapolate();
     ++fallbacks_;
     prediction_ = history_.col(n) + means_.col(0);
@@ -444,11 +447,12 @@ const Eigen::VectorXd *AnalogPredictor::step(double t,
   t_ = t;
   t_next_ = t_next;
   const bool observed = valid && observation.allFinite();
-  if (!observed && count_ == 0)
-    return nullptr;
-  // A missing sample's stand-in is the last prediction (or the last sample).
-  push(observed ? Eigen::VectorXd(observation)
-                : Eigen::VectorXd(predicted_ ? prediction_ : history_.col(count_ - 1)),
+  // A missing sample's stand-in is the last prediction, or the last sample;
+  // before any, NaN (a late measurement may still fill it in).
+  push(observed     ? Eigen::VectorXd(observation)
+       : predicted_ ? Eigen::VectorXd(prediction_)
+       : count_ > 0 ? Eigen::VectorXd(history_.col(count_ - 1))
+                    : Eigen::VectorXd::Constant(dimension_, std::nan("")),
        observed);
   learn();
   predict();
@@ -484,7 +488,11 @@ bool AnalogPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &
     return false;
   history_.col(at) = observation;
   observed_[static_cast<std::size_t>(at)] = 1;
-  predict(); // the next step's windows see it; the library takes it when it is due
+  for (int a = 0; a < dimension_; ++a) // the stand-ins beside it follow it
+    refill_standins(
+        at, count_, observed_.data(), [&](int i) { return history_(a, i); },
+        [&](int i, double v) { history_(a, i) = v; });
+  predict(); // from the series as it now is; the library takes it when it is due
   return true;
 }
 

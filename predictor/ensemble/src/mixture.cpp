@@ -42,6 +42,7 @@ MixturePredictor::MixturePredictor(std::vector<std::unique_ptr<Predictor>> membe
 }
 
 void MixturePredictor::prepare(const RunInfo &info) {
+  late_samples_ = std::max(0, info.late_samples);
   RunInfo own = info;
   for (std::size_t i = 0; i < members_.size(); ++i) {
     own.label = info.label.empty() ? labels_[i] : info.label + "/" + labels_[i];
@@ -61,6 +62,8 @@ bool MixturePredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> 
   bool any = false;
   for (auto &m : members_)
     any = m->insert(t, observation) || any;
+  if (observation.allFinite()) // the weights learn from it too
+    score(t, observation);
   return any;
 }
 
@@ -135,15 +138,17 @@ Eigen::VectorXd MixturePredictor::mix(int h, const Eigen::MatrixXd &predictions,
   return pending.mixed.col(best_candidate(H));
 }
 
-void MixturePredictor::score(const Eigen::VectorXd &z) {
+void MixturePredictor::score(double time, const Eigen::VectorXd &z) {
   const auto N = static_cast<Eigen::Index>(members_.size());
   std::vector<double> loss(members_.size());
+  // A prediction whose sample is older than any late one can be: missing.
+  const double expired = t_ - tolerance_ - late_samples_ * (t_next_ - t_);
   for (auto it = pending_.begin(); it != pending_.end();) {
-    if (it->time < t_ - tolerance_) { // its sample was missing: nothing to learn
+    if (it->time < expired) { // its sample was missing: nothing to learn
       it = pending_.erase(it);
       continue;
     }
-    if (std::abs(it->time - t_) > tolerance_) {
+    if (std::abs(it->time - time) > tolerance_) {
       ++it;
       continue;
     }
@@ -199,7 +204,7 @@ const Eigen::VectorXd *MixturePredictor::step(double t,
   if (t_next > t)
     tolerance_ = 0.5 * (t_next - t);
   if (valid && observation.allFinite())
-    score(observation);
+    score(t, observation);
   const auto N = static_cast<Eigen::Index>(members_.size());
   Pending p{
       t_next, 1, Eigen::MatrixXd::Zero(dimension_, N), std::vector<char>(members_.size()), {}};

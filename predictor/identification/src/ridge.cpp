@@ -76,20 +76,32 @@ void RidgeRegression::fit(const Eigen::Ref<const Eigen::MatrixXd> &X,
     sqrt_w_.setOnes(n);
   }
   Xw_.noalias() = sqrt_w_.asDiagonal() * X;
-  yw_ = sqrt_w_.cwiseProduct(y);
   G_.setZero(D, D);
   G_.selfadjointView<Eigen::Lower>().rankUpdate(Xw_.transpose());
   eigen_.compute(G_, Eigen::ComputeEigenvectors);
   s_ = eigen_.eigenvalues().cwiseMax(0.0);
-  const double s_max = s_.maxCoeff(), mean_s = s_.mean();
+  const double s_max = s_.maxCoeff();
+  mean_s_ = s_.mean();
   const double tol = s_max * 1e-13 * static_cast<double>(std::max(n, D));
+  for (Eigen::Index j = 0; j < D; ++j)
+    if (s_[j] <= tol) // no direction of the data: contributes nothing to the fit
+      s_[j] = 0.0;
+  if (criterion_ == RidgeCriterion::loo)
+    Z_.noalias() = Xw_ * eigen_.eigenvectors();
+  solve(y, out);
+}
+
+void RidgeRegression::solve(const Eigen::Ref<const Eigen::VectorXd> &y, RidgeFit &out) {
+  const auto n = Xw_.rows(), D = Xw_.cols();
+  if (n < 1 || y.size() != n)
+    throw std::invalid_argument(
+        fmt::format("ridge: {} targets for the last fit's {} rows", y.size(), n));
+  yw_ = sqrt_w_.cwiseProduct(y);
   b_.noalias() = eigen_.eigenvectors().transpose() * (Xw_.transpose() * yw_);
   d_.resize(D);
   for (Eigen::Index j = 0; j < D; ++j) {
-    if (s_[j] <= tol) { // no direction of the data: contributes nothing to the fit
-      s_[j] = 0.0;
+    if (s_[j] == 0.0)
       b_[j] = 0.0;
-    }
     d_[j] = s_[j] > 0 ? b_[j] * b_[j] / s_[j] : 0.0;
   }
   yy_ = yw_.squaredNorm();
@@ -113,12 +125,9 @@ void RidgeRegression::fit(const Eigen::Ref<const Eigen::MatrixXd> &X,
     return denominator > 1e-12 ? rss_at(lambda) / nn / (denominator * denominator)
                                : std::numeric_limits<double>::infinity();
   };
-  if (criterion_ == RidgeCriterion::loo)
-    Z_.noalias() = Xw_ * eigen_.eigenvectors();
-
   double lambda = fixed_lambda_;
   if (criterion_ != RidgeCriterion::fixed) {
-    const double unit = mean_s > 0 ? mean_s : 1.0; // all-zero features: any lambda fits 0
+    const double unit = mean_s_ > 0 ? mean_s_ : 1.0; // all-zero features: any lambda fits 0
     double best = std::numeric_limits<double>::infinity();
     lambda = unit * std::pow(10.0, max_exponent_);
     for (double k = max_exponent_; k >= min_exponent_ - 1e-9; k -= 0.25) {

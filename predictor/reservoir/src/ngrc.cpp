@@ -33,7 +33,15 @@ const ParameterTable<NgrcOptions> &NgrcOptions::parameters() {
               "the ridge: fixed (the paper's), or chosen per fit by GCV or leave-one-out")
           .add(
               "window", [](O &o) -> int & { return o.window; }, Range::between(2, kMaxWindow),
-              "samples", "training samples, refitted at every step");
+              "samples", "training samples, refitted at every step")
+          .choice(
+              "forecast", {"direct", "iterated"},
+              [](const O &o) { return o.forecast == Forecast::direct ? "direct" : "iterated"; },
+              [](O &o, const std::string &v) {
+                o.forecast = v == "direct" ? Forecast::direct : Forecast::iterated;
+              },
+              "horizons > 1: a ridge of their own on the same features (direct), or the map "
+              "iterated on its own predictions");
   return table;
 }
 
@@ -215,9 +223,88 @@ bool NgrcPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &ob
   return true;
 }
 
+bool NgrcPredictor::direct(const std::vector<int> &steps) {
+  const int n = o_.window, first = count_ - n;
+  features(z_, n - 1, row_);
+  direct_.resize(dimension_, static_cast<Eigen::Index>(steps.size()));
+  std::vector<int> ends;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const int h = steps[i];
+    // Rows whose inputs and h-ahead target were measured, while 5 remain;
+    // the newest is h samples back (its target is the newest sample).
+    const auto clean = [&](int end) {
+      if (!observed_[static_cast<std::size_t>(first + end + h)])
+        return false;
+      for (int j = 0; j <= span_; j += o_.skip)
+        if (!observed_[static_cast<std::size_t>(first + end - j)])
+          return false;
+      return true;
+    };
+    Xd_.resize(std::max(n - h - span_, 0), features_);
+    Yd_.resize(Xd_.rows(), dimension_);
+    const auto build = [&](bool only_clean) {
+      ends.clear();
+      for (int end = span_; end + h < n; ++end) {
+        if (only_clean && !clean(end))
+          continue;
+        const auto k = static_cast<Eigen::Index>(ends.size());
+        features(z_, end, Xd_.row(k));
+        Yd_.row(k) = (z_.col(end + h) - z_.col(end)).transpose();
+        ends.push_back(end);
+      }
+      return static_cast<int>(ends.size());
+    };
+    int rows = build(true);
+    if (rows < 5)
+      rows = build(false);
+    if (rows < 2)
+      return false;
+    const auto X = Xd_.topRows(rows);
+    Eigen::MatrixXd W(features_, dimension_);
+    if (o_.criterion == RidgeCriterion::fixed) { // Eq. 4 with this horizon's targets
+      A_.noalias() = X.transpose() * X;
+      A_.diagonal().array() += o_.ridge;
+      W = A_.ldlt().solve(X.transpose() * Yd_.topRows(rows));
+    } else { // one factorisation for the axes, the ridge per axis
+      for (int a = 0; a < dimension_; ++a) {
+        if (a == 0)
+          regression_.fit(X, Yd_.col(a).head(rows), Eigen::VectorXd(), fit_);
+        else
+          regression_.solve(Yd_.col(a).head(rows), fit_);
+        W.col(a) = fit_.coefficients;
+      }
+    }
+    if (!W.allFinite())
+      return false;
+    direct_.col(static_cast<Eigen::Index>(i)) =
+        centre_ + scale_ * (z_.col(n - 1) + (row_ * W).transpose());
+  }
+  ++direct_fits_;
+  return true;
+}
+
 bool NgrcPredictor::forecast(const std::vector<double> &times, Forecast &out) {
   if (!predicted_ || times.empty())
     return false;
+  out.mean.resize(dimension_, static_cast<Eigen::Index>(times.size()));
+  out.covariance.clear();
+  if (o_.forecast == NgrcOptions::Forecast::direct) {
+    std::vector<int> steps;
+    for (const double time : times) {
+      const int h = samples_ahead(t_, t_next_, time);
+      if (h > 1 && (steps.empty() || steps.back() != h))
+        steps.push_back(h);
+    }
+    if (steps.empty() || direct(steps)) {
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        const int h = samples_ahead(t_, t_next_, times[i]);
+        const auto at = std::find(steps.begin(), steps.end(), h) - steps.begin();
+        out.mean.col(static_cast<Eigen::Index>(i)) =
+            h == 1 ? prediction_ : Eigen::VectorXd(direct_.col(at));
+      }
+      return true;
+    } // too few rows for the horizons asked: iterated
+  }
   const int steps = samples_ahead(t_, t_next_, times.back());
   const int n = o_.window, first = count_ - n;
   // The window and its iterates, in metres and normalised; iterates unobserved.
@@ -236,8 +323,6 @@ bool NgrcPredictor::forecast(const std::vector<double> &times, Forecast &out) {
       raw(a, j) = value;
     }
   }
-  out.mean.resize(dimension_, static_cast<Eigen::Index>(times.size()));
-  out.covariance.clear();
   for (std::size_t i = 0; i < times.size(); ++i)
     out.mean.col(static_cast<Eigen::Index>(i)) =
         raw.col(n - 1 + samples_ahead(t_, t_next_, times[i]));
@@ -247,7 +332,8 @@ bool NgrcPredictor::forecast(const std::vector<double> &times, Forecast &out) {
 Counters NgrcPredictor::counters() const {
   return {{"fits", {static_cast<double>(fits_)}},
           {"fallbacks", {static_cast<double>(fallbacks_)}},
-          {"features", {static_cast<double>(features_)}}};
+          {"features", {static_cast<double>(features_)}},
+          {"direct_fits", {static_cast<double>(direct_fits_)}}};
 }
 
 void register_reservoir(PredictorRegistry &registry) {

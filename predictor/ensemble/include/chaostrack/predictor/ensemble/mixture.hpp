@@ -79,7 +79,8 @@ public:
   const Eigen::MatrixXd *covariance() const override;
   bool forecast(const std::vector<double> &times, Forecast &out) override;
   // To every member (each as it handles one); taken if any member takes it.
-  // The weights learn only from the samples there at their step.
+  // The weights learn from it as from a sample there at its step: the
+  // predictions made for its time wait up to the run's late_samples.
   bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
   // weight_<label> (one-step, last), eta_index (of the calibrated pick),
@@ -113,7 +114,8 @@ private:
   // forecasters; fills pending.mixed and returns the one in use.
   Eigen::VectorXd mix(int h, const Eigen::MatrixXd &predictions, const std::vector<char> &has,
                       Pending &pending);
-  void score(const Eigen::VectorXd &z);
+  // Learns from the sample z at `time` (the step's, or a late one's).
+  void score(double time, const Eigen::VectorXd &z);
   std::vector<double> regret_; // boa, ml-poly: one outcome's, per member
 
   std::vector<std::unique_ptr<Predictor>> members_;
@@ -132,6 +134,7 @@ private:
   mutable Eigen::VectorXd weights_; // filled when asked for
   bool has_covariance_ = false;
   double t_ = 0, t_next_ = 0, tolerance_ = 0, forget_ = 1;
+  int late_samples_ = 0;
 };
 
 } // namespace chaostrack::predictor

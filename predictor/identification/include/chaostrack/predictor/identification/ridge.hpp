@@ -47,6 +47,11 @@ public:
   // mismatched sizes or no rows.
   void fit(const Eigen::Ref<const Eigen::MatrixXd> &X, const Eigen::Ref<const Eigen::VectorXd> &y,
            const Eigen::Ref<const Eigen::VectorXd> &weights, RidgeFit &out);
+  // Another target on the last fit's features and weights: the same
+  // eigendecomposition, the ridge chosen for this target by the criterion
+  // (the direct fits of several horizons: one factorisation, a solve each).
+  // Throws std::invalid_argument unless y has the last fit's row count.
+  void solve(const Eigen::Ref<const Eigen::VectorXd> &y, RidgeFit &out);
 
   RidgeCriterion criterion() const { return criterion_; }
 
@@ -58,7 +63,7 @@ private:
   Eigen::MatrixXd Xw_, G_, Z_; // sqrt(w) X, its Gram matrix, Xw V
   Eigen::VectorXd yw_, b_, s_, d_, fitted_, sqrt_w_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen_;
-  double yy_ = 0.0;
+  double yy_ = 0.0, mean_s_ = 0.0;
 };
 
 } // namespace chaostrack::predictor

@@ -12,9 +12,14 @@
 // (one scale for all axes, so directions keep their lengths), so the ridge
 // acts on O(1) features whatever the units (the paper's Lorenz states are
 // O(10)). Rows touching a missing sample (whose stand-in is the last
-// prediction) are left out while 5 remain. A horizon iterates the map on its
-// own predictions, each iterate guarded per axis as the window predictors'.
-// No variance.
+// prediction) are left out while 5 remain. A horizon h > 1 is, with
+// `forecast: iterated`, the map iterated on its own predictions, each iterate
+// guarded per axis as the window predictors'; with `forecast: direct`
+// (default), its own ridge on the same features with the target
+// x(n + h) - x(n), fitted on the window's rows whose h-ahead sample it holds
+// (the rows differ per horizon, so one factorisation per horizon, shared by
+// the axes; the ridge chosen per horizon and axis by the same criterion). Nothing is fed back,
+// so an unstable map cannot blow up along the horizon. No variance.
 #include "chaostrack/predictor/identification/ridge.hpp"
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
@@ -34,6 +39,7 @@ struct NgrcOptions {
   double ridge = 2.5e-6; // lambda, on the normalised features (criterion fixed)
   RidgeCriterion criterion = RidgeCriterion::fixed;
   int window = 100; // training samples
+  enum class Forecast { direct, iterated } forecast = Forecast::direct;
   void validate() const;
   static const ParameterTable<NgrcOptions> &parameters();
 };
@@ -44,7 +50,7 @@ public:
   int dimension() const override { return dimension_; }
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override;
-  Counters counters() const override; // fits, fallbacks, features
+  Counters counters() const override; // fits, fallbacks, features, direct_fits
   bool forecast(const std::vector<double> &times, Forecast &out) override;
   // Into the kept history (as WindowHistory::insert): the next fit sees it.
   bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
@@ -62,6 +68,9 @@ private:
   // The next sample after column `last` of the normalised z, guarded per axis
   // against `raw` (the same samples in metres) with its observed flags.
   Eigen::VectorXd next_of(const Eigen::Ref<const Eigen::MatrixXd> &z, int last) const;
+  // Direct fits for every horizon of `steps` (samples ahead, ascending, > 1)
+  // into direct_ (dimension x steps.size()); false with too few rows.
+  bool direct(const std::vector<int> &steps);
 
   NgrcOptions o_;
   int dimension_, features_ = 0, span_ = 0;
@@ -77,7 +86,8 @@ private:
   RidgeFit fit_;
   mutable Eigen::RowVectorXd row_;
   mutable Eigen::VectorXd linear_;
-  long fits_ = 0;
+  Eigen::MatrixXd direct_, Xd_, Yd_;
+  long fits_ = 0, direct_fits_ = 0;
   int fallbacks_ = 0;
   double t_ = 0, t_next_ = 0;
 };
