@@ -90,6 +90,31 @@ TEST(RobustOtpSsct, AStraightLineIsPredictedExactly) {
   EXPECT_NEAR(f.mean[1], 100 - 7.5 * 64, 1e-5);
 }
 
+TEST(RobustOtpSsct, TheDirectFitOfALinearRecurrenceIsExactAtEveryHorizon) {
+  // Increments u(n + 1) = 0.9 u(n): x(n + h) - x(n) = u(n) (0.9 + ... + 0.9^h)
+  // is linear in the newest increment, so each horizon's own ridge (memory 1
+  // or more, with the constant) reproduces it.
+  RobustOtpSsctOptions o = fixed_window(30);
+  o.forecast = RobustOtpSsctOptions::Forecast::direct;
+  RobustOtpSsctPredictor p(o);
+  std::vector<double> x = {0.0};
+  double u = 10;
+  for (int i = 1; i < 60; ++i, u *= 0.9)
+    x.push_back(x.back() + u);
+  for (int i = 0; i < 45; ++i)
+    p.step(i, x[static_cast<std::size_t>(i)], i + 1);
+  ScalarForecast f;
+  ASSERT_TRUE(p.forecast({45, 48, 52}, f));
+  EXPECT_NEAR(f.mean[0], x[45], 1e-6);
+  EXPECT_NEAR(f.mean[1], x[48], 1e-6);
+  EXPECT_NEAR(f.mean[2], x[52], 1e-6);
+  double direct = 0;
+  for (const auto &[key, value] : p.counters())
+    if (key == "direct_fits")
+      direct = value;
+  EXPECT_EQ(direct, 2); // 4 and 8 samples ahead, each its own fit
+}
+
 TEST(RobustOtpSsct, ARandomWalkShrinksToPersistence) {
   // Increments are independent: nothing beats persistence, and the ridge
   // must not do much worse (1.01-1.03 times over seeds 11-13; with the

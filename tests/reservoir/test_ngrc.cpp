@@ -113,6 +113,32 @@ TEST(Ngrc, AStraightLineIsPredictedExactlyAtEveryHorizon) {
   EXPECT_TRUE(f.covariance.empty());
 }
 
+TEST(Ngrc, TheDirectFitOfALinearRecurrenceIsExactAtEveryHorizon) {
+  // x(n + 1) = A x(n) + c: x(n + h) - x(n) is affine in x(n) for every h, in
+  // the span of the features, so each horizon's own ridge reproduces it.
+  for (const auto forecast : {NgrcOptions::Forecast::direct, NgrcOptions::Forecast::iterated}) {
+    NgrcOptions o;
+    o.window = 40;
+    o.ridge = 1e-12;
+    o.forecast = forecast;
+    NgrcPredictor p(o, 2);
+    Eigen::Matrix2d A;
+    A << 0.95, -0.2, 0.2, 0.95; // a decaying rotation
+    const Eigen::Vector2d c(0.5, -0.3);
+    std::vector<Eigen::Vector2d> x = {Eigen::Vector2d(5, 1)};
+    for (int i = 1; i < 80; ++i)
+      x.push_back(A * x.back() + c);
+    for (int i = 0; i < 60; ++i)
+      p.step(i, x[static_cast<std::size_t>(i)], true, i + 1);
+    Forecast f;
+    ASSERT_TRUE(p.forecast({60, 64, 69}, f));
+    EXPECT_EIGEN_NEAR(f.mean.col(1), x[64], 1e-6);
+    EXPECT_EIGEN_NEAR(f.mean.col(2), x[69], 1e-6);
+    EXPECT_EQ(p.counters().at("direct_fits")[0],
+              forecast == NgrcOptions::Forecast::direct ? 1.0 : 0.0);
+  }
+}
+
 TEST(Ngrc, MissingSamplesAreBridgedWithoutNaN) {
   const Eigen::MatrixXd x = lorenz(121);
   NgrcOptions o;

@@ -43,7 +43,15 @@ const ParameterTable<RobustOtpSsctOptions> &RobustOtpSsctOptions::parameters() {
             "outlier_gate", [](O &o) -> double & { return o.outlier_gate; }, Range::at_least(0),
             "sd",
             "a sample bending the track by this many robust sd of the second differences "
-            "is taken as missing (at most 2 in a row); 0: off");
+            "is taken as missing (at most 2 in a row); 0: off")
+        .choice(
+            "forecast", {"direct", "iterated"},
+            [](const O &o) { return o.forecast == Forecast::direct ? "direct" : "iterated"; },
+            [](O &o, const std::string &v) {
+              o.forecast = v == "direct" ? Forecast::direct : Forecast::iterated;
+            },
+            "horizons > 1: a ridge of their own on the same features (direct), or the map "
+            "iterated on its own predictions");
     return t;
   }();
   return table;
@@ -126,6 +134,7 @@ double RobustOtpSsctPredictor::fit_and_predict() {
   const Eigen::Map<const Eigen::VectorXd> all(history_.values.data(), available);
   const std::vector<char> &observed = history_.observed;
   const int W = update_window(o_.dynamic_window);
+  window_used_ = W;
   const auto raw = all.tail(W);
   norm_ = Normalisation::of(raw);
   auto z = z_.head(W);
@@ -207,9 +216,86 @@ double RobustOtpSsctPredictor::fit_and_predict() {
   return prediction;
 }
 
+std::optional<double> RobustOtpSsctPredictor::direct(int h) {
+  const int W = window_used_, available = history_.size(), offset = available - W;
+  if (chosen_ < 0 || W - h - span_ < 10)
+    return std::nullopt;
+  const auto z = z_.head(W);
+  const Eigen::VectorXd &u = u_; // the last fit's inputs, at its scale
+  const std::vector<char> &observed = history_.observed;
+  const auto clean = [&](int end) {
+    if (!observed[static_cast<std::size_t>(offset + end + h)])
+      return false;
+    for (int j = 0; j <= span_; ++j)
+      if (!observed[static_cast<std::size_t>(offset + end - j)])
+        return false;
+    return true;
+  };
+  // Rows as the step's (its weights), their targets h samples ahead.
+  const auto build = [&](bool only_clean) {
+    ends_.clear();
+    int rows = 0;
+    for (int end = span_; end + h < W; ++end) {
+      if (only_clean && !clean(end))
+        continue;
+      ends_.push_back(end);
+      y_[rows] = (z[end + h] - z[end]) / input_scale_;
+      row_weights_[rows] = o_.spatiotemporal_weights ? weights_[end - span_] : 1.0;
+      ++rows;
+    }
+    return rows;
+  };
+  // At least 10 rows and twice the features: fewer fit a long horizon
+  // wildly (measured), and the iterated map is used instead.
+  const VolterraStructure &chosen = candidates_[static_cast<std::size_t>(chosen_)];
+  const int needed = std::max(10, 2 * chosen.kernel_count());
+  int rows = build(true);
+  if (rows < needed)
+    rows = build(false);
+  if (rows < needed)
+    return std::nullopt;
+  if (row_weights_.head(rows).sum() <= 0)
+    row_weights_.head(rows).setOnes();
+  fit_candidate(chosen_, u, rows, direct_fit_);
+  ++direct_fits_;
+  const VolterraStructure &s = candidates_[static_cast<std::size_t>(chosen_)];
+  auto row = newest_.head(s.kernel_count());
+  s.features(u, W - 1, row);
+  return norm_.centre + norm_.scale * (z[W - 1] + input_scale_ * row.dot(direct_fit_.coefficients));
+}
+
 bool RobustOtpSsctPredictor::forecast(const std::vector<double> &times, ScalarForecast &out) {
   if (!predicted_ || times.empty())
     return false;
+  if (o_.forecast == RobustOtpSsctOptions::Forecast::direct) {
+    out.mean.resize(times.size());
+    out.variance.clear();
+    std::vector<std::size_t> iterated; // horizons with too few rows for a fit of their own
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const int h = samples_ahead(t_, t_next_, times[i]);
+      const std::optional<double> v = h == 1 ? std::optional<double>(*pending_) : direct(h);
+      if (v)
+        out.mean[i] = *v;
+      else
+        iterated.push_back(i);
+    }
+    if (iterated.empty())
+      return true;
+    std::vector<double> rest;
+    for (std::size_t i : iterated)
+      rest.push_back(times[i]);
+    ScalarForecast more;
+    iterated_forecast(rest, more);
+    for (std::size_t k = 0; k < iterated.size(); ++k)
+      out.mean[iterated[k]] = more.mean[k];
+    return true;
+  }
+  iterated_forecast(times, out);
+  return true;
+}
+
+void RobustOtpSsctPredictor::iterated_forecast(const std::vector<double> &times,
+                                               ScalarForecast &out) {
   Eigen::VectorXd z;
   const auto map = [&](const Eigen::Ref<const Eigen::VectorXd> &series) {
     z = (series.array() - norm_.centre) / norm_.scale;
@@ -223,15 +309,16 @@ bool RobustOtpSsctPredictor::forecast(const std::vector<double> &times, ScalarFo
   };
   window_forecast(t_, t_next_, times, history_.values, history_.observed, window_length_, *pending_,
                   map, iterates_, out);
-  return true;
 }
 
 std::vector<std::pair<std::string, double>> RobustOtpSsctPredictor::counters() const {
-  std::vector<std::pair<std::string, double>> c = {{"fits", static_cast<double>(fits_)},
-                                                   {"selections", static_cast<double>(selections_)},
-                                                   {"fallbacks", static_cast<double>(fallbacks_)},
-                                                   {"rejected", static_cast<double>(rejected_)},
-                                                   {"window", static_cast<double>(window_length_)}};
+  std::vector<std::pair<std::string, double>> c = {
+      {"fits", static_cast<double>(fits_)},
+      {"selections", static_cast<double>(selections_)},
+      {"fallbacks", static_cast<double>(fallbacks_)},
+      {"rejected", static_cast<double>(rejected_)},
+      {"window", static_cast<double>(window_length_)},
+      {"direct_fits", static_cast<double>(direct_fits_)}};
   if (const VolterraStructure *s = structure()) {
     c.emplace_back("tau", s->delay());
     c.emplace_back("m", s->memory());

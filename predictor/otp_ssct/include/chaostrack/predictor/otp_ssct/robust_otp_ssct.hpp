@@ -15,8 +15,13 @@
 // `reselect` samples after; every candidate is scored on the same rows
 // (those of the longest span) with the same weights (Eq. 22's for the largest
 // candidate, where on). No residual compensation (Eq. 25 would fit the errors
-// the ridge has already traded off). A horizon iterates the fitted map (Eq.
-// 2), guarded as the other window predictors. No variance.
+// the ridge has already traded off). A horizon h > 1 is, with `forecast:
+// iterated`, the fitted map iterated (Eq. 2), guarded as the other window
+// predictors; with `forecast: direct`, a ridge of its own on the same
+// features with the target x(n + h) - x(n), on the window's rows whose
+// h-ahead sample it holds (the ridge chosen by the same criterion), so that
+// errors are not fed back; a horizon with fewer than max(10, 2 x features)
+// such rows is iterated. No variance.
 #include "chaostrack/predictor/identification/ridge.hpp"
 #include "chaostrack/predictor/identification/volterra.hpp"
 #include "chaostrack/predictor/otp_ssct/dynamic_split_window.hpp"
@@ -48,6 +53,9 @@ struct RobustOtpSsctOptions : WindowSettings {
   // The outlier gate (WindowPredictor): a sample bending the track by this
   // many robust sd of the window's second differences is taken as missing; 0: off.
   double outlier_gate = 0;
+  // iterated by default: direct measured worse on the shipped runs and the
+  // real flights (predictor/README.md); a window of 30 holds few h-ahead rows.
+  enum class Forecast { direct, iterated } forecast = Forecast::iterated;
   void validate() const; // throws ParameterError naming the key
   static const ParameterTable<RobustOtpSsctOptions> &parameters();
 };
@@ -74,13 +82,18 @@ private:
   const Eigen::VectorXd &inputs(const Eigen::Ref<const Eigen::VectorXd> &z, bool fit_scale);
   // Fills X_ with candidate c's features of the rows, fits, returns the selection score.
   double fit_candidate(int c, const Eigen::Ref<const Eigen::VectorXd> &z, int rows, RidgeFit &fit);
+  // The direct prediction h > 1 samples ahead of the last step's window, or
+  // none with too few rows.
+  std::optional<double> direct(int h);
+  void iterated_forecast(const std::vector<double> &times, ScalarForecast &out);
 
   RobustOtpSsctOptions o_;
   std::vector<VolterraStructure> candidates_;
   int chosen_ = -1, span_ = 0;
   RidgeRegression regression_;
-  RidgeFit fit_, trial_;
-  long fits_ = 0, selections_ = 0, since_selection_ = 0;
+  RidgeFit fit_, trial_, direct_fit_;
+  long fits_ = 0, selections_ = 0, since_selection_ = 0, direct_fits_ = 0;
+  int window_used_ = 0; // the last step's window length W
   int fallbacks_ = 0;
   Eigen::MatrixXd X_;
   Eigen::VectorXd z_, u_, y_, weights_, row_weights_, partial_, recency_;

@@ -39,6 +39,8 @@ struct NgrcOptions {
   double ridge = 2.5e-6; // lambda, on the normalised features (criterion fixed)
   RidgeCriterion criterion = RidgeCriterion::fixed;
   int window = 100; // training samples
+  // direct by default: measured better on the shipped runs (geometric mean of
+  // the ratios 0.88 over horizons 5, 10, 25), worse on two of the real flights.
   enum class Forecast { direct, iterated } forecast = Forecast::direct;
   void validate() const;
   static const ParameterTable<NgrcOptions> &parameters();
