@@ -24,7 +24,8 @@ if(CHAOSTRACK_BUILD_TESTS)
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp
     scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
     scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
-    scenarios/test_expectations.cpp scenarios/test_tuning.cpp report/test_report.cpp
+    scenarios/test_expectations.cpp scenarios/test_tuning.cpp scenarios/test_ngrc_experiment.cpp
+    report/test_report.cpp
     render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp external/test_external_protocol.cpp plugins/test_plugins.cpp
     main.cpp test_paths.cpp)
   target_include_directories(chaostrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include "chaostrack/render/experiment_plots.hpp"
 #include "chaostrack/scenarios/comparison_experiment.hpp"
 #include "chaostrack/scenarios/identification_experiment.hpp"
+#include "chaostrack/scenarios/ngrc_experiment.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
@@ -25,13 +26,15 @@ int experiment_command(const std::vector<std::string> &args) {
   int runs = 0, jobs = 0;
   std::uint64_t seed = 0;
   po::options_description d(
-      "chaostrack experiment identification|table3|table4|comparison [FILE] [options]\n\n"
+      "chaostrack experiment identification|table3|table4|ngrc|comparison [FILE] [options]\n\n"
       "  identification  the paper's experiment 1 (Table 1): identify a known Volterra filter\n"
       "                  with the PSO under each initial population\n"
       "  table3          experiment 2: Lorenz-X with OTP-SSCT identified by our PSO, IPSO, GA,\n"
       "                  BAS and WLS\n"
       "  table4          experiment 3: the UAV run with OTP-SSCT, LSTM, KLMS, KRLS, SVR, WLS,\n"
       "                  the Kalman filters and the IMM\n"
+      "  ngrc            NG-RC as published (Gauthier et al. 2021) on Lorenz63, beside the\n"
+      "                  ngrc predictor; --runs sets the trials (default 10)\n"
       "  comparison      any comparison experiment file (FILE required)\n"
       "Without FILE, the shipped file in scenarios/shipped/experiments/.\nA comparison "
       "file's expectations are checked on the means over its runs.\n" +
@@ -113,9 +116,24 @@ int experiment_command(const std::vector<std::string> &args) {
       return write_ci_outputs(ci);
     });
   }
+  if (which == "ngrc") {
+    return report_errors("experiment", [&] {
+      for (NgrcExperiment experiment : ngrc_trajectories()) {
+        if (vm.count("runs"))
+          experiment.trials = runs;
+        const auto report = run_ngrc_experiment(experiment);
+        print_ngrc_report(std::cout, report);
+        const std::string dir =
+            (out.empty() ? "results/" + experiment.name : out) + "/" + experiment.trajectory;
+        write_ngrc_report(report, dir);
+        std::cout << fmt::format("-> {0}/trials.csv, {0}/summary.csv\n\n", dir);
+      }
+      return kExitOk;
+    });
+  }
   if (which != "identification") {
     std::cerr << fmt::format("chaostrack experiment: unknown experiment '{}' (expected "
-                             "identification, table3, table4 or comparison)\n",
+                             "identification, table3, table4, ngrc or comparison)\n",
                              which);
     return kExitBadInput;
   }

@@ -99,8 +99,12 @@ Eigen::MatrixXd integrate(int dim, const Eigen::VectorXd &x0, const SampleGrid &
 } // namespace
 
 const std::vector<std::string> &integrator_methods() {
-  static const std::vector<std::string> methods = {
-      "cvode-adams", "cvode-bdf", "arkode-dormand-prince", "arkode-fehlberg", "rk4"};
+  static const std::vector<std::string> methods = {"cvode-adams",
+                                                   "cvode-bdf",
+                                                   "arkode-dormand-prince",
+                                                   "arkode-fehlberg",
+                                                   "arkode-bogacki-shampine",
+                                                   "rk4"};
   return methods;
 }
 
@@ -122,6 +126,8 @@ IntegratorOptions integrator_options(const std::string &method, double relative_
     erk(ErkTable::dormand_prince_5_4);
   else if (method == "arkode-fehlberg")
     erk(ErkTable::fehlberg_8_7);
+  else if (method == "arkode-bogacki-shampine")
+    erk(ErkTable::bogacki_shampine_3_2);
   else if (method == "rk4")
     o.kind = IntegratorKind::rk4;
   else {

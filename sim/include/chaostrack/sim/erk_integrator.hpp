@@ -22,13 +22,16 @@ namespace chaostrack::sim {
 // Verner 6(5): SUNDIALS 6.4.1's ARKODE_VERNER_8_5_6 measured less accurate
 // than Dormand-Prince at every tolerance on x'' = -x (0.21 m against 0.002 m
 // over 60 s at 1e-6) and failing its error test after restarts.
-enum class ErkTable { dormand_prince_5_4, fehlberg_8_7 };
+// bogacki_shampine_3_2: SciPy's RK23 tableau (3rd order, 2nd-order embedding).
+enum class ErkTable { dormand_prince_5_4, fehlberg_8_7, bogacki_shampine_3_2 };
 
 struct ErkOptions {
   ErkTable table = ErkTable::dormand_prince_5_4;
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-8;
   long max_steps_per_output = 100000;
+  // The dense output's Hermite degree between steps, 1..5; 0: ARKODE's default.
+  int interpolant_degree = 0;
   void validate() const; // throws std::invalid_argument
 };
 
