@@ -158,7 +158,7 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
                                                                 benchmark::benchmark)
   chaostrack_configure_target(chaostrack_bench_identification)
   add_executable(chaostrack_bench_predictors bench_predictors.cpp)
-  target_link_libraries(chaostrack_bench_predictors PRIVATE chaostrack::factory chaostrack::filters chaostrack::calibration
+  target_link_libraries(chaostrack_bench_predictors PRIVATE chaostrack::factory chaostrack::filters chaostrack::calibration chaostrack::analogues
                                                             chaostrack::otp_ssct chaostrack::sim
                                                             benchmark::benchmark fmt::fmt)
   chaostrack_configure_target(chaostrack_bench_predictors)

@@ -8,6 +8,7 @@
 // (issue 19): each step is a missing sample after one late insert, so its
 // cost over BM_Step is that of re-filtering (the filters) or inserting (the
 // window predictors).
+#include "chaostrack/predictor/analogues/analog.hpp"
 #include "chaostrack/predictor/calibration/adaptive_conformal.hpp"
 #include "chaostrack/predictor/calibration/calibrated_predictor.hpp"
 #include "chaostrack/predictor/factory.hpp"
@@ -133,8 +134,8 @@ BENCHMARK_CAPTURE(BM_Step, current_statistical, std::string("current-statistical
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_StepAtDefaults, otp_ssct_robust, std::string("otp-ssct-robust"))
     ->Unit(benchmark::kMicrosecond);
-// Its default members (cv-kalman, ca-kalman, otp-ssct-robust at its defaults)
-// and their 36 weight candidates.
+// Its six default members (analog, imm, otp-ssct-robust, cv-kalman, ca-kalman,
+// singer, at their defaults) and BOA's weights.
 BENCHMARK_CAPTURE(BM_Step, mixture, std::string("mixture"), std::string())
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Step, cv_kalman, std::string("cv-kalman"), std::string())
@@ -228,5 +229,43 @@ void BM_CalibratedPredictor(benchmark::State &state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_CalibratedPredictor)->Arg(0)->Arg(1)->Arg(2)->ArgName("none_aci_agaci");
+
+// A step of `analog` (defaults, horizons 1, 5, 10) with a full library of
+// range(0) windows, on a wandering 3-D track (turns of random rate, seeded):
+// the k-d tree's search, the hand search of the windows not yet in it, and
+// the tree's rebuilds amortised.
+void BM_AnalogLibrary(benchmark::State &state) {
+  using namespace chaostrack::predictor;
+  AnalogOptions o;
+  o.library = static_cast<int>(state.range(0));
+  AnalogPredictor p(o, 3);
+  RunInfo info;
+  info.interval = 1;
+  info.horizons = {1, 5, 10};
+  p.prepare(info);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  Eigen::Vector3d x(0, 0, 500);
+  double heading = 0, rate = 0, t = 0;
+  Forecast f;
+  const auto advance = [&] {
+    if (static_cast<long>(t) % 20 == 0)
+      rate = 0.15 * n01(rng); // a new turn rate every 20 s
+    heading += rate;
+    x += Eigen::Vector3d(8 * std::cos(heading), 8 * std::sin(heading), 0.5 * n01(rng));
+    const Eigen::Vector3d z = x + Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    p.step(t, z, true, t + 1);
+    p.forecast({t + 5, t + 10}, f);
+    t += 1;
+  };
+  while (p.library_size() < o.library) // filled (mirrored windows count)
+    advance();
+  for (auto _ : state) {
+    advance();
+    benchmark::DoNotOptimize(f.mean.data());
+  }
+  state.counters["library"] = p.library_size();
+}
+BENCHMARK(BM_AnalogLibrary)->Arg(2000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
