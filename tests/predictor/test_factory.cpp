@@ -38,7 +38,7 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
 TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
   EXPECT_EQ(
       error_of({"cv-kalmn", "", {}}),
-      "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: ca-kalman, "
+      "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: analog, ca-kalman, "
       "current-statistical, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, otp-ssct, "
       "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   Parameters p;

@@ -166,11 +166,11 @@ TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalman, proces_noise: 1}\n"),
             "s.yaml:7:23: predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
             "'process_noise'?); known: measurement_noise, process_noise");
-  EXPECT_EQ(
-      error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
-      "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
-      "ca-kalman, current-statistical, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, "
-      "otp-ssct, otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
+  EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
+            "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
+            "analog, ca-kalman, current-statistical, cv-kalman, external, imm, klms, krls, lstm, "
+            "mixture, ngrc, "
+            "otp-ssct, otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   EXPECT_NE(error_of(R"(source:
   type: uav3dof
   maneuvers:
