@@ -217,16 +217,21 @@ void write_ngrc_report(const NgrcReport &r, const std::filesystem::path &directo
     }
     std::filesystem::rename(partial, path);
   };
+  // A diverged free run's NRMSE is left empty (and counted), not written as nan.
+  const auto value = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string();
+  };
   std::string trials = "warmup,train_nrmse,test_nrmse,online_test_nrmse\n";
   for (const auto &t : r.trials)
-    trials += fmt::format("{},{:.17g},{:.17g},{:.17g}\n", t.warmup, t.train_nrmse, t.test_nrmse,
-                          t.online_test_nrmse);
+    trials += fmt::format("{},{},{},{}\n", t.warmup, value(t.train_nrmse), value(t.test_nrmse),
+                          value(t.online_test_nrmse));
   write("trials.csv", trials);
   write("summary.csv",
-        fmt::format("what,mean,standard_error\ntest_nrmse,{:.17g},{:.17g}\ntrain_nrmse,{:.17g},\n"
-                    "online_test_nrmse,{:.17g},{:.17g}\npublished_test_nrmse,{},{}\n",
-                    r.mean_test, r.standard_error_test, r.mean_train, r.mean_online,
-                    r.standard_error_online, r.experiment.published_nrmse,
+        fmt::format("what,mean,standard_error,diverged\ntest_nrmse,{},{},{}\ntrain_nrmse,{},,\n"
+                    "online_test_nrmse,{},{},{}\npublished_test_nrmse,{},{},\n",
+                    value(r.mean_test), value(r.standard_error_test), r.diverged,
+                    value(r.mean_train), value(r.mean_online), value(r.standard_error_online),
+                    r.online_diverged, r.experiment.published_nrmse,
                     r.experiment.published_standard_error));
 }
 

@@ -239,6 +239,31 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
   EXPECT_GT(p.counters().at("rebuilds")[0], 5);
 }
 
+TEST(Analog, MeasurementsArrivingLateFillTheirStandIns) {
+  // Every measurement arrives two samples late (missing at its step, then
+  // inserted): on a line the predictions are exact once a window is known,
+  // and the library fills as if they had come in time.
+  Eigen::MatrixXd line(3, 120);
+  for (int k = 0; k < 120; ++k)
+    line.col(k) << 4.0 * k, 1.0 - 2.0 * k, 50 + 0.25 * k;
+  AnalogPredictor p({}, 3);
+  RunInfo info = run_info({1, 5});
+  info.late_samples = 2;
+  p.prepare(info);
+  Forecast f;
+  for (int k = 0; k < 110; ++k) {
+    if (k >= 2) {
+      ASSERT_TRUE(p.insert(k - 2, line.col(k - 2)));
+    }
+    p.step(k, line.col(k), false, k + 1);
+    if (k >= 40) {
+      ASSERT_TRUE(p.forecast({k + 1.0, k + 5.0}, f));
+      EXPECT_LT((f.mean.col(1) - line.col(k + 5)).norm(), 1e-9) << "sample " << k;
+    }
+  }
+  EXPECT_GT(p.library_size(), 100);
+}
+
 TEST(Analog, ThinningKeepsTheLibraryWithinItsLimit) {
   AnalogOptions o;
   o.library = 100;

@@ -54,6 +54,7 @@ def cases():
                     ["summary.csv", "horizons.csv", "table.csv", "table.md", "anees.png"]))
     out.append(("experiment-identification", ["experiment", "identification", "--runs", "2"],
                 ["*.csv"]))
+    out.append(("experiment-ngrc", ["experiment", "ngrc"], ["*.csv"]))
     for m in ("cv", "ca"):
         out.append((f"experiment-consistency-{m}",
                     ["experiment", "comparison", str(experiments / f"consistency-{m}.yaml"),
