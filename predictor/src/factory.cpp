@@ -17,6 +17,24 @@ namespace chaostrack::predictor {
 
 namespace {
 
+// The mixture's default members: the analogues twice (invariant to heading,
+// and to position only, which keeps the wind's direction: they err
+// differently), the IMM (3 axes only), the robust OTP-SSCT, the CV Kalman
+// filter and the Singer filter (measured: predictor/README.md).
+ParameterList default_members(int dimension) {
+  ParameterList specs;
+  specs.push_back(as_member({"analog", "", {}}));
+  Parameters position;
+  position.set("invariance", std::string("position"));
+  position.set("mirror", false);
+  specs.push_back(as_member({"analog", "analog-position", position}));
+  if (dimension == 3) // the IMM needs x, y, z
+    specs.push_back(as_member({"imm", "", {}}));
+  for (const char *type : {"otp-ssct-robust", "cv-kalman", "singer"})
+    specs.push_back(as_member({type, "", {}}));
+  return specs;
+}
+
 // The mixture: its members are full specs, built by the registry in use
 // (plugins' and users' types included), so it is registered here, above the rooms.
 PredictorType mixture_type() {
@@ -28,7 +46,8 @@ PredictorType mixture_type() {
   members.key = "members";
   members.kind = ParameterKind::any;
   members.doc = "the member predictors, each a full spec ({type: ..., ...}); default analog, "
-                "imm (3 axes), otp-ssct-robust, cv-kalman, ca-kalman, singer";
+                "analog-position (invariance position, no mirror), imm (3 axes), "
+                "otp-ssct-robust, cv-kalman, singer";
   ParameterInfo rule;
   rule.key = "rule";
   rule.kind = ParameterKind::choice;
@@ -83,10 +102,7 @@ PredictorType mixture_type() {
     const auto seed = static_cast<std::uint64_t>(seed_value);
     ParameterList specs = p.specs("members");
     if (!p.has("members"))
-      for (const char *type :
-           {"analog", "imm", "otp-ssct-robust", "cv-kalman", "ca-kalman", "singer"})
-        if (std::string(type) != "imm" || dimension == 3) // the IMM needs x, y, z
-          specs.push_back(as_member({type, "", {}}));
+      specs = default_members(dimension);
     if (specs.empty())
       throw ParameterError("members", "a mixture needs at least one member");
     std::vector<std::unique_ptr<Predictor>> built;
