@@ -18,7 +18,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     otp_ssct/test_embedding.cpp otp_ssct/test_dynamic_split_window.cpp
     otp_ssct/test_spatiotemporal.cpp otp_ssct/test_otp_ssct.cpp otp_ssct/test_robust_otp_ssct.cpp
     otp_ssct/test_window_support.cpp
-    learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp analogues/test_analog.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
+    predictor/test_online_aggregation.cpp learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp analogues/test_analog.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     metrics/test_seed_tests.cpp
     scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp
