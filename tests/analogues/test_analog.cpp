@@ -329,4 +329,12 @@ TEST(Analog, OptionsAreCheckedWithTheOffendingKey) {
   AnalogOptions zero;
   zero.windows = 0;
   EXPECT_THROW(AnalogPredictor(zero, 3), ParameterError);
+  // Futures to 5000 samples ahead for 10 000 windows: 1.3 GiB, refused before allocating.
+  AnalogPredictor far({}, 3);
+  try {
+    far.prepare(run_info({1, 5000}));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument &e) {
+    EXPECT_NE(std::string(e.what()).find("GiB"), std::string::npos) << e.what();
+  }
 }

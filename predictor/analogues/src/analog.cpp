@@ -231,6 +231,14 @@ AnalogPredictor &AnalogPredictor::operator=(AnalogPredictor &&) noexcept = defau
 void AnalogPredictor::prepare(const RunInfo &info) {
   horizon_ = info.horizons.empty() ? 1 : std::max(1, info.horizons.back());
   late_ = std::max(0, info.late_samples);
+  // The library's columns (a window and its futures) stay within 1 GiB.
+  const double bytes = 8.0 * (features_ + static_cast<double>(dimension_) * horizon_) *
+                       (o_.library + pending_limit(o_.library) + 2);
+  if (bytes > 1024.0 * 1024 * 1024)
+    throw std::invalid_argument(fmt::format(
+        "analog: a library of {} windows with futures to {} samples ahead needs {:.1f} GiB "
+        "(at most 1): lower library or the largest horizon",
+        o_.library, horizon_, bytes / (1024.0 * 1024 * 1024)));
   // Kept samples: a window, its futures, and the late ones that may still change.
   const int keep = span_ + horizon_ + late_ + 2;
   history_.setZero(dimension_, 2 * keep);
