@@ -58,7 +58,7 @@ po::options_description describe(Options &o) {
       "Lorenz b")("gravity", po::value(&o.gravity)->default_value(o.gravity), "UAV gravity, m/s^2")(
       "integrator", po::value(&o.integrator)->default_value(o.integrator),
       "auto (uav3dof: arkode-dormand-prince, lorenz: cvode-adams), cvode-adams, cvode-bdf, "
-      "arkode-dormand-prince, arkode-fehlberg or rk4")(
+      "arkode-dormand-prince, arkode-fehlberg, arkode-bogacki-shampine or rk4")(
       "rtol", po::value(&o.rtol)->default_value(o.rtol), "relative tolerance (CVODE, ARKODE)")(
       "atol", po::value(&o.atol)->default_value(o.atol), "absolute tolerance (CVODE, ARKODE)")(
       "rk4-step", po::value(&o.rk4_step), "RK4 step, s (default: the sample interval)")(

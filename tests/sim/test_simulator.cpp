@@ -224,12 +224,29 @@ TEST_P(EveryIntegrator, LorenzMatchesAnIndependentTightIntegration) {
 INSTANTIATE_TEST_SUITE_P(Adaptive, EveryIntegrator, ::testing::ValuesIn(kAdaptive),
                          [](const auto &info) { return test_name(info.param); });
 
+TEST(Integrators, BogackiShampineFollowsLorenzAtItsTolerance) {
+  // RK23's tableau at rtol 1e-7 over one time unit of Lorenz: within 1e-4 of
+  // CVODE at 1e-11 (a 3rd-order method: about the tolerance times the growth).
+  SampleGrid grid;
+  grid.interval = 0.025;
+  grid.count = 41;
+  const Eigen::Vector3d x0(1, 1, 20);
+  const auto reference = simulate_lorenz(Lorenz(), x0, grid, tight("cvode-adams"));
+  const auto bs = simulate_lorenz(Lorenz(), x0, grid,
+                                  integrator_options("arkode-bogacki-shampine", 1e-7, 1e-7, 0.025));
+  const double error = (reference.states - bs.states).cwiseAbs().maxCoeff();
+  EXPECT_LT(error, 1e-4);
+  EXPECT_GT(error, 1e-12); // not the reference itself
+}
+
 TEST(Integrators, EveryMethodIsNamedAndAnUnknownOneListsThem) {
   for (const auto &m : integrator_methods())
     EXPECT_NO_THROW(integrator_options(m, 1e-8, 1e-8, 0.1)) << m;
   EXPECT_EQ(integrator_options("arkode-fehlberg", 1e-8, 1e-8, 0.1).erk.table,
             ErkTable::fehlberg_8_7);
   EXPECT_EQ(integrator_options("cvode-bdf", 1e-8, 1e-8, 0.1).cvode.method, CvodeMethod::bdf_dense);
+  EXPECT_EQ(integrator_options("arkode-bogacki-shampine", 1e-8, 1e-8, 0.1).erk.table,
+            ErkTable::bogacki_shampine_3_2);
   const std::string what = error_of([] { integrator_options("arkode-euler", 1, 1, 1); });
   EXPECT_NE(what.find("'arkode-euler'"), std::string::npos) << what;
   EXPECT_NE(what.find("arkode-dormand-prince"), std::string::npos) << what;
