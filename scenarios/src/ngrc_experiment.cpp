@@ -1,13 +1,13 @@
 #include "chaostrack/scenarios/ngrc_experiment.hpp"
 
 #include "chaostrack/predictor/reservoir/ngrc.hpp"
+#include "chaostrack/sim/csv_output.hpp"
 #include "chaostrack/sim/simulator.hpp"
 
 #include <Eigen/QR>
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <ostream>
 #include <stdexcept>
@@ -80,9 +80,8 @@ NgrcReport run_ngrc_experiment(const NgrcExperiment &e) {
   sim::SampleGrid grid;
   grid.interval = e.dt;
   grid.count = last_warm + train + lyap + 1;
-  sim::IntegratorOptions integrator =
+  const sim::IntegratorOptions integrator =
       sim::integrator_options(e.integrator, e.relative_tolerance, e.absolute_tolerance, e.dt);
-  integrator.erk.interpolant_degree = e.interpolant_degree;
   const sim::Trajectory truth = sim::simulate_lorenz(sim::Lorenz(), e.initial, grid, integrator);
   const Eigen::MatrixXd x = truth.states.transpose(); // 3 x samples
 
@@ -206,16 +205,15 @@ void print_ngrc_report(std::ostream &out, const NgrcReport &r) {
 }
 
 void write_ngrc_report(const NgrcReport &r, const std::filesystem::path &directory) {
-  std::filesystem::create_directories(directory);
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("cannot create output directory '{}': {}", directory.string(), ec.message()));
   const auto write = [&](const char *name, const std::string &text) {
-    const auto path = directory / name, partial = directory / (std::string(name) + ".partial");
-    {
-      std::ofstream out(partial);
-      out << text;
-      if (!out)
-        throw std::runtime_error(fmt::format("cannot write {}", partial.string()));
-    }
-    std::filesystem::rename(partial, path);
+    sim::AtomicOutputFile file(directory / name);
+    file.stream() << text;
+    file.commit();
   };
   // A diverged free run's NRMSE is left empty (and counted), not written as nan.
   const auto value = [](double v) {

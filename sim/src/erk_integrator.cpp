@@ -37,9 +37,6 @@ ARKODE_ERKTableID table_id(ErkTable table) {
 
 void ErkOptions::validate() const {
   check_solver_options("ARKODE", relative_tolerance, absolute_tolerance, max_steps_per_output);
-  if (interpolant_degree < 0 || interpolant_degree > 5)
-    throw std::invalid_argument(
-        fmt::format("ARKODE: interpolant degree {} must be in 0..5", interpolant_degree));
 }
 
 void ErkIntegrator::NVectorDeleter::operator()(N_Vector v) const { N_VDestroy(v); }
@@ -84,9 +81,6 @@ void ErkIntegrator::reset(double t0, const Eigen::VectorXd &x0) {
           "ERKStepSStolerances", t0);
     check(ERKStepSetTableNum(mem, table_id(options_.table)), "ERKStepSetTableNum", t0);
     check(ERKStepSetMaxNumSteps(mem, options_.max_steps_per_output), "ERKStepSetMaxNumSteps", t0);
-    if (options_.interpolant_degree > 0)
-      check(ERKStepSetInterpolantDegree(mem, options_.interpolant_degree),
-            "ERKStepSetInterpolantDegree", t0);
   } else {
     finished_ = statistics();
     ++finished_.restarts;

@@ -125,7 +125,9 @@ TEST(Analog, AMirroredLibraryPredictsATurnOnlyEverFlownTheOtherWay) {
   }
 }
 
-TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
+// The brute-force reference, invariant to heading (windows rotated and
+// mirrored) or to position only (neither: `mirror` is then ignored).
+void match_a_brute_force_search(bool heading) {
   // A wandering 3-D track with noise, a small library (its oldest windows
   // dropped, the tree rebuilt many times) and a few missing samples.
   std::mt19937 rng(7);
@@ -145,6 +147,7 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
   o.library = limit;
   o.decay = 0.7;
   o.weighting = AnalogOptions::Weighting::inverse;
+  o.invariance = heading ? AnalogOptions::Invariance::heading : AnalogOptions::Invariance::position;
   AnalogPredictor p(o, 3);
   p.prepare(run_info({1, H}));
 
@@ -159,7 +162,7 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
     for (int k = 0; k < m; ++k)
       f.segment(3 * k, 3) = seen.col(end - k) - seen.col(end - k - 1);
     c = 1, s = 0;
-    for (int k = 0; k < m; ++k) {
+    for (int k = 0; k < m && heading; ++k) {
       const double r = std::hypot(f[3 * k], f[3 * k + 1]);
       if (r > 1e-9) {
         c = f[3 * k] / r, s = f[3 * k + 1] / r;
@@ -194,12 +197,14 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
         w.futures.segment(3 * (h - 1), 3) << c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2];
       }
       windows.push_back(w);
-      Window mirrored = w;
-      for (int q = 0; q < m; ++q)
-        mirrored.features[3 * q + 1] *= -1;
-      for (int h = 0; h < H; ++h)
-        mirrored.futures[3 * h + 1] *= -1;
-      windows.push_back(mirrored);
+      if (heading) { // and mirrored
+        Window mirrored = w;
+        for (int q = 0; q < m; ++q)
+          mirrored.features[3 * q + 1] *= -1;
+        for (int h = 0; h < H; ++h)
+          mirrored.futures[3 * h + 1] *= -1;
+        windows.push_back(mirrored);
+      }
     }
     if (k < m + 1 || static_cast<int>(windows.size()) < K)
       continue;
@@ -237,6 +242,12 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) {
   EXPECT_GT(compared, 1000);
   EXPECT_EQ(p.library_size(), limit);
   EXPECT_GT(p.counters().at("rebuilds")[0], 5);
+}
+
+TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) { match_a_brute_force_search(true); }
+
+TEST(Analog, InvariantToPositionOnlyMatchesABruteForceSearchToo) {
+  match_a_brute_force_search(false);
 }
 
 TEST(Analog, MeasurementsArrivingLateFillTheirStandIns) {

@@ -394,3 +394,20 @@ TEST(Mixture, LateMeasurementsTeachTheWeights) {
   }
   EXPECT_GT(m->weights()[0], 0.99);
 }
+
+TEST(Mixture, DefaultMembersAreTheAnaloguesTheImmWithThreeAxesAndTheFilters) {
+  auto three = predictor_registry().build({"mixture", "", {}}, 3);
+  three.predictor->prepare(RunInfo{});
+  EXPECT_EQ(three.predictor->component_labels(),
+            (std::vector<std::string>{"analog", "analog-position", "imm", "otp-ssct-robust",
+                                      "cv-kalman", "singer"}));
+  // One axis (Lorenz x): no IMM, which needs x, y and z.
+  auto one = predictor_registry().build({"mixture", "", {}}, 1);
+  one.predictor->prepare(RunInfo{});
+  EXPECT_EQ(one.predictor->component_labels(),
+            (std::vector<std::string>{"analog", "analog-position", "otp-ssct-robust", "cv-kalman",
+                                      "singer"}));
+  const auto members = three.in_force.specs("members");
+  ASSERT_EQ(members.size(), 6u);
+  EXPECT_EQ(member_spec(members[1]).parameters.text("invariance", ""), "position");
+}

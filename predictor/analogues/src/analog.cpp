@@ -180,7 +180,9 @@ void AnalogPredictor::learn() {
   const int j = count_ - 1 - horizon_ - late_;
   if (j - span_ < 0 || !observed_[static_cast<std::size_t>(j)])
     return;
-  Eigen::VectorXd features(features_), futures(dimension_ * horizon_);
+  Eigen::VectorXd &features = window_, &futures = futures_;
+  features.resize(features_);
+  futures.resize(dimension_ * horizon_);
   double c, s;
   if (!embed(j, features, c, s) || !features.allFinite())
     return; // a stand-in from before the first measurement
@@ -286,8 +288,8 @@ void AnalogPredictor::predict() {
                            .segment((h - 1) * dimension_, dimension_);
         if (std::isnan(d[0]))
           continue;
-        const Eigen::VectorXd e = d - mean;
-        S.noalias() += (w[i] / total) * e * e.transpose();
+        deviation_ = d - mean;
+        S.noalias() += (w[i] / total) * deviation_ * deviation_.transpose();
       }
       // The weighted spread, unbiased for reliability weights: / (1 - sum w^2).
       const double effective = 1.0 - squares / (total * total);
@@ -296,18 +298,19 @@ void AnalogPredictor::predict() {
       S.diagonal().array() += 1e-12 * (1.0 + mean.squaredNorm()); // never singular
     }
   }
-  if (heading_back_) // back to the world frame
+  if (heading_back_) { // back to the world frame: the mean by R, the spread R S R^T
+    rotation_.setIdentity(dimension_, dimension_);
+    rotation_(0, 0) = cos_, rotation_(0, 1) = -sin_, rotation_(1, 0) = sin_, rotation_(1, 1) = cos_;
     for (int h = 0; h < horizon_; ++h) {
       auto m = means_.col(h);
       if (std::isnan(m[0]))
         continue;
       const double x = cos_ * m[0] - sin_ * m[1], y = sin_ * m[0] + cos_ * m[1];
       m[0] = x, m[1] = y;
-      Eigen::MatrixXd R = Eigen::MatrixXd::Identity(dimension_, dimension_);
-      R(0, 0) = cos_, R(0, 1) = -sin_, R(1, 0) = sin_, R(1, 1) = cos_;
       Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h)];
-      S = (R * S * R.transpose()).eval();
+      S = (rotation_ * S * rotation_.transpose()).eval();
     }
+  }
   // A horizon no neighbour has a measured future for: extrapolated (rare).
   for (int h = 1; h <= horizon_; ++h)
     if (std::isnan(means_(0, h - 1))) {

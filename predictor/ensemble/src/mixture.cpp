@@ -82,9 +82,9 @@ MixturePredictor::Horizon &MixturePredictor::horizon(int h) {
     Horizon fresh{Eigen::MatrixXd::Constant(N, K, 1.0 / static_cast<double>(N)),
                   Eigen::VectorXd::Zero(K), 0.0, nullptr};
     if (o_.rule == MixtureOptions::Rule::boa)
-      fresh.aggregation = std::make_shared<BernsteinAggregation>(members_.size());
+      fresh.aggregation = std::make_unique<BernsteinAggregation>(members_.size());
     else if (o_.rule == MixtureOptions::Rule::ml_poly)
-      fresh.aggregation = std::make_shared<PolynomialAggregation>(members_.size());
+      fresh.aggregation = std::make_unique<PolynomialAggregation>(members_.size());
     it = horizons_.emplace(h, std::move(fresh)).first;
   }
   return it->second;

@@ -129,6 +129,30 @@ double RobustOtpSsctPredictor::fit_candidate(int c, const Eigen::Ref<const Eigen
   return o_.selection == RobustOtpSsctOptions::Selection::aicc ? fit.aicc : fit.score;
 }
 
+int RobustOtpSsctPredictor::build_rows(const Eigen::Ref<const Eigen::VectorXd> &z, int offset,
+                                       int ahead, bool only_clean) {
+  const std::vector<char> &observed = history_.observed;
+  const auto clean = [&](int end) {
+    if (!observed[static_cast<std::size_t>(offset + end + ahead)])
+      return false;
+    for (int j = 0; j <= span_; ++j) // every sample the row's inputs reach
+      if (!observed[static_cast<std::size_t>(offset + end - j)])
+        return false;
+    return true;
+  };
+  ends_.clear();
+  int rows = 0;
+  for (int end = span_; end + ahead < z.size(); ++end) {
+    if (only_clean && !clean(end))
+      continue;
+    ends_.push_back(end);
+    y_[rows] = (z[end + ahead] - z[end]) / input_scale_;
+    row_weights_[rows] = weights_[end - span_];
+    ++rows;
+  }
+  return rows;
+}
+
 double RobustOtpSsctPredictor::fit_and_predict() {
   const int available = history_.size();
   const Eigen::Map<const Eigen::VectorXd> all(history_.values.data(), available);
@@ -153,35 +177,13 @@ double RobustOtpSsctPredictor::fit_and_predict() {
     spatiotemporal_features(recency_.head(W), points_, partial_.head(W));
     spatiotemporal_weights(largest, partial_.head(W), span_, L, weights_.head(L));
   }
-  // Rows touching a stand-in for a missing sample are left out while at
-  // least 5 remain (the learners' rule): the fit is of observed samples.
-  const auto clean = [&](int end) {
-    if (!observed[static_cast<std::size_t>(offset + end + 1)])
-      return false;
-    for (int j = 0; j <= span_; ++j) // every sample the row's inputs reach
-      if (!observed[static_cast<std::size_t>(offset + end - j)])
-        return false;
-    return true;
-  };
-  const auto build = [&](bool only_clean) {
-    ends_.clear();
-    int rows = 0;
-    for (int l = 0; l < L; ++l) {
-      const int end = span_ + l;
-      if (only_clean && !clean(end))
-        continue;
-      ends_.push_back(end);
-      y_[rows] = (z[end + 1] - z[end]) / input_scale_;
-      row_weights_[rows] = weights_[l];
-      ++rows;
-    }
-    return rows;
-  };
   if (!o_.spatiotemporal_weights)
     weights_.head(std::max(L, 0)).setOnes();
-  int rows = build(true);
+  // Rows touching a stand-in for a missing sample are left out while at
+  // least 5 remain (the learners' rule): the fit is of observed samples.
+  int rows = build_rows(z, offset, 1, true);
   if (rows < 5)
-    rows = build(false);
+    rows = build_rows(z, offset, 1, false);
   if (row_weights_.head(rows).sum() <= 0)
     row_weights_.head(rows).setOnes();
 
@@ -222,45 +224,21 @@ std::optional<double> RobustOtpSsctPredictor::direct(int h) {
     return std::nullopt;
   const auto z = z_.head(W);
   const Eigen::VectorXd &u = u_; // the last fit's inputs, at its scale
-  const std::vector<char> &observed = history_.observed;
-  const auto clean = [&](int end) {
-    if (!observed[static_cast<std::size_t>(offset + end + h)])
-      return false;
-    for (int j = 0; j <= span_; ++j)
-      if (!observed[static_cast<std::size_t>(offset + end - j)])
-        return false;
-    return true;
-  };
-  // Rows as the step's (its weights), their targets h samples ahead.
-  const auto build = [&](bool only_clean) {
-    ends_.clear();
-    int rows = 0;
-    for (int end = span_; end + h < W; ++end) {
-      if (only_clean && !clean(end))
-        continue;
-      ends_.push_back(end);
-      y_[rows] = (z[end + h] - z[end]) / input_scale_;
-      row_weights_[rows] = o_.spatiotemporal_weights ? weights_[end - span_] : 1.0;
-      ++rows;
-    }
-    return rows;
-  };
   // At least 10 rows and twice the features: fewer fit a long horizon
   // wildly (measured), and the iterated map is used instead.
   const VolterraStructure &chosen = candidates_[static_cast<std::size_t>(chosen_)];
   const int needed = std::max(10, 2 * chosen.kernel_count());
-  int rows = build(true);
+  int rows = build_rows(z, offset, h, true);
   if (rows < needed)
-    rows = build(false);
+    rows = build_rows(z, offset, h, false);
   if (rows < needed)
     return std::nullopt;
   if (row_weights_.head(rows).sum() <= 0)
     row_weights_.head(rows).setOnes();
   fit_candidate(chosen_, u, rows, direct_fit_);
   ++direct_fits_;
-  const VolterraStructure &s = candidates_[static_cast<std::size_t>(chosen_)];
-  auto row = newest_.head(s.kernel_count());
-  s.features(u, W - 1, row);
+  auto row = newest_.head(chosen.kernel_count());
+  chosen.features(u, W - 1, row);
   return norm_.centre + norm_.scale * (z[W - 1] + input_scale_ * row.dot(direct_fit_.coefficients));
 }
 

@@ -128,28 +128,7 @@ void NgrcPredictor::fit_and_predict() {
   if (!(scale_ > 1e-12))
     scale_ = 1.0;
   z_ = (raw.colwise() - centre_) / scale_;
-  const auto clean = [&](int end) {
-    if (!observed_[static_cast<std::size_t>(first + end + 1)])
-      return false;
-    for (int j = 0; j <= span_; j += o_.skip)
-      if (!observed_[static_cast<std::size_t>(first + end - j)])
-        return false;
-    return true;
-  };
-  const auto build = [&](bool only_clean) {
-    int rows = 0;
-    for (int end = span_; end + 1 < n; ++end) {
-      if (only_clean && !clean(end))
-        continue;
-      features(z_, end, X_.row(rows));
-      Y_.row(rows) = (z_.col(end + 1) - z_.col(end)).transpose();
-      ++rows;
-    }
-    return rows;
-  };
-  int rows = build(true);
-  if (rows < 5)
-    rows = build(false);
+  const int rows = build_rows(1, X_, Y_);
   const auto X = X_.topRows(rows);
   if (o_.criterion == RidgeCriterion::fixed) { // their Eq. 4: W = (X'X + lambda I)^-1 X'Y
     A_.noalias() = X.transpose() * X;
@@ -223,40 +202,43 @@ bool NgrcPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &ob
   return true;
 }
 
-bool NgrcPredictor::direct(const std::vector<int> &steps) {
+int NgrcPredictor::build_rows(int ahead, Eigen::MatrixXd &X, Eigen::MatrixXd &Y) const {
   const int n = o_.window, first = count_ - n;
+  if (X.rows() < n - ahead - span_)
+    X.resize(n - ahead - span_, features_);
+  if (Y.rows() < X.rows())
+    Y.resize(X.rows(), dimension_);
+  const auto clean = [&](int end) {
+    if (!observed_[static_cast<std::size_t>(first + end + ahead)])
+      return false;
+    for (int j = 0; j <= span_; j += o_.skip)
+      if (!observed_[static_cast<std::size_t>(first + end - j)])
+        return false;
+    return true;
+  };
+  const auto build = [&](bool only_clean) {
+    int rows = 0;
+    for (int end = span_; end + ahead < n; ++end) {
+      if (only_clean && !clean(end))
+        continue;
+      features(z_, end, X.row(rows));
+      Y.row(rows) = (z_.col(end + ahead) - z_.col(end)).transpose();
+      ++rows;
+    }
+    return rows;
+  };
+  const int rows = build(true);
+  return rows < 5 ? build(false) : rows;
+}
+
+bool NgrcPredictor::direct(const std::vector<int> &steps) {
+  const int n = o_.window;
   features(z_, n - 1, row_);
   direct_.resize(dimension_, static_cast<Eigen::Index>(steps.size()));
-  std::vector<int> ends;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const int h = steps[i];
-    // Rows whose inputs and h-ahead target were measured, while 5 remain;
-    // the newest is h samples back (its target is the newest sample).
-    const auto clean = [&](int end) {
-      if (!observed_[static_cast<std::size_t>(first + end + h)])
-        return false;
-      for (int j = 0; j <= span_; j += o_.skip)
-        if (!observed_[static_cast<std::size_t>(first + end - j)])
-          return false;
-      return true;
-    };
-    Xd_.resize(std::max(n - h - span_, 0), features_);
-    Yd_.resize(Xd_.rows(), dimension_);
-    const auto build = [&](bool only_clean) {
-      ends.clear();
-      for (int end = span_; end + h < n; ++end) {
-        if (only_clean && !clean(end))
-          continue;
-        const auto k = static_cast<Eigen::Index>(ends.size());
-        features(z_, end, Xd_.row(k));
-        Yd_.row(k) = (z_.col(end + h) - z_.col(end)).transpose();
-        ends.push_back(end);
-      }
-      return static_cast<int>(ends.size());
-    };
-    int rows = build(true);
-    if (rows < 5)
-      rows = build(false);
+    // The newest row is h samples back: its target is the newest sample.
+    const int rows = build_rows(h, Xd_, Yd_);
     if (rows < 2)
       return false;
     const auto X = Xd_.topRows(rows);

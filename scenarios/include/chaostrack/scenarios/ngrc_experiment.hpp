@@ -46,7 +46,6 @@ struct NgrcExperiment {
   // The trajectory: integrator_options(method, relative, absolute tolerance).
   std::string integrator = "cvode-adams";
   double relative_tolerance = 1e-11, absolute_tolerance = 1e-11;
-  int interpolant_degree = 0; // ARKODE's dense output degree; 0: its default
   double published_nrmse = 1.5e-3, published_standard_error = 0.3e-3;
   void validate() const; // throws std::invalid_argument naming the field
 };

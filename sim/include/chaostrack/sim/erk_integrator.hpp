@@ -30,8 +30,6 @@ struct ErkOptions {
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-8;
   long max_steps_per_output = 100000;
-  // The dense output's Hermite degree between steps, 1..5; 0: ARKODE's default.
-  int interpolant_degree = 0;
   void validate() const; // throws std::invalid_argument
 };
 

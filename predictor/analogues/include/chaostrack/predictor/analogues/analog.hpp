@@ -91,6 +91,8 @@ private:
   int count_ = 0;
   std::unique_ptr<Library> library_;
   Eigen::VectorXd query_, prediction_;
+  Eigen::VectorXd window_, futures_, deviation_; // scratch of learn() and predict()
+  Eigen::MatrixXd rotation_;
   std::vector<int> neighbour_index_; // the last query's, nearest first
   std::vector<double> neighbour_distance_;
   double cos_ = 1, sin_ = 0;

@@ -98,7 +98,7 @@ private:
     Eigen::MatrixXd w;                              // fixed-share: members x candidates
     Eigen::VectorXd loss;                           // each candidate's own squared error so far
     double largest_error = 0;                       // B^2 so far
-    std::shared_ptr<OnlineAggregation> aggregation; // boa, ml-poly
+    std::unique_ptr<OnlineAggregation> aggregation; // boa, ml-poly
   };
   struct Pending { // predictions waiting for the sample they were for
     double time;

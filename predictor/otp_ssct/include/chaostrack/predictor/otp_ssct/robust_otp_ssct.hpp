@@ -82,6 +82,12 @@ private:
   const Eigen::VectorXd &inputs(const Eigen::Ref<const Eigen::VectorXd> &z, bool fit_scale);
   // Fills X_ with candidate c's features of the rows, fits, returns the selection score.
   double fit_candidate(int c, const Eigen::Ref<const Eigen::VectorXd> &z, int rows, RidgeFit &fit);
+  // The rows of the normalised window z (offset: its first sample in the
+  // history) whose sample `ahead` samples on it holds: ends_, y_ (the
+  // increment to it) and row_weights_ (weights_'s); with only_clean, those
+  // whose samples were all measured. Returns their count.
+  int build_rows(const Eigen::Ref<const Eigen::VectorXd> &z, int offset, int ahead,
+                 bool only_clean);
   // The direct prediction h > 1 samples ahead of the last step's window, or
   // none with too few rows.
   std::optional<double> direct(int h);

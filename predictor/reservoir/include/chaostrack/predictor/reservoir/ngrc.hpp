@@ -70,6 +70,10 @@ private:
   // The next sample after column `last` of the normalised z, guarded per axis
   // against `raw` (the same samples in metres) with its observed flags.
   Eigen::VectorXd next_of(const Eigen::Ref<const Eigen::MatrixXd> &z, int last) const;
+  // The window's rows (features of z_ into X, the increment `ahead` samples
+  // on into Y, both grown if short) whose inputs and target were measured,
+  // while 5 remain, else every row; returns their count.
+  int build_rows(int ahead, Eigen::MatrixXd &X, Eigen::MatrixXd &Y) const;
   // Direct fits for every horizon of `steps` (samples ahead, ascending, > 1)
   // into direct_ (dimension x steps.size()); false with too few rows.
   bool direct(const std::vector<int> &steps);
