@@ -21,10 +21,12 @@ if(CHAOSTRACK_BUILD_TESTS)
     predictor/test_online_aggregation.cpp learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp analogues/test_analog.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     metrics/test_seed_tests.cpp
-    scenarios/test_scenarios.cpp scenarios/test_recorded_track.cpp scenarios/test_flight_logs.cpp
-    scenarios/test_identification_experiment.cpp scenarios/test_comparison_experiment.cpp
-    scenarios/test_sweep.cpp scenarios/test_runner.cpp scenarios/test_horizons.cpp
-    scenarios/test_expectations.cpp scenarios/test_tuning.cpp scenarios/test_ngrc_experiment.cpp
+    scenarios/file/test_scenario.cpp scenarios/tracks/test_recorded_track.cpp
+    scenarios/tracks/test_flight_logs.cpp scenarios/run/test_runner.cpp
+    scenarios/run/test_horizons.cpp scenarios/run/test_tuning.cpp scenarios/sweeps/test_sweep.cpp
+    scenarios/experiments/test_identification_experiment.cpp
+    scenarios/experiments/test_comparison_experiment.cpp
+    scenarios/experiments/test_ngrc_experiment.cpp scenarios/expectations/test_expectations.cpp
     report/test_report.cpp
     render/test_render.cpp render/test_video_encoder.cpp external/test_external.cpp external/test_external_protocol.cpp plugins/test_plugins.cpp
     main.cpp test_paths.cpp)

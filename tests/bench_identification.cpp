@@ -1,4 +1,4 @@
-// Identification speed (issue targets: one PSO identification of the
+// Identification speed (targets: one PSO identification of the
 // experiment-1 model, N = 100, 500 iterations, 200 samples, <= 50 ms; one WLS
 // solve of it <= 20 us).
 #include "chaostrack/predictor/identification/identification.hpp"

@@ -1,11 +1,11 @@
 // Step time of every predictor of experiment 3 on the paper's UAV run, after
-// the warm-up of the first window: OTP-SSCT (issue targets on this 2-core
+// the warm-up of the first window: OTP-SSCT (targets on this 2-core
 // machine: faithful <= 1 ms, WLS <= 10 us per 3-axis step), OTP-SSCT with
 // experiment 2's identifiers, the learners on its window, the IMM and the
 // Kalman filters. BM_StepAndForecast adds the forecast at one later horizon
 // after each step: its cost over BM_Step is the cost of that horizon.
 // BM_StepLate delivers every measurement `late` samples after it was taken
-// (issue 19): each step is a missing sample after one late insert, so its
+// (a sensor latency): each step is a missing sample after one late insert, so its
 // cost over BM_Step is that of re-filtering (the filters) or inserting (the
 // window predictors).
 #include "chaostrack/predictor/analogues/analog.hpp"

@@ -1,11 +1,11 @@
-// Rendering plus encoding speed of the error video (issue target: >= 100
+// Rendering plus encoding speed of the error video (target: >= 100
 // frames/s at 1280x720), on the paper's UAV run with its ten predictors: the
 // overview, the follow view, the side view, the error trace and the RMSE list.
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/render/video_encoder.hpp"
 #include "chaostrack/render/video_frames.hpp"
-#include "chaostrack/scenarios/runner.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
 #include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>

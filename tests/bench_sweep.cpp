@@ -1,7 +1,7 @@
-// Sweep throughput, cases per second, on 1 and 2 threads (issue target on
+// Sweep throughput, cases per second, on 1 and 2 threads (target on
 // this 2-core machine: 2 threads at least 1.8 x one): the shipped UAV sweep's
 // scenario and a mix of cheap and costly predictors, 40 cases.
-#include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>

@@ -3,7 +3,7 @@
 // report) is a bug. Whatever parses must save and load back to the same
 // scenario (its saved form a fixed point): otherwise the fuzzer aborts.
 #include "chaostrack/predictor/plugin.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
 
 #include <cstddef>
 #include <cstdint>

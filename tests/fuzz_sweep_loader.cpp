@@ -5,8 +5,8 @@
 // seeds name; what loads must have its cases in order and within the
 // sweep's scenarios and predictors.
 #include "chaostrack/predictor/plugin.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
-#include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "test_paths.hpp"
 
 #include <unistd.h>

@@ -4,9 +4,9 @@
 // increasing times and finite positions within sim::kMaxLength. The first
 // byte picks the reader (0xF0-0xF3: IGC with GPS or pressure altitude, GPX)
 // or the CSV column form and time unit; the rest is the file.
-#include "chaostrack/scenarios/flight_logs.hpp"
-#include "chaostrack/scenarios/recorded_track.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/tracks/flight_logs.hpp"
+#include "chaostrack/scenarios/tracks/recorded_track.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/sim/units.hpp"
 
 #include <unistd.h>

@@ -4,7 +4,7 @@
 
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/report/junit.hpp"
-#include "chaostrack/scenarios/run_outputs.hpp"
+#include "chaostrack/scenarios/run/run_outputs.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers of the chaostrack subcommands: bad input is reported as one
 // line and exit code 2, a failed run as one line and exit code 1.
-#include "chaostrack/scenarios/expectations.hpp"
+#include "chaostrack/scenarios/expectations/expectations.hpp"
 
 #include <filesystem>
 #include <functional>

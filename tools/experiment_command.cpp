@@ -3,9 +3,9 @@
 #include "cli_common.hpp"
 
 #include "chaostrack/render/experiment_plots.hpp"
-#include "chaostrack/scenarios/comparison_experiment.hpp"
-#include "chaostrack/scenarios/identification_experiment.hpp"
-#include "chaostrack/scenarios/ngrc_experiment.hpp"
+#include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
+#include "chaostrack/scenarios/experiments/identification_experiment.hpp"
+#include "chaostrack/scenarios/experiments/ngrc_experiment.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>

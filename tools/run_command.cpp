@@ -5,10 +5,10 @@
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/report/junit.hpp"
-#include "chaostrack/scenarios/run_outputs.hpp"
-#include "chaostrack/scenarios/runner.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
-#include "chaostrack/sim/csv_output.hpp"
+#include "chaostrack/scenarios/expectations/expectations.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/run_outputs.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -213,16 +212,17 @@ int run_command(const std::vector<std::string> &args) {
       const auto result = run_scenario(sc, run_options);
       for (const auto &w : result.series.warnings)
         std::cerr << fmt::format("chaostrack run: {}: warning: {}\n", sc.name, w);
-      write_run_outputs(sc, result, dir);
+      const auto run_outcomes = evaluate_expectations(sc, result);
+      const auto expectations = expectations_json(run_outcomes);
+      write_run_outputs(sc, result, expectations, dir);
       print_table(std::cout, result);
       for (const auto &why : result.unscored()) { // outputs written, the run failed
         std::cerr << fmt::format("chaostrack run: {}: {}\n", sc.name, why);
         ++failures;
       }
       written.emplace_back(dir, sc.name);
-      const auto run_outcomes = evaluate_expectations(sc, result);
       outcomes.insert(outcomes.end(), run_outcomes.begin(), run_outcomes.end());
-      report::RunRecord record{sc.name, dir, metrics_json(sc, result)};
+      report::RunRecord record{sc.name, dir, metrics_json(sc, result, expectations)};
       // Plots and video come after the metrics: a failure here keeps them.
       if (sc.outputs.plots && !vm.count("no-plots"))
         render::write_run_plots(result, dir,
@@ -259,17 +259,10 @@ int run_command(const std::vector<std::string> &args) {
   if (many && !written.empty()) {
     // One table of every scenario's metrics.
     try {
-      sim::AtomicOutputFile summary(root / "summary.csv");
-      bool header = true;
-      for (const auto &[dir, name] : written) {
-        std::ifstream in(dir / "metrics.csv");
-        std::string line;
-        for (bool first = true; std::getline(in, line); first = false)
-          if (!first || header)
-            summary.stream() << line << '\n';
-        header = false;
-      }
-      summary.commit();
+      std::vector<fs::path> dirs;
+      for (const auto &w : written)
+        dirs.push_back(w.first);
+      write_suite_summary(root / "summary.csv", dirs);
       std::cout << fmt::format("summary of {} scenarios -> {}\n", written.size(),
                                (root / "summary.csv").string());
     } catch (const std::exception &e) {

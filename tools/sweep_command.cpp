@@ -1,10 +1,10 @@
-// chaostrack sweep: noise sweeps (scenarios/include/chaostrack/scenarios/sweep.hpp).
+// chaostrack sweep: noise sweeps (chaostrack/scenarios/sweeps/sweep.hpp).
 // Threads on one machine, --shard i/N for a batch scheduler, and, when built
 // with OpenMPI and started by mpirun, one shard per rank merged by rank 0.
 #include "cli_common.hpp"
 
 #include "chaostrack/render/sweep_plots.hpp"
-#include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <thread>
+#include <tuple>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -77,29 +78,6 @@ private:
   std::chrono::steady_clock::time_point last_{};
 };
 
-fs::path shard_file(const fs::path &dir, int i, int n) {
-  return dir / fmt::format("results.shard-{}-of-{}.jsonl", i, n);
-}
-
-// "123" -> 123; anything else (empty, a sign, over 6 digits) -> -1. (No
-// std::regex: GCC 12 warns inside it under the sanitizers.)
-int small_number(const std::string &s) {
-  if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos)
-    return -1;
-  return std::stoi(s);
-}
-
-bool is_shard_file(const std::string &name) {
-  const std::string head = "results.shard-", tail = ".jsonl";
-  if (name.size() <= head.size() + tail.size() || name.compare(0, head.size(), head) != 0 ||
-      name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
-    return false;
-  const std::string middle = name.substr(head.size(), name.size() - head.size() - tail.size());
-  const auto of = middle.find("-of-");
-  return of != std::string::npos && small_number(middle.substr(0, of)) >= 0 &&
-         small_number(middle.substr(of + 4)) > 0;
-}
-
 struct Settings {
   std::string file, out, shard, junit, summary_md;
   int threads = 0, limit = 0;
@@ -151,12 +129,7 @@ int finish(const Sweep &sweep, const std::vector<CaseResult> &results, const fs:
 }
 
 int merge(const Sweep &sweep, const fs::path &dir, const Settings &settings) {
-  std::vector<fs::path> files;
-  if (fs::is_directory(dir))
-    for (const auto &e : fs::directory_iterator(dir))
-      if (is_shard_file(e.path().filename().string()))
-        files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const auto files = shard_results_files(dir);
   if (files.empty())
     throw std::invalid_argument(
         fmt::format("no shard results (results.shard-I-of-N.jsonl) in {}", dir.string()));
@@ -169,7 +142,8 @@ int merge(const Sweep &sweep, const fs::path &dir, const Settings &settings) {
 int run_local(const Settings &s, const Sweep &sweep, const fs::path &dir, int shard_index,
               int shard_count, bool show_progress) {
   const bool sharded = shard_count > 1;
-  SweepResults results(sharded ? shard_file(dir, shard_index, shard_count) : dir / "results.jsonl",
+  SweepResults results(sharded ? shard_results_file(dir, shard_index, shard_count)
+                               : dir / "results.jsonl",
                        sweep, shard_index, shard_count);
   SweepRunOptions o;
   o.threads = s.threads;
@@ -187,7 +161,7 @@ int run_local(const Settings &s, const Sweep &sweep, const fs::path &dir, int sh
     std::cout << fmt::format("shard {}/{}: {} of {} cases done, {} failed -> {}\n", shard_index,
                              shard_count, results.results().size(),
                              shard_cases(sweep, shard_index, shard_count).size(), failed,
-                             shard_file(dir, shard_index, shard_count).string());
+                             shard_results_file(dir, shard_index, shard_count).string());
     return failed ? kExitFailure : kExitOk;
   }
   return finish(sweep, results.results(), dir, s);
@@ -286,11 +260,10 @@ int sweep_command(const std::vector<std::string> &args) {
     if (vm.count("limit") && s.limit < 1)
       throw po::error(fmt::format("--limit must be >= 1, got {}", s.limit));
     if (!s.shard.empty()) {
-      const auto slash = s.shard.find('/');
-      shard_index = small_number(s.shard.substr(0, slash));
-      shard_count = slash == std::string::npos ? -1 : small_number(s.shard.substr(slash + 1));
-      if (shard_index < 0 || shard_count < 0)
+      const auto shard = parse_shard(s.shard);
+      if (!shard)
         throw po::error(fmt::format("--shard must be i/N, got '{}'", s.shard));
+      std::tie(shard_index, shard_count) = *shard;
       if (shard_count < 1 || shard_index >= shard_count)
         throw po::error(fmt::format("--shard {}: need 0 <= i < N", s.shard));
     }

@@ -3,15 +3,14 @@
 #include "cli_common.hpp"
 
 #include "chaostrack/render/tune_plots.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
-#include "chaostrack/scenarios/tuning.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/tuning.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <unistd.h>
 
@@ -150,33 +149,9 @@ int tune_command(const std::vector<std::string> &args) {
       std::cerr << '\n';
     const fs::path dir =
         out.empty() ? fs::path("results") / ("tune-" + scenario.name) : fs::path(out);
-    fs::create_directories(dir);
-    {
-      std::ofstream y(dir / "tuned.yaml"), j(dir / "tune.json");
-      y << scenarios::tuned_yaml(report, t);
-      j << scenarios::tune_json(report, t);
-      if (!y || !j)
-        throw std::runtime_error(fmt::format("cannot write {}", dir.string()));
-    }
+    scenarios::write_tune_outputs(report, t, dir);
     render::write_tune_plot(report, dir / "convergence.png");
-    std::cout << fmt::format("{}: {} on {} ({} evaluations in {:.1f} s, stopped by {})\n",
-                             scenario.name, report.given.display_name(), report.objective,
-                             report.evaluations.size(), report.seconds, report.stop_reason);
-    for (const auto &p : report.parameters)
-      std::cout << fmt::format("  {:<22} {:>12.6g} -> {:<12.6g} searched [{:.4g}, {:.4g}]{}\n",
-                               p.key, p.start, p.tuned, p.lo, p.hi, p.log_scale ? " (log)" : "");
-    double given = 0, tuned = 0;
-    for (std::size_t i = 0; i < report.test_objective_given.size(); ++i) {
-      given += report.test_objective_given[i];
-      tuned += report.test_objective_tuned[i];
-    }
-    const double m =
-        static_cast<double>(std::max<std::size_t>(report.test_objective_given.size(), 1));
-    std::cout << fmt::format("  test ({}): objective {:.6g} given, {:.6g} tuned; tuned against "
-                             "given: {}\n",
-                             report.recorded ? "the rest of the track"
-                                             : fmt::format("{} seeds", report.test_seeds.size()),
-                             given / m, tuned / m, report.verdict);
+    std::cout << scenarios::tune_report_text(report);
     std::cout << "  -> " << (dir / "tuned.yaml").string() << ", " << (dir / "tune.json").string()
               << ", " << (dir / "convergence.png").string() << '\n';
     return kExitOk;

@@ -10,12 +10,12 @@
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/render/sweep_plots.hpp"
 #include "chaostrack/report/html_report.hpp"
-#include "chaostrack/scenarios/expectations.hpp"
-#include "chaostrack/scenarios/run_outputs.hpp"
-#include "chaostrack/scenarios/runner.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
-#include "chaostrack/scenarios/sweep.hpp"
-#include "chaostrack/scenarios/tuning.hpp"
+#include "chaostrack/scenarios/expectations/expectations.hpp"
+#include "chaostrack/scenarios/run/run_outputs.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
+#include "chaostrack/scenarios/run/tuning.hpp"
 #include "chaostrack/sim/sensor.hpp"
 
 #include "python_predictor.hpp"
@@ -277,7 +277,9 @@ void chaostrack::python::define_module(py::module_ &m) {
            "Why each predictor that scored nothing did; the CLI fails a run with any")
       .def("metrics_json",
            [](const scenarios::RunResult &r) {
-             return scenarios::metrics_json(r.resolved, r).dump();
+             const auto outcomes = scenarios::evaluate_expectations(r.resolved, r);
+             return scenarios::metrics_json(r.resolved, r, scenarios::expectations_json(outcomes))
+                 .dump();
            })
       .def(
           "expectations",
@@ -303,14 +305,16 @@ void chaostrack::python::define_module(py::module_ &m) {
           [](const scenarios::RunResult &r, const std::filesystem::path &dir, bool plots,
              bool video) {
             py::gil_scoped_release release;
-            scenarios::write_run_outputs(r.resolved, r, dir);
+            const auto expectations =
+                scenarios::expectations_json(scenarios::evaluate_expectations(r.resolved, r));
+            scenarios::write_run_outputs(r.resolved, r, expectations, dir);
             if (plots)
               render::write_run_plots(r, dir);
             if (video)
               render::write_run_video(r, dir / "video.mp4");
             // Last, as chaostrack run writes it: it links the files that exist.
             report::write_run_report(
-                {r.resolved.name, dir, scenarios::metrics_json(r.resolved, r)});
+                {r.resolved.name, dir, scenarios::metrics_json(r.resolved, r, expectations)});
           },
           py::arg("directory"), py::arg("plots") = true, py::arg("video") = true);
 

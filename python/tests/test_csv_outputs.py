@@ -1,4 +1,4 @@
-"""Every CSV the project writes has one header and fixed fields (issue 17):
+"""Every CSV the project writes has one header and fixed fields:
 each file read with Python's csv module, every row as long as its header."""
 import csv
 import subprocess

@@ -1,4 +1,4 @@
-# The radar run with 0.5 s of jittered latency (issue 19): each measurement
+# The radar run with 0.5 s of jittered latency: each measurement
 # arrives 0.4-0.6 s after it was taken (uniform), so they often overtake one
 # another. The filters re-filter from their stored history; the window
 # predictors insert into their window.

@@ -1,4 +1,4 @@
-# The random-maneuver flight seen by a radar at a fixed site (issue 19).
+# The random-maneuver flight seen by a radar at a fixed site.
 name: random-maneuvers-radar
 description: "Seeded random maneuvers watched by a radar 3 km off the start: 5 m in range, 0.1 deg in azimuth and elevation (about 5 m across at 3 km, growing with range), 0.5 m/s range rate, 90 % detection. The filters are given each measurement's converted covariance."
 seed: 1

@@ -5,8 +5,8 @@
 // persistence and the files are there.
 #include <chaostrack/predictor/factory.hpp>
 #include <chaostrack/render/run_render.hpp>
-#include <chaostrack/scenarios/run_outputs.hpp>
-#include <chaostrack/scenarios/runner.hpp>
+#include <chaostrack/scenarios/run/run_outputs.hpp>
+#include <chaostrack/scenarios/run/runner.hpp>
 
 #include "alpha_beta.hpp"
 
@@ -36,7 +36,7 @@ int main(int argc, char **argv) {
   options.max_samples = 150;
   const auto result = ct::scenarios::run_scenario(scenario, options);
   const std::filesystem::path out = argv[2];
-  ct::scenarios::write_run_outputs(scenario, result, out);
+  ct::scenarios::write_run_outputs(scenario, result, nlohmann::json::array(), out);
   ct::render::write_run_plots(result, out);
   ct::scenarios::print_table(std::cout, result);
   const auto &mine = result.predictors[1].next().against_truth;

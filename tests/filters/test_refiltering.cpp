@@ -1,4 +1,4 @@
-// Late measurements by re-filtering (issue 19): a filter fed delayed,
+// Late measurements by re-filtering: a filter fed delayed,
 // out-of-order measurements equals, to 1e-9 at every step, the same filter fed
 // in order (each at its own time) the measurements that have arrived by then.
 #include "chaostrack/predictor/filters/imm.hpp"

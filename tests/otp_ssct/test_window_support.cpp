@@ -1,4 +1,4 @@
-// Late samples in a window (issue 19): the grid offset of a late sample, the
+// Late samples in a window: the grid offset of a late sample, the
 // stand-ins refilled around it and the continuation after it, against hand
 // computations and an independent least-squares fit; a window predictor fed
 // every sample late still predicts a straight line exactly.

@@ -2,9 +2,9 @@
 // into this test program's registry, from the C++ API, a scenario and a sweep;
 // each way a plugin can be wrong, with its message.
 #include "chaostrack/predictor/plugin.hpp"
-#include "chaostrack/scenarios/runner.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
-#include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include "registry_fixture.hpp"
 #include "test_helpers.hpp"

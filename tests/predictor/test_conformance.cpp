@@ -3,8 +3,8 @@
 // same seed and from its resolved scenario, and refuses a bad value of each
 // numeric parameter naming that parameter.
 #include "chaostrack/predictor/factory.hpp"
-#include "chaostrack/scenarios/runner.hpp"
-#include "chaostrack/scenarios/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
 
 #include "test_paths.hpp"
 
@@ -108,7 +108,7 @@ TEST_P(Conformance, SameSeedSameBitsAndTheResolvedScenarioRepeatsTheRun) {
   }
 }
 
-// Issue 19: with jittered latency every measurement arrives late (0.3 to
+// With jittered latency every measurement arrives late (0.3 to
 // 0.8 s on a 0.2 s grid, out of order); every type takes each one (none
 // dropped), still predicts, and repeats itself.
 TEST_P(Conformance, LateOutOfOrderMeasurementsAreTakenAndTheRunRepeats) {

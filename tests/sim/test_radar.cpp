@@ -1,4 +1,4 @@
-// The radar-like sensor and latency (issue 19): the polar conversion and its
+// The radar-like sensor and latency: the polar conversion and its
 // linearised covariance against finite differences and a Monte Carlo, the
 // detection rate against a binomial bound, coverage, the range rate against
 // a closed form, and the arrival times.

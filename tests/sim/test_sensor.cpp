@@ -257,7 +257,7 @@ TEST(Sensor, AMissingFractionGivesThatFractionMissing) {
     EXPECT_NEAR(static_cast<double>(missing) / kN, f, 4 * L * sd / kN + static_cast<double>(L) / kN)
         << "f " << f << " L " << L;
   }
-  // The shipped "2 % in bursts of 3" removes 5.77 %, as the issue measured.
+  // The shipped "2 % in bursts of 3" removes 5.77 %, as measured when it was chosen.
   EXPECT_NEAR((DropoutModel{0.02, 3, 1}.missing_fraction()), 0.0577, 1e-4);
   EXPECT_THROW(DropoutModel::probability_for(1.0, 3), std::invalid_argument);
   EXPECT_THROW(DropoutModel::probability_for(0.1, 0), std::invalid_argument);

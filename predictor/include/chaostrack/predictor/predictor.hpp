@@ -48,7 +48,7 @@ public:
   // (the default: a predictor of the next sample only).
   virtual bool forecast(const std::vector<double> &times, ScalarForecast &out);
 
-  // Late measurements (issue 19). Before the first step: the most samples a
+  // Late measurements (a sensor latency). Before the first step: the most samples a
   // measurement of this run may arrive late (0: all in order), so that a
   // predictor keeps what it needs.
   virtual void expect_late(int /*samples*/) {}

@@ -3,7 +3,7 @@
 // predictor's average NEES over the runs against time with the band
 // chi2(M d) / M a consistent predictor's ANEES lies in 95 % of the time
 // (Bar-Shalom, Li and Kirubarajan 2001, Section 5.4.2), a panel per horizon.
-#include "chaostrack/scenarios/comparison_experiment.hpp"
+#include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
 
 #include <filesystem>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // Plots and the error video of one run (the runner's RunResult), off-screen.
-#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 
 #include <opencv2/core.hpp>
 

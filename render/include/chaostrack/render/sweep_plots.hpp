@@ -3,7 +3,7 @@
 // predictor's median 3-D RMSE and median largest 3-D error against the
 // sensor's sigma, with the 10-90 % band over seeds, on log-log-like axes
 // (sigma at even spacing, errors on a log scale).
-#include "chaostrack/scenarios/sweep.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include <filesystem>
 #include <string>

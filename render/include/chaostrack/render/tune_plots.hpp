@@ -1,7 +1,7 @@
 #pragma once
 // The convergence of a tuning (chaostrack tune): each evaluation's objective
 // in the order made, and the best so far.
-#include "chaostrack/scenarios/tuning.hpp"
+#include "chaostrack/scenarios/run/tuning.hpp"
 
 #include <filesystem>
 

@@ -7,7 +7,7 @@
 // under which, for a predictor that weighs components (a mixture's members,
 // an IMM's modes), a bar of each component's weight after the sample.
 #include "chaostrack/render/plot.hpp"
-#include "chaostrack/scenarios/runner.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 
 #include <opencv2/core.hpp>
 

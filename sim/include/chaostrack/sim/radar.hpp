@@ -1,5 +1,5 @@
 #pragma once
-// A radar-like sensor (issue 19): range, azimuth and elevation from a fixed
+// A radar-like sensor: range, azimuth and elevation from a fixed
 // site, each with its own Gaussian noise, optionally the range rate; a
 // detection probability, a maximum range and a field of view. Predictors
 // get the measurement converted to Cartesian, and optionally its linearised

@@ -1,5 +1,5 @@
 #pragma once
-// Late measurements for the filters by re-filtering (issue 19): while a run
+// Late measurements for the filters by re-filtering: while a run
 // can deliver late, the filter's state before each of its last steps is
 // kept; a late measurement restores the state before its step and runs that
 // step and every later one again, now with it. The estimate then equals the

@@ -86,13 +86,13 @@ void window_forecast(double t, double t_next, const std::vector<double> &times,
                      int length, double first, const OneStepMap &map, std::vector<double> &iterates,
                      ScalarForecast &out);
 
-// Late measurements (issue 19): how many samples before the last step's
+// Late measurements: how many samples before the last step's
 // (at t_last, its next at t_next) a measurement at t was taken, if it lies
 // on that grid (to 1e-6 of a sample), is not newer and at most 1e6
 // samples older; else none.
 std::optional<int> late_offset(double t_last, double t_next, double t);
 
-// Late samples in a window (issue 19). The velocity at the newest observed
+// Late samples in a window. The velocity at the newest observed
 // of n kept values: the least-squares slope through the newest
 // kSlopeSamples observed ones (per index), 0 with one. Two noisy samples
 // alone would give a velocity sqrt(2) sigma / dt off.

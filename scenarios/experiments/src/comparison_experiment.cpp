@@ -1,0 +1,501 @@
+#include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
+#include "chaostrack/scenarios/run/tuning.hpp"
+
+#include "chaostrack/scenarios/file/yaml_reader.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/sim/csv_output.hpp"
+#include "chaostrack/sim/sensor.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <fmt/ranges.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace chaostrack::scenarios {
+namespace {
+
+PaperValues read_paper(const detail::YamlReader &r, const YAML::Node &node,
+                       const std::vector<std::string> &axes) {
+  std::set<std::string> keys = {"name", "max_3d", "step_ms", "fraction_above"};
+  keys.insert(axes.begin(), axes.end());
+  r.expect_map(node, "a paper entry", keys);
+  PaperValues p;
+  p.name = r.text(node, "name", "");
+  p.max_3d = r.optional_number(node, "max_3d");
+  p.step_ms = r.optional_number(node, "step_ms");
+  p.fraction_above = r.optional_number(node, "fraction_above");
+  for (const auto &axis : axes)
+    if (const auto a = node[axis]) {
+      r.expect_map(a, "the paper's values of axis " + axis, {"mse", "rmse", "mape", "r2"});
+      p.axes[axis] = {r.optional_number(a, "mse"), r.optional_number(a, "rmse"),
+                      r.optional_number(a, "mape"), r.optional_number(a, "r2")};
+    }
+  return p;
+}
+
+std::vector<std::string> axis_names(const Scenario &s) {
+  if (scenario_axes(s) == 1)
+    return {std::get<LorenzSource>(s.source).observe};
+  return {"x", "y", "z"};
+}
+
+Spread spread(const std::vector<double> &v) {
+  if (v.empty())
+    return {std::nan(""), std::nan(""), std::nan(""), std::nan("")};
+  Spread s;
+  s.min = *std::min_element(v.begin(), v.end());
+  s.max = *std::max_element(v.begin(), v.end());
+  if (s.min == s.max) { // identical runs: exactly that value, no spread
+    s.mean = s.min;
+    return s;
+  }
+  double sum = 0;
+  for (double x : v)
+    sum += x;
+  s.mean = sum / static_cast<double>(v.size());
+  double ss = 0;
+  for (double x : v)
+    ss += (x - s.mean) * (x - s.mean);
+  s.sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  return s;
+}
+
+std::string cell(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : "-"; }
+std::string cell(const std::optional<double> &v) { return v ? cell(*v) : "-"; }
+std::string csv(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
+std::string csv(const std::optional<double> &v) { return v ? csv(*v) : ""; }
+
+} // namespace
+
+ComparisonExperiment load_comparison_experiment(const std::filesystem::path &path) {
+  const std::string file = path.string();
+  const detail::YamlReader r(file);
+  const YAML::Node root = detail::load_yaml_map(r, path, "experiment");
+  r.expect_map(root, "the experiment",
+               {"experiment", "name", "description", "scenario", "runs", "seed", "vary",
+                "predictors", "paper", "expect"});
+  if (r.text(root, "experiment", "") != "comparison")
+    r.fail(root, "this file is not a comparison experiment (experiment: comparison)");
+  ComparisonExperiment e;
+  e.name = r.text(root, "name", path.stem().string());
+  e.description = r.text(root, "description", "");
+  if (!root["scenario"])
+    r.fail(root, "the experiment needs a scenario (a path relative to this file)");
+  e.scenario_file = path.parent_path() / r.text(root["scenario"], "scenario");
+  try {
+    e.scenario = load_scenario(e.scenario_file);
+  } catch (const ScenarioError &err) {
+    r.fail(root["scenario"], fmt::format("in the scenario: {}", err.what()));
+  }
+  e.runs = r.whole(root, "runs", e.runs, 1, 100000);
+  e.vary = r.choice(root, "vary", e.vary, {"predictors", "all"});
+  if (const auto seed = r.optional_seed(root, "seed"))
+    e.seed = *seed;
+  const int axes = scenario_axes(e.scenario);
+  if (const auto list = root["predictors"]) {
+    r.expect_sequence(list, "predictors");
+    e.scenario.predictors.clear();
+    for (const auto &item : list)
+      e.scenario.predictors.push_back(detail::read_predictor(r, item, axes, path.parent_path()));
+    if (e.scenario.predictors.empty())
+      r.fail(list, "predictors is empty");
+  }
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < e.scenario.predictors.size(); ++i) {
+    const std::string name = e.scenario.predictors[i].display_name();
+    if (!labels.insert(name).second)
+      r.fail(root["predictors"] ? root["predictors"][i] : root["scenario"],
+             fmt::format("two predictors are called '{}': give them labels", name));
+  }
+  if (const auto paper = root["paper"]) {
+    if (!paper.IsMap())
+      r.fail(paper, "paper maps predictor labels to the paper's values");
+    for (const auto &kv : paper) {
+      const std::string label = kv.first.Scalar();
+      if (!labels.count(label))
+        r.fail(kv.first, fmt::format("paper values for '{}', which is not a predictor here{}",
+                                     label, predictor::did_you_mean(label, labels)));
+      e.paper[label] = read_paper(r, kv.second, axis_names(e.scenario));
+    }
+  }
+  detail::ExpectationTargets targets{
+      ExpectationContext::comparison, e.scenario.predictors, axis_names(e.scenario), {}, {}};
+  if (e.scenario.metrics.horizons_s.empty())
+    targets.horizons = e.scenario.metrics.horizons;
+  e.expect = detail::read_expectations(r, root["expect"], targets);
+  e.scenario.expect.clear(); // the scenario's own are of one run, not of the means
+  return e;
+}
+
+namespace {
+
+// Each row against the best at every horizon: the loss differential of
+// squared 3-D errors at the samples both score (HorizonRun::first_scored on,
+// truth valid),
+// one segment per run; Newey-West lags by the per-run length and the horizon.
+void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> &results) {
+  if (report.rows.empty())
+    return;
+  for (std::size_t i = 0; i < report.rows[0].horizons.size(); ++i) {
+    std::optional<std::size_t> best;
+    for (std::size_t p = 0; p < report.rows.size(); ++p)
+      if (report.rows[p].horizons[i].rmse_3d.mean == report.rows[p].horizons[i].rmse_3d.mean &&
+          (!best ||
+           report.rows[p].horizons[i].rmse_3d.mean < report.rows[*best].horizons[i].rmse_3d.mean))
+        best = p;
+    if (!best)
+      continue;
+    for (std::size_t p = 0; p < report.rows.size(); ++p) {
+      HorizonSpread &h = report.rows[p].horizons[i];
+      h.best = report.rows[*best].name;
+      if (p == *best)
+        continue;
+      std::vector<double> mine, theirs; // per run: the seed-level replications
+      for (const auto &result : results) {
+        const auto &a = result.predictors[p].horizons[i].against_truth,
+                   &b = result.predictors[*best].horizons[i].against_truth;
+        if (a.scored > 0 && b.scored > 0 && a.rmse_3d > 0 && b.rmse_3d > 0) {
+          mine.push_back(a.rmse_3d);
+          theirs.push_back(b.rmse_3d);
+        }
+      }
+      h.across_runs = metrics::seed_test(mine, theirs, results[0].seed);
+      if (!h.across_runs)
+        h.verdict = fmt::format("too few seeds to tell ({} < {})", mine.size(), metrics::kMinSeeds);
+      std::vector<std::vector<double>> segments;
+      std::size_t longest = 0;
+      for (const auto &result : results) {
+        auto d = squared_error_differential(result.predictors[p].horizons[i],
+                                            result.predictors[*best].horizons[i], result.series);
+        longest = std::max(longest, d.size());
+        segments.push_back(std::move(d));
+      }
+      h.vs_best = metrics::diebold_mariano(segments, metrics::newey_west_lags(longest, h.horizon),
+                                           h.horizon);
+    }
+  }
+  // Holm over the report's table: every predictor and horizon against its best.
+  std::vector<HorizonSpread *> tested;
+  std::vector<double> p;
+  for (auto &row : report.rows)
+    for (auto &h : row.horizons)
+      if (h.across_runs) {
+        tested.push_back(&h);
+        p.push_back(h.across_runs->t_p_value);
+      }
+  const auto adjusted = metrics::holm_adjust(p);
+  for (std::size_t k = 0; k < tested.size(); ++k) {
+    tested[k]->across_runs->holm_p_value = adjusted[k];
+    tested[k]->verdict = metrics::seed_verdict(*tested[k]->across_runs);
+  }
+}
+
+// Each run's NEES per sample at predictor p's horizon i (from its
+// first_scored), averaged over the runs at each sample.
+metrics::MonteCarloNees monte_carlo_anees(const std::vector<RunResult> &results, std::size_t p,
+                                          std::size_t i) {
+  std::vector<std::vector<double>> nees;
+  for (const auto &r : results) {
+    const auto &h = r.predictors[p].horizons[i];
+    nees.push_back(metrics::nees_per_sample(h.prediction, h.predicted, h.covariance,
+                                            h.covariance_valid, r.series.truth,
+                                            r.series.truth_valid, h.first_scored));
+  }
+  return metrics::monte_carlo_nees(nees, static_cast<int>(results[0].series.axes.size()));
+}
+
+// "worse, x1.8 (Holm p = 0.004; DM p = 0.003)", "best" or "-".
+std::string dm_cell(const HorizonSpread &h) {
+  if (h.verdict.empty() && !h.vs_best)
+    return h.best.empty() ? "-" : "best";
+  std::string cell = h.verdict.empty() ? "-" : h.verdict;
+  if (h.across_runs && h.across_runs->seeds >= metrics::kMinSeeds)
+    cell += fmt::format(", x{:.3g} (Holm {})", h.across_runs->rmse_ratio,
+                        metrics::p_value_text(h.across_runs->holm_p_value));
+  if (h.vs_best)
+    cell += fmt::format("; DM {}", metrics::p_value_text(h.vs_best->p_value));
+  return cell;
+}
+
+} // namespace
+
+ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jobs) {
+  if (e.runs < 1)
+    throw std::invalid_argument(fmt::format("runs must be >= 1, got {}", e.runs));
+  if (jobs < 0)
+    throw std::invalid_argument(fmt::format("jobs must be >= 0, got {}", jobs));
+  std::vector<RunResult> results(e.runs);
+  const auto run = [&](int k) {
+    Scenario s = e.scenario;
+    for (std::size_t i = 0; i < s.predictors.size(); ++i) {
+      auto &p = s.predictors[i];
+      if (predictor::predictor_registry().at(p.type).seeded() && !p.parameters.has("seed"))
+        p.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
+                                     e.seed, i, static_cast<std::uint64_t>(k))));
+    }
+    s.outputs = {false, false, false, false};
+    RunOptions options;
+    if (e.vary == "all") // run k's noise and truth seeds, derived as a sweep's are
+      options.seed = sim::derive_seed(e.seed, static_cast<std::uint64_t>(k));
+    results[k] = run_scenario(s, options);
+  };
+  tbb::task_arena arena(jobs == 0 ? tbb::task_arena::automatic : jobs);
+  arena.execute([&] { tbb::parallel_for(0, e.runs, run); });
+  for (int k = 0; k < e.runs; ++k) // a mean over runs that scored nothing is no verdict
+    for (const auto &why : results[k].unscored())
+      throw std::runtime_error(fmt::format("{}: run {}: {}", e.name, k + 1, why));
+
+  ComparisonReport report;
+  report.name = e.name;
+  report.description = e.description;
+  report.runs = e.runs;
+  report.threshold = e.scenario.metrics.options.threshold;
+  report.t = results[0].series.t;
+  for (const auto &p : e.scenario.predictors)
+    if (const auto &t = p.tune)
+      report.tuned.push_back(fmt::format("{}: {} tuned for {} on seeds {} before each run",
+                                         p.display_name(), fmt::join(t->params, ", "), t->objective,
+                                         seed_list_text(t->train_seeds)));
+  const auto axes = results[0].series.axes;
+  for (std::size_t p = 0; p < results[0].predictors.size(); ++p) {
+    ComparisonRow row;
+    row.name = results[0].predictors[p].name;
+    row.type = results[0].predictors[p].type;
+    row.axes = axes;
+    const std::size_t A = axes.size();
+    std::vector<std::vector<double>> mse(A), rmse(A), mae(A), mape(A), r2(A);
+    std::vector<double> rmse3, max3, above, step;
+    for (const auto &result : results) {
+      const auto &m = result.predictors[p].next().against_truth;
+      step.push_back(result.predictors[p].step_time.mean);
+      if (m.scored == 0) // a metric of nothing is no value, not a perfect 0
+        continue;
+      for (std::size_t a = 0; a < A; ++a) {
+        mse[a].push_back(m.axes[a].mse);
+        rmse[a].push_back(m.axes[a].rmse);
+        mae[a].push_back(m.axes[a].mae);
+        if (m.axes[a].mape)
+          mape[a].push_back(*m.axes[a].mape);
+        if (m.axes[a].r2)
+          r2[a].push_back(*m.axes[a].r2);
+      }
+      rmse3.push_back(m.rmse_3d);
+      max3.push_back(m.max_error_3d);
+      above.push_back(m.fraction_above);
+    }
+    for (std::size_t a = 0; a < A; ++a) {
+      row.mse.push_back(spread(mse[a]));
+      row.rmse.push_back(spread(rmse[a]));
+      row.mae.push_back(spread(mae[a]));
+      row.mape.push_back(spread(mape[a]));
+      row.r2.push_back(spread(r2[a]));
+    }
+    row.rmse_3d = spread(rmse3);
+    row.max_3d = spread(max3);
+    row.fraction_above = spread(above);
+    row.step_us = spread(step);
+    for (std::size_t i = 0; i < results[0].predictors[p].horizons.size(); ++i) {
+      HorizonSpread h;
+      h.horizon = results[0].predictors[p].horizons[i].horizon;
+      std::vector<double> r3, m3, nees, coverage;
+      int inside = 0;
+      for (const auto &result : results) {
+        const auto &hr = result.predictors[p].horizons[i];
+        h.rmse_3d_runs.push_back(hr.against_truth.scored > 0 ? hr.against_truth.rmse_3d : 0.0);
+        if (hr.against_truth.scored > 0) {
+          r3.push_back(hr.against_truth.rmse_3d);
+          m3.push_back(hr.against_truth.max_error_3d);
+        }
+        if (hr.consistency && hr.consistency->scored > 0) {
+          nees.push_back(hr.consistency->nees);
+          coverage.push_back(hr.consistency->coverage_95);
+          inside += hr.consistency->nees >= hr.consistency->nees_lower &&
+                    hr.consistency->nees <= hr.consistency->nees_upper;
+        }
+      }
+      h.rmse_3d = spread(r3);
+      h.max_3d = spread(m3);
+      if (!nees.empty()) {
+        h.nees = spread(nees);
+        h.coverage_95 = spread(coverage);
+        h.nees_inside_runs = static_cast<double>(inside) / static_cast<double>(nees.size());
+      }
+      if (nees.size() == results.size()) // every run states a covariance here
+        h.anees = monte_carlo_anees(results, p, i);
+      row.horizons.push_back(h);
+    }
+    if (const auto it = e.paper.find(row.name); it != e.paper.end())
+      row.paper = it->second;
+    report.rows.push_back(std::move(row));
+  }
+  add_diebold_mariano(report, results);
+  return report;
+}
+
+std::string comparison_markdown(const ComparisonReport &r) {
+  std::string md = fmt::format("## {}\n\n", r.name);
+  if (!r.description.empty())
+    md += r.description + "\n\n";
+  md += fmt::format("Means over {} seeded runs; the paper's values in the columns marked "
+                    "\"paper\" (- where it gives none).\n\n",
+                    r.runs);
+  if (!r.tuned.empty()) {
+    md += "Baselines declared tuned (`tune:`, on seeds disjoint from the scored ones):\n\n";
+    for (const auto &t : r.tuned)
+      md += "- " + t + "\n";
+    md += "\n";
+  }
+  md += "| axis | predictor | MSE | paper | RMSE | paper | MAPE | paper | R2 | paper |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t a = 0; a < (r.rows.empty() ? 0 : r.rows[0].axes.size()); ++a)
+    for (const auto &row : r.rows) {
+      PaperAxisValues pv;
+      if (row.paper)
+        if (const auto it = row.paper->axes.find(row.axes[a]); it != row.paper->axes.end())
+          pv = it->second;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", row.axes[a],
+                        row.name, cell(row.mse[a].mean), cell(pv.mse), cell(row.rmse[a].mean),
+                        cell(pv.rmse), cell(row.mape[a].mean), cell(pv.mape), cell(row.r2[a].mean),
+                        cell(pv.r2));
+    }
+  md +=
+      fmt::format("\n| predictor | 3-D RMSE (sd over runs) | against the best, over the runs "
+                  "| largest 3-D error (worst run) | paper | errors > {} | paper | step time, us | "
+                  "paper, us |\n"
+                  "|---|---|---|---|---|---|---|---|---|\n",
+                  r.threshold);
+  for (const auto &row : r.rows) {
+    const auto paper = [&](auto member) -> std::optional<double> {
+      return row.paper ? (*row.paper).*member : std::nullopt;
+    };
+    const auto step_paper = paper(&PaperValues::step_ms);
+    md += fmt::format(
+        "| {} | {} ({}) | {} | {} ({}) | {} | {:.1f} % | {} | {} | {} |\n", row.name,
+        cell(row.rmse_3d.mean), cell(row.rmse_3d.sd),
+        row.horizons.empty() ? std::string("-") : dm_cell(row.horizons[0]), cell(row.max_3d.mean),
+        cell(row.max_3d.max), cell(paper(&PaperValues::max_3d)), 100 * row.fraction_above.mean,
+        paper(&PaperValues::fraction_above)
+            ? fmt::format("{:.1f} %", 100 * *paper(&PaperValues::fraction_above))
+            : "-",
+        cell(row.step_us.mean), step_paper ? cell(1000 * *step_paper) : std::string("-"));
+  }
+  // Beyond the next sample (the paper has no values here).
+  if (r.rows.empty() || r.rows[0].horizons.size() < 2)
+    return md;
+  md += "\n| predictor |";
+  for (const auto &h : r.rows[0].horizons)
+    md += fmt::format(" 3-D RMSE, h = {} (sd) | against {} | NEES, coverage |", h.horizon,
+                      h.best.empty() ? "the best" : h.best);
+  md += "\n|---|";
+  for (std::size_t i = 0; i < r.rows[0].horizons.size(); ++i)
+    md += "---|---|---|";
+  md += "\n";
+  for (const auto &row : r.rows) {
+    md += fmt::format("| {} |", row.name);
+    for (const auto &h : row.horizons)
+      md += fmt::format(
+          " {} ({}) | {} | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd), dm_cell(h),
+          h.nees ? fmt::format("{}, {:.1f} %{}", cell(h.nees->mean), 100 * h.coverage_95->mean,
+                               h.anees && h.anees->steps > 0
+                                   ? fmt::format("; ANEES in its band at {:.0f} % of {} samples",
+                                                 100 * h.anees->inside, h.anees->steps)
+                                   : std::string())
+                 : std::string("-"));
+    md += "\n";
+  }
+  return md;
+}
+
+namespace {
+
+// seeds,rmse_ratio,ratio_lower,ratio_upper,t_p_value,wilcoxon_p_value,holm_p_value,verdict
+std::string seed_columns(const HorizonSpread &h) {
+  if (const auto &t = h.across_runs)
+    return fmt::format("{},{},{},{},{},{},{},{}", t->seeds, csv(t->rmse_ratio), csv(t->ratio_lower),
+                       csv(t->ratio_upper), csv(t->t_p_value), csv(t->wilcoxon_p_value),
+                       csv(t->holm_p_value), h.verdict);
+  return ",,,,,,," + h.verdict;
+}
+
+} // namespace
+
+void write_comparison_report(const ComparisonReport &r, const std::filesystem::path &dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
+  sim::AtomicOutputFile table(dir / "table.csv");
+  table.stream() << "predictor,type,axis,runs,mse,mse_sd,rmse,rmse_sd,mae,mape,r2,"
+                    "paper_mse,paper_rmse,paper_mape,paper_r2\n";
+  for (const auto &row : r.rows)
+    for (std::size_t a = 0; a < row.axes.size(); ++a) {
+      PaperAxisValues pv;
+      if (row.paper)
+        if (const auto it = row.paper->axes.find(row.axes[a]); it != row.paper->axes.end())
+          pv = it->second;
+      fmt::print(table.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name,
+                 row.type, row.axes[a], r.runs, csv(row.mse[a].mean), csv(row.mse[a].sd),
+                 csv(row.rmse[a].mean), csv(row.rmse[a].sd), csv(row.mae[a].mean),
+                 csv(row.mape[a].mean), csv(row.r2[a].mean), csv(pv.mse), csv(pv.rmse),
+                 csv(pv.mape), csv(pv.r2));
+    }
+  table.commit();
+  sim::AtomicOutputFile summary(dir / "summary.csv");
+  summary.stream() << "predictor,type,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,"
+                      "fraction_above,step_us,paper_max_3d,paper_fraction_above,paper_step_ms\n";
+  for (const auto &row : r.rows) {
+    const PaperValues none;
+    const PaperValues &p = row.paper ? *row.paper : none;
+    fmt::print(summary.stream(), "{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name, row.type,
+               r.runs, csv(row.rmse_3d.mean), csv(row.rmse_3d.sd), csv(row.max_3d.mean),
+               csv(row.max_3d.max), csv(row.fraction_above.mean), csv(row.step_us.mean),
+               csv(p.max_3d), csv(p.fraction_above), csv(p.step_ms));
+  }
+  summary.commit();
+  sim::AtomicOutputFile horizons(dir / "horizons.csv");
+  horizons.stream() << "predictor,type,horizon,runs,rmse_3d,rmse_3d_sd,max_3d,max_3d_worst,nees,"
+                       "nees_sd,coverage_95,coverage_95_sd,best,seeds,rmse_ratio,ratio_lower,"
+                       "ratio_upper,t_p_value,wilcoxon_p_value,holm_p_value,verdict,"
+                       "dm_statistic,dm_p_value,dm_samples,dm_lags,nees_inside_runs,"
+                       "anees_steps,anees_inside,anees_lower,anees_upper\n";
+  for (const auto &row : r.rows)
+    for (const auto &h : row.horizons)
+      fmt::print(
+          horizons.stream(),
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.name,
+          row.type, h.horizon, r.runs, csv(h.rmse_3d.mean), csv(h.rmse_3d.sd), csv(h.max_3d.mean),
+          csv(h.max_3d.max), h.nees ? csv(h.nees->mean) : "", h.nees ? csv(h.nees->sd) : "",
+          h.coverage_95 ? csv(h.coverage_95->mean) : "",
+          h.coverage_95 ? csv(h.coverage_95->sd) : "", h.best, seed_columns(h),
+          h.vs_best ? csv(h.vs_best->statistic) : "", h.vs_best ? csv(h.vs_best->p_value) : "",
+          h.vs_best ? fmt::format("{}", h.vs_best->samples) : "",
+          h.vs_best ? fmt::format("{}", h.vs_best->lags) : "", csv(h.nees_inside_runs),
+          h.anees ? fmt::format("{}", h.anees->steps) : "", h.anees ? csv(h.anees->inside) : "",
+          h.anees ? csv(h.anees->lower) : "", h.anees ? csv(h.anees->upper) : "");
+  horizons.commit();
+  // The average NEES over the runs at each sample, where any run scored it.
+  sim::AtomicOutputFile anees(dir / "anees.csv");
+  anees.stream() << "predictor,horizon,sample,t,runs,anees,lower,upper\n";
+  for (const auto &row : r.rows)
+    for (const auto &h : row.horizons)
+      if (h.anees)
+        for (std::size_t k = 0; k < h.anees->anees.size(); ++k)
+          if (h.anees->runs[k] > 0)
+            fmt::print(anees.stream(), "{},{},{},{},{},{},{},{}\n", row.name, h.horizon, k,
+                       k < r.t.size() ? csv(r.t[k]) : "", h.anees->runs[k], csv(h.anees->anees[k]),
+                       csv(h.anees->lower), csv(h.anees->upper));
+  anees.commit();
+  sim::AtomicOutputFile md(dir / "table.md");
+  md.stream() << comparison_markdown(r);
+  md.commit();
+}
+
+} // namespace chaostrack::scenarios

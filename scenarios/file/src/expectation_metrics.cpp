@@ -1,0 +1,65 @@
+#include "chaostrack/scenarios/file/expectation.hpp"
+
+#include <fmt/format.h>
+
+namespace chaostrack::scenarios {
+namespace {
+
+using C = ExpectationContext;
+const std::vector<C> kAll{C::run, C::comparison, C::sweep};
+
+} // namespace
+
+const std::vector<ExpectationMetric> &expectation_metrics() {
+  static const std::vector<ExpectationMetric> list{
+      {"rmse_3d", "m", "3-D RMSE against the truth", false, true, kAll},
+      {"max_error_3d", "m", "largest 3-D error", false, true, kAll},
+      {"fraction_above_threshold",
+       "",
+       "fraction of 3-D errors above metrics.threshold",
+       false,
+       false,
+       {C::run, C::comparison}},
+      {"rmse", "m", "RMSE of one axis", true, false, {C::run, C::comparison}},
+      {"mae", "m", "mean absolute error of one axis", true, false, {C::run, C::comparison}},
+      {"mse", "m^2", "mean squared error of one axis", true, false, {C::run, C::comparison}},
+      {"r2",
+       "",
+       "coefficient of determination of one axis",
+       true,
+       false,
+       {C::run, C::comparison},
+       false},
+      {"nees", "", "mean NEES of the predicted covariance (its dimension when consistent)", false,
+       true, kAll, false},
+      {"coverage_95", "", "fraction of truths inside the predicted 95 % ellipsoid", false, true,
+       kAll, false},
+      {"step_time_median_us", "us", "median wall time of a step", false, false, {C::run}},
+      {"step_time_p95_us", "us", "95th percentile of a step's wall time", false, false, {C::run}},
+      {"step_time_mean_us",
+       "us",
+       "mean wall time of a step",
+       false,
+       false,
+       {C::run, C::comparison}},
+  };
+  return list;
+}
+
+const ExpectationMetric *find_expectation_metric(const std::string &name) {
+  for (const auto &m : expectation_metrics())
+    if (m.name == name)
+      return &m;
+  return nullptr;
+}
+
+std::string expectation_subject(const Expectation &e) {
+  std::string s = e.metric;
+  if (!e.axis.empty())
+    s += "[" + e.axis + "]";
+  if (e.horizon != 1)
+    s += fmt::format(" @h{}", e.horizon);
+  return s;
+}
+
+} // namespace chaostrack::scenarios

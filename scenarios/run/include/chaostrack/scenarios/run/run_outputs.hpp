@@ -1,0 +1,28 @@
+#pragma once
+// The run room: its outputs, what `chaostrack run` writes: metrics.json
+// (schema in scenarios/README.md), metrics.csv, trajectory.csv, a compact
+// table, and a suite's summary.csv. Every file is written under a temporary
+// name and renamed when complete.
+#include "chaostrack/scenarios/run/runner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iosfwd>
+
+namespace chaostrack::scenarios {
+
+// `expectations` is metrics.json's "expectations": the outcomes of the
+// scenario's expectations on this run, judged by the expectations room
+// (expectations_json(evaluate_expectations(scenario, result))), or [].
+nlohmann::json metrics_json(const Scenario &scenario, const RunResult &result,
+                            const nlohmann::json &expectations);
+void write_run_outputs(const Scenario &scenario, const RunResult &result,
+                       const nlohmann::json &expectations, const std::filesystem::path &directory);
+void print_table(std::ostream &out, const RunResult &result);
+// A suite's summary.csv: the metrics.csv of each run folder, in order, under
+// one header (written whole or not at all).
+void write_suite_summary(const std::filesystem::path &file,
+                         const std::vector<std::filesystem::path> &run_directories);
+
+} // namespace chaostrack::scenarios

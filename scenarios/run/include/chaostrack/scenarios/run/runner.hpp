@@ -1,0 +1,109 @@
+#pragma once
+// The run room: the online loop.
+// The online run: simulate (or load) the truth, sense it, feed every
+// predictor one sample at a time, and score its predictions at every horizon.
+#include "chaostrack/metrics/consistency.hpp"
+#include "chaostrack/metrics/metrics.hpp"
+#include "chaostrack/scenarios/run/delivery.hpp"
+#include "chaostrack/scenarios/run/series.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace chaostrack::scenarios {
+
+// The rule HorizonRun::first_scored follows, in words, for the outputs.
+inline constexpr const char *kScoringRule =
+    "errors from sample 'warmup' on; at a horizon of h samples a prediction counts only if "
+    "issued at or after the sample the first scored 1-step prediction was issued at, so "
+    "horizon h is scored from sample max(warmup, f - 1 + h), f the first scored 1-step sample";
+
+// A predictor's predictions h samples ahead and their scores.
+struct HorizonRun {
+  int horizon = 1;
+  Eigen::MatrixXd prediction; // row k: the prediction of sample k, made after sample k - h
+  std::vector<bool> predicted;
+  // The first row scored. At h = 1 the warm-up's; at h > 1 also no row
+  // predicted before the first scored h = 1 prediction was issued, so that a
+  // long horizon never scores a forecast made from the warm-up's few samples.
+  int first_scored = 0;
+  // Row k: the d x d covariance of prediction row k, column by column, where
+  // covariance_valid[k]; empty if the predictor stated none.
+  Eigen::MatrixXd covariance;
+  std::vector<bool> covariance_valid;
+  metrics::PredictionMetrics against_truth;
+  std::optional<metrics::PredictionMetrics> against_measurements;
+  // With a covariance P: against the truth; on a recorded track, whose only
+  // truth is the measurement, against the measurement with P + R (R the
+  // radar's, else the predictor's measurement_noise; none if it has neither).
+  // A calibrated region (predictor/calibration) is one for the measurement:
+  // scored against it, as it is, on every run.
+  std::optional<metrics::ConsistencyMetrics> consistency;
+  std::string consistency_against = "the truth";
+  bool calibrated = false; // the covariance is the calibrated region's
+};
+
+struct PredictorRun {
+  std::string name, type;
+  predictor::Parameters parameters; // every parameter in force, seed included
+  predictor::CalibrationSpec calibrate;
+  std::string tuned;                // JSON: what its `tune:` fitted it on; empty if not tuned
+  predictor::Counters counters;     // after the last step
+  std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
+  std::vector<double> step_time_us; // wall time of each step
+  // The weights it gave its components (a mixture's members, an IMM's
+  // modes): row k after the step on sample k, where weights_valid[k]; no
+  // columns if it has no components.
+  std::vector<std::string> component_labels;
+  Eigen::MatrixXd component_weights;
+  std::vector<bool> component_weights_valid;
+  bool has_components() const { return !component_labels.empty(); }
+  // Why it scored no sample, if it scored none and the scenario does not allow
+  // that (allow_unscored): the run then fails (exit 1), a verdict of nothing
+  // being none. Empty otherwise.
+  std::string unscored;
+  metrics::TimingSummary step_time;
+  metrics::TimingSummary forecast_time; // of the horizons beyond 1 after each step, us
+  const HorizonRun &next() const { return horizons.front(); }
+  HorizonRun &next() { return horizons.front(); }
+};
+
+struct RunResult {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  // The scenario as run: every default, noise seed and predictor seed written
+  // out, so that running it (no options) repeats this run bit for bit.
+  Scenario resolved;
+  Series series;
+  std::vector<int> horizons; // scored, ascending, 1 first
+  std::vector<PredictorRun> predictors;
+  // Why each predictor that scored nothing did, in words (PredictorRun::unscored).
+  std::vector<std::string> unscored() const;
+};
+
+// The scenario with the seed, noise seeds and every predictor's seed made
+// explicit (a predictor's seed, unless given: predictor::predictor_seed of the
+// scenario's seed and its place in the list) and the sample count of a
+// shortened run; predictors' other defaults are filled in by run_scenario.
+Scenario resolve_seeds(const Scenario &scenario, const RunOptions &options = {});
+// The horizons scored, in samples (1 and the scenario's, ascending, each
+// once), for a series sampled every `interval` seconds.
+std::vector<int> scored_horizons(const MetricsSpec &metrics, double interval);
+// The whole run, in its phases: resolve (seeds, and each `tune:` fitted on
+// its training seeds), build the series, prepare the predictors, step them
+// through the series, score. Writing the outputs is run_outputs.hpp's.
+RunResult run_scenario(const Scenario &scenario, const RunOptions &options = {});
+// The Diebold-Mariano loss differential of two predictors at one horizon:
+// |a - truth|^2 - |b - truth|^2 at every sample both score (each from its
+// first_scored, truth valid), in time order.
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &series);
+// Throws ScenarioError if n samples x `predictors` x `horizons` of d-axis
+// predictions with covariances need more than kMaxPredictionBytes.
+void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
+                             std::size_t horizons, int d);
+
+} // namespace chaostrack::scenarios

@@ -1,0 +1,420 @@
+#include "chaostrack/scenarios/run/run_outputs.hpp"
+
+#include "chaostrack/sim/csv_output.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <type_traits>
+
+namespace chaostrack::scenarios {
+namespace {
+
+using nlohmann::json;
+
+json optional_number(const std::optional<double> &v) { return v ? json(*v) : json(nullptr); }
+
+// A metric of no scored sample is null, never a perfect 0.
+json scored_number(const metrics::PredictionMetrics &m, double v) {
+  return m.scored ? json(v) : json(nullptr);
+}
+std::string scored_cell(const metrics::PredictionMetrics &m, double v) {
+  return m.scored ? fmt::format("{}", v) : "";
+}
+std::string scored_column(const metrics::PredictionMetrics &m, double v, int width) {
+  return m.scored ? fmt::format(" {:>{}.4g}", v, width) : fmt::format(" {:>{}}", "-", width);
+}
+
+json axis_object(const metrics::PredictionMetrics &m, const metrics::AxisMetrics &am) {
+  return {{"mse", scored_number(m, am.mse)},
+          {"rmse", scored_number(m, am.rmse)},
+          {"mae", scored_number(m, am.mae)},
+          {"mape", optional_number(am.mape)},
+          {"r2", optional_number(am.r2)}};
+}
+
+json metrics_object(const metrics::PredictionMetrics &m, const std::vector<std::string> &axes,
+                    double threshold) {
+  json j;
+  j["scored"] = m.scored;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    j["axes"][axes[a]] = axis_object(m, m.axes[a]);
+    j["axes"][axes[a]]["block_mae"] = m.block_mae_axis[a];
+  }
+  j["rmse_3d"] = scored_number(m, m.rmse_3d);
+  j["max_error_3d"] = scored_number(m, m.max_error_3d);
+  j["threshold"] = threshold;
+  j["fraction_above_threshold"] = scored_number(m, m.fraction_above);
+  j["block_mae_3d"] = m.block_mae_3d;
+  return j;
+}
+
+json parameters_object(const predictor::Parameters &p) {
+  json j = json::object();
+  for (const auto &[key, value] : p.values())
+    std::visit(
+        [&, k = key](const auto &v) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, predictor::ParameterList>) {
+            j[k] = json::array();
+            for (const auto &member : v)
+              j[k].push_back(parameters_object(member));
+          } else {
+            j[k] = v;
+          }
+        },
+        value);
+  return j;
+}
+
+std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
+
+json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c,
+                        const std::string &against) {
+  if (!c)
+    return nullptr;
+  json j;
+  j["against"] = against;
+  j["scored"] = c->scored;
+  j["singular"] = c->singular;
+  const bool any = c->scored > 0;
+  j["nees"] = any ? json(c->nees) : json(nullptr);
+  j["autocorrelation_time"] = any ? json(c->autocorrelation_time) : json(nullptr);
+  j["effective_samples"] = any ? json(c->effective_samples) : json(nullptr);
+  j["nees_interval_95"] = any ? json({c->nees_lower, c->nees_upper}) : json(nullptr);
+  j["nees_inside_interval"] =
+      any ? json(c->nees >= c->nees_lower && c->nees <= c->nees_upper) : json(nullptr);
+  j["coverage_95"] = any ? json(c->coverage_95) : json(nullptr);
+  j["log_density"] = any ? json(c->log_density) : json(nullptr);
+  j["block_nees"] = c->block_nees;
+  return j;
+}
+
+double interval_of(const Series &s) { return s.size() > 1 ? s.t[1] - s.t[0] : 0.0; }
+
+std::string sd_cell(const HorizonRun &h, std::size_t k, std::size_t a, std::size_t d) {
+  return h.covariance_valid[k] ? fmt::format("{}", std::sqrt(h.covariance(k, a * d + a))) : "";
+}
+
+} // namespace
+
+json metrics_json(const Scenario &sc, const RunResult &r, const json &expectations) {
+  json j;
+  j["schema"] = "chaostrack.metrics/2";
+  j["scenario"] = r.scenario;
+  j["description"] = sc.description;
+  j["seed"] = r.seed;
+  j["samples"] = r.series.size();
+  j["warnings"] = sc.warnings;
+  for (const auto &w : r.series.warnings)
+    j["warnings"].push_back(w);
+  if (!r.series.waypoints.empty()) {
+    j["waypoints"] = json::array();
+    for (const auto &w : r.series.waypoints) {
+      json e{{"maneuver", w.maneuver},
+             {"number", w.number},
+             {"position", {w.position.x(), w.position.y(), w.position.z()}},
+             {"reached", w.reached},
+             {"t", w.t},
+             {"closest_m", w.distance}};
+      if (w.time_error)
+        e["time_error_s"] = *w.time_error;
+      j["waypoints"].push_back(e);
+    }
+  }
+  j["axes"] = r.series.axes;
+  j["warmup"] = sc.metrics.options.warmup;
+  j["block"] = sc.metrics.options.block;
+  j["interval_s"] = interval_of(r.series);
+  j["horizons"] = r.horizons;
+  j["scoring"] = kScoringRule;
+  j["predictors"] = json::array();
+  const double threshold = sc.metrics.options.threshold;
+  for (const auto &p : r.predictors) {
+    json e;
+    e["name"] = p.name;
+    e["type"] = p.type;
+    e["parameters"] = parameters_object(p.parameters);
+    // Tuned before the run (`tune:`): on what, and from which values.
+    e["tuned"] = p.tuned.empty() ? json(nullptr) : json::parse(p.tuned);
+    // Where a horizon's region is the calibrated one, these settings made it.
+    const auto &c = p.calibrate;
+    e["calibrate"] = {{"mode", c.mode == predictor::CalibrationSpec::Mode::always  ? "always"
+                               : c.mode == predictor::CalibrationSpec::Mode::never ? "never"
+                                                                                   : "automatic"},
+                      {"coverage", c.coverage},
+                      {"window", c.window},
+                      {"method", c.method},
+                      {"gamma", c.gamma}};
+    e["counters"] = p.counters;
+    if (p.has_components()) // their weights over time: weights.csv
+      e["components"] = p.component_labels;
+    const auto &next = p.next();
+    e["predicted"] = std::count(next.predicted.begin(), next.predicted.end(), true);
+    if (!p.unscored.empty())
+      e["unscored"] = p.unscored; // why it scored nothing: the run failed
+    e["against_truth"] = metrics_object(next.against_truth, r.series.axes, threshold);
+    if (next.against_measurements)
+      e["against_measurements"] =
+          metrics_object(*next.against_measurements, r.series.axes, threshold);
+    e["consistency"] = consistency_object(next.consistency, next.consistency_against);
+    e["horizons"] = json::array();
+    for (const auto &h : p.horizons) {
+      json eh;
+      eh["horizon"] = h.horizon;
+      eh["seconds"] = h.horizon * interval_of(r.series);
+      eh["predicted"] = std::count(h.predicted.begin(), h.predicted.end(), true);
+      eh["first_scored"] = h.first_scored; // the first sample this horizon scores
+      eh["against_truth"] = metrics_object(h.against_truth, r.series.axes, threshold);
+      if (h.against_measurements)
+        eh["against_measurements"] =
+            metrics_object(*h.against_measurements, r.series.axes, threshold);
+      eh["consistency"] = consistency_object(h.consistency, h.consistency_against);
+      e["horizons"].push_back(eh);
+    }
+    // Flat copies of the headline numbers (the next sample, against the truth).
+    const auto &truth = next.against_truth;
+    for (std::size_t a = 0; a < r.series.axes.size(); ++a)
+      e["axes"][r.series.axes[a]] = axis_object(truth, truth.axes[a]);
+    e["scored"] = truth.scored;
+    e["rmse_3d"] = scored_number(truth, truth.rmse_3d);
+    e["max_error_3d"] = scored_number(truth, truth.max_error_3d);
+    e["step_time_us"] = {{"median", p.step_time.median},
+                         {"p95", p.step_time.p95},
+                         {"mean", p.step_time.mean},
+                         {"max", p.step_time.max}};
+    e["forecast_time_us"] = {{"median", p.forecast_time.median},
+                             {"p95", p.forecast_time.p95},
+                             {"mean", p.forecast_time.mean},
+                             {"max", p.forecast_time.max}};
+    j["predictors"].push_back(e);
+  }
+  j["expectations"] = expectations;
+  return j;
+}
+
+namespace {
+
+// A CSV field, quoted if it must be (RFC 4180).
+std::string csv_field(const std::string &text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + '"';
+}
+
+// weights.csv, long form: one row per sample, predictor and component.
+void write_component_weights(const RunResult &r, const std::filesystem::path &path) {
+  sim::AtomicOutputFile f(path);
+  auto &out = f.stream();
+  out << "t,predictor_index,predictor,component,weight\n";
+  for (std::size_t k = 0; k < r.series.size(); ++k)
+    for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+      const auto &run = r.predictors[p];
+      if (!run.has_components() || !run.component_weights_valid[k])
+        continue;
+      for (std::size_t c = 0; c < run.component_labels.size(); ++c)
+        fmt::print(
+            out, "{},{},{},{},{}\n", r.series.t[k], p, csv_field(run.name),
+            csv_field(run.component_labels[c]),
+            run.component_weights(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)));
+    }
+  f.commit();
+}
+
+} // namespace
+
+void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expectations,
+                       const std::filesystem::path &dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
+  const auto &axes = r.series.axes;
+  {
+    sim::AtomicOutputFile f(dir / "metrics.json");
+    f.stream() << metrics_json(sc, r, expectations).dump(2) << '\n';
+    f.commit();
+  }
+  {
+    sim::AtomicOutputFile f(dir / "scenario.resolved.yaml");
+    f.stream() << "# " << r.scenario
+               << " as run: every default and seed written out; `chaostrack run` on this file "
+                  "repeats the run.\n"
+               << save_scenario(r.resolved) << '\n';
+    f.commit();
+  }
+  if (sc.outputs.metrics_csv) {
+    sim::AtomicOutputFile f(dir / "metrics.csv");
+    auto &out = f.stream();
+    // Fixed columns whatever the axes (a Lorenz-X run leaves y and z empty),
+    // so a suite's summary.csv has one header and every row its fields.
+    const std::vector<std::string> columns = {"x", "y", "z"};
+    out << "scenario,predictor,type,scored";
+    for (const auto &a : columns)
+      fmt::print(out, ",mse_{0},rmse_{0},mape_{0},r2_{0}", a);
+    out << ",rmse_3d,max_error_3d,fraction_above_threshold,step_us_median,step_us_p95"
+           ",horizon,horizon_s,nees,nees_lower,nees_upper,coverage_95,log_density\n";
+    for (const auto &p : r.predictors)
+      for (const auto &h : p.horizons) {
+        const auto &m = h.against_truth;
+        fmt::print(out, "{},{},{},{}", r.scenario, p.name, p.type, m.scored);
+        for (const auto &column : columns) {
+          const auto a = std::find(axes.begin(), axes.end(), column) - axes.begin();
+          if (a == static_cast<long>(axes.size())) {
+            out << ",,,,";
+            continue;
+          }
+          const auto &am = m.axes[a];
+          fmt::print(out, ",{},{},{},{}", scored_cell(m, am.mse), scored_cell(m, am.rmse),
+                     cell(am.mape), cell(am.r2));
+        }
+        fmt::print(out, ",{},{},{},{},{},{},{}", scored_cell(m, m.rmse_3d),
+                   scored_cell(m, m.max_error_3d), scored_cell(m, m.fraction_above),
+                   p.step_time.median, p.step_time.p95, h.horizon,
+                   h.horizon * interval_of(r.series));
+        const auto &c = h.consistency;
+        if (c && c->scored > 0)
+          fmt::print(out, ",{},{},{},{},{}\n", c->nees, c->nees_lower, c->nees_upper,
+                     c->coverage_95, c->log_density);
+        else
+          out << ",,,,,\n";
+      }
+    f.commit();
+  }
+  if (sc.outputs.trajectory_csv) {
+    sim::AtomicOutputFile f(dir / "trajectory.csv");
+    auto &out = f.stream();
+    out << 't';
+    for (const auto &a : axes)
+      out << ",truth_" << a;
+    out << ",truth_valid";
+    for (const auto &a : axes)
+      out << ",meas_" << a;
+    out << ",meas_valid";
+    for (std::size_t p = 0; p < r.predictors.size(); ++p)
+      for (const auto &a : axes)
+        fmt::print(out, ",pred{}_{}", p, a);
+    // Then, per predictor: its further horizons, and standard deviations where stated.
+    const auto prefix = [](std::size_t p, const HorizonRun &h) {
+      return h.horizon == 1 ? fmt::format("pred{}", p) : fmt::format("pred{}_h{}", p, h.horizon);
+    };
+    for (std::size_t p = 0; p < r.predictors.size(); ++p)
+      for (const auto &h : r.predictors[p].horizons) {
+        if (h.horizon > 1)
+          for (const auto &a : axes)
+            fmt::print(out, ",{}_{}", prefix(p, h), a);
+        if (h.covariance.size() > 0)
+          for (const auto &a : axes)
+            fmt::print(out, ",{}_sd_{}", prefix(p, h), a);
+      }
+    // Last, where the sensor has them: when each measurement arrived, a radar's readings.
+    const auto &s = r.series;
+    if (s.late)
+      out << ",meas_arrival";
+    if (!s.radar.empty())
+      out << ",radar_range,radar_azimuth,radar_elevation"
+          << (s.has_range_rate ? ",radar_range_rate" : "");
+    out << '\n';
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      fmt::print(out, "{}", s.t[k]);
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        s.truth_valid[k] ? fmt::print(out, ",{}", s.truth(k, a)) : fmt::print(out, ",");
+      fmt::print(out, ",{}", s.truth_valid[k] ? 1 : 0);
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        s.measured_valid[k] ? fmt::print(out, ",{}", s.measured(k, a)) : fmt::print(out, ",");
+      fmt::print(out, ",{}", s.measured_valid[k] ? 1 : 0);
+      const auto means = [&](const HorizonRun &h) {
+        for (std::size_t a = 0; a < axes.size(); ++a)
+          h.predicted[k] ? fmt::print(out, ",{}", h.prediction(k, a)) : fmt::print(out, ",");
+      };
+      for (const auto &p : r.predictors)
+        means(p.next());
+      for (const auto &p : r.predictors)
+        for (const auto &h : p.horizons) {
+          if (h.horizon > 1)
+            means(h);
+          if (h.covariance.size() > 0)
+            for (std::size_t a = 0; a < axes.size(); ++a)
+              fmt::print(out, ",{}", sd_cell(h, k, a, axes.size()));
+        }
+      const bool measured = s.measured_valid[k];
+      if (s.late)
+        measured ? fmt::print(out, ",{}", s.arrival[k]) : fmt::print(out, ",");
+      if (!s.radar.empty()) {
+        const auto &q = s.radar[k];
+        measured ? fmt::print(out, ",{},{},{}", q.polar.range, q.polar.azimuth, q.polar.elevation)
+                 : fmt::print(out, ",,,");
+        if (s.has_range_rate)
+          measured &&q.range_rate ? fmt::print(out, ",{}", *q.range_rate) : fmt::print(out, ",");
+      }
+      out << '\n';
+    }
+    f.commit();
+    // Which prediction columns belong to which predictor and horizon.
+    sim::AtomicOutputFile legend(dir / "trajectory_columns.csv");
+    legend.stream() << "column_prefix,predictor,type,horizon\n";
+    for (std::size_t p = 0; p < r.predictors.size(); ++p)
+      for (const auto &h : r.predictors[p].horizons)
+        fmt::print(legend.stream(), "{},{},{},{}\n", prefix(p, h), r.predictors[p].name,
+                   r.predictors[p].type, h.horizon);
+    legend.commit();
+    if (std::any_of(r.predictors.begin(), r.predictors.end(),
+                    [](const PredictorRun &p) { return p.has_components(); }))
+      write_component_weights(r, dir / "weights.csv");
+  }
+}
+
+void print_table(std::ostream &out, const RunResult &r) {
+  fmt::print(out, "{} (seed {}, {} samples)\n", r.scenario, r.seed, r.series.size());
+  std::string header = fmt::format("  {:<22}", "predictor");
+  for (const auto &a : r.series.axes)
+    header += fmt::format(" {:>10}", "rmse_" + a);
+  header += fmt::format(" {:>10} {:>10} {:>9} {:>9}", "rmse_3d", "max_3d", "step_us", "p95_us");
+  fmt::print(out, "{}\n", header);
+  for (const auto &p : r.predictors) {
+    const auto &m = p.next().against_truth;
+    std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
+    for (const auto &am : m.axes)
+      row += scored_column(m, am.rmse, 10);
+    row += scored_column(m, m.rmse_3d, 10) + scored_column(m, m.max_error_3d, 10) +
+           fmt::format(" {:>9.3g} {:>9.3g}", p.step_time.median, p.step_time.p95);
+    fmt::print(out, "{}\n", row);
+  }
+  if (r.horizons.size() > 1) {
+    std::string h = fmt::format("  {:<22}", "rmse_3d at horizon");
+    for (int v : r.horizons)
+      h += fmt::format(" {:>10}", fmt::format("{} ({:.3g}s)", v, v * interval_of(r.series)));
+    fmt::print(out, "{}\n", h);
+    for (const auto &p : r.predictors) {
+      std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
+      for (const auto &hr : p.horizons)
+        row += hr.against_truth.scored > 0 ? fmt::format(" {:>10.4g}", hr.against_truth.rmse_3d)
+                                           : fmt::format(" {:>10}", "-");
+      fmt::print(out, "{}\n", row);
+    }
+  }
+  bool consistency = false;
+  for (const auto &p : r.predictors)
+    consistency = consistency || p.next().consistency.has_value();
+  if (!consistency)
+    return;
+  fmt::print(out, "  {:<22} {:>7} {:>8} {:>17} {:>8} {:>9}\n", "consistency", "horizon", "nees",
+             "95% interval", "cover95", "log_dens");
+  for (const auto &p : r.predictors)
+    for (const auto &h : p.horizons)
+      if (h.consistency && h.consistency->scored > 0) {
+        const auto &c = *h.consistency;
+        fmt::print(out, "  {:<22} {:>7} {:>8.3g} {:>17} {:>8.3f} {:>9.3g}\n", p.name.substr(0, 22),
+                   h.horizon, c.nees, fmt::format("[{:.3g}, {:.3g}]", c.nees_lower, c.nees_upper),
+                   c.coverage_95, c.log_density);
+      }
+}
+
+} // namespace chaostrack::scenarios

@@ -1,0 +1,112 @@
+// Scoring a run's predictions: from which row each horizon counts, against
+// what (the truth, or a recorded track's measurement with P + R), and why a
+// predictor that scored nothing did.
+#include "scoring.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace chaostrack::scenarios {
+namespace {
+
+// On a recorded track the only truth is the measurement: a prediction's
+// error against it has covariance P + R, R the measurement's: the radar's
+// converted covariance where the run gives one, else the R the predictor
+// declares (its measurement_noise, a std per axis). None if it declares none.
+std::optional<Eigen::MatrixXd> with_measurement_covariance(const HorizonRun &h, const Series &s,
+                                                           const predictor::Parameters &p) {
+  const auto n = h.covariance.rows(), d = h.prediction.cols();
+  const bool radar = s.measurement_covariance.size() > 0;
+  if (!radar && !p.has("measurement_noise"))
+    return std::nullopt;
+  Eigen::MatrixXd total = h.covariance;
+  const auto sigma = p.per_axis("measurement_noise", 1.0, static_cast<int>(d));
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index a = 0; a < d; ++a)
+      if (radar && s.covariance_valid[static_cast<std::size_t>(k)])
+        for (Eigen::Index b = 0; b < d; ++b)
+          total(k, b * d + a) += s.measurement_covariance(k, b * d + a);
+      else
+        total(k, a * d + a) +=
+            sigma[static_cast<std::size_t>(a)] * sigma[static_cast<std::size_t>(a)];
+  return total;
+}
+
+} // namespace
+
+// The row from which each horizon is scored: a prediction h samples ahead
+// counts if it was issued at or after the sample the first scored h = 1
+// prediction was issued at (that one predicts row `first`, issued at first - 1).
+void set_first_scored(PredictorRun &run, const Series &s, int warmup) {
+  const auto &next = run.next();
+  const auto n = static_cast<int>(next.predicted.size());
+  int first = warmup;
+  while (first < n && !(next.predicted[first] && s.truth_valid[first]))
+    ++first;
+  for (auto &h : run.horizons)
+    h.first_scored = h.horizon == 1 ? warmup : std::max(warmup, first - 1 + h.horizon);
+}
+
+// Why a predictor scored nothing: what it was given and the warm-up.
+std::string unscored_reason(const PredictorRun &run, const Series &s, int warmup, long inserted,
+                            long dropped, const Delivery &delivered) {
+  const auto n = static_cast<long>(s.size());
+  const long missing = std::count(s.measured_valid.begin(), s.measured_valid.end(), false);
+  const long on_time = std::count(delivered.on_time.begin(), delivered.on_time.end(), true);
+  std::string why = fmt::format("{} scored none of the {} samples: {} measurements on time, {} "
+                                "missing, {} dropped as late",
+                                run.name, n, on_time, missing, dropped);
+  // Arriving after the last step, or more than kMaxLateSamples late.
+  if (const long never = n - missing - on_time - inserted - dropped; never > 0)
+    why += fmt::format(", {} never delivered", never);
+  why += fmt::format("; warmup {}", warmup);
+  if (run.parameters.has("window"))
+    why += fmt::format("; its window of {} samples may be longer than the run",
+                       run.parameters.number("window", 0));
+  return why;
+}
+
+void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor::Parameters &p,
+           bool recorded) {
+  metrics::MetricOptions options = m.options;
+  options.warmup = h.first_scored;
+  h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, options);
+  if (m.against_measurements)
+    h.against_measurements =
+        metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, options);
+  if (h.covariance.size() == 0)
+    return;
+  if (h.calibrated) { // a region for the measurement, from errors against it
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                      s.measured, s.measured_valid, options);
+    h.consistency_against = "the measurement (calibrated region)";
+    return;
+  }
+  if (!recorded) {
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                      s.truth, s.truth_valid, options);
+    return;
+  }
+  if (const auto total = with_measurement_covariance(h, s, p)) {
+    h.consistency =
+        metrics::evaluate_consistency(h.prediction, h.predicted, *total, h.covariance_valid,
+                                      s.measured, s.measured_valid, options);
+    h.consistency_against = "the measurement, with P + R";
+  }
+}
+
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &s) {
+  std::vector<double> d;
+  for (Eigen::Index k = std::max(a.first_scored, b.first_scored); k < s.truth.rows(); ++k)
+    if (s.truth_valid[static_cast<std::size_t>(k)] && a.predicted[static_cast<std::size_t>(k)] &&
+        b.predicted[static_cast<std::size_t>(k)])
+      d.push_back((a.prediction.row(k) - s.truth.row(k)).squaredNorm() -
+                  (b.prediction.row(k) - s.truth.row(k)).squaredNorm());
+  return d;
+}
+
+} // namespace chaostrack::scenarios

@@ -1,0 +1,182 @@
+// Running sweep cases: each one a scenario run of one predictor, in parallel.
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <stdexcept>
+
+namespace chaostrack::scenarios {
+
+Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
+  Scenario s = sweep.scenarios.at(c.scenario);
+  const SweepPredictor &p = sweep.predictors.at(c.predictor);
+  predictor::PredictorSpec spec = p.spec;
+  for (const auto &key : p.follow_sigma)
+    spec.parameters.set(key, std::max(c.sigma, sweep.sigma_floor));
+  // The case's own streams: derived from its seed and the predictor's place in
+  // the sweep, the same at every noise setting (common random numbers).
+  if (predictor::predictor_registry().at(spec.type).seeded() && !spec.parameters.has("seed"))
+    spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
+                                    c.seed, static_cast<std::size_t>(c.predictor))));
+  s.predictors = {spec};
+  if (auto &radar = s.sensor.radar) { // sigma is the range's; the angles follow (load_sweep: > 0)
+    const double scale = c.sigma / radar->range_sigma;
+    radar->range_sigma = c.sigma;
+    radar->azimuth_sigma *= scale;
+    radar->elevation_sigma *= scale;
+    if (c.detection_probability)
+      radar->detection_probability = *c.detection_probability;
+  } else
+    s.sensor.sigma = {c.sigma, c.sigma, c.sigma};
+  if (c.delay) {
+    if (!s.sensor.latency)
+      s.sensor.latency = LatencySpec{};
+    s.sensor.latency->delay = *c.delay;
+  }
+  if (c.outlier_rate) {
+    s.sensor.outlier_model = *c.outlier_rate > 0 ? "contamination" : "none";
+    s.sensor.outlier_rate = *c.outlier_rate;
+    s.sensor.outlier_scale = sweep.outlier_scale;
+  }
+  if (c.dropout) {
+    s.sensor.dropout_probability = *c.dropout; // the grid sweeps the start probability
+    s.sensor.dropout_missing_fraction.reset();
+    s.sensor.dropout_burst = sweep.dropout_burst;
+  }
+  s.outputs = {false, false, false, false};
+  return s;
+}
+
+CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
+  CaseResult r;
+  r.id = c.id;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    RunOptions options;
+    options.seed = c.seed; // so `chaostrack run SCENARIO --seed SEED` repeats the case
+    const RunResult run = run_scenario(case_scenario(sweep, c), options);
+    const auto &p = run.predictors.at(0);
+    if (!p.unscored.empty())
+      throw std::runtime_error(p.unscored);
+    const auto &m = p.next().against_truth;
+    r.rmse_3d = m.rmse_3d;
+    r.max_3d = m.max_error_3d;
+    r.fraction_above = m.fraction_above;
+    for (const auto &a : m.axes)
+      r.rmse.push_back(a.rmse);
+    r.scored = m.scored;
+    for (const auto &h : p.horizons) {
+      HorizonResult hr;
+      hr.horizon = h.horizon;
+      hr.rmse_3d = h.against_truth.rmse_3d;
+      hr.max_3d = h.against_truth.max_error_3d;
+      hr.scored = h.against_truth.scored;
+      if (h.consistency && h.consistency->scored > 0) {
+        hr.nees = h.consistency->nees;
+        hr.coverage_95 = h.consistency->coverage_95;
+        hr.nees_series =
+            metrics::nees_per_sample(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+                                     run.series.truth, run.series.truth_valid, h.first_scored);
+      }
+      r.horizons.push_back(hr);
+    }
+    r.step_us = p.step_time.mean;
+    r.axes = static_cast<int>(run.series.axes.size());
+    r.ok = true;
+  } catch (const std::exception &e) {
+    r = CaseResult{};
+    r.id = c.id;
+    r.error = e.what();
+  } catch (...) {
+    r = CaseResult{};
+    r.id = c.id;
+    r.error = "unknown error";
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+std::vector<int> shard_cases(const Sweep &sweep, int shard_index, int shard_count) {
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    throw std::invalid_argument(
+        fmt::format("shard {}/{}: need 0 <= i < N", shard_index, shard_count));
+  std::vector<int> ids;
+  for (const auto &c : sweep.cases)
+    if (c.id % shard_count == shard_index)
+      ids.push_back(c.id);
+  return ids;
+}
+
+int run_sweep(const Sweep &sweep, SweepResults &results, const SweepRunOptions &o) {
+  if (o.threads < 0 || o.limit < 0)
+    throw std::invalid_argument(
+        fmt::format("threads {} and limit {} must be >= 0", o.threads, o.limit));
+  const auto mine = shard_cases(sweep, o.shard_index, o.shard_count);
+  std::vector<int> pending;
+  for (int id : mine)
+    if (!results.done(id))
+      pending.push_back(id);
+  if (o.limit > 0 && static_cast<int>(pending.size()) > o.limit)
+    pending.resize(o.limit);
+  SweepProgress progress;
+  progress.total = static_cast<int>(mine.size());
+  progress.done = 0;
+  for (int id : mine)
+    progress.done += results.done(id) ? 1 : 0;
+  for (const auto &r : results.results())
+    progress.failed += r.ok ? 0 : 1;
+  tbb::task_arena arena(o.threads == 0 ? tbb::task_arena::automatic : o.threads);
+  arena.initialize();
+  SweepEta eta(sweep, arena.max_concurrency());
+  for (const auto &r : results.results())
+    eta.finished(r);
+  for (int id : pending)
+    eta.pending(id);
+  std::mutex mutex;
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const auto work = [&](int k) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      eta.started(pending[k], elapsed());
+    }
+    const CaseResult r = run_case(sweep, sweep.cases[pending[k]]);
+    results.append(r);
+    std::lock_guard<std::mutex> lock(mutex);
+    eta.finished(r);
+    eta.ended(r.id);
+    if (o.progress) {
+      ++progress.done;
+      progress.failed += r.ok ? 0 : 1;
+      progress.elapsed_seconds = elapsed();
+      progress.eta_seconds = eta.seconds_left(progress.elapsed_seconds);
+      o.progress(progress);
+    }
+  };
+  progress.eta_seconds = eta.seconds_left(0.0);
+  if (o.progress)
+    o.progress(progress);
+  arena.execute([&] {
+    // Grain 1: cases differ in cost by 1000x (a Kalman filter against an LSTM).
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, static_cast<int>(pending.size()), 1),
+        [&](const tbb::blocked_range<int> &range) {
+          for (int k = range.begin(); k != range.end(); ++k)
+            work(k);
+        },
+        tbb::simple_partitioner());
+  });
+  return static_cast<int>(pending.size());
+}
+
+} // namespace chaostrack::scenarios

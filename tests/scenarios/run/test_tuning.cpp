@@ -1,0 +1,196 @@
+// chaostrack tune against closed forms: on a truth drawn from the CV
+// filter's own model (q = 0.5, sensor sigma 2) the filter is optimal at its
+// true noises. Its one-step mean depends only on their ratio (the
+// maneuvering index), so RMSE finds the ratio; the log score, which also
+// sees the covariance, finds both. And bad settings named.
+#include "chaostrack/scenarios/run/tuning.hpp"
+
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace chaostrack::scenarios;
+
+namespace {
+
+Scenario cv_truth() {
+  return parse_scenario(R"(name: cv-truth
+source: {type: kinematic, model: cv, process_noise: 0.5}
+sampling: {interval: 0.5, samples: 400}
+sensor: {gaussian: {sigma: 2.0}}
+predictors: [{type: cv-kalman}]
+metrics: {warmup: 20}
+)",
+                        "cv-truth.yaml");
+}
+
+TuneSettings cv_settings(const std::string &objective) {
+  TuneSettings t;
+  t.predictor = {"cv-kalman"};
+  t.predictor.parameters.set("process_noise", 2.0); // 4x the truth
+  t.predictor.parameters.set("measurement_noise", 0.7);
+  t.params = {"process_noise", "measurement_noise"};
+  t.objective = objective;
+  t.train_seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  t.test_seeds = {11, 12, 13, 14, 15, 16};
+  t.budget = 80;
+  return t;
+}
+
+double tuned(const TuneReport &r, const std::string &key) {
+  for (const auto &p : r.parameters)
+    if (p.key == key)
+      return p.tuned;
+  return NAN;
+}
+
+} // namespace
+
+TEST(Tune, RmseRecoversTheRatioOfTheNoisesOnTheFiltersOwnModel) {
+  const auto r = tune(cv_truth(), cv_settings("rmse_3d@1"));
+  const double ratio = tuned(r, "process_noise") / tuned(r, "measurement_noise");
+  EXPECT_NEAR(ratio / (0.5 / 2.0), 1.0, 0.2)
+      << "q " << tuned(r, "process_noise") << ", r " << tuned(r, "measurement_noise");
+  EXPECT_LE(r.evaluations.size(), 80u);
+  EXPECT_LE(r.evaluations[r.best].objective, r.evaluations.front().objective);
+  EXPECT_EQ(r.test_rmse_tuned.size(), 6u);
+}
+
+TEST(Tune, AWeightedSumIsTheSumOfItsTerms) {
+  const auto terms = parse_objective("0.5*rmse_3d@1s+mae@3+2*log_score@2", 0.5);
+  ASSERT_EQ(terms.size(), 3u);
+  EXPECT_EQ(terms[0].weight, 0.5);
+  EXPECT_EQ(terms[0].horizon, 2); // 1 s at 0.5 s
+  EXPECT_EQ(terms[1].metric, "mae");
+  EXPECT_EQ(terms[1].horizon, 3);
+  EXPECT_EQ(terms[2].weight, 2.0);
+  // The objective of one evaluation: the terms of the same runs, weighted.
+  auto t = cv_settings("rmse_3d@1");
+  t.budget = 1;
+  const double rmse = tune(cv_truth(), t).evaluations[0].objective;
+  t.objective = "mae@1";
+  const double mae = tune(cv_truth(), t).evaluations[0].objective;
+  t.objective = "2*rmse_3d@1+0.5*mae@1";
+  EXPECT_NEAR(tune(cv_truth(), t).evaluations[0].objective, 2 * rmse + 0.5 * mae, 1e-12);
+  EXPECT_LT(mae, rmse); // per axis, and |e| <= rms
+}
+
+TEST(Tune, TheLogScoreRecoversBothNoises) {
+  const auto r = tune(cv_truth(), cv_settings("log_score@1"));
+  EXPECT_NEAR(tuned(r, "process_noise") / 0.5, 1.0, 0.1) << r.stop_reason;
+  EXPECT_NEAR(tuned(r, "measurement_noise") / 2.0, 1.0, 0.1) << r.stop_reason;
+}
+
+TEST(Tune, BadSettingsAreNamed) {
+  const auto message = [](TuneSettings t) {
+    try {
+      tune(cv_truth(), t);
+    } catch (const std::invalid_argument &e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  auto t = cv_settings("rmse_3d@1");
+  t.params = {"process_noice"};
+  EXPECT_NE(message(t).find("cv-kalman has no parameter 'process_noice'"), std::string::npos)
+      << message(t);
+  t = cv_settings("rmse_3d@1");
+  t.test_seeds = {10, 11};
+  EXPECT_EQ(message(t), "seed 10 is both a training and a test seed: they must be disjoint");
+  t = cv_settings("rmse_3d@1");
+  t.bounds["process_noise"] = {2, 1};
+  EXPECT_EQ(message(t), "--bounds process_noise=2:1: an empty or inverted range");
+  t = cv_settings("rmse_3d@1.3s");
+  EXPECT_NE(message(t).find("must be a whole number of samples"), std::string::npos) << message(t);
+  t = cv_settings("rmse_3d@1");
+  t.predictor = {"otp-ssct"};
+  t.params = {"normalise"};
+  EXPECT_NE(message(t).find("not a number"), std::string::npos) << message(t);
+  t = cv_settings("rmse_3d@500"); // 400 samples: nothing 500 ahead
+  EXPECT_EQ(message(t), "the run does not score rmse_3d at horizon 500");
+  t = cv_settings("nees@1");
+  EXPECT_EQ(message(t), "objective 'nees@1': unknown metric 'nees'; known: rmse_3d, max_error_3d, "
+                        "mae, log_score, coverage_error");
+}
+
+// `tune:` on a scenario entry: fitted before the run on its training seeds,
+// the resolved scenario holding the values; the run's own seed refused as a
+// training seed, a recorded track refused, a mixture member refused.
+TEST(Tune, AScenarioEntryIsTunedBeforeItsRunOnOtherSeeds) {
+  const std::string text = R"(name: tuned
+source: {type: kinematic, model: cv, process_noise: 0.5}
+sampling: {interval: 0.5, samples: 400}
+sensor: {gaussian: {sigma: 2.0}}
+predictors:
+  - {type: cv-kalman, label: tuned, tune: {params: [process_noise, measurement_noise], objective: log_score@1, train_seeds: "101-110", budget: 80}}
+outputs: {plots: false, video: false}
+)";
+  const auto sc = parse_scenario(text, "tuned.yaml");
+  ASSERT_TRUE(sc.predictors[0].tune.has_value());
+  EXPECT_EQ(sc.predictors[0].tune->train_seeds.size(), 10u);
+  EXPECT_EQ(parse_scenario(save_scenario(sc), "again.yaml").predictors, sc.predictors);
+  const auto r = run_scenario(sc);
+  const auto &spec = r.resolved.predictors[0];
+  EXPECT_FALSE(spec.tune.has_value()); // the values instead: a rerun does not tune again
+  EXPECT_NEAR(spec.parameters.number("process_noise", 0) / 0.5, 1.0, 0.1);
+  EXPECT_NEAR(spec.parameters.number("measurement_noise", 0) / 2.0, 1.0, 0.1);
+  const auto record = nlohmann::json::parse(r.predictors[0].tuned);
+  EXPECT_EQ(record["train_seeds"].size(), 10u);
+  EXPECT_EQ(record["values"]["process_noise"]["given"], 1.0);
+  // Same bits again (from the in-process cache), and from the resolved file.
+  const auto again = run_scenario(sc);
+  EXPECT_EQ(again.predictors[0].next().against_truth.rmse_3d,
+            r.predictors[0].next().against_truth.rmse_3d);
+  const auto resolved = run_scenario(parse_scenario(save_scenario(r.resolved), "resolved.yaml"));
+  EXPECT_EQ(resolved.predictors[0].next().against_truth.rmse_3d,
+            r.predictors[0].next().against_truth.rmse_3d);
+
+  RunOptions seed_105;
+  seed_105.seed = 105;
+  try {
+    run_scenario(sc, seed_105);
+    ADD_FAILURE() << "a training seed scored";
+  } catch (const std::invalid_argument &e) {
+    EXPECT_NE(std::string(e.what()).find("the training seeds include 105"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_scenario(R"(name: m
+source: {type: kinematic}
+predictors: [{type: mixture, members: [{type: cv-kalman, tune: {params: [process_noise]}}]}]
+)",
+                              "m.yaml"),
+               ScenarioError);
+}
+
+// A sweep's summary says which of its predictors are declared tuned, and on what.
+TEST(Tune, ASweepSaysWhichPredictorsAreTuned) {
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack-tune-sweep";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "s.yaml") << save_scenario(cv_truth());
+    std::ofstream(dir / "sweep.yaml") << R"(experiment: sweep
+name: tuned-sweep
+scenarios: [s.yaml]
+grid: {sigma: [1, 2]}
+seeds: {from: 1, count: 2}
+predictors:
+  - {type: cv-kalman}
+  - {type: cv-kalman, label: cv-tuned, tune: {params: [process_noise], train_seeds: "101-103"}}
+)";
+  }
+  const auto sweep = load_sweep(dir / "sweep.yaml");
+  const auto md = sweep_summary_markdown(summarise_sweep(sweep, {}));
+  EXPECT_NE(md.find("- cv-tuned: process_noise tuned for rmse_3d@1 on seeds 101-103 before each "
+                    "case\n"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("- cv-kalman:"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
