@@ -129,7 +129,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")
 find_package(dlib 19.24 CONFIG QUIET)
 find_package(LIBSVM 3.24 QUIET)
 find_dependency(TBB 2021 CONFIG)
-find_dependency(NLopt 2.7 CONFIG) # chaostrack::scenarios' tuning
+find_dependency(NLopt 2.7 CONFIG) # chaostrack::run's tuning
 find_dependency(nanoflann 1.4 CONFIG) # chaostrack::analogues' k-d tree
 find_dependency(FFmpeg 59) # chaostrack::render's encoder
 include("${CMAKE_CURRENT_LIST_DIR}/chaostrackTargets.cmake")

@@ -3,7 +3,7 @@
 chaostrack_add_library(
   otp_ssct
   SOURCES src/embedding.cpp src/dynamic_split_window.cpp src/spatiotemporal.cpp
-          src/residual_compensator.cpp src/window_support.cpp src/otp_ssct.cpp
+          src/residual_compensator.cpp src/window_support.cpp src/window_history.cpp src/otp_ssct.cpp
           src/robust_otp_ssct.cpp
   PUBLIC_DEPS chaostrack::identification chaostrack::predictor
   PRIVATE_DEPS fmt::fmt)

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -311,6 +312,27 @@ TEST(Runner, WeightsCsvHoldsEveryRecordedWeight) {
   EXPECT_FALSE(j["predictors"][0].contains("components"));
   EXPECT_EQ(j["predictors"][2]["components"], nlohmann::json::array({"cv", "ct"}));
   std::filesystem::remove_all(dir);
+}
+
+// A suite's summary.csv: each run's metrics.csv in the order given, under the
+// first one's header, and the expectations given are what metrics.json holds.
+TEST(Runner, TheSuiteSummaryJoinsEachRunsMetricsUnderOneHeader) {
+  const auto root = std::filesystem::temp_directory_path() / "chaostrack-suite-summary";
+  std::filesystem::remove_all(root);
+  for (const char *name : {"b", "a"})
+    std::filesystem::create_directories(root / name);
+  std::ofstream(root / "b" / "metrics.csv") << "scenario,rmse\nb,1\nb,2\n";
+  std::ofstream(root / "a" / "metrics.csv") << "scenario,rmse\na,3\n";
+  write_suite_summary(root / "summary.csv", {root / "b", root / "a"});
+  std::ifstream in(root / "summary.csv");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "scenario,rmse\nb,1\nb,2\na,3\n");
+
+  const auto sc = straight_level(0.0);
+  const auto r = run_scenario(sc);
+  const auto given = nlohmann::json::array({{{"passed", true}, {"line", 7}}});
+  EXPECT_EQ(metrics_json(sc, r, given)["expectations"], given);
+  std::filesystem::remove_all(root);
 }
 
 // The delivery order of late measurements. Samples 0.2 s apart; sample 4 not measured.

@@ -194,3 +194,33 @@ predictors:
   EXPECT_EQ(md.find("- cv-kalman:"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+// What chaostrack tune prints, from a report made by hand: the means over the
+// test seeds are (1 + 2) / 2 and (0.5 + 1) / 2.
+TEST(Tune, TheReportTextSaysTheSearchEachParameterAndTheTest) {
+  TuneReport r;
+  r.scenario = "s";
+  r.given = parse_predictor_spec("cv-kalman", "test");
+  r.objective = "rmse_3d@1";
+  r.evaluations.resize(3);
+  r.seconds = 1.25;
+  r.stop_reason = "budget";
+  TunedParameter p;
+  p.key = "process_noise";
+  p.lo = 0.01;
+  p.hi = 100;
+  p.log_scale = true;
+  p.start = 1;
+  p.tuned = 2.5;
+  r.parameters = {p};
+  r.test_seeds = {11, 12};
+  r.test_objective_given = {1, 2};
+  r.test_objective_tuned = {0.5, 1};
+  r.verdict = "better";
+  EXPECT_EQ(tune_report_text(r),
+            "s: cv-kalman on rmse_3d@1 (3 evaluations in 1.2 s, stopped by budget)\n"
+            "  process_noise                     1 -> 2.5          searched [0.01, 100] (log)\n"
+            "  test (2 seeds): objective 1.5 given, 0.75 tuned; tuned against given: better\n");
+  r.recorded = true;
+  EXPECT_NE(tune_report_text(r).find("test (the rest of the track)"), std::string::npos);
+}

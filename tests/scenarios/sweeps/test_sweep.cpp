@@ -730,3 +730,24 @@ TEST_F(SweepTest, ShippedRadarSweepIsDetectionByDelay) {
   EXPECT_EQ(pd, (std::set<double>{0.5, 0.7, 0.9, 1}));
   EXPECT_EQ(delay, (std::set<double>{0, 0.2, 0.5, 1}));
 }
+
+// --shard's text and the shard files' names: only i/N of digits is a shard,
+// and a folder's shard files are found by name, sorted, nothing else.
+TEST(Sweep, ShardTextsAndFilesAreReadByTheirNames) {
+  EXPECT_EQ(parse_shard("3/8"), std::make_pair(3, 8));
+  EXPECT_EQ(parse_shard("0/0"), std::make_pair(0, 0)); // the range is the caller's to check
+  for (const char *bad : {"3", "3/", "/8", "a/2", "-1/2", "1/-2", "1/1234567", "1.0/2", ""})
+    EXPECT_EQ(parse_shard(bad), std::nullopt) << bad;
+  const fs::path dir = fs::temp_directory_path() / "chaostrack_shard_names";
+  fs::remove_all(dir);
+  EXPECT_TRUE(shard_results_files(dir).empty()); // no folder: none
+  fs::create_directories(dir);
+  EXPECT_EQ(shard_results_file(dir, 1, 4), dir / "results.shard-1-of-4.jsonl");
+  for (const char *name :
+       {"results.shard-1-of-2.jsonl", "results.shard-0-of-2.jsonl", "results.shard-x-of-2.jsonl",
+        "results.shard-0-of-0.jsonl", "results.shard-0-of-2.json", "results.jsonl"})
+    std::ofstream(dir / name) << "{}\n";
+  EXPECT_EQ(shard_results_files(dir), (std::vector<fs::path>{dir / "results.shard-0-of-2.jsonl",
+                                                             dir / "results.shard-1-of-2.jsonl"}));
+  fs::remove_all(dir);
+}
