@@ -125,6 +125,10 @@ if(CHAOSTRACK_BUILD_TESTS)
   add_test(NAME readme.snippets COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets_test.sh
                                         ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(readme.snippets PROPERTIES TIMEOUT 900)
+  # The scenarios library's rooms: no include or link climbs back up.
+  add_test(NAME scenarios.rooms COMMAND ${CHAOSTRACK_PYTHON}
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/rooms_check.py
+                                        ${PROJECT_SOURCE_DIR})
   # Every hand fault of tests/mutation/faults.tsv still applies (its text is
   # in the source once): the mutation check itself is not in CI.
   add_test(NAME mutation.faults_apply
