@@ -4,7 +4,8 @@
 
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/report/junit.hpp"
-#include "chaostrack/scenarios/run/run_outputs.hpp"
+#include "chaostrack/report/summary_markdown.hpp"
+#include "chaostrack/scenarios/expectations/expectations.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -16,38 +17,11 @@ namespace chaostrack::cli {
 int write_ci_outputs(const CiOutputs &o) {
   const auto outcomes = scenarios::expectations_json(o.outcomes);
   report::write_folder_index(o.folder, {o.title, o.description, o.tables, outcomes});
-  if (!o.junit.empty()) {
-    report::TestSuite suite;
-    suite.name = o.title;
-    suite.seconds = o.seconds;
-    for (const auto &[name, error] : o.runs) {
-      report::TestCase c;
-      c.classname = o.title;
-      c.name = "run " + name;
-      if (!error.empty())
-        c.error = error, c.detail = error;
-      suite.cases.push_back(c);
-    }
-    report::add_expectation_cases(suite, outcomes);
-    report::write_junit(o.junit, {suite});
-  }
-  if (!o.summary_md.empty()) {
-    std::string md = fmt::format("## {}\n\n", o.title);
-    if (!o.description.empty())
-      md += o.description + "\n\n";
-    std::string failures;
-    for (const auto &e : o.outcomes)
-      if (!e.passed)
-        failures +=
-            fmt::format("- **{}** {} {}: {}\n", e.scenario, e.predictor, e.subject, e.message);
-    md += fmt::format("Expectations: {} checked, {} failed.\n\n", o.outcomes.size(),
-                      std::count_if(o.outcomes.begin(), o.outcomes.end(),
-                                    [](const auto &e) { return !e.passed; }));
-    if (!failures.empty())
-      md += "### Failures\n\n" + failures + "\n";
-    md += o.table_markdown + "\n";
-    report::write_text_file(o.summary_md, md);
-  }
+  if (!o.junit.empty())
+    report::write_junit(o.junit, {report::folder_suite(o.title, o.seconds, o.runs, outcomes)});
+  if (!o.summary_md.empty())
+    report::write_text_file(o.summary_md, report::folder_summary_markdown(
+                                              o.title, o.description, outcomes, o.table_markdown));
   if (!o.outcomes.empty())
     std::cout << '\n' << scenarios::expectations_table(o.outcomes);
   return scenarios::all_passed(o.outcomes) ? kExitOk : kExitExpectationFailed;

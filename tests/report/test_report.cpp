@@ -4,6 +4,7 @@
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/report/junit.hpp"
 #include "chaostrack/report/results_folder.hpp"
+#include "chaostrack/report/summary_markdown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -237,6 +238,38 @@ TEST(Report, ResultsFoldersAreRecognised) {
   std::ofstream(dir / "empty" / "metrics.json") << "{\"schema\": \"other\"}";
   EXPECT_THROW(read_results_folder(dir / "empty"), ResultsFolderError);
   fs::remove_all(dir);
+}
+
+// An experiment's or a sweep's suite and summary, from the outcomes as
+// expectations_json writes them: a case per run, then per outcome; the
+// summary counts the failed outcome and lists it.
+TEST(Report, FolderSuiteAndSummaryCountRunsAndFailedExpectations) {
+  const auto outcomes = json::array({{{"scenario", "s"},
+                                      {"predictor", "a"},
+                                      {"metric", "rmse_3d"},
+                                      {"passed", true},
+                                      {"message", "ok"}},
+                                     {{"scenario", "s"},
+                                      {"predictor", "b"},
+                                      {"metric", "nees @h5"},
+                                      {"passed", false},
+                                      {"message", "4 > max 3"}}});
+  const auto suite =
+      folder_suite("sweep", 2.5, {{"s a", ""}, {"s b", "1 of 4 cases failed"}}, outcomes);
+  EXPECT_EQ(suite.name, "sweep");
+  EXPECT_EQ(suite.seconds, 2.5);
+  ASSERT_EQ(suite.cases.size(), 4u);
+  EXPECT_EQ(suite.cases[0].name, "run s a");
+  EXPECT_EQ(suite.cases[0].classname, "sweep");
+  EXPECT_FALSE(suite.cases[0].error);
+  EXPECT_EQ(*suite.cases[1].error, "1 of 4 cases failed");
+  EXPECT_FALSE(suite.cases[2].failure);
+  EXPECT_EQ(*suite.cases[3].failure, "4 > max 3");
+  EXPECT_EQ(folder_summary_markdown("sweep", "what it is", outcomes, "| t |"),
+            "## sweep\n\nwhat it is\n\nExpectations: 2 checked, 1 failed.\n\n"
+            "### Failures\n\n- **s** b nees @h5: 4 > max 3\n\n| t |\n");
+  EXPECT_EQ(folder_summary_markdown("e", "", json::array(), "| t |"),
+            "## e\n\nExpectations: 0 checked, 0 failed.\n\n| t |\n");
 }
 
 TEST(Report, JunitCountsAndEscapes) {

@@ -75,6 +75,24 @@ TestSuite run_suite(const nlohmann::json &m, double seconds) {
   return s;
 }
 
+TestSuite folder_suite(const std::string &name, double seconds,
+                       const std::vector<std::pair<std::string, std::string>> &runs,
+                       const nlohmann::json &outcomes) {
+  TestSuite suite;
+  suite.name = name;
+  suite.seconds = seconds;
+  for (const auto &[run, error] : runs) {
+    TestCase c;
+    c.classname = name;
+    c.name = "run " + run;
+    if (!error.empty())
+      c.error = error, c.detail = error;
+    suite.cases.push_back(c);
+  }
+  add_expectation_cases(suite, outcomes);
+  return suite;
+}
+
 TestSuite failed_run_suite(const std::string &scenario, const std::vector<std::string> &predictors,
                            const std::string &message, double seconds) {
   TestSuite s;

@@ -62,4 +62,27 @@ std::string summary_markdown(const std::vector<RunRecord> &runs,
   return md;
 }
 
+std::string folder_summary_markdown(const std::string &title, const std::string &description,
+                                    const nlohmann::json &outcomes,
+                                    const std::string &table_markdown) {
+  std::string md = fmt::format("## {}\n\n", title);
+  if (!description.empty())
+    md += description + "\n\n";
+  std::string failures;
+  std::size_t failed = 0;
+  for (const auto &e : outcomes)
+    if (!e.at("passed").get<bool>()) {
+      ++failed;
+      failures +=
+          fmt::format("- **{}** {} {}: {}\n", e.at("scenario").get<std::string>(),
+                      e.at("predictor").get<std::string>(), e.at("metric").get<std::string>(),
+                      e.at("message").get<std::string>());
+    }
+  md += fmt::format("Expectations: {} checked, {} failed.\n\n", outcomes.size(), failed);
+  if (!failures.empty())
+    md += "### Failures\n\n" + failures + "\n";
+  md += table_markdown + "\n";
+  return md;
+}
+
 } // namespace chaostrack::report

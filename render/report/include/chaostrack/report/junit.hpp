@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace chaostrack::report {
@@ -33,6 +34,11 @@ TestSuite failed_run_suite(const std::string &scenario, const std::vector<std::s
                            const std::string &message, double seconds);
 // Cases of expectation outcomes (expectations_json) for a suite named `name`.
 void add_expectation_cases(TestSuite &suite, const nlohmann::json &outcomes);
+// An experiment's or a sweep's suite named `name`: "run <name>" per run
+// (name, error; an empty error passed), then a case per expectation outcome.
+TestSuite folder_suite(const std::string &name, double seconds,
+                       const std::vector<std::pair<std::string, std::string>> &runs,
+                       const nlohmann::json &outcomes);
 
 // Characters XML 1.0 cannot hold are replaced by U+FFFD; &, <, >, " escaped.
 std::string xml_escape(const std::string &text);
