@@ -80,6 +80,10 @@ private:
 YAML::Node load_yaml_map(const YamlReader &r, const std::filesystem::path &path,
                          const std::string &what);
 
+// The scenario's `source:` (root["source"]), by its type; relative files
+// from `base_directory`.
+Source read_source(const YamlReader &r, const YAML::Node &root,
+                   const std::filesystem::path &base_directory);
 // One entry of a predictors list ({type: ..., label: ..., parameters}),
 // checked against the factory for a source of `axes` axes.
 // `base`: the file's directory, where an external predictor's relative paths
