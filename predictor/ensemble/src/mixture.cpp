@@ -154,12 +154,12 @@ void MixturePredictor::score(double time, const Eigen::VectorXd &z) {
     }
     Horizon &H = horizon(it->horizon);
     if (H.aggregation) { // the gradient trick: r_i = 2 (p - z) . (p - p_i), 0 asleep
-      const Eigen::VectorXd p = it->mixed.col(0);
-      const Eigen::VectorXd g = 2 * (p - z);
+      const auto p = it->mixed.col(0);
+      gradient_ = 2 * (p - z);
       regret_.assign(members_.size(), 0.0);
       for (Eigen::Index i = 0; i < N; ++i)
         if (it->has[static_cast<std::size_t>(i)])
-          regret_[static_cast<std::size_t>(i)] = g.dot(p - it->predictions.col(i));
+          regret_[static_cast<std::size_t>(i)] = gradient_.dot(p - it->predictions.col(i));
       H.aggregation->update(regret_);
       it = pending_.erase(it);
       continue;

@@ -20,6 +20,19 @@ RidgeCriterion parse_ridge_criterion(const std::string &name) {
       fmt::format("unknown ridge criterion '{}' (expected fixed, gcv or loo)", name));
 }
 
+MultiHorizonFit parse_multi_horizon_fit(const std::string &name) {
+  if (name == "direct")
+    return MultiHorizonFit::direct;
+  if (name == "iterated")
+    return MultiHorizonFit::iterated;
+  throw std::invalid_argument(
+      fmt::format("unknown forecast '{}' (expected direct or iterated)", name));
+}
+
+std::string to_string(MultiHorizonFit fit) {
+  return fit == MultiHorizonFit::direct ? "direct" : "iterated";
+}
+
 std::string to_string(RidgeCriterion criterion) {
   switch (criterion) {
   case RidgeCriterion::fixed:

@@ -45,13 +45,9 @@ const ParameterTable<RobustOtpSsctOptions> &RobustOtpSsctOptions::parameters() {
             "a sample bending the track by this many robust sd of the second differences "
             "is taken as missing (at most 2 in a row); 0: off")
         .choice(
-            "forecast", {"direct", "iterated"},
-            [](const O &o) { return o.forecast == Forecast::direct ? "direct" : "iterated"; },
-            [](O &o, const std::string &v) {
-              o.forecast = v == "direct" ? Forecast::direct : Forecast::iterated;
-            },
-            "horizons > 1: a ridge of their own on the same features (direct), or the map "
-            "iterated on its own predictions");
+            "forecast", {"direct", "iterated"}, [](const O &o) { return to_string(o.forecast); },
+            [](O &o, const std::string &v) { o.forecast = parse_multi_horizon_fit(v); },
+            kMultiHorizonFitDoc);
     return t;
   }();
   return table;

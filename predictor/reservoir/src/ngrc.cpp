@@ -35,13 +35,9 @@ const ParameterTable<NgrcOptions> &NgrcOptions::parameters() {
               "window", [](O &o) -> int & { return o.window; }, Range::between(2, kMaxWindow),
               "samples", "training samples, refitted at every step")
           .choice(
-              "forecast", {"direct", "iterated"},
-              [](const O &o) { return o.forecast == Forecast::direct ? "direct" : "iterated"; },
-              [](O &o, const std::string &v) {
-                o.forecast = v == "direct" ? Forecast::direct : Forecast::iterated;
-              },
-              "horizons > 1: a ridge of their own on the same features (direct), or the map "
-              "iterated on its own predictions");
+              "forecast", {"direct", "iterated"}, [](const O &o) { return to_string(o.forecast); },
+              [](O &o, const std::string &v) { o.forecast = parse_multi_horizon_fit(v); },
+              kMultiHorizonFitDoc);
   return table;
 }
 
@@ -242,7 +238,8 @@ bool NgrcPredictor::direct(const std::vector<int> &steps) {
     if (rows < 2)
       return false;
     const auto X = Xd_.topRows(rows);
-    Eigen::MatrixXd W(features_, dimension_);
+    Eigen::MatrixXd &W = direct_weights_;
+    W.resize(features_, dimension_);
     if (o_.criterion == RidgeCriterion::fixed) { // Eq. 4 with this horizon's targets
       A_.noalias() = X.transpose() * X;
       A_.diagonal().array() += o_.ridge;

@@ -117,6 +117,7 @@ private:
   // Learns from the sample z at `time` (the step's, or a late one's).
   void score(double time, const Eigen::VectorXd &z);
   std::vector<double> regret_; // boa, ml-poly: one outcome's, per member
+  Eigen::VectorXd gradient_;   // boa, ml-poly: 2 (p - z), the squared error's
 
   std::vector<std::unique_ptr<Predictor>> members_;
   std::vector<std::string> labels_;

@@ -25,6 +25,16 @@ enum class RidgeCriterion { fixed, gcv, loo };
 RidgeCriterion parse_ridge_criterion(const std::string &name); // throws std::invalid_argument
 std::string to_string(RidgeCriterion criterion);
 
+// Horizons beyond the next sample (`forecast:`): a ridge of their own on the
+// same features, fitted per horizon (direct), or the one-step map iterated on
+// its own predictions.
+enum class MultiHorizonFit { direct, iterated };
+MultiHorizonFit parse_multi_horizon_fit(const std::string &name); // throws std::invalid_argument
+std::string to_string(MultiHorizonFit fit);
+inline constexpr const char *kMultiHorizonFitDoc =
+    "horizons > 1: a ridge of their own on the same features (direct), or the map iterated on "
+    "its own predictions";
+
 struct RidgeFit {
   Eigen::VectorXd coefficients;
   double lambda = 0.0; // the ridge chosen (absolute, in the units of G)

@@ -55,7 +55,8 @@ struct RobustOtpSsctOptions : WindowSettings {
   double outlier_gate = 0;
   // iterated by default: direct measured worse on the shipped runs and the
   // real flights (predictor/README.md); a window of 30 holds few h-ahead rows.
-  enum class Forecast { direct, iterated } forecast = Forecast::iterated;
+  using Forecast = MultiHorizonFit;
+  Forecast forecast = Forecast::iterated;
   void validate() const; // throws ParameterError naming the key
   static const ParameterTable<RobustOtpSsctOptions> &parameters();
 };

@@ -41,7 +41,8 @@ struct NgrcOptions {
   int window = 100; // training samples
   // direct by default: measured better on the shipped runs (geometric mean of
   // the ratios 0.88 over horizons 5, 10, 25), worse on two of the real flights.
-  enum class Forecast { direct, iterated } forecast = Forecast::direct;
+  using Forecast = MultiHorizonFit;
+  Forecast forecast = Forecast::direct;
   void validate() const;
   static const ParameterTable<NgrcOptions> &parameters();
 };
@@ -92,7 +93,7 @@ private:
   RidgeFit fit_;
   mutable Eigen::RowVectorXd row_;
   mutable Eigen::VectorXd linear_;
-  Eigen::MatrixXd direct_, Xd_, Yd_;
+  Eigen::MatrixXd direct_, Xd_, Yd_, direct_weights_; // the direct fits' rows and weights
   long fits_ = 0, direct_fits_ = 0;
   int fallbacks_ = 0;
   double t_ = 0, t_next_ = 0;
