@@ -132,8 +132,9 @@ void CalibrationSpec::validate() const {
     throw ParameterError("calibrate.coverage", fmt::format("must be in (0, 1), got {}", coverage));
   if (window < 10)
     throw ParameterError("calibrate.window", fmt::format("must be >= 10 errors, got {}", window));
-  if (method != "aci" && method != "agaci")
-    throw ParameterError("calibrate.method", fmt::format("must be aci or agaci, got '{}'", method));
+  if (method != "quantile-tracking" && method != "aci" && method != "agaci")
+    throw ParameterError("calibrate.method",
+                         fmt::format("must be quantile-tracking, aci or agaci, got '{}'", method));
   if (!(gamma > 0 && gamma < 1))
     throw ParameterError("calibrate.gamma", fmt::format("must be in (0, 1), got {}", gamma));
 }

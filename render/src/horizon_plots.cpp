@@ -62,7 +62,8 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
   const auto [band_lo, band_hi] = metrics::nees_interval(block, d);
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t p = 0; p < r.predictors.size(); ++p)
-    if (r.predictors[p].next().consistency)
+    if (std::any_of(r.predictors[p].horizons.begin(), r.predictors[p].horizons.end(),
+                    [](const auto &h) { return h.consistency.has_value(); })) // an own Gaussian
       entries.emplace_back(r.predictors[p].name, predictor_colour(p));
   for (int i = 0; i < rows; ++i) {
     // Block averages of NEES at each block's middle time, per predictor.
@@ -72,11 +73,11 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
       const auto &hr = r.predictors[p].horizons[i];
       if (hr.covariance.size() == 0)
         continue;
-      // A calibrated region is one for the measurement: scored against it.
-      const auto nees = metrics::nees_per_sample(
-          hr.prediction, hr.predicted, hr.covariance, hr.covariance_valid,
-          hr.calibrated ? s.measured : s.truth, hr.calibrated ? s.measured_valid : s.truth_valid,
-          hr.first_scored);
+      // NEES only of a predictor's own Gaussian: a calibrated region's means
+      // nothing (its coverage, sharpness and score are in the tables).
+      const auto nees =
+          metrics::nees_per_sample(hr.prediction, hr.predicted, hr.covariance, own_regions(hr),
+                                   s.truth, s.truth_valid, hr.first_scored);
       double sum = 0, t_sum = 0;
       int n = 0;
       for (std::size_t k = 0; k < nees.size(); ++k) {

@@ -156,7 +156,7 @@ TEST(CalibratedPredictor, OnIidGaussianErrorsTheRegionIsTheirOwn95PercentEllipso
       if (f.covariance[0].allFinite())
         regions5.emplace_back(k + 5, f.covariance[0]);
     }
-    EXPECT_TRUE(p.calibrated(0) && p.calibrated(1));
+    EXPECT_TRUE(p.issued(0) == RegionSource::calibrated && p.issued(1) == RegionSource::calibrated);
     EXPECT_GT(scored1, T - 100) << method;
     EXPECT_NEAR(static_cast<double>(covered1) / scored1, 0.95, 0.01) << method;
     EXPECT_NEAR(static_cast<double>(covered5) / scored5, 0.95, 0.01) << method;
@@ -181,8 +181,8 @@ TEST(CalibratedPredictor, KeepsAPredictorsOwnCovarianceUnlessAskedAndStatesNoneT
     // Calibrated: none until 19 errors (ceil(0.95 / 0.05)) are known.
     EXPECT_EQ(replaced.covariance() != nullptr, k >= 19) << k;
   }
-  EXPECT_FALSE(own.calibrated(0));
-  EXPECT_TRUE(replaced.calibrated(0));
+  EXPECT_EQ(own.issued(0), RegionSource::own);
+  EXPECT_EQ(replaced.issued(0), RegionSource::calibrated);
 }
 
 TEST(CalibratedPredictor, ALateMeasurementResolvesThePredictionOfItsTime) {
@@ -224,7 +224,7 @@ TEST(CalibrationSpec, BadSettingsNameTheKeyAndValue) {
   cases[1].first.window = 5;
   cases[1].second = "calibrate.window: must be >= 10 errors, got 5";
   cases[2].first.method = "bayes";
-  cases[2].second = "calibrate.method: must be aci or agaci, got 'bayes'";
+  cases[2].second = "calibrate.method: must be quantile-tracking, aci or agaci, got 'bayes'";
   cases[3].first.gamma = 0;
   cases[3].second = "calibrate.gamma: must be in (0, 1), got 0";
   for (const auto &[spec, expected] : cases)

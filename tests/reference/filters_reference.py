@@ -362,7 +362,9 @@ def check_horizon(directory, report, rows, columns, entry, axes, start, truth, t
             elif want[k] is not None:
                 mean, P = want[k]
                 worst = max(worst, float(np.max(np.abs(mean - got[k]))))
-                if P is not None:
+                # The filter's own covariance where the run kept it (not
+                # replaced by the calibration once it proved overconfident).
+                if P is not None and rows[k].get(f"{prefix}_region") == "own":
                     sd = np.array([cell(rows[k], f"{prefix}_sd_{a}") for a in axes])
                     worst_sd = max(worst_sd, float(np.max(np.abs(np.sqrt(np.diag(P)) - sd))))
         report(
@@ -390,27 +392,30 @@ def check_horizon(directory, report, rows, columns, entry, axes, start, truth, t
         f"{where} metrics from the CSV: largest difference {worst:.3g}, "
         f"scored {len(scored)} vs {m['scored']} from sample {start} vs {scores['first_scored']}",
     )
-    if scores["consistency"] is not None and scores["consistency"]["against"].startswith(
-            "the measurement (calibrated"):
+    regions = scores["consistency"]
+    if regions is not None and regions["calibrated"] is not None and regions["own"] is None:
         check_calibrated(report, where, rows, axes, prefix, got, start, h, entry["calibrate"],
-                         scores["consistency"])
+                         regions["calibrated"])
         return
-    if want is None or scores["consistency"] is None:
+    if want is None or regions is None or regions["own"] is None:
         return
-    # NEES, coverage and log density from the reference's own covariances.
+    # NEES, coverage and log density from the reference's own covariances,
+    # on the rows whose region is the filter's own.
     nees, logd = [], []
-    for k in scored:
+    for k in [k for k in scored if rows[k].get(f"{prefix}_region") == "own"]:
         mean, P = want[k]
         d = got[k] - truth[k]
         q = float(d @ np.linalg.solve(P, d))
         nees.append(q)
         logd.append(-0.5 * (len(axes) * math.log(2 * math.pi) + math.log(np.linalg.det(P)) + q))
-    c = scores["consistency"]
+    c = regions["own"]
+    if not nees:
+        return
     coverage = sum(q <= CHI2_3_95 for q in nees) / len(nees)
     diffs = [abs(np.mean(nees) - c["nees"]) / max(1.0, c["nees"]),
              abs(np.mean(logd) - c["log_density"]) / max(1.0, abs(c["log_density"]))]
     report(
-        max(diffs) <= 1e-7 and coverage == c["coverage_95"] and c["scored"] == len(scored),
+        max(diffs) <= 1e-7 and coverage == c["coverage_95"] and c["scored"] == len(nees),
         f"{where} NEES {np.mean(nees):.6g} vs {c['nees']:.6g}, coverage {coverage:.4g} vs "
         f"{c['coverage_95']:.4g}, log density {np.mean(logd):.6g} vs {c['log_density']:.6g}",
     )
@@ -419,24 +424,30 @@ def check_horizon(directory, report, rows, columns, entry, axes, start, truth, t
 def calibrated_regions(got, meas, h, spec):
     """Row k's region (a covariance) for the prediction of sample k made at
     step k - h, or None: at each step the outcome of row k first (its score
-    under the S it was issued with moves the level), then the region of row
-    k + h from the last `window` errors."""
+    under the S it was issued with moves the level, or the tracked quantile),
+    then the region of row k + h from the last `window` errors."""
     n, d = len(got), len(got[0] if got[0] is not None else next(g for g in got if g is not None))
     coverage, window, gamma = spec["coverage"], spec["window"], spec["gamma"]
+    tracking = spec["method"] == "quantile-tracking"
     chi2 = {1: 3.841458820694124, 3: CHI2_3_95}[d] if coverage == 0.95 else None
     min_errors = max(2 * d, 10, math.ceil((1 - (1 - coverage)) / (1 - coverage)))
     errors, level, issued, regions = [], 1 - coverage, {}, [None] * n
+    q = None  # quantile tracking's radius
     for k in range(n):
         if k in issued and meas[k] is not None:  # the outcome of row k
             e = meas[k] - got[k]
-            S_inv, radius = issued[k]
+            S_inv, radius, eta = issued[k]
             if S_inv is not None:
-                level += gamma * ((1 - coverage) - (0.0 if e @ S_inv @ e <= radius else 1.0))
+                miss = 0.0 if e @ S_inv @ e <= radius else 1.0
+                if tracking:  # q += eta (err - alpha), kept >= 0
+                    q = max(0.0, q + eta * (miss - (1 - coverage)))
+                else:
+                    level += gamma * ((1 - coverage) - miss)
             errors = (errors + [e])[-window:]
         if k + h >= n or k + 1 >= n or got[k + h] is None:
             continue
         if len(errors) < min_errors:
-            issued[k + h] = (None, None)
+            issued[k + h] = (None, None, None)
             continue
         E = np.array(errors)
         S = E.T @ E / len(errors)
@@ -444,13 +455,19 @@ def calibrated_regions(got, meas, h, spec):
         S_inv = np.linalg.inv(S)
         scores = sorted(float(x @ S_inv @ x) for x in E)
         rank = math.ceil((1 - level) * (len(scores) + 1))
+        if tracking:
+            if q is None:  # split conformal's quantile of the first scores
+                q = scores[min(math.ceil(coverage * (len(scores) + 1)), len(scores)) - 1]
+            issued[k + h] = (S_inv, q, gamma * scores[-1])
+            regions[k + h] = S * (max(q, 1e-12) / chi2)
+            continue
         if level >= 1:
             radius = -math.inf
         elif level <= 0 or rank > len(scores):
             radius = math.inf
         else:
             radius = scores[max(rank, 1) - 1]
-        issued[k + h] = (S_inv, radius)
+        issued[k + h] = (S_inv, radius, None)
         r = 1e6 * max(1.0, scores[-1]) if radius == math.inf else radius
         regions[k + h] = S * (max(r, 1e-12) / chi2)
     return regions
@@ -476,10 +493,13 @@ def check_calibrated(report, where, rows, axes, prefix, got, start, h, spec, c):
     nees = [float((meas[k] - got[k]) @ np.linalg.solve(regions[k], meas[k] - got[k]))
             for k in scored]
     coverage = sum(q <= CHI2_3_95 for q in nees) / len(nees)
-    report(abs(np.mean(nees) - c["nees"]) <= 1e-6 * max(1.0, c["nees"])
+    # The 95 % region's geometric-mean semi-axis, sqrt(chi2) det(P)^(1/2d).
+    sharpness = np.mean([math.sqrt(CHI2_3_95) * np.linalg.det(regions[k]) ** (1 / (2 * len(axes)))
+                         for k in scored])
+    report(abs(sharpness - c["sharpness_95"]) <= 1e-7 * max(1.0, sharpness)
            and coverage == c["coverage_95"] and c["scored"] == len(scored),
-           f"{where} calibrated NEES {np.mean(nees):.6g} vs {c['nees']:.6g}, coverage "
-           f"{coverage:.4g} vs {c['coverage_95']:.4g} against the measurement, scored "
+           f"{where} calibrated region's sharpness {sharpness:.6g} vs {c['sharpness_95']:.6g}, "
+           f"coverage {coverage:.4g} vs {c['coverage_95']:.4g} against the measurement, scored "
            f"{len(scored)} vs {c['scored']}")
 
 

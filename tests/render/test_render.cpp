@@ -131,9 +131,11 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
   EXPECT_EQ(files[5].filename(), "nees.png");
   EXPECT_EQ(files[6].filename(), "weights.png"); // the IMM's modes
   const int n = static_cast<int>(r.predictors.size());
-  // Persistence states no covariance: in nees.png through its calibrated region.
+  // Persistence states no covariance: its calibrated region is no Gaussian,
+  // so nees.png leaves it out (its coverage and sharpness are in the tables).
   ASSERT_EQ(r.predictors[0].type, "persistence");
-  ASSERT_TRUE(r.predictors[0].next().calibrated);
+  ASSERT_TRUE(r.predictors[0].next().calibrated_consistency);
+  ASSERT_FALSE(r.predictors[0].next().consistency);
   for (const auto &f : files) {
     SCOPED_TRACE(f.string());
     const cv::Mat m = cv::imread(f.string());
@@ -145,8 +147,13 @@ TEST(RunPlots, WritesEveryPlotWithEveryPredictorInItsColour) {
         EXPECT_GT(pixels_of(m, render::predictor_colour(n + c), n + 2), 40) << "mode " << c;
       continue;
     }
-    for (int p = 0; p < n; ++p)
-      EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
+    for (int p = 0; p < n; ++p) {
+      const bool gaussian = r.predictors[p].next().consistency.has_value();
+      if (f.filename() == "nees.png" && !gaussian)
+        EXPECT_LT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
+      else
+        EXPECT_GT(pixels_of(m, render::predictor_colour(p), n), 40) << r.predictors[p].name;
+    }
   }
   const cv::Mat trajectory = cv::imread((dir / "trajectory.png").string());
   EXPECT_GT(pixels_of(trajectory, render::truth_colour(), n), 500);       // the true track

@@ -101,8 +101,8 @@ std::vector<double> aggregated_gammas() {
   return {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2};
 }
 
-ConformalLevels::ConformalLevels(double coverage, std::vector<double> gammas)
-    : coverage_(coverage), gammas_(std::move(gammas)),
+ConformalLevels::ConformalLevels(double coverage, std::vector<double> gammas, Rule rule)
+    : coverage_(coverage), rule_(rule), gammas_(std::move(gammas)),
       aggregation_(std::max<std::size_t>(gammas_.size(), 1)) {
   check_coverage(coverage);
   if (gammas_.empty())
@@ -110,14 +110,32 @@ ConformalLevels::ConformalLevels(double coverage, std::vector<double> gammas)
   for (double g : gammas_)
     if (!(g > 0) || !std::isfinite(g))
       throw std::invalid_argument(fmt::format("gamma must be > 0, got {}", g));
+  if (rule_ == Rule::quantile_tracking && gammas_.size() != 1)
+    throw std::invalid_argument(
+        fmt::format("quantile tracking takes one gamma, got {}", gammas_.size()));
   const std::size_t K = gammas_.size();
   levels_.assign(K, 1 - coverage);
   regret_.assign(K, 0.0);
 }
 
-double ConformalLevels::radius(std::vector<double> &scores, std::vector<double> &radii) const {
+double ConformalLevels::radius(std::vector<double> &scores, std::vector<double> &radii) {
   const std::size_t n = scores.size(), K = gammas_.size();
   radii.resize(K);
+  if (rule_ == Rule::quantile_tracking) {
+    if (n == 0) {
+      radii[0] = 0;
+      return kInf;
+    }
+    if (!started_) { // split conformal's finite-sample quantile of the first scores
+      const double rank = std::ceil(coverage_ * static_cast<double>(n + 1));
+      quantile_ = rank > static_cast<double>(n)
+                      ? *std::max_element(scores.begin(), scores.end())
+                      : kth_smallest(scores, static_cast<std::size_t>(std::max(rank, 1.0)));
+      started_ = true;
+    }
+    radii[0] = gammas_[0] * *std::max_element(scores.begin(), scores.end()); // eta_t
+    return quantile_;
+  }
   for (std::size_t k = 0; k < K; ++k) {
     const double level = 1 - levels_[k];
     const double rank = std::ceil(level * static_cast<double>(n + 1));
@@ -143,6 +161,11 @@ bool ConformalLevels::update(double score, const std::vector<double> &radii, dou
   const bool miss = !(score <= radius); // a NaN score is a miss
   ++outcomes_;
   misses_ += miss ? 1 : 0;
+  if (rule_ == Rule::quantile_tracking) {
+    if (started_ && std::isfinite(radius)) // q_{t+1} = q_t + eta_t (err_t - alpha), kept >= 0
+      quantile_ = std::max(0.0, quantile_ + radii[0] * ((miss ? 1.0 : 0.0) - (1 - coverage_)));
+    return miss;
+  }
   const std::size_t K = gammas_.size();
   if (K > 1 && std::isfinite(radius) && std::isfinite(score)) {
     // The pinball loss rho_tau(s - r), tau = coverage, linearised at the

@@ -2,6 +2,7 @@
 
 #include "chaostrack/predictor/parameters.hpp"
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
@@ -32,36 +33,60 @@ void CalibratedPredictor::prepare(const RunInfo &info) {
   // finite: (1 - alpha) / alpha scores.
   const double alpha = 1 - spec_.coverage;
   min_errors_ = std::max<long>({2L * d, 10L, static_cast<long>(std::ceil((1 - alpha) / alpha))});
+  // most_misses_[n]: the 1 - 1e-5 quantile of binomial(n, alpha). Strict,
+  // as the test is made after every outcome; an overconfident region's
+  // misses (a third or more, as analog's own spread) pass it soon.
+  most_misses_.assign(static_cast<std::size_t>(spec_.window) + 1, 0);
+  for (int n = 1; n <= spec_.window; ++n)
+    most_misses_[static_cast<std::size_t>(n)] = static_cast<long>(
+        boost::math::quantile(boost::math::binomial(n, alpha), 1 - 1e-5));
+  measurement_covariance_ = info.measurement_covariance;
   const int most_ahead = info.horizons.empty() ? 1 : info.horizons.back();
   // A prediction waits its horizon and the latest a measurement arrives.
   const std::size_t slots = static_cast<std::size_t>(most_ahead + info.late_samples + 4);
+  const bool tracking = spec_.method == "quantile-tracking";
   const std::vector<double> gammas =
       spec_.method == "agaci" ? aggregated_gammas() : std::vector<double>{spec_.gamma};
   horizons_.clear();
   for (std::size_t i = 0; i < std::max<std::size_t>(info.horizons.size(), 1); ++i) {
-    Horizon h{Horizon::Decision::undecided,
-              ConformalLevels(spec_.coverage, gammas),
+    // Outcomes h samples ahead overlap: about one in h is independent.
+    const int ahead = i < info.horizons.size() ? std::max(info.horizons[i], 1) : 1;
+    Horizon h{ConformalLevels(spec_.coverage, gammas,
+                              tracking ? ConformalLevels::Rule::quantile_tracking
+                                       : ConformalLevels::Rule::aci),
               Eigen::MatrixXd::Zero(d, spec_.window),
               0,
               Eigen::MatrixXd::Zero(d, d),
               std::vector<Issued>(slots),
               0,
-              Eigen::MatrixXd::Zero(d, d)};
+              Eigen::MatrixXd::Zero(d, d),
+              {},
+              0,
+              true,
+              RegionSource::none,
+              ahead};
     for (auto &p : h.pending) {
       p.mean.setZero(d);
       p.shape_inverse.setZero(d, d);
+      p.own_inverse.setZero(d, d);
       p.radii.resize(gammas.size());
     }
     horizons_.push_back(std::move(h));
   }
   shape_.setZero(d, d);
+  own_total_.setZero(d, d);
   llt_ = Eigen::LLT<Eigen::MatrixXd>(d);
   error_.setZero(d);
   scores_.reserve(static_cast<std::size_t>(spec_.window));
 }
 
-bool CalibratedPredictor::calibrated(std::size_t i) const {
-  return i < horizons_.size() && horizons_[i].decision == Horizon::Decision::calibrated;
+bool CalibratedPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  measurement_covariance_ = R;
+  return inner_->set_measurement_covariance(R);
+}
+
+RegionSource CalibratedPredictor::issued(std::size_t i) const {
+  return i < horizons_.size() ? horizons_[i].last : RegionSource::none;
 }
 
 void CalibratedPredictor::add_error(Horizon &h, const Eigen::VectorXd &e) {
@@ -76,23 +101,11 @@ void CalibratedPredictor::add_error(Horizon &h, const Eigen::VectorXd &e) {
     h.second_moment.noalias() = h.errors * h.errors.transpose();
 }
 
-const Eigen::MatrixXd *CalibratedPredictor::issue(Horizon &h, double target,
-                                                  const Eigen::Ref<const Eigen::VectorXd> &mean,
-                                                  const Eigen::MatrixXd *own) {
-  if (h.decision == Horizon::Decision::undecided)
-    h.decision = spec_.mode == CalibrationSpec::Mode::always || !own ? Horizon::Decision::calibrated
-                                                                     : Horizon::Decision::own;
-  if (h.decision == Horizon::Decision::own)
-    return own;
-  Issued &slot = h.pending[h.next_slot];
-  h.next_slot = (h.next_slot + 1) % h.pending.size();
-  slot.target = target;
-  slot.mean = mean;
-  slot.region = false;
-  const auto d = mean.size();
+bool CalibratedPredictor::calibrate(Horizon &h, Issued &slot) {
+  const auto d = slot.mean.size();
   const long n = std::min<long>(h.errors_seen, h.errors.cols());
   if (n < min_errors_)
-    return nullptr; // too few errors yet: no region, and no outcome
+    return false; // too few errors yet: no region, and no outcome
   // S: the errors' second moment (their bias included), kept positive definite.
   shape_ = h.second_moment / static_cast<double>(n);
   shape_.diagonal().array() += 1e-9 * shape_.trace() / static_cast<double>(d) + 1e-300;
@@ -128,26 +141,85 @@ const Eigen::MatrixXd *CalibratedPredictor::issue(Horizon &h, double target,
     }
   }
   slot.radius = h.levels.radius(scores_, slot.radii);
+  slot.region = true;
   double r = slot.radius;
-  if (r == kInf) // ACI's whole space: a region covering every kept error
+  if (r == kInf) // ACI's whole space, stated as a region covering every kept error
     r = 1e6 * std::max(1.0, *std::max_element(scores_.begin(), scores_.end()));
   // ACI's empty region (r = -inf), or all scores 0: a region all but empty.
   r = std::max(r, 1e-12);
-  slot.region = true;
   h.region = shape_ * (r / chi2_);
+  return true;
+}
+
+const Eigen::MatrixXd *CalibratedPredictor::issue(Horizon &h, double target,
+                                                  const Eigen::Ref<const Eigen::VectorXd> &mean,
+                                                  const Eigen::MatrixXd *own) {
+  Issued &slot = h.pending[h.next_slot];
+  h.next_slot = (h.next_slot + 1) % h.pending.size();
+  slot.target = target;
+  slot.mean = mean;
+  slot.region = false;
+  slot.own = false;
+  // The calibration learns from every prediction, whichever region is stated.
+  const bool calibrated = calibrate(h, slot);
+  if (own && spec_.mode == CalibrationSpec::Mode::automatic) {
+    // The own region's outcome, for the trust test: against P + R.
+    own_total_ = *own;
+    if (measurement_covariance_.rows() == own->rows() &&
+        measurement_covariance_.cols() == own->cols())
+      own_total_ += measurement_covariance_;
+    llt_.compute(own_total_);
+    // Judged only where R is known: against P alone a consistent filter
+    // would seem overconfident by the sensor's noise.
+    if (measurement_covariance_.size() > 0 && llt_.info() == Eigen::Success) {
+      slot.own_inverse.setIdentity();
+      llt_.solveInPlace(slot.own_inverse);
+      slot.own = slot.own_inverse.allFinite();
+    }
+    if (h.own_trusted || !calibrated) {
+      h.last = RegionSource::own;
+      return own;
+    }
+    h.last = slot.radius == kInf ? RegionSource::whole_space : RegionSource::corrected;
+    return &h.region;
+  }
+  if (!calibrated) {
+    h.last = RegionSource::none;
+    return nullptr;
+  }
+  h.last = slot.radius == kInf ? RegionSource::whole_space : RegionSource::calibrated;
   return &h.region;
+}
+
+void CalibratedPredictor::judge_own(Horizon &h, bool miss) {
+  h.own_misses.push_back(miss);
+  h.own_missed += miss ? 1 : 0;
+  if (static_cast<long>(h.own_misses.size()) > spec_.window) {
+    h.own_missed -= h.own_misses.front() ? 1 : 0;
+    h.own_misses.pop_front();
+  }
+  const auto n = static_cast<long>(h.own_misses.size());
+  if (n < min_errors_)
+    return;
+  // Judged on the independent share: n / h outcomes, misses / h of them.
+  const long independent = std::max<long>(1, n / h.ahead);
+  if (h.own_trusted && h.own_missed / h.ahead > most_misses_[static_cast<std::size_t>(independent)])
+    h.own_trusted = false;
+  else if (!h.own_trusted &&
+           static_cast<double>(h.own_missed) <= (1 - spec_.coverage) * static_cast<double>(n))
+    h.own_trusted = true;
 }
 
 void CalibratedPredictor::resolve(double t, const Eigen::Ref<const Eigen::VectorXd> &z) {
   for (auto &h : horizons_) {
-    if (h.decision != Horizon::Decision::calibrated)
-      continue;
     for (auto &p : h.pending) {
       if (!same_time(p.target, t))
         continue;
       error_ = z - p.mean;
       if (p.region) // its score under the S it was issued with
         h.levels.update(error_.dot(p.shape_inverse * error_), p.radii, p.radius);
+      if (p.own)
+        judge_own(h, !(error_.dot(p.own_inverse * error_) <= chi2_));
       add_error(h, error_);
       p.target = -kInf;
       break;
@@ -162,12 +234,20 @@ CalibratedPredictor::step(double t, const Eigen::Ref<const Eigen::VectorXd> &obs
     resolve(t, observation);
   next_covariance_ = nullptr;
   const Eigen::VectorXd *next = inner_->step(t, observation, valid, t_next);
-  if (next && !horizons_.empty())
-    next_covariance_ = issue(horizons_.front(), t_next, *next, inner_->covariance());
+  if (!horizons_.empty())
+    horizons_.front().last = RegionSource::none;
+  if (next && !horizons_.empty()) {
+    const Eigen::MatrixXd *own = inner_->covariance();
+    if (own && (own->rows() != next->size() || own->cols() != next->size() || !own->allFinite()))
+      own = nullptr; // the run refuses or drops it where it is scored
+    next_covariance_ = issue(horizons_.front(), t_next, *next, own);
+  }
   return next;
 }
 
 bool CalibratedPredictor::forecast(const std::vector<double> &times, Forecast &out) {
+  for (std::size_t i = 1; i < horizons_.size(); ++i)
+    horizons_[i].last = RegionSource::none;
   if (!inner_->forecast(times, out))
     return false;
   const auto T = times.size();
@@ -181,14 +261,15 @@ bool CalibratedPredictor::forecast(const std::vector<double> &times, Forecast &o
       c.setConstant(d, d, std::nan(""));
   }
   for (std::size_t j = 0; j < T && j + 1 < horizons_.size(); ++j) {
+    const auto &c = out.covariance[j];
     const Eigen::MatrixXd *given =
-        own && out.covariance[j].allFinite() ? &out.covariance[j] : nullptr;
+        own && c.rows() == d && c.cols() == d && c.allFinite() ? &c : nullptr;
     const Eigen::MatrixXd *region = issue(horizons_[j + 1], times[j], out.mean.col(j), given);
     if (region != given) {
       if (region)
         out.covariance[j] = *region;
       else
-        out.covariance[j].setConstant(std::nan(""));
+        out.covariance[j].setConstant(d, d, std::nan(""));
     }
   }
   return true;

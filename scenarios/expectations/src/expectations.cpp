@@ -41,10 +41,21 @@ std::optional<double> run_value(const PredictorRun &p, const std::vector<std::st
                               [&](const HorizonRun &r) { return r.horizon == e.horizon; });
   if (h == p.horizons.end())
     return std::nullopt;
-  if (m == "nees" || m == "coverage_95") {
-    if (!h->consistency || h->consistency->scored == 0)
+  if (m == "nees") // of the predictor's own Gaussian only
+    return h->consistency && h->consistency->scored > 0 ? std::optional(h->consistency->nees)
+                                                        : std::nullopt;
+  if (m == "coverage_95" || m == "sharpness_95" || m == "interval_score" ||
+      m == "whole_space_share" || m == "region_rests_on") { // of every region together
+    const auto &g = h->regions;
+    if (m == "region_rests_on")
+      return g.of ? std::optional(g.rests_on()) : std::nullopt;
+    if (m == "whole_space_share")
+      return g.with_region() ? std::optional(g.whole_space_share()) : std::nullopt;
+    if (m == "coverage_95")
+      return g.scored ? std::optional(g.coverage_95()) : std::nullopt;
+    if (g.finite == 0)
       return std::nullopt;
-    return m == "nees" ? h->consistency->nees : h->consistency->coverage_95;
+    return m == "sharpness_95" ? g.sharpness_95 : g.interval_score;
   }
   const auto &t = h->against_truth;
   if (t.scored == 0)
@@ -116,6 +127,10 @@ std::optional<double> sweep_value(const SweepPoint &p, const Expectation &e) {
     return h->nees_median;
   if (e.metric == "coverage_95")
     return h->coverage_median;
+  if (e.metric == "sharpness_95")
+    return h->sharpness_median;
+  if (e.metric == "whole_space_share")
+    return h->whole_space_median;
   return std::nullopt;
 }
 

@@ -195,8 +195,8 @@ metrics::MonteCarloNees monte_carlo_anees(const std::vector<RunResult> &results,
   for (const auto &r : results) {
     const auto &h = r.predictors[p].horizons[i];
     nees.push_back(metrics::nees_per_sample(h.prediction, h.predicted, h.covariance,
-                                            h.covariance_valid, r.series.truth,
-                                            r.series.truth_valid, h.first_scored));
+                                            own_regions(h), r.series.truth, r.series.truth_valid,
+                                            h.first_scored));
   }
   return metrics::monte_carlo_nees(nees, static_cast<int>(results[0].series.axes.size()));
 }
@@ -292,7 +292,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
         }
         if (hr.consistency && hr.consistency->scored > 0) {
           nees.push_back(hr.consistency->nees);
-          coverage.push_back(hr.consistency->coverage_95);
+          coverage.push_back(hr.regions.coverage_95());
           inside += hr.consistency->nees >= hr.consistency->nees_lower &&
                     hr.consistency->nees <= hr.consistency->nees_upper;
         }

@@ -29,7 +29,7 @@ predictor::CalibrationSpec read_calibration(const YamlReader &r, const YAML::Nod
   spec.mode = predictor::CalibrationSpec::Mode::always;
   spec.coverage = r.bounded(c, "coverage", spec.coverage, 0, 1, true, true);
   spec.window = r.whole(c, "window", spec.window, 10, 1000000);
-  spec.method = r.choice(c, "method", spec.method, {"aci", "agaci"});
+  spec.method = r.choice(c, "method", spec.method, {"quantile-tracking", "aci", "agaci"});
   spec.gamma = r.bounded(c, "gamma", spec.gamma, 0, 1, true, true);
   return spec;
 }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -32,14 +33,15 @@ void check_sizes(const Eigen::MatrixXd &prediction, const std::vector<bool> &pre
 }
 
 // e^T P^-1 e and log det P of row k; false if P is not positive definite.
+// `P` gets row k's covariance.
 bool normalised_error(const Eigen::MatrixXd &prediction, const Eigen::MatrixXd &covariance,
                       const Eigen::MatrixXd &reference, Eigen::Index k, double &nees,
-                      double &log_det) {
+                      double &log_det, Eigen::MatrixXd &P) {
   const Eigen::Index d = reference.cols();
   if (!prediction.row(k).allFinite() || !reference.row(k).allFinite() ||
       !covariance.row(k).allFinite())
     throw std::invalid_argument(fmt::format("consistency: non-finite value at sample {}", k));
-  Eigen::MatrixXd P(d, d);
+  P.resize(d, d);
   for (Eigen::Index j = 0; j < d; ++j)
     for (Eigen::Index i = 0; i < d; ++i)
       P(i, j) = covariance(k, j * d + i);
@@ -54,6 +56,18 @@ bool normalised_error(const Eigen::MatrixXd &prediction, const Eigen::MatrixXd &
 }
 
 } // namespace
+
+double interval_score(const Eigen::VectorXd &error, const Eigen::MatrixXd &covariance,
+                      double level) {
+  const double alpha = 1 - level;
+  const double z = boost::math::quantile(boost::math::normal(), 1 - alpha / 2);
+  double score = 0;
+  for (Eigen::Index a = 0; a < error.size(); ++a) {
+    const double half = z * std::sqrt(std::max(covariance(a, a), 0.0));
+    score += 2 * half + (2 / alpha) * std::max(0.0, std::abs(error(a)) - half);
+  }
+  return score;
+}
 
 std::pair<double, double> nees_interval(double samples, int dimension, double level) {
   if (!(samples >= 1) || !std::isfinite(samples) || dimension < 1 || !(level > 0 && level < 1))
@@ -148,19 +162,23 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
   const int d = static_cast<int>(reference.cols());
   const double radius2 = ellipsoid_radius_squared(d);
   ConsistencyMetrics m;
-  double sum = 0, sum_log = 0, block_sum = 0;
+  double sum = 0, sum_log = 0, block_sum = 0, sum_sharpness = 0, sum_score = 0;
   std::size_t inside = 0;
+  Eigen::MatrixXd P;
   std::vector<double> series; // the scored NEES in time order
   int in_block = 0;
   for (Eigen::Index k = options.warmup; k < n; ++k) {
     if (!predicted[k] || !covariance_valid[k] || !reference_valid[k])
       continue;
     double q = 0, log_det = 0;
-    if (!normalised_error(prediction, covariance, reference, k, q, log_det)) {
+    if (!normalised_error(prediction, covariance, reference, k, q, log_det, P)) {
       ++m.singular;
       continue;
     }
     ++m.scored;
+    // det(P)^(1/2d) = exp(log det P / 2d): the geometric mean of sqrt(eigenvalues).
+    sum_sharpness += std::sqrt(radius2) * std::exp(log_det / (2.0 * d));
+    sum_score += interval_score((prediction.row(k) - reference.row(k)).transpose(), P);
     series.push_back(q);
     sum += q;
     sum_log += -0.5 * (d * kLog2Pi + log_det + q);
@@ -180,6 +198,8 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
   m.nees = sum / count;
   m.log_density = sum_log / count;
   m.coverage_95 = static_cast<double>(inside) / count;
+  m.sharpness_95 = sum_sharpness / count;
+  m.interval_score = sum_score / count;
   m.autocorrelation_time = integrated_autocorrelation_time(series);
   m.effective_samples = std::clamp(count / m.autocorrelation_time, 1.0, count);
   std::tie(m.nees_lower, m.nees_upper) = nees_interval(m.effective_samples, d);
@@ -194,10 +214,11 @@ std::vector<double> nees_per_sample(const Eigen::MatrixXd &prediction,
                                     const std::vector<bool> &reference_valid, int warmup) {
   check_sizes(prediction, predicted, covariance, covariance_valid, reference, reference_valid);
   std::vector<double> out(reference.rows(), std::numeric_limits<double>::quiet_NaN());
+  Eigen::MatrixXd P;
   for (Eigen::Index k = std::max(warmup, 0); k < reference.rows(); ++k) {
     double q = 0, log_det = 0;
     if (predicted[k] && covariance_valid[k] && reference_valid[k] &&
-        normalised_error(prediction, covariance, reference, k, q, log_det))
+        normalised_error(prediction, covariance, reference, k, q, log_det, P))
       out[k] = q;
   }
   return out;

@@ -72,8 +72,8 @@ json parameters_object(const predictor::Parameters &p) {
 
 std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
 
-json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c,
-                        const std::string &against) {
+json gaussian_object(const std::optional<metrics::ConsistencyMetrics> &c, const std::string &against,
+                     bool own) {
   if (!c)
     return nullptr;
   json j;
@@ -81,15 +81,54 @@ json consistency_object(const std::optional<metrics::ConsistencyMetrics> &c,
   j["scored"] = c->scored;
   j["singular"] = c->singular;
   const bool any = c->scored > 0;
-  j["nees"] = any ? json(c->nees) : json(nullptr);
-  j["autocorrelation_time"] = any ? json(c->autocorrelation_time) : json(nullptr);
-  j["effective_samples"] = any ? json(c->effective_samples) : json(nullptr);
-  j["nees_interval_95"] = any ? json({c->nees_lower, c->nees_upper}) : json(nullptr);
-  j["nees_inside_interval"] =
-      any ? json(c->nees >= c->nees_lower && c->nees <= c->nees_upper) : json(nullptr);
+  if (own) { // a mean NEES only of a predictor's own Gaussian
+    j["nees"] = any ? json(c->nees) : json(nullptr);
+    j["autocorrelation_time"] = any ? json(c->autocorrelation_time) : json(nullptr);
+    j["effective_samples"] = any ? json(c->effective_samples) : json(nullptr);
+    j["nees_interval_95"] = any ? json({c->nees_lower, c->nees_upper}) : json(nullptr);
+    j["nees_inside_interval"] =
+        any ? json(c->nees >= c->nees_lower && c->nees <= c->nees_upper) : json(nullptr);
+    j["log_density"] = any ? json(c->log_density) : json(nullptr);
+    j["block_nees"] = c->block_nees;
+  }
   j["coverage_95"] = any ? json(c->coverage_95) : json(nullptr);
-  j["log_density"] = any ? json(c->log_density) : json(nullptr);
-  j["block_nees"] = c->block_nees;
+  j["sharpness_95"] = any ? json(c->sharpness_95) : json(nullptr);
+  j["interval_score"] = any ? json(c->interval_score) : json(nullptr);
+  return j;
+}
+
+// A horizon's regions: every region together (coverage, sharpness, score,
+// the shares each source rests on, flags), the own Gaussian's NEES, and each
+// part apart. Null if the predictor stated and calibrated none.
+json consistency_object(const HorizonRun &h) {
+  if (h.covariance.size() == 0)
+    return nullptr;
+  const auto &g = h.regions;
+  const auto of = [&](std::size_t n) { return g.of ? double(n) / double(g.of) : 0.0; };
+  json j;
+  j["scored"] = g.scored;
+  j["rests_on"] = g.rests_on();
+  j["shares"] = {{"own", of(g.own)},
+                 {"calibrated", of(g.calibrated)},
+                 {"corrected", of(g.corrected)},
+                 {"whole_space", of(g.whole_space)}};
+  j["coverage_95"] = g.scored ? json(g.coverage_95()) : json(nullptr);
+  j["sharpness_95"] = g.finite ? json(g.sharpness_95) : json(nullptr);
+  j["interval_score"] = g.finite ? json(g.interval_score) : json(nullptr);
+  j["whole_space_share"] = g.with_region() ? json(g.whole_space_share()) : json(nullptr);
+  j["flags"] = json::array();
+  if (g.few())
+    j["flags"].push_back("rests on under half of the scored samples");
+  if (g.uninformative())
+    j["flags"].push_back("uninformative: the whole space in more than 1 % of its predictions");
+  const bool own = h.consistency && h.consistency->scored > 0;
+  j["nees"] = own ? json(h.consistency->nees) : json(nullptr);
+  j["nees_interval_95"] =
+      own ? json({h.consistency->nees_lower, h.consistency->nees_upper}) : json(nullptr);
+  j["log_density"] = own ? json(h.consistency->log_density) : json(nullptr);
+  j["own"] = gaussian_object(h.consistency, h.consistency_against, true);
+  j["calibrated"] = gaussian_object(h.calibrated_consistency,
+                                    "the measurement (calibrated region)", false);
   return j;
 }
 
@@ -160,7 +199,7 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
     if (next.against_measurements)
       e["against_measurements"] =
           metrics_object(*next.against_measurements, r.series.axes, threshold);
-    e["consistency"] = consistency_object(next.consistency, next.consistency_against);
+    e["consistency"] = consistency_object(next);
     e["horizons"] = json::array();
     for (const auto &h : p.horizons) {
       json eh;
@@ -172,7 +211,7 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
       if (h.against_measurements)
         eh["against_measurements"] =
             metrics_object(*h.against_measurements, r.series.axes, threshold);
-      eh["consistency"] = consistency_object(h.consistency, h.consistency_against);
+      eh["consistency"] = consistency_object(h);
       e["horizons"].push_back(eh);
     }
     // Flat copies of the headline numbers (the next sample, against the truth).
@@ -260,7 +299,8 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expec
     for (const auto &a : columns)
       fmt::print(out, ",mse_{0},rmse_{0},mape_{0},r2_{0}", a);
     out << ",rmse_3d,max_error_3d,fraction_above_threshold,step_us_median,step_us_p95"
-           ",horizon,horizon_s,nees,nees_lower,nees_upper,coverage_95,log_density\n";
+           ",horizon,horizon_s,nees,nees_lower,nees_upper,coverage_95,log_density"
+           ",sharpness_95,interval_score,whole_space_share,region_rests_on\n";
     for (const auto &p : r.predictors)
       for (const auto &h : p.horizons) {
         const auto &m = h.against_truth;
@@ -279,12 +319,22 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expec
                    scored_cell(m, m.max_error_3d), scored_cell(m, m.fraction_above),
                    p.step_time.median, p.step_time.p95, h.horizon,
                    h.horizon * interval_of(r.series));
+        // NEES and log density of the own Gaussian; the rest of every region.
         const auto &c = h.consistency;
+        const auto &g = h.regions;
         if (c && c->scored > 0)
-          fmt::print(out, ",{},{},{},{},{}\n", c->nees, c->nees_lower, c->nees_upper,
-                     c->coverage_95, c->log_density);
+          fmt::print(out, ",{},{},{}", c->nees, c->nees_lower, c->nees_upper);
         else
-          out << ",,,,,\n";
+          out << ",,,";
+        fmt::print(out, ",{},{}", g.scored ? fmt::format("{}", g.coverage_95()) : "",
+                   c && c->scored > 0 ? fmt::format("{}", c->log_density) : "");
+        if (g.with_region() > 0)
+          fmt::print(out, ",{},{},{},{}\n",
+                     g.finite ? fmt::format("{}", g.sharpness_95) : "",
+                     g.finite ? fmt::format("{}", g.interval_score) : "", g.whole_space_share(),
+                     g.rests_on());
+        else
+          out << ",,,,\n";
       }
     f.commit();
   }
@@ -310,9 +360,11 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expec
         if (h.horizon > 1)
           for (const auto &a : axes)
             fmt::print(out, ",{}_{}", prefix(p, h), a);
-        if (h.covariance.size() > 0)
+        if (h.covariance.size() > 0) {
           for (const auto &a : axes)
             fmt::print(out, ",{}_sd_{}", prefix(p, h), a);
+          fmt::print(out, ",{}_region", prefix(p, h)); // where the region came from
+        }
       }
     // Last, where the sensor has them: when each measurement arrived, a radar's readings.
     const auto &s = r.series;
@@ -340,9 +392,15 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expec
         for (const auto &h : p.horizons) {
           if (h.horizon > 1)
             means(h);
-          if (h.covariance.size() > 0)
+          if (h.covariance.size() > 0) {
             for (std::size_t a = 0; a < axes.size(); ++a)
               fmt::print(out, ",{}", sd_cell(h, k, a, axes.size()));
+            const auto source = h.region_source[k];
+            fmt::print(out, ",{}",
+                       h.covariance_valid[k] && source != predictor::RegionSource::none
+                           ? predictor::to_string(source)
+                           : "");
+          }
         }
       const bool measured = s.measured_valid[k];
       if (s.late)
@@ -402,19 +460,44 @@ void print_table(std::ostream &out, const RunResult &r) {
   }
   bool consistency = false;
   for (const auto &p : r.predictors)
-    consistency = consistency || p.next().consistency.has_value();
+    consistency = consistency || p.next().regions.with_region() > 0;
   if (!consistency)
     return;
-  fmt::print(out, "  {:<22} {:>7} {:>8} {:>17} {:>8} {:>9}\n", "consistency", "horizon", "nees",
-             "95% interval", "cover95", "log_dens");
+  // NEES of a predictor's own Gaussian only; coverage, sharpness (the 95 %
+  // region's mean semi-axis), the interval score and the whole-space share
+  // of every region; `rests` the share of scored samples with a region.
+  fmt::print(out, "  {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>6} {:>6}  {}\n", "regions", "horizon",
+             "nees", "cover95", "sharp95", "int.score", "whole", "rests", "source");
+  bool flagged = false;
   for (const auto &p : r.predictors)
-    for (const auto &h : p.horizons)
-      if (h.consistency && h.consistency->scored > 0) {
-        const auto &c = *h.consistency;
-        fmt::print(out, "  {:<22} {:>7} {:>8.3g} {:>17} {:>8.3f} {:>9.3g}\n", p.name.substr(0, 22),
-                   h.horizon, c.nees, fmt::format("[{:.3g}, {:.3g}]", c.nees_lower, c.nees_upper),
-                   c.coverage_95, c.log_density);
-      }
+    for (const auto &h : p.horizons) {
+      const auto &g = h.regions;
+      if (g.with_region() == 0)
+        continue;
+      const bool own = h.consistency && h.consistency->scored > 0;
+      std::string source = g.own ? fmt::format("own {:.0f} %", 100.0 * g.own / g.with_region()) : "";
+      if (const auto cal = g.calibrated + g.corrected + g.whole_space)
+        source += fmt::format("{}calibrated {:.0f} %", source.empty() ? "" : ", ",
+                              100.0 * cal / g.with_region());
+      if (g.corrected)
+        source += fmt::format(" (own overconfident: {:.0f} %)", 100.0 * g.corrected / g.with_region());
+      std::string flags;
+      if (g.few())
+        flags += " [rests on under half]";
+      if (g.uninformative())
+        flags += " [uninformative: whole space]";
+      flagged = flagged || !flags.empty();
+      fmt::print(out, "  {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>5.1f}% {:>5.0f}%  {}{}\n",
+                 p.name.substr(0, 22), h.horizon,
+                 own ? fmt::format("{:.3g}", h.consistency->nees) : "-",
+                 g.scored ? fmt::format("{:.3f}", g.coverage_95()) : "-",
+                 g.finite ? fmt::format("{:.3g}", g.sharpness_95) : "-",
+                 g.finite ? fmt::format("{:.3g}", g.interval_score) : "-",
+                 100 * g.whole_space_share(), 100 * g.rests_on(), source, flags);
+    }
+  if (flagged)
+    fmt::print(out, "  flagged: a coverage on under half of the scored samples, or a region that "
+                    "is the whole space in over 1 % of its predictions, says little\n");
 }
 
 } // namespace chaostrack::scenarios

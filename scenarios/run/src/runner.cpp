@@ -6,11 +6,13 @@
 #include "chaostrack/scenarios/run/tuning.hpp"
 #include "scoring.hpp"
 
+#include <Eigen/Cholesky>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace chaostrack::scenarios {
 
@@ -59,24 +61,64 @@ std::vector<int> scored_horizons(const MetricsSpec &m, double interval) {
 
 namespace {
 
-// Stores a prediction (and its covariance, if finite) as row `row` of `h`;
-// a non-finite prediction counts as none.
-template <class Mean>
-void store(HorizonRun &h, Eigen::Index row, const Mean &mean, const Eigen::MatrixXd *covariance) {
-  if (!mean.allFinite())
-    return;
-  h.prediction.row(row) = mean.transpose();
-  h.predicted[row] = true;
-  const auto d = h.prediction.cols();
-  if (!covariance || covariance->rows() != d || covariance->cols() != d || !covariance->allFinite())
-    return;
-  if (h.covariance.size() == 0) { // the first covariance this predictor states
-    h.covariance = Eigen::MatrixXd::Zero(h.prediction.rows(), d * d);
-    h.covariance_valid.assign(h.prediction.rows(), false);
-  }
-  h.covariance.row(row) = Eigen::Map<const Eigen::RowVectorXd>(covariance->data(), d * d);
-  h.covariance_valid[row] = true;
+// What a covariance handed over must be, checked where it enters the
+// scoring: symmetric within a relative 1e-8 of its largest entry, and
+// positive semi-definite (Cholesky of P + eps I, eps = 1e-9 of the largest
+// diagonal entry). Empty if it is, else why not.
+std::string covariance_fault(const Eigen::MatrixXd &P, Eigen::MatrixXd &scratch,
+                             Eigen::LLT<Eigen::MatrixXd> &llt, const std::vector<std::string> &axes) {
+  const double largest = P.cwiseAbs().maxCoeff();
+  for (Eigen::Index r = 0; r < P.rows(); ++r)
+    for (Eigen::Index c = 0; c < r; ++c)
+      if (std::abs(P(r, c) - P(c, r)) > 1e-8 * largest)
+        return fmt::format("is not symmetric: entry ({0}, {1}) is {2:g} and ({1}, {0}) {3:g}",
+                           axes[static_cast<std::size_t>(r)], axes[static_cast<std::size_t>(c)],
+                           P(r, c), P(c, r));
+  for (Eigen::Index a = 0; a < P.rows(); ++a)
+    if (P(a, a) < 0)
+      return fmt::format("is not positive semi-definite: the variance of {} is {:g}",
+                         axes[static_cast<std::size_t>(a)], P(a, a));
+  scratch = P;
+  scratch.diagonal().array() += 1e-9 * P.diagonal().maxCoeff() + 1e-300;
+  llt.compute(scratch);
+  if (llt.info() != Eigen::Success)
+    return "is not positive semi-definite: it has a negative eigenvalue";
+  return {};
 }
+
+// Stores a prediction (and its covariance, if finite) as row `row` of `h`,
+// with the source of its region; a non-finite prediction counts as none. A
+// finite covariance that no Gaussian has ends the run (exit 1), naming the
+// predictor, the sample and why.
+struct Store {
+  const std::vector<std::string> &axes;
+  const std::vector<double> &t;
+  Eigen::MatrixXd scratch;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  template <class Mean>
+  void operator()(const std::string &name, HorizonRun &h, Eigen::Index row, const Mean &mean,
+                  const Eigen::MatrixXd *covariance, predictor::RegionSource source) {
+    if (!mean.allFinite())
+      return;
+    h.prediction.row(row) = mean.transpose();
+    h.predicted[row] = true;
+    const auto d = h.prediction.cols();
+    if (!covariance || covariance->rows() != d || covariance->cols() != d ||
+        !covariance->allFinite())
+      return;
+    if (const auto why = covariance_fault(*covariance, scratch, llt, axes); !why.empty())
+      throw std::runtime_error(fmt::format(
+          "{}: the covariance of its prediction of sample {} (t = {:g} s) at horizon {} {}", name,
+          row, t[static_cast<std::size_t>(row)], h.horizon, why));
+    if (h.covariance.size() == 0) { // the first covariance this predictor states
+      h.covariance = Eigen::MatrixXd::Zero(h.prediction.rows(), d * d);
+      h.covariance_valid.assign(h.prediction.rows(), false);
+    }
+    h.covariance.row(row) = Eigen::Map<const Eigen::RowVectorXd>(covariance->data(), d * d);
+    h.covariance_valid[row] = true;
+    h.region_source[static_cast<std::size_t>(row)] = source;
+  }
+};
 
 // Row k of the run's component weights, if the predictor states them, one
 // per label, finite.
@@ -193,6 +235,7 @@ LivePredictors prepare_predictors(RunResult &result, const std::vector<std::stri
       hr.horizon = h;
       hr.prediction = Eigen::MatrixXd::Zero(n, d);
       hr.predicted.assign(n, false);
+      hr.region_source.assign(n, predictor::RegionSource::none);
       run.horizons.push_back(std::move(hr));
     }
     run.step_time_us.reserve(n);
@@ -216,6 +259,15 @@ LivePredictors prepare_predictors(RunResult &result, const std::vector<std::stri
   info.axes = s.axes;
   info.late_samples = live.delivered.late_samples;
   info.sample_times = s.t;
+  if (!result.resolved.sensor.radar && !std::holds_alternative<CsvSource>(result.resolved.source)) {
+    // A simulated position sensor: its Gaussian noise is known.
+    const auto &sigma = result.resolved.sensor.sigma;
+    info.measurement_covariance = Eigen::MatrixXd::Zero(d, d);
+    for (int a = 0; a < d; ++a) {
+      const double sa = sigma[static_cast<std::size_t>(std::min(a, 2))];
+      info.measurement_covariance(a, a) = sa * sa;
+    }
+  }
   for (std::size_t p = 0; p < live.predictors.size(); ++p) {
     info.label = result.predictors[p].name;
     live.predictors[p]->prepare(info);
@@ -257,6 +309,14 @@ void step(LivePredictors &live, RunResult &result) {
   std::vector<double> times;
   std::vector<std::size_t> at; // the horizon of each of `times`
   predictor::Forecast forecast;
+  Store store{s.axes, s.t, {}, {}};
+  // The source of the region issued last at horizon rank i, from the
+  // calibration where there is one.
+  const auto source = [&](std::size_t p, std::size_t i, const Eigen::MatrixXd *covariance) {
+    if (const auto *c = live.calibrations[p])
+      return c->issued(i);
+    return covariance ? predictor::RegionSource::own : predictor::RegionSource::none;
+  };
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
     z = s.measured.row(k).transpose();
     const bool on_time = live.delivered.on_time[static_cast<std::size_t>(k)];
@@ -289,7 +349,8 @@ void step(LivePredictors &live, RunResult &result) {
         store_weights(run, k, predictors[p]->component_weights());
       if (!next)
         continue;
-      store(run.next(), k + 1, *next, predictors[p]->covariance());
+      const Eigen::MatrixXd *covariance = predictors[p]->covariance();
+      store(run.name, run.next(), k + 1, *next, covariance, source(p, 0, covariance));
       if (times.empty())
         continue;
       const auto begin = std::chrono::steady_clock::now();
@@ -303,8 +364,9 @@ void step(LivePredictors &live, RunResult &result) {
       const bool covariances = forecast.covariance.size() == times.size();
       for (std::size_t j = 0; j < times.size(); ++j) {
         auto &h = run.horizons[at[j]];
-        store(h, k + h.horizon, forecast.mean.col(j),
-              covariances ? &forecast.covariance[j] : nullptr);
+        const Eigen::MatrixXd *covariance = covariances ? &forecast.covariance[j] : nullptr;
+        store(run.name, h, k + h.horizon, forecast.mean.col(j), covariance,
+              source(p, at[j], covariance));
       }
     }
   }
@@ -325,10 +387,7 @@ void score_predictors(const LivePredictors &live, RunResult &result, bool allow_
     }
     set_first_scored(run, s, warmup);
     for (std::size_t i = 0; i < run.horizons.size(); ++i) {
-      auto &h = run.horizons[i];
-      h.calibrated =
-          live.calibrations[p] && live.calibrations[p]->calibrated(i) && h.covariance.size() > 0;
-      score(h, s, result.resolved.metrics, run.parameters, recorded);
+      score(run.horizons[i], s, result.resolved.metrics, run.parameters, recorded);
     }
     run.step_time = metrics::summarise_times(run.step_time_us);
     run.forecast_time = metrics::summarise_times(live.forecast_us[p]);

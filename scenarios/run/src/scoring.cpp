@@ -67,8 +67,72 @@ std::string unscored_reason(const PredictorRun &run, const Series &s, int warmup
   return why;
 }
 
+namespace {
+
+// Which rows of `h` hold a region of these sources.
+std::vector<bool> rows_of(const HorizonRun &h,
+                          std::initializer_list<predictor::RegionSource> sources) {
+  std::vector<bool> rows(h.predicted.size(), false);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    rows[k] = h.covariance_valid[k] && std::find(sources.begin(), sources.end(),
+                                                 h.region_source[k]) != sources.end();
+  return rows;
+}
+
+// Every region together: the shares of the samples scored against the truth
+// that each source rests on; coverage, sharpness and the interval score,
+// each region against its own reference (a whole-space region covers and
+// has no size).
+void summarise_regions(HorizonRun &h, const Series &s) {
+  using predictor::RegionSource;
+  auto &g = h.regions;
+  g = {};
+  g.of = h.against_truth.scored;
+  for (std::size_t k = static_cast<std::size_t>(std::max(h.first_scored, 0));
+       k < h.predicted.size(); ++k) {
+    if (!h.predicted[k] || !s.truth_valid[k] || h.covariance.size() == 0 || !h.covariance_valid[k])
+      continue;
+    switch (h.region_source[k]) {
+    case RegionSource::own:
+      ++g.own;
+      break;
+    case RegionSource::calibrated:
+      ++g.calibrated;
+      break;
+    case RegionSource::corrected:
+      ++g.corrected;
+      break;
+    case RegionSource::whole_space:
+      ++g.whole_space;
+      if (s.measured_valid[k]) { // it covers whatever comes
+        ++g.scored;
+        ++g.covered;
+      }
+      break;
+    case RegionSource::none:
+      break;
+    }
+  }
+  double sharpness = 0, score = 0;
+  for (const auto &c : {h.consistency, h.calibrated_consistency})
+    if (c && c->scored > 0) {
+      g.scored += c->scored;
+      g.covered += static_cast<std::size_t>(std::lround(c->coverage_95 * double(c->scored)));
+      g.finite += c->scored;
+      sharpness += c->sharpness_95 * double(c->scored);
+      score += c->interval_score * double(c->scored);
+    }
+  if (g.finite > 0) {
+    g.sharpness_95 = sharpness / double(g.finite);
+    g.interval_score = score / double(g.finite);
+  }
+}
+
+} // namespace
+
 void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor::Parameters &p,
            bool recorded) {
+  using predictor::RegionSource;
   metrics::MetricOptions options = m.options;
   options.warmup = h.first_scored;
   h.against_truth = metrics::evaluate(h.prediction, h.predicted, s.truth, s.truth_valid, options);
@@ -77,25 +141,29 @@ void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor
         metrics::evaluate(h.prediction, h.predicted, s.measured, s.measured_valid, options);
   if (h.covariance.size() == 0)
     return;
-  if (h.calibrated) { // a region for the measurement, from errors against it
-    h.consistency =
-        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
-                                      s.measured, s.measured_valid, options);
-    h.consistency_against = "the measurement (calibrated region)";
-    return;
+  // The calibrated regions: for the measurement, from errors against it.
+  const auto calibrated = rows_of(h, {RegionSource::calibrated, RegionSource::corrected});
+  if (std::find(calibrated.begin(), calibrated.end(), true) != calibrated.end())
+    h.calibrated_consistency = metrics::evaluate_consistency(
+        h.prediction, h.predicted, h.covariance, calibrated, s.measured, s.measured_valid, options);
+  const auto own = rows_of(h, {RegionSource::own});
+  if (std::find(own.begin(), own.end(), true) != own.end()) {
+    if (!recorded) {
+      h.consistency = metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, own,
+                                                    s.truth, s.truth_valid, options);
+    } else if (const auto total = with_measurement_covariance(h, s, p)) {
+      h.consistency = metrics::evaluate_consistency(h.prediction, h.predicted, *total, own,
+                                                    s.measured, s.measured_valid, options);
+      h.consistency_against = "the measurement, with P + R";
+    }
   }
-  if (!recorded) {
-    h.consistency =
-        metrics::evaluate_consistency(h.prediction, h.predicted, h.covariance, h.covariance_valid,
-                                      s.truth, s.truth_valid, options);
-    return;
-  }
-  if (const auto total = with_measurement_covariance(h, s, p)) {
-    h.consistency =
-        metrics::evaluate_consistency(h.prediction, h.predicted, *total, h.covariance_valid,
-                                      s.measured, s.measured_valid, options);
-    h.consistency_against = "the measurement, with P + R";
-  }
+  summarise_regions(h, s);
+}
+
+std::vector<bool> own_regions(const HorizonRun &h) {
+  if (h.covariance.size() == 0)
+    return std::vector<bool>(h.predicted.size(), false);
+  return rows_of(h, {predictor::RegionSource::own});
 }
 
 std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,

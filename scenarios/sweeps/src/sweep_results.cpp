@@ -73,6 +73,9 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
            {"scored", h.scored},
            {"nees", h.nees ? nlohmann::json(*h.nees) : nullptr},
            {"coverage_95", h.coverage_95 ? nlohmann::json(*h.coverage_95) : nullptr},
+           {"sharpness_95", h.sharpness_95 ? nlohmann::json(*h.sharpness_95) : nullptr},
+           {"whole_space_share",
+            h.whole_space_share ? nlohmann::json(*h.whole_space_share) : nullptr},
            {"nees_series", series_json(h.nees_series)}});
     j["axes"] = r.axes;
     j["step_us"] = r.step_us;
@@ -119,6 +122,11 @@ CaseResult from_json(const Sweep &s, const nlohmann::json &j) {
         hr.nees = h.at("nees").get<double>();
       if (!h.at("coverage_95").is_null())
         hr.coverage_95 = h.at("coverage_95").get<double>();
+      for (const auto &[key, field] :
+           {std::pair{"sharpness_95", &HorizonResult::sharpness_95},
+            std::pair{"whole_space_share", &HorizonResult::whole_space_share}})
+        if (const auto it = h.find(key); it != h.end() && !it->is_null())
+          hr.*field = it->get<double>();
       if (const auto it = h.find("nees_series"); it != h.end()) // absent before it was written
         for (const auto &v : *it)
           hr.nees_series.push_back(v.is_null() ? std::nan("") : v.get<double>());

@@ -79,13 +79,18 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
       hr.rmse_3d = h.against_truth.rmse_3d;
       hr.max_3d = h.against_truth.max_error_3d;
       hr.scored = h.against_truth.scored;
-      if (h.consistency && h.consistency->scored > 0) {
+      if (h.consistency && h.consistency->scored > 0) { // the own Gaussian's
         hr.nees = h.consistency->nees;
-        hr.coverage_95 = h.consistency->coverage_95;
         hr.nees_series =
-            metrics::nees_per_sample(h.prediction, h.predicted, h.covariance, h.covariance_valid,
+            metrics::nees_per_sample(h.prediction, h.predicted, h.covariance, own_regions(h),
                                      run.series.truth, run.series.truth_valid, h.first_scored);
       }
+      if (h.regions.scored > 0) // every region's
+        hr.coverage_95 = h.regions.coverage_95();
+      if (h.regions.finite > 0)
+        hr.sharpness_95 = h.regions.sharpness_95;
+      if (h.regions.with_region() > 0)
+        hr.whole_space_share = h.regions.whole_space_share();
       r.horizons.push_back(hr);
     }
     r.step_us = p.step_time.mean;

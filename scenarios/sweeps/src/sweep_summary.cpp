@@ -69,7 +69,7 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
   for (const auto &[horizon, hs] : by) {
     HorizonPoint p;
     p.horizon = horizon;
-    std::vector<double> rmse, max, nees, coverage;
+    std::vector<double> rmse, max, nees, coverage, sharpness, whole;
     std::vector<std::vector<double>> series; // per seed
     for (const auto *h : hs)
       if (!h->nees_series.empty())
@@ -83,7 +83,17 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
         nees.push_back(*h->nees);
       if (h->coverage_95)
         coverage.push_back(*h->coverage_95);
+      if (h->sharpness_95)
+        sharpness.push_back(*h->sharpness_95);
+      if (h->whole_space_share)
+        whole.push_back(*h->whole_space_share);
     }
+    for (auto *v : {&sharpness, &whole})
+      std::sort(v->begin(), v->end());
+    if (!sharpness.empty())
+      p.sharpness_median = percentile(sharpness, 0.5);
+    if (!whole.empty())
+      p.whole_space_median = percentile(whole, 0.5);
     std::sort(nees.begin(), nees.end());
     std::sort(coverage.begin(), coverage.end());
     set_spreads(p, rmse, max);

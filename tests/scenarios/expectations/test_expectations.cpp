@@ -58,9 +58,9 @@ TEST(Expectations, BadEntriesAreErrorsAtTheirLine) {
             "\"*\")");
   EXPECT_EQ(error_of("  - {predictor: persistence, metric: rmse3d, max: 1}\n"),
             "e.yaml:8:38: expect: unknown metric 'rmse3d' in a scenario (did you mean "
-            "'rmse_3d'?); expected one of: coverage_95, fraction_above_threshold, mae, "
-            "max_error_3d, mse, nees, r2, rmse, rmse_3d, step_time_mean_us, "
-            "step_time_median_us, step_time_p95_us");
+            "'rmse_3d'?); expected one of: coverage_95, fraction_above_threshold, interval_score, "
+            "mae, max_error_3d, mse, nees, r2, region_rests_on, rmse, rmse_3d, sharpness_95, "
+            "step_time_mean_us, step_time_median_us, step_time_p95_us, whole_space_share");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse, max: 1}\n"),
             "e.yaml:8:5: expect: metric rmse is per axis: give axis (x, y, z)");
   EXPECT_EQ(error_of("  - {predictor: cv, metric: rmse, axis: w, max: 1}\n"),

@@ -111,8 +111,10 @@ TEST(Horizons, DoNotChangeTheOneStepPredictions) {
 // lie inside the predicted 95 % ellipsoid. With 10 times too little process
 // noise the filter is overconfident: its average NEES lies above the interval.
 TEST(Horizons, MatchedKalmanIsConsistentAndAnOverconfidentOneIsNot) {
-  const auto sc = kinematic(1.0, R"([{type: cv-kalman, process_noise: 1.0, measurement_noise: 1.0},
-             {type: cv-kalman, process_noise: 0.1, measurement_noise: 1.0}])");
+  // Their own covariances as stated (calibrate: false: never corrected).
+  const auto sc = kinematic(1.0, R"([{type: cv-kalman, process_noise: 1.0, measurement_noise: 1.0,
+             calibrate: false}, {type: cv-kalman, process_noise: 0.1, measurement_noise: 1.0,
+             calibrate: false}])");
   const std::vector<int> times = {100, 150, 200, 250, 299};
   constexpr int kRuns = 50;
   // [predictor][horizon]: the sum of NEES at `times`, truths inside, rows scored.
@@ -163,8 +165,10 @@ TEST(Horizons, MatchedKalmanIsConsistentAndAnOverconfidentOneIsNot) {
 // autocorrelation time): the matched filter's mean NEES lies inside it in
 // most seeds (with N itself: 4 of 10 at h = 1), the overconfident one's never.
 TEST(Horizons, OneRunsIntervalAllowsForErrorsCorrelatedInTime) {
-  const auto sc = kinematic(1.0, R"([{type: cv-kalman, process_noise: 1.0, measurement_noise: 1.0},
-             {type: cv-kalman, process_noise: 0.1, measurement_noise: 1.0}])");
+  // Their own covariances as stated (calibrate: false: never corrected).
+  const auto sc = kinematic(1.0, R"([{type: cv-kalman, process_noise: 1.0, measurement_noise: 1.0,
+             calibrate: false}, {type: cv-kalman, process_noise: 0.1, measurement_noise: 1.0,
+             calibrate: false}])");
   constexpr int kRuns = 40;
   int inside[2][3] = {};
   for (int run = 0; run < kRuns; ++run) {

@@ -445,23 +445,29 @@ outputs: {plots: false, video: false}
   EXPECT_EQ(sc.predictors[3].calibrate.method, "agaci");
   EXPECT_EQ(parse_scenario(save_scenario(sc), "again.yaml").predictors, sc.predictors);
   const auto r = run_scenario(sc);
-  const auto against = [&](std::size_t p, std::size_t h) {
-    const auto &hr = r.predictors[p].horizons[h];
-    return hr.consistency ? hr.consistency_against : std::string("none");
-  };
   for (std::size_t h = 0; h < 2; ++h) {
-    EXPECT_EQ(against(0, h), "the measurement (calibrated region)");
-    EXPECT_EQ(against(1, h), "none");
-    EXPECT_EQ(against(2, h), "the truth");
-    EXPECT_EQ(against(3, h), "the measurement (calibrated region)");
-    EXPECT_TRUE(r.predictors[0].horizons[h].calibrated && r.predictors[3].horizons[h].calibrated);
-    EXPECT_FALSE(r.predictors[2].horizons[h].calibrated);
+    const auto &calibrated = r.predictors[0].horizons[h], &off = r.predictors[1].horizons[h],
+               &own = r.predictors[2].horizons[h], &replaced = r.predictors[3].horizons[h];
+    for (const auto *c : {&calibrated, &replaced}) { // calibrated from their 20th error on
+      EXPECT_FALSE(c->consistency);
+      ASSERT_TRUE(c->calibrated_consistency);
+      EXPECT_EQ(c->regions.own, 0u);
+      // None until 19 errors at that horizon are known, then every one.
+      EXPECT_LE(c->regions.calibrated, c->regions.of);
+      EXPECT_GE(c->regions.calibrated, c->regions.of - (19 + c->horizon)) << c->horizon;
+    }
+    EXPECT_EQ(off.regions.with_region(), 0u);
+    ASSERT_TRUE(own.consistency); // the filter's own, trusted throughout
+    EXPECT_EQ(own.consistency_against, "the truth");
+    EXPECT_EQ(own.regions.own, own.regions.of);
+    EXPECT_FALSE(own.calibrated_consistency);
   }
   const auto json = metrics_json(sc, r, kNoExpectations);
   EXPECT_EQ(json["predictors"][3]["calibrate"]["mode"], "always");
   EXPECT_EQ(json["predictors"][0]["calibrate"]["mode"], "automatic");
-  EXPECT_EQ(json["predictors"][0]["horizons"][1]["consistency"]["against"],
+  EXPECT_EQ(json["predictors"][0]["horizons"][1]["consistency"]["calibrated"]["against"],
             "the measurement (calibrated region)");
+  EXPECT_TRUE(json["predictors"][0]["horizons"][1]["consistency"]["nees"].is_null());
 
   const auto error_of = [](const std::string &calibrate) {
     try {

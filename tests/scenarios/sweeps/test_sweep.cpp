@@ -125,7 +125,8 @@ TEST_F(SweepTest, ACaseIsTheScenarioRunWithItsSeed) {
   EXPECT_EQ(r.horizons[1].scored, h5.against_truth.scored);
   ASSERT_TRUE(r.horizons[1].nees.has_value());
   EXPECT_EQ(*r.horizons[1].nees, h5.consistency->nees);
-  EXPECT_EQ(*r.horizons[1].coverage_95, h5.consistency->coverage_95);
+  EXPECT_EQ(*r.horizons[1].coverage_95, h5.regions.coverage_95());
+  EXPECT_EQ(*r.horizons[1].sharpness_95, h5.regions.sharpness_95);
   // Through the results file and back, bit for bit.
   {
     SweepResults file(dir_ / "one.jsonl", s);
@@ -409,8 +410,9 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
       << md;
   // Horizons: medians per horizon, NEES and coverage where given.
   for (auto &r : fake) {
-    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt, {}},
-                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9, {3.0, 100.0, std::nan("")}}};
+    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt, std::nullopt,
+                   std::nullopt, {}},
+                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9, 1.5, 0.0, {3.0, 100.0, std::nan("")}}};
   }
   const auto by_horizon = summarise_sweep(s, fake);
   const auto &h = by_horizon.curves.at(0).points[0].horizons;

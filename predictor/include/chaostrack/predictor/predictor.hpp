@@ -72,6 +72,11 @@ struct RunInfo {
   std::string label;                // its name in this run's outputs (messages name it so)
   std::vector<double> sample_times; // every sample's time, where the run knows them (a
                                     // forecast's times are these, not t + h dt)
+  // The sensor's stated noise covariance (d x d) where the run knows one for
+  // every measurement (a Gaussian position sensor's sigmas); empty otherwise.
+  // A radar that states each measurement's covariance gives it per step
+  // (set_measurement_covariance) instead.
+  Eigen::MatrixXd measurement_covariance;
 };
 
 class Predictor {

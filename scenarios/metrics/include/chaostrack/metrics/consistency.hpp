@@ -31,6 +31,17 @@ struct ConsistencyMetrics {
   double nees_lower = 0, nees_upper = 0;
   double coverage_95 = 0;         // fraction with e^T P^-1 e <= chi2_d(0.95)
   double log_density = 0;         // mean log N(reference; prediction, P)
+  // The region's size: the mean over the scored samples of the geometric
+  // mean of the 95 % ellipsoid's semi-axes, sqrt(chi2_d(0.95)) det(P)^(1/2d),
+  // in the reference's unit. Coverage without it rewards a useless region.
+  double sharpness_95 = 0;
+  // A proper score that punishes width as well as misses: the interval score
+  // (Gneiting and Raftery 2007, JASA 102, Eq. 43) of each axis' central 95 %
+  // interval mean_a +- z sqrt(P_aa), z = Phi^-1(0.975), summed over the axes:
+  // (u - l) + (2 / alpha) (distance of the reference outside [l, u]), alpha
+  // 0.05; the mean over the scored samples, in the reference's unit. Lower
+  // is better.
+  double interval_score = 0;
   std::vector<double> block_nees; // average NEES per block of scored samples
 };
 
@@ -71,6 +82,11 @@ evaluate_consistency(const Eigen::MatrixXd &prediction, const std::vector<bool> 
                      const Eigen::MatrixXd &covariance, const std::vector<bool> &covariance_valid,
                      const Eigen::MatrixXd &reference, const std::vector<bool> &reference_valid,
                      const MetricOptions &options);
+
+// The interval score above of one sample: error e = prediction - reference,
+// covariance P (its diagonal is used), alpha = 1 - level.
+double interval_score(const Eigen::VectorXd &error, const Eigen::MatrixXd &covariance,
+                      double level = 0.95);
 
 // e^T P^-1 e per row (NaN where not scored), for plots.
 std::vector<double> nees_per_sample(const Eigen::MatrixXd &prediction,

@@ -63,29 +63,43 @@ private:
   long outcomes_ = 0, misses_ = 0;
 };
 
-// The levels of adaptive conformal inference over scores recomputed at each
-// step (Gibbs and Candes' S_t: the calibration scores under the current
-// score function), for one gamma (ACI, with Prop. 4.1's guarantee) or
-// several, AgACI (Zaffran, Feron, Goude, Josse and Dieuleveut, "Adaptive
-// conformal predictions for time series", ICML 2022, Sec. 5): one ACI
-// expert per gamma, their radii aggregated online by Bernstein online
-// aggregation (Wintenberger 2017, with opera's adaptive learning rates and
-// the gradient trick) on the pinball loss at level 1 - alpha. For the
-// aggregation an expert's infinite radius counts as twice the largest score
-// (a region covering them all), as the paper bounds infinite intervals.
-// AgACI has no guarantee; its experts' gamma is learnt instead of chosen.
+// The radius of a region over scores recomputed at each step (Gibbs and
+// Candes' S_t: the calibration scores under the current score function), by
+// one of three rules:
+// - quantile tracking, the P part of conformal PID control (Angelopoulos,
+//   Candes and Tibshirani, "Conformal PID control for time series
+//   prediction", NeurIPS 2023, Sec. 2.1): the radius itself moves,
+//     q_{t+1} = q_t + eta_t (err_t - alpha),  eta_t = gamma B_t,
+//   B_t the largest of the kept scores (their adaptive step), started at
+//   split conformal's quantile of the first scores. Bounded: it never
+//   becomes the whole space, and their Prop. 1 bounds the long-run miss
+//   rate, |(1/T) sum err_t - alpha| <= (B + eta) / (eta T) for scores in
+//   [0, B].
+// - ACI, one gamma (the level alpha_t moves by Eq. 2, with Prop. 4.1's
+//   guarantee; its radius is the whole space whenever alpha_t <= 0);
+// - AgACI, several (Zaffran, Feron, Goude, Josse and Dieuleveut, "Adaptive
+//   conformal predictions for time series", ICML 2022, Sec. 5): one ACI
+//   expert per gamma, their radii aggregated online by Bernstein online
+//   aggregation (Wintenberger 2017, with opera's adaptive learning rates and
+//   the gradient trick) on the pinball loss at level 1 - alpha. For the
+//   aggregation an expert's infinite radius counts as twice the largest
+//   score (a region covering them all), as the paper bounds infinite
+//   intervals. AgACI has no guarantee; its experts' gamma is learnt.
 class ConformalLevels {
 public:
+  enum class Rule { quantile_tracking, aci };
   // Throws std::invalid_argument naming a coverage outside (0, 1), no gamma
-  // or a gamma <= 0.
-  ConformalLevels(double coverage, std::vector<double> gammas);
+  // or a gamma <= 0, or quantile tracking with more than one gamma.
+  ConformalLevels(double coverage, std::vector<double> gammas, Rule rule = Rule::aci);
   std::size_t experts() const { return gammas_.size(); }
   // Each expert's radius over `scores` (reordered in place) into `radii`,
-  // and the region's: the one expert's (+-inf possible), or the aggregate.
-  double radius(std::vector<double> &scores, std::vector<double> &radii) const;
+  // and the region's: the one expert's (+-inf possible for ACI), or the
+  // aggregate. Quantile tracking's radius is q_t (finite once started; +inf
+  // with no score), and `radii` holds its step eta_t.
+  double radius(std::vector<double> &scores, std::vector<double> &radii);
   // The outcome `score` of a region issued with `radii` and `radius`: each
-  // expert's level moves by Eq. (2), and with several their weights. Returns
-  // whether the region missed.
+  // expert's level moves by Eq. (2), and with several their weights; or the
+  // tracked quantile moves. Returns whether the region missed.
   bool update(double score, const std::vector<double> &radii, double radius);
   const std::vector<double> &levels() const { return levels_; }
   const std::vector<double> &weights() const { return aggregation_.weights(); }
@@ -94,9 +108,12 @@ public:
 
 private:
   double coverage_;
+  Rule rule_;
   std::vector<double> gammas_, levels_; // each expert's gamma and alpha_t
   BernsteinAggregation aggregation_;    // over the experts
   std::vector<double> regret_;
+  double quantile_ = 0; // quantile tracking's q_t
+  bool started_ = false;
   long outcomes_ = 0, misses_ = 0;
 };
 

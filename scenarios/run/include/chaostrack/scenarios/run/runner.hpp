@@ -4,6 +4,7 @@
 // predictor one sample at a time, and score its predictions at every horizon.
 #include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/metrics.hpp"
+#include "chaostrack/predictor/region_source.hpp"
 #include "chaostrack/scenarios/run/delivery.hpp"
 #include "chaostrack/scenarios/run/series.hpp"
 
@@ -36,15 +37,43 @@ struct HorizonRun {
   std::vector<bool> covariance_valid;
   metrics::PredictionMetrics against_truth;
   std::optional<metrics::PredictionMetrics> against_measurements;
-  // With a covariance P: against the truth; on a recorded track, whose only
-  // truth is the measurement, against the measurement with P + R (R the
-  // radar's, else the predictor's measurement_noise; none if it has neither).
-  // A calibrated region (predictor/calibration) is one for the measurement:
-  // scored against it, as it is, on every run.
+  // Row k: where its region came from (own, calibrated, corrected, whole
+  // space, none), decided per prediction.
+  std::vector<predictor::RegionSource> region_source;
+  // The predictor's own Gaussian (source own): against the truth; on a
+  // recorded track, whose only truth is the measurement, against the
+  // measurement with P + R (R the radar's, else the predictor's
+  // measurement_noise; none if it has neither).
   std::optional<metrics::ConsistencyMetrics> consistency;
   std::string consistency_against = "the truth";
-  bool calibrated = false; // the covariance is the calibrated region's
+  // The calibrated regions (calibrated, corrected; the whole space apart):
+  // regions for the measurement, scored against it, as they are, on every
+  // run. Their NEES is no Gaussian's and is not reported.
+  std::optional<metrics::ConsistencyMetrics> calibrated_consistency;
+  // Every region together, each against its reference: the shares of the
+  // scored samples each source rests on, coverage, sharpness and score.
+  struct Regions {
+    std::size_t of = 0; // the samples scored against the truth
+    std::size_t own = 0, calibrated = 0, corrected = 0, whole_space = 0; // of those, by source
+    std::size_t scored = 0, covered = 0; // regions whose reference is known; inside their 95 %
+    std::size_t finite = 0;              // of the scored, not the whole space
+    double sharpness_95 = 0, interval_score = 0; // means over the finite
+    std::size_t with_region() const { return own + calibrated + corrected + whole_space; }
+    double rests_on() const { return of ? double(with_region()) / double(of) : 0.0; }
+    double coverage_95() const { return scored ? double(covered) / double(scored) : 0.0; }
+    double whole_space_share() const {
+      return with_region() ? double(whole_space) / double(with_region()) : 0.0;
+    }
+    // Shown flagged: a figure on under half of the scored samples, and a
+    // region that is the whole space in more than 1 % of its predictions.
+    bool few() const { return rests_on() < 0.5; }
+    bool uninformative() const { return whole_space_share() > 0.01; }
+  } regions;
 };
+
+// The rows of `h` whose region is the predictor's own Gaussian (its NEES
+// means something there).
+std::vector<bool> own_regions(const HorizonRun &h);
 
 struct PredictorRun {
   std::string name, type;

@@ -70,7 +70,9 @@ struct HorizonResult {
   int horizon = 1;
   double rmse_3d = 0, max_3d = 0;
   std::size_t scored = 0;
-  std::optional<double> nees, coverage_95;
+  std::optional<double> nees;        // of the own Gaussian
+  std::optional<double> coverage_95; // of every region, each against its reference
+  std::optional<double> sharpness_95, whole_space_share;
   // The NEES at each sample (NaN where not scored), for the Monte Carlo test
   // over the seeds; empty without a covariance.
   std::vector<double> nees_series;
@@ -183,6 +185,7 @@ struct HorizonPoint {
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0;
   double max_median = 0, max_p10 = 0, max_p90 = 0;
   std::optional<double> nees_median, coverage_median; // over the seeds with a covariance
+  std::optional<double> sharpness_median, whole_space_median; // over the seeds with a region
   // The Monte Carlo test over the seeds (metrics::monte_carlo_nees): the
   // fraction of samples every seed scored at which the NEES averaged over
   // the seeds lies inside chi2(M d) / M; where every seed states a covariance.
