@@ -92,11 +92,19 @@ class Result:
                 return p
         raise KeyError(f"horizon {horizon} was not scored; scored: {self.horizons}")
 
-    def errors(self, name, horizon=1):
-        """prediction - truth, per sample and axis (NaN where either is missing)."""
+    def errors(self, name, horizon=1, scored_only=True):
+        """prediction - truth, per sample and axis (NaN where either is missing).
+        With scored_only (the default), also NaN before the horizon's
+        first_scored sample (the warm-up, and at h > 1 forecasts issued before
+        the first scored one-step prediction), so that the RMSE of the rows
+        left equals the tool's rmse_3d; scored_only=False keeps them."""
         import numpy as np
         e = self.prediction(name, horizon) - self.series.truth
         e[~self.series.truth_valid] = np.nan
+        if scored_only:
+            first = next(h.first_scored for h in self._run(name).horizons
+                         if h.horizon == horizon)
+            e[:first] = np.nan
         return e
 
     def weights(self, name):

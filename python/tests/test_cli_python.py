@@ -29,9 +29,10 @@ def test_a_registered_python_type_runs_in_the_cli_as_in_python(chaostrack_bin, t
     metrics = json.loads((out / "metrics.json").read_text())
     mine = next(p for p in metrics["predictors"] if p["name"] == "cv-kalman-py")
     assert [h["horizon"] for h in mine["horizons"]] == [1, 5, 25]
-    assert all(h["consistency"]["against"] == "the truth" for h in mine["horizons"])  # its own
+    assert all(h["consistency"]["own"]["against"] == "the truth" for h in mine["horizons"])  # its own
     calibrated = next(p for p in metrics["predictors"] if p["name"] == "cv-kalman-py-calibrated")
-    assert all(h["consistency"]["against"] == "the measurement (calibrated region)"
+    assert all(h["consistency"]["calibrated"]["against"] == "the measurement (calibrated region)"
+               and h["consistency"]["own"] is None and h["consistency"]["nees"] is None
                for h in calibrated["horizons"])
     assert mine["counters"]["late_inserted"][0] > 100  # late measurements taken
     # JUnit: one case per predictor run and per expectation, none failed.

@@ -293,16 +293,22 @@ def test_a_python_predictors_forecasts_and_covariances_are_scored(shipped):
                               r.prediction("persistence", h), equal_nan=True)
     m = {p["name"]: p for p in r.metrics["predictors"]}
     ours = {h["horizon"]: h for h in m["HoldWithForecast"]["horizons"]}
-    # NEES at horizon 1 recomputed from the errors: |e|^2 / 4 over the scored samples.
+    # NEES at horizon 1 recomputed from the errors: |e|^2 / 4 over the samples
+    # its own covariance was kept for (the first; 4 m^2 proves overconfident
+    # on this turn and the calibrated region stands in for the rest).
     e = r.errors("HoldWithForecast", 1)[ours[1]["first_scored"]:]
     e = e[~np.isnan(e).any(axis=1)]
-    assert ours[1]["consistency"]["nees"] == pytest.approx(np.mean((e ** 2).sum(axis=1) / 4.0),
-                                                           rel=1e-12)
+    own = ours[1]["consistency"]["own"]["scored"]
+    assert 1 <= own < len(e)
+    assert ours[1]["consistency"]["shares"]["corrected"] > 0.5
+    assert ours[1]["consistency"]["nees"] == pytest.approx(
+        np.mean((e[:own] ** 2).sum(axis=1) / 4.0), rel=1e-12)
     # Beyond: the covariance of the forecast's own entry (1 + index) m^2 per axis.
     five = r.errors("HoldWithForecast", 5)[ours[5]["first_scored"]:]
     five = five[~np.isnan(five).any(axis=1)]
+    own5 = ours[5]["consistency"]["own"]["scored"]
     assert ours[5]["consistency"]["nees"] == pytest.approx(
-        np.mean((five ** 2).sum(axis=1) / 2.0), rel=1e-12)
+        np.mean((five[:own5] ** 2).sum(axis=1) / 2.0), rel=1e-12)
 
 
 class BadForecast(Hold):
@@ -378,3 +384,19 @@ def test_a_python_predictor_gets_the_radars_measurement_covariance(shipped):
         assert np.linalg.eigvalsh(R).min() > 0
         # Range sigma 5 m: the largest variance is at least 25 m^2 (along the line of sight).
         assert np.linalg.eigvalsh(R).max() >= 25 * 0.99
+
+
+def test_errors_drop_the_samples_before_first_scored_so_a_naive_rmse_is_the_tools(shipped):
+    # At 5 samples ahead the IMM's first rows are forecasts issued in the
+    # warm-up; errors() leaves them out by default, so their RMSE is rmse_3d.
+    result = ct.run(ct.load_scenario(str(shipped / "turn-30-noisy.yaml")), samples=200)
+    imm = next(p for p in result.metrics["predictors"] if p["type"] == "imm")
+    for entry in imm["horizons"]:
+        e = result.errors(imm["name"], entry["horizon"])
+        rows = e[~np.isnan(e).any(axis=1)]
+        assert len(rows) == entry["against_truth"]["scored"]
+        naive = float(np.sqrt(np.mean(np.sum(rows ** 2, axis=1))))
+        assert naive == pytest.approx(entry["against_truth"]["rmse_3d"], rel=1e-12)
+        everything = result.errors(imm["name"], entry["horizon"], scored_only=False)
+        assert np.isnan(e[:entry["first_scored"]]).all()
+        assert (~np.isnan(everything).any(axis=1)).sum() > len(rows)

@@ -126,7 +126,7 @@ TEST(CalibratedPredictor, OnIidGaussianErrorsTheRegionIsTheirOwn95PercentEllipso
   Eigen::Matrix3d A;
   A << 2, 0, 0, 0.5, 1, 0, -0.3, 0.2, 0.5;
   const Eigen::Matrix3d Sigma = A * A.transpose();
-  for (const std::string method : {"aci", "agaci"}) {
+  for (const std::string method : {"quantile-tracking", "aci", "agaci"}) {
     CalibrationSpec spec;
     spec.method = method;
     CalibratedPredictor p(std::make_unique<Constant>(3, 0.0, 0.0), spec);
@@ -230,4 +230,102 @@ TEST(CalibrationSpec, BadSettingsNameTheKeyAndValue) {
   for (const auto &[spec, expected] : cases)
     EXPECT_EQ(key_and_message(spec), expected);
   EXPECT_EQ(key_and_message(CalibrationSpec{}), "(no error)");
+}
+
+// Predicts 0; states `variance` I for its first `stated` predictions only.
+class StatesEarly final : public Predictor {
+public:
+  StatesEarly(int d, double variance, int stated)
+      : prediction_(Eigen::VectorXd::Zero(d)),
+        covariance_(Eigen::MatrixXd::Identity(d, d) * variance), stated_(stated) {}
+  int dimension() const override { return static_cast<int>(prediction_.size()); }
+  const Eigen::VectorXd *step(double, const Eigen::Ref<const Eigen::VectorXd> &, bool,
+                              double) override {
+    ++steps_;
+    return &prediction_;
+  }
+  const Eigen::MatrixXd *covariance() const override {
+    return steps_ <= stated_ ? &covariance_ : nullptr;
+  }
+
+private:
+  Eigen::VectorXd prediction_;
+  Eigen::MatrixXd covariance_;
+  int stated_, steps_ = 0;
+};
+
+// Decided per prediction: a predictor that states a covariance only in its
+// first 10 predictions (the mixture before a member without one wakes) has
+// its own there, then the calibrated region from the 20th error on, learnt
+// from every error since the first; never no region for the rest of the run.
+TEST(CalibratedPredictor, ARegionIsDecidedPerPrediction) {
+  CalibratedPredictor p(std::make_unique<StatesEarly>(3, 1.0, 10), CalibrationSpec{});
+  p.prepare(run_info({1}));
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n01;
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d z(n01(rng), n01(rng), n01(rng));
+    ASSERT_NE(p.step(k, z, true, k + 1), nullptr);
+    const RegionSource expected = k < 10   ? RegionSource::own
+                                  : k < 19 ? RegionSource::none
+                                           : RegionSource::calibrated;
+    EXPECT_EQ(p.issued(0), expected) << k;
+    EXPECT_EQ(p.covariance() != nullptr, expected != RegionSource::none) << k;
+  }
+}
+
+// An own covariance that proves overconfident is replaced: 0.01 I where the
+// errors are N(0, I) (R known, 0) misses most outcomes and is corrected soon
+// after 19 of them; I itself, consistent, is kept over 3000 outcomes.
+TEST(CalibratedPredictor, AnOverconfidentOwnCovarianceIsCorrectedAConsistentOneKept) {
+  for (const double variance : {0.01, 1.0}) {
+    CalibratedPredictor p(std::make_unique<Constant>(3, 0.0, variance), CalibrationSpec{});
+    RunInfo info = run_info({1, 5});
+    info.measurement_covariance = Eigen::Matrix3d::Zero();
+    p.prepare(info);
+    std::mt19937_64 rng(8);
+    std::normal_distribution<double> n01;
+    int first_corrected = -1, corrected = 0, covered = 0, scored = 0;
+    Eigen::MatrixXd last;
+    for (int k = 0; k < 3000; ++k) {
+      const Eigen::Vector3d z(n01(rng), n01(rng), n01(rng));
+      if (last.size() > 0 && k > 500) {
+        covered += inside(z, last);
+        ++scored;
+      }
+      ASSERT_NE(p.step(k, z, true, k + 1), nullptr);
+      last = *p.covariance();
+      if (p.issued(0) == RegionSource::corrected) {
+        ++corrected;
+        if (first_corrected < 0)
+          first_corrected = k;
+      }
+    }
+    if (variance < 1) {
+      EXPECT_GE(first_corrected, 19);
+      EXPECT_LE(first_corrected, 40);
+      EXPECT_NEAR(static_cast<double>(covered) / scored, 0.95, 0.015); // the calibrated region's
+    } else {
+      EXPECT_EQ(corrected, 0);
+      EXPECT_EQ(p.issued(0), RegionSource::own);
+    }
+  }
+}
+
+// Quantile tracking by hand: started at split conformal's quantile of the
+// first scores, then q += gamma max(scores) (err - alpha); never +inf.
+TEST(ConformalLevels, QuantileTrackingMovesTheRadiusByHand) {
+  ConformalLevels levels(0.8, {0.1}, ConformalLevels::Rule::quantile_tracking);
+  std::vector<double> scores = {1, 2, 3, 4}, radii;
+  // n = 4: ceil(0.8 * 5) = 4, the 4th smallest.
+  EXPECT_EQ(levels.radius(scores, radii), 4.0);
+  EXPECT_DOUBLE_EQ(radii[0], 0.4); // eta = 0.1 * 4
+  EXPECT_TRUE(levels.update(5.0, radii, 4.0));  // a miss: + 0.4 (1 - 0.2)
+  scores = {1, 2, 3, 4, 5};
+  EXPECT_DOUBLE_EQ(levels.radius(scores, radii), 4.32);
+  EXPECT_DOUBLE_EQ(radii[0], 0.5);
+  EXPECT_FALSE(levels.update(1.0, radii, 4.32)); // a hit: - 0.5 * 0.2
+  EXPECT_DOUBLE_EQ(levels.radius(scores, radii), 4.22);
+  EXPECT_THROW(ConformalLevels(0.9, {0.1, 0.2}, ConformalLevels::Rule::quantile_tracking),
+               std::invalid_argument);
 }

@@ -44,10 +44,18 @@ for line in sys.stdin:
         elif mode == "nan":
             sys.stdout.write('{"predictions": [{"mean": [NaN, 0, 0]}]}\n')
             sys.stdout.flush()
+        elif mode in ("negative", "asymmetric") and last is not None:
+            # A covariance no Gaussian has: a negative variance of y, or
+            # (x, y) and (y, x) that differ.
+            cov = [[1.0, 0.0, 0.0], [0.0, -1.0 if mode == "negative" else 1.0, 0.0],
+                   [0.0, 0.0, 1.0]]
+            if mode == "asymmetric":
+                cov[0][1] = 0.5
+            send({"predictions": [{"mean": last, "covariance": cov} for _ in request["times"]]})
         elif mode == "ignore-sigterm":
             pass
         sample += 1
-        if mode in ("garbage", "dimension", "nan"):
+        if mode in ("garbage", "dimension", "nan", "negative", "asymmetric"):
             continue
     sample += 1
     if mode == "ignore-sigterm" and sample > at:

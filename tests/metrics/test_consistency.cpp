@@ -116,3 +116,23 @@ TEST(MonteCarloNees, AveragesEachStepOverTheRunsAgainstTheBand) {
   EXPECT_EQ(mc.inside, 0.5); // 1.5 inside [0.025, 3.69], 4.505 above
   EXPECT_THROW(monte_carlo_nees({{1, 2}, {1}}, 1), std::invalid_argument);
 }
+
+// The interval score (Gneiting and Raftery 2007, Eq. 43) by hand: each
+// axis' width 2 z sd plus 2 / alpha times the miss beyond the interval.
+TEST(Consistency, IntervalScoreAndSharpnessByHand) {
+  const double z = 1.959963984540054; // Phi^-1(0.975)
+  Eigen::Vector2d e(2.5, -5.0);
+  const Eigen::Matrix2d P = Eigen::Vector2d(1.0, 4.0).asDiagonal();
+  const double expected = (2 * z + 40 * (2.5 - z)) + (4 * z + 40 * (5.0 - 2 * z));
+  EXPECT_NEAR(chaostrack::metrics::interval_score(e, P), expected, 1e-12);
+  e << 0.5, 1.0; // inside both: the widths alone
+  EXPECT_NEAR(chaostrack::metrics::interval_score(e, P), 6 * z, 1e-12);
+  // Sharpness: sqrt(chi2_2(0.95)) det(P)^(1/4) = sqrt(5.991465) * sqrt(2).
+  Eigen::MatrixXd prediction(1, 2), reference = Eigen::MatrixXd::Zero(1, 2), covariance(1, 4);
+  prediction << 0.5, 1.0;
+  covariance << 1, 0, 0, 4;
+  const auto m = chaostrack::metrics::evaluate_consistency(prediction, {true}, covariance, {true},
+                                                           reference, {true}, {});
+  EXPECT_NEAR(m.sharpness_95, std::sqrt(5.991464547107979) * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(m.interval_score, 6 * z, 1e-12);
+}

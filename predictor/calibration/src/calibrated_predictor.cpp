@@ -203,11 +203,14 @@ void CalibratedPredictor::judge_own(Horizon &h, bool miss) {
     return;
   // Judged on the independent share: n / h outcomes, misses / h of them.
   const long independent = std::max<long>(1, n / h.ahead);
-  if (h.own_trusted && h.own_missed / h.ahead > most_misses_[static_cast<std::size_t>(independent)])
-    h.own_trusted = false;
-  else if (!h.own_trusted &&
-           static_cast<double>(h.own_missed) <= (1 - spec_.coverage) * static_cast<double>(n))
-    h.own_trusted = true;
+  // Or, over a full window, a miss rate above alpha + 0.1: at long horizons
+  // the independent share is too small for the first test to see it.
+  const bool full = n >= spec_.window;
+  const double rate = static_cast<double>(h.own_missed) / static_cast<double>(n);
+  if (h.own_trusted &&
+      (h.own_missed / h.ahead > most_misses_[static_cast<std::size_t>(independent)] ||
+       (full && rate > (1 - spec_.coverage) + 0.1)))
+    h.own_trusted = false; // for the rest of the run: a region that misled once may again
 }
 
 void CalibratedPredictor::resolve(double t, const Eigen::Ref<const Eigen::VectorXd> &z) {

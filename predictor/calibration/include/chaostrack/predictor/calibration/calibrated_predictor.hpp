@@ -18,8 +18,9 @@
 // that horizon (h samples ahead: n / h of them independent, misses / h), the
 // measurement outside the `coverage` region of P + R (R the measurement's
 // covariance, where the run knows it) no more often than a binomial(n / h,
-// alpha) count exceeds with probability 1e-5. Past that it is replaced by
-// the calibrated region until its misses fall back to alpha n.
+// alpha) count exceeds with probability 1e-5, and, once `window` outcomes
+// are known, missing at most alpha + 0.1 of them. Past that it is replaced
+// by the calibrated region at that horizon for the rest of the run.
 #include "chaostrack/predictor/calibration/adaptive_conformal.hpp"
 #include "chaostrack/predictor/calibration_spec.hpp"
 #include "chaostrack/predictor/predictor.hpp"
