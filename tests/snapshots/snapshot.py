@@ -49,9 +49,11 @@ def cases():
                     ["run", str(path), "--samples", str(samples), "--no-video", "--no-plots",
                      "--no-report", "--no-expect"], ["metrics.json", "trajectory.csv"]))
     experiments = shipped / "experiments"
-    for which, runs in [("table3", 2), ("table4", 2)]:
+    # Table 3's predictors state no covariance of their own: their calibrated
+    # regions have no NEES, so no anees.png.
+    for which, runs, anees in [("table3", 2, []), ("table4", 2, ["anees.png"])]:
         out.append((f"experiment-{which}", ["experiment", which, "--runs", str(runs)],
-                    ["summary.csv", "horizons.csv", "table.csv", "table.md", "anees.png"]))
+                    ["summary.csv", "horizons.csv", "table.csv", "table.md"] + anees))
     out.append(("experiment-identification", ["experiment", "identification", "--runs", "2"],
                 ["*.csv"]))
     out.append(("experiment-ngrc", ["experiment", "ngrc"], ["*.csv"]))

@@ -267,7 +267,7 @@ TEST(Horizons, OutputsHoldEveryHorizonInFixedColumns) {
                        "pred1_h5,kalman,cv-kalman,5\npred1_h25,kalman,cv-kalman,25\n");
   std::ifstream trajectory(dir / "trajectory.csv");
   std::getline(trajectory, header);
-  EXPECT_NE(header.find(",pred0_h25_z,pred1_sd_x,pred1_sd_y,pred1_sd_z,pred1_h5_x"),
+  EXPECT_NE(header.find(",pred0_h25_z,pred1_sd_x,pred1_sd_y,pred1_sd_z,pred1_region,pred1_h5_x"),
             std::string::npos)
       << header;
   fs::remove_all(dir);
