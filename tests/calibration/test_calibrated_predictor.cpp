@@ -319,8 +319,8 @@ TEST(ConformalLevels, QuantileTrackingMovesTheRadiusByHand) {
   std::vector<double> scores = {1, 2, 3, 4}, radii;
   // n = 4: ceil(0.8 * 5) = 4, the 4th smallest.
   EXPECT_EQ(levels.radius(scores, radii), 4.0);
-  EXPECT_DOUBLE_EQ(radii[0], 0.4); // eta = 0.1 * 4
-  EXPECT_TRUE(levels.update(5.0, radii, 4.0));  // a miss: + 0.4 (1 - 0.2)
+  EXPECT_DOUBLE_EQ(radii[0], 0.4);             // eta = 0.1 * 4
+  EXPECT_TRUE(levels.update(5.0, radii, 4.0)); // a miss: + 0.4 (1 - 0.2)
   scores = {1, 2, 3, 4, 5};
   EXPECT_DOUBLE_EQ(levels.radius(scores, radii), 4.32);
   EXPECT_DOUBLE_EQ(radii[0], 0.5);

@@ -3,8 +3,8 @@
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/render/sweep_plots.hpp"
 #include "chaostrack/render/video_frames.hpp"
-#include "chaostrack/scenarios/run/runner.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 
 #include <fmt/format.h>
 #include <opencv2/core.hpp>

@@ -38,8 +38,8 @@ void CalibratedPredictor::prepare(const RunInfo &info) {
   // misses (a third or more, as analog's own spread) pass it soon.
   most_misses_.assign(static_cast<std::size_t>(spec_.window) + 1, 0);
   for (int n = 1; n <= spec_.window; ++n)
-    most_misses_[static_cast<std::size_t>(n)] = static_cast<long>(
-        boost::math::quantile(boost::math::binomial(n, alpha), 1 - 1e-5));
+    most_misses_[static_cast<std::size_t>(n)] =
+        static_cast<long>(boost::math::quantile(boost::math::binomial(n, alpha), 1 - 1e-5));
   measurement_covariance_ = info.measurement_covariance;
   const int most_ahead = info.horizons.empty() ? 1 : info.horizons.back();
   // A prediction waits its horizon and the latest a measurement arrives.

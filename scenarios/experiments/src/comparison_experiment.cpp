@@ -194,9 +194,8 @@ metrics::MonteCarloNees monte_carlo_anees(const std::vector<RunResult> &results,
   std::vector<std::vector<double>> nees;
   for (const auto &r : results) {
     const auto &h = r.predictors[p].horizons[i];
-    nees.push_back(metrics::nees_per_sample(h.prediction, h.predicted, h.covariance,
-                                            own_regions(h), r.series.truth, r.series.truth_valid,
-                                            h.first_scored));
+    nees.push_back(metrics::nees_per_sample(h.prediction, h.predicted, h.covariance, own_regions(h),
+                                            r.series.truth, r.series.truth_valid, h.first_scored));
   }
   return metrics::monte_carlo_nees(nees, static_cast<int>(results[0].series.axes.size()));
 }

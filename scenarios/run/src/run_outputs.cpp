@@ -72,8 +72,8 @@ json parameters_object(const predictor::Parameters &p) {
 
 std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
 
-json gaussian_object(const std::optional<metrics::ConsistencyMetrics> &c, const std::string &against,
-                     bool own) {
+json gaussian_object(const std::optional<metrics::ConsistencyMetrics> &c,
+                     const std::string &against, bool own) {
   if (!c)
     return nullptr;
   json j;
@@ -127,8 +127,8 @@ json consistency_object(const HorizonRun &h) {
       own ? json({h.consistency->nees_lower, h.consistency->nees_upper}) : json(nullptr);
   j["log_density"] = own ? json(h.consistency->log_density) : json(nullptr);
   j["own"] = gaussian_object(h.consistency, h.consistency_against, true);
-  j["calibrated"] = gaussian_object(h.calibrated_consistency,
-                                    "the measurement (calibrated region)", false);
+  j["calibrated"] =
+      gaussian_object(h.calibrated_consistency, "the measurement (calibrated region)", false);
   return j;
 }
 
@@ -329,8 +329,7 @@ void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expec
         fmt::print(out, ",{},{}", g.scored ? fmt::format("{}", g.coverage_95()) : "",
                    c && c->scored > 0 ? fmt::format("{}", c->log_density) : "");
         if (g.with_region() > 0)
-          fmt::print(out, ",{},{},{},{}\n",
-                     g.finite ? fmt::format("{}", g.sharpness_95) : "",
+          fmt::print(out, ",{},{},{},{}\n", g.finite ? fmt::format("{}", g.sharpness_95) : "",
                      g.finite ? fmt::format("{}", g.interval_score) : "", g.whole_space_share(),
                      g.rests_on());
         else
@@ -475,12 +474,14 @@ void print_table(std::ostream &out, const RunResult &r) {
       if (g.with_region() == 0)
         continue;
       const bool own = h.consistency && h.consistency->scored > 0;
-      std::string source = g.own ? fmt::format("own {:.0f} %", 100.0 * g.own / g.with_region()) : "";
+      std::string source =
+          g.own ? fmt::format("own {:.0f} %", 100.0 * g.own / g.with_region()) : "";
       if (const auto cal = g.calibrated + g.corrected + g.whole_space)
         source += fmt::format("{}calibrated {:.0f} %", source.empty() ? "" : ", ",
                               100.0 * cal / g.with_region());
       if (g.corrected)
-        source += fmt::format(" (own overconfident: {:.0f} %)", 100.0 * g.corrected / g.with_region());
+        source +=
+            fmt::format(" (own overconfident: {:.0f} %)", 100.0 * g.corrected / g.with_region());
       std::string flags;
       if (g.few())
         flags += " [rests on under half]";

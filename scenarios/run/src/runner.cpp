@@ -66,7 +66,8 @@ namespace {
 // positive semi-definite (Cholesky of P + eps I, eps = 1e-9 of the largest
 // diagonal entry). Empty if it is, else why not.
 std::string covariance_fault(const Eigen::MatrixXd &P, Eigen::MatrixXd &scratch,
-                             Eigen::LLT<Eigen::MatrixXd> &llt, const std::vector<std::string> &axes) {
+                             Eigen::LLT<Eigen::MatrixXd> &llt,
+                             const std::vector<std::string> &axes) {
   const double largest = P.cwiseAbs().maxCoeff();
   for (Eigen::Index r = 0; r < P.rows(); ++r)
     for (Eigen::Index c = 0; c < r; ++c)

@@ -74,8 +74,8 @@ std::vector<bool> rows_of(const HorizonRun &h,
                           std::initializer_list<predictor::RegionSource> sources) {
   std::vector<bool> rows(h.predicted.size(), false);
   for (std::size_t k = 0; k < rows.size(); ++k)
-    rows[k] = h.covariance_valid[k] && std::find(sources.begin(), sources.end(),
-                                                 h.region_source[k]) != sources.end();
+    rows[k] = h.covariance_valid[k] &&
+              std::find(sources.begin(), sources.end(), h.region_source[k]) != sources.end();
   return rows;
 }
 

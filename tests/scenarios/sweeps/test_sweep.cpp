@@ -410,9 +410,9 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
       << md;
   // Horizons: medians per horizon, NEES and coverage where given.
   for (auto &r : fake) {
-    r.horizons = {{1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt, std::nullopt,
-                   std::nullopt, {}},
-                  {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9, 1.5, 0.0, {3.0, 100.0, std::nan("")}}};
+    r.horizons = {
+        {1, r.rmse_3d, r.max_3d, 10, std::nullopt, std::nullopt, std::nullopt, std::nullopt, {}},
+        {5, 3 * r.rmse_3d, 0, 10, 2.0 * r.id, 0.9, 1.5, 0.0, {3.0, 100.0, std::nan("")}}};
   }
   const auto by_horizon = summarise_sweep(s, fake);
   const auto &h = by_horizon.curves.at(0).points[0].horizons;

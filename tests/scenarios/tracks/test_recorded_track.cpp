@@ -267,6 +267,7 @@ TEST(RecordedTrack, ConsistencyIsAgainstTheMeasurementWithPPlusR) {
   ASSERT_GT(n, 40);
   EXPECT_EQ(h.consistency->scored, static_cast<std::size_t>(n));
   EXPECT_NEAR(h.consistency->nees, sum / n, 1e-9);
-  EXPECT_EQ(metrics_json(sc, r, nlohmann::json::array())["predictors"][0]["consistency"]["own"]["against"],
+  EXPECT_EQ(metrics_json(sc, r,
+                         nlohmann::json::array())["predictors"][0]["consistency"]["own"]["against"],
             "the measurement, with P + R");
 }

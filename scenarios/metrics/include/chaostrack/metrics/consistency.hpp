@@ -29,8 +29,8 @@ struct ConsistencyMetrics {
   // chi2_{d Ne}(0.975) / Ne (the chi-square with the mean and variance,
   // 2d / Ne, of a consistent predictor's average).
   double nees_lower = 0, nees_upper = 0;
-  double coverage_95 = 0;         // fraction with e^T P^-1 e <= chi2_d(0.95)
-  double log_density = 0;         // mean log N(reference; prediction, P)
+  double coverage_95 = 0; // fraction with e^T P^-1 e <= chi2_d(0.95)
+  double log_density = 0; // mean log N(reference; prediction, P)
   // The region's size: the mean over the scored samples of the geometric
   // mean of the 95 % ellipsoid's semi-axes, sqrt(chi2_d(0.95)) det(P)^(1/2d),
   // in the reference's unit. Coverage without it rewards a useless region.

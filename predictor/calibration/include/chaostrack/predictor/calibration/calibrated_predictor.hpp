@@ -64,9 +64,9 @@ private:
     Eigen::MatrixXd shape_inverse; // S^-1 when issued: its score's metric
     std::vector<double> radii;     // the experts' when issued (quantile tracking: its step)
     double radius = 0;
-    bool region = false;          // a calibrated region was computed: an outcome for r
-    bool own = false;             // an own covariance was stated: an outcome for the trust test
-    Eigen::MatrixXd own_inverse;  // (P + R)^-1 when issued
+    bool region = false;         // a calibrated region was computed: an outcome for r
+    bool own = false;            // an own covariance was stated: an outcome for the trust test
+    Eigen::MatrixXd own_inverse; // (P + R)^-1 when issued
   };
   struct Horizon {
     ConformalLevels levels;
@@ -75,9 +75,9 @@ private:
     Eigen::MatrixXd second_moment; // the sum of e e^T over the ring
     std::vector<Issued> pending;   // a ring of issued predictions
     std::size_t next_slot = 0;
-    Eigen::MatrixXd region;        // the stated covariance
-    std::deque<bool> own_misses;   // the own region's last `window` outcomes
-    long own_missed = 0;           // misses among them
+    Eigen::MatrixXd region;      // the stated covariance
+    std::deque<bool> own_misses; // the own region's last `window` outcomes
+    long own_missed = 0;         // misses among them
     bool own_trusted = true;
     RegionSource last = RegionSource::none;
     int ahead = 1; // samples

@@ -184,7 +184,7 @@ struct HorizonPoint {
   int horizon = 1;
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0;
   double max_median = 0, max_p10 = 0, max_p90 = 0;
-  std::optional<double> nees_median, coverage_median; // over the seeds with a covariance
+  std::optional<double> nees_median, coverage_median;         // over the seeds with a covariance
   std::optional<double> sharpness_median, whole_space_median; // over the seeds with a region
   // The Monte Carlo test over the seeds (metrics::monte_carlo_nees): the
   // fraction of samples every seed scored at which the NEES averaged over
