@@ -87,3 +87,23 @@ TEST(SeedTests, BadInputIsRefused) {
   EXPECT_THROW(seed_test({1, NAN}, {1, 1}), std::invalid_argument);
   EXPECT_THROW(wilcoxon_exact_p(3, 0), std::invalid_argument);
 }
+
+// The sign test by hand: 5 of 6 pairs lower, P(X >= 5) = 7 / 64 for X ~
+// binomial(6, 1/2), two-sided 14 / 64; ties left out of n.
+TEST(SignTest, ExactBinomialByHand) {
+  const auto t = chaostrack::metrics::sign_test({1, 2, 3, 4, 5, 6, 7}, {2, 3, 4, 5, 6, 5, 7});
+  EXPECT_EQ(t.pairs, 7u);
+  EXPECT_EQ(t.lower, 5u);
+  EXPECT_EQ(t.higher, 1u);
+  EXPECT_NEAR(t.p_value, 14.0 / 64.0, 1e-15);
+  EXPECT_EQ(chaostrack::metrics::sign_verdict(t),
+            "cannot tell at 5 %: lower in 5 of 7 seeds, higher in 1 (sign test p = 0.219)");
+  const auto all = chaostrack::metrics::sign_test({1, 1, 1, 1, 1, 1}, {2, 2, 2, 2, 2, 2});
+  EXPECT_NEAR(all.p_value, 2.0 / 64.0, 1e-15);
+  EXPECT_EQ(chaostrack::metrics::sign_verdict(all).rfind("better: lower in 6 of 6", 0), 0u);
+  const auto worse = chaostrack::metrics::sign_test({2, 2, 2, 2, 2, 2}, {1, 1, 1, 1, 1, 1});
+  EXPECT_EQ(chaostrack::metrics::sign_verdict(worse).rfind("worse: lower in 0 of 6", 0), 0u);
+  EXPECT_EQ(chaostrack::metrics::sign_verdict(chaostrack::metrics::sign_test({1, 2}, {2, 3})),
+            "too few seeds to tell (2 < 5)");
+  EXPECT_THROW(chaostrack::metrics::sign_test({1}, {1, 2}), std::invalid_argument);
+}

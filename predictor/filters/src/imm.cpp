@@ -39,7 +39,7 @@ const ParameterTable<ImmParameters> &ImmParameters::parameters() {
               Range::at_least(0), "rad/s per s", "std of the turn-rate change")
           .add(
               "measurement_noise", [](P &p) -> double & { return p.measurement_noise; },
-              Range::above(0), "m", "std of the position measurement")
+              Range::above(0), "m", kMeasurementNoiseDoc)
           .add(
               "stay_probability", [](P &p) -> double & { return p.stay_probability; },
               Range::open(0, 1), "", "p_ii of the mode's Markov chain")

@@ -21,7 +21,7 @@ const ParameterTable<KalmanParameters> &KalmanParameters::parameters() {
           .add(
               "measurement_noise",
               [](KalmanParameters &k) -> double & { return k.measurement_noise; }, Range::above(0),
-              "m", "std of the position measurement", true);
+              "m", kMeasurementNoiseDoc, true);
   return table;
 }
 

@@ -32,7 +32,7 @@ ParameterTable<SingerParameters> make_table(bool singer) {
             "probability of no acceleration");
   table.add(
       "measurement_noise", [](S &s) -> double & { return s.measurement_noise; }, Range::above(0),
-      "m", "std of the position measurement", true);
+      "m", kMeasurementNoiseDoc, true);
   return table;
 }
 } // namespace

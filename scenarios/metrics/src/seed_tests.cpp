@@ -1,5 +1,7 @@
 #include "chaostrack/metrics/seed_tests.hpp"
 
+#include <boost/math/distributions/binomial.hpp>
+
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/statistics/t_test.hpp>
 #include <fmt/format.h>
@@ -186,6 +188,40 @@ std::string seed_verdict(const SeedTest &t, double level) {
   if (t.holm_p_value < level)
     return t.mean_log_ratio < 0 ? "better" : "worse";
   return fmt::format("indistinguishable at {:g} %", 100 * level);
+}
+
+SignTest sign_test(const std::vector<double> &a, const std::vector<double> &b) {
+  if (a.size() != b.size())
+    throw std::invalid_argument(
+        fmt::format("sign test: {} and {} values; pairs need as many", a.size(), b.size()));
+  SignTest t;
+  t.pairs = a.size();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i]))
+      throw std::invalid_argument(fmt::format("sign test: pair {} is not finite", i));
+    t.lower += a[i] < b[i];
+    t.higher += a[i] > b[i];
+  }
+  const std::size_t n = t.lower + t.higher;
+  if (n == 0)
+    return t;
+  const boost::math::binomial half(static_cast<double>(n), 0.5);
+  const double k = static_cast<double>(t.lower);
+  const double below = boost::math::cdf(half, k);                               // P(X <= k)
+  const double above = k > 0 ? boost::math::cdf(complement(half, k - 1)) : 1.0; // P(X >= k)
+  t.p_value = std::min(1.0, 2 * std::min(below, above));
+  return t;
+}
+
+std::string sign_verdict(const SignTest &t, double level) {
+  if (t.pairs < kMinSeeds)
+    return fmt::format("too few seeds to tell ({} < {})", t.pairs, kMinSeeds);
+  const std::string counts =
+      fmt::format("lower in {} of {} seeds, higher in {} (sign test p = {:.3g})", t.lower, t.pairs,
+                  t.higher, t.p_value);
+  if (t.p_value >= level)
+    return fmt::format("cannot tell at {:g} %: {}", 100 * level, counts);
+  return (t.lower > t.higher ? "better: " : "worse: ") + counts;
 }
 
 } // namespace chaostrack::metrics

@@ -188,6 +188,9 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
                       {"window", c.window},
                       {"method", c.method},
                       {"gamma", c.gamma}};
+    e["unused_parameters"] = json::object(); // each with why: the run overrode it
+    for (const auto &[key, why] : p.unused)
+      e["unused_parameters"][key] = why;
     e["counters"] = p.counters;
     if (p.has_components()) // their weights over time: weights.csv
       e["components"] = p.component_labels;

@@ -297,13 +297,16 @@ void step(LivePredictors &live, RunResult &result) {
   const bool covariances = s.measurement_covariance.size() > 0;
   Eigen::MatrixXd R(d, d);
   Eigen::VectorXd late_z(d);
-  const auto give_covariance = [&](predictor::Predictor &p, Eigen::Index k) {
+  // Stated covariances given to each predictor, and taken by it.
+  std::vector<long> given(live.predictors.size(), 0), taken(live.predictors.size(), 0);
+  const auto give_covariance = [&](std::size_t p, Eigen::Index k) {
     if (!covariances || !s.covariance_valid[static_cast<std::size_t>(k)])
       return;
     for (int c = 0; c < d; ++c) // stored column by column
       for (int r = 0; r < d; ++r)
         R(r, c) = s.measurement_covariance(k, c * d + r);
-    p.set_measurement_covariance(R);
+    ++given[p];
+    taken[p] += live.predictors[p]->set_measurement_covariance(R) ? 1 : 0;
   };
   auto &predictors = live.predictors;
   Eigen::VectorXd z(d);
@@ -334,7 +337,7 @@ void step(LivePredictors &live, RunResult &result) {
       const auto start = std::chrono::steady_clock::now();
       for (const std::size_t j : late) { // in arrival order, before this step
         const auto row = static_cast<Eigen::Index>(j);
-        give_covariance(*predictors[p], row);
+        give_covariance(p, row);
         late_z = s.measured.row(row).transpose();
         if (predictors[p]->insert(s.t[j], late_z))
           ++live.inserted[p];
@@ -342,7 +345,7 @@ void step(LivePredictors &live, RunResult &result) {
           ++live.dropped[p];
       }
       if (on_time)
-        give_covariance(*predictors[p], k);
+        give_covariance(p, k);
       const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, on_time, s.t[k + 1]);
       const auto stop = std::chrono::steady_clock::now();
       run.step_time_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
@@ -369,6 +372,18 @@ void step(LivePredictors &live, RunResult &result) {
         store(run.name, h, k + h.horizon, forecast.mean.col(j), covariance,
               source(p, at[j], covariance));
       }
+    }
+  }
+  for (std::size_t p = 0; p < predictors.size(); ++p) {
+    auto &run = result.predictors[p];
+    if (given[p] > 0 && taken[p] == given[p] && run.parameters.has("measurement_noise")) {
+      run.unused.emplace_back("measurement_noise",
+                              "the sensor states each measurement's covariance, which it took "
+                              "in its place");
+      result.series.warnings.push_back(fmt::format(
+          "{}: measurement_noise is unused in this run: the sensor states each measurement's "
+          "covariance (covariance: true), which it takes in its place",
+          run.name));
     }
   }
 }

@@ -199,6 +199,27 @@ double objective_of(const Scenario &base, const predictor::PredictorSpec &spec,
   return total;
 }
 
+// A parameter the run overrides does nothing: tuning it would report noise
+// as a fit. A short run (at most 40 samples) of the given settings says
+// which parameters it left unused; naming one to tune is refused.
+void refuse_unused(const Scenario &base, const TuneSettings &settings,
+                   std::optional<std::uint64_t> seed) {
+  Scenario s = base;
+  s.predictors = {settings.predictor};
+  s.expect.clear();
+  s.allow_unscored = true;
+  RunOptions o;
+  o.seed = seed;
+  o.max_samples = 40;
+  const RunResult r = run_scenario(s, o);
+  for (const auto &[key, why] : r.predictors.front().unused)
+    if (std::find(settings.params.begin(), settings.params.end(), key) != settings.params.end())
+      throw std::invalid_argument(fmt::format(
+          "{}: {} cannot be tuned on {}: it is unused there ({}); tune the others, or let the "
+          "sensor state no covariance (radar covariance: false)",
+          r.predictors.front().name, key, base.name, why));
+}
+
 // The test: both settings on the test seeds, or the rest of the track.
 void test_settings(TuneReport &report, const TuneSettings &settings, const Scenario &base,
                    const std::vector<ObjectiveTerm> &terms, int test_from) {
@@ -225,18 +246,25 @@ void test_settings(TuneReport &report, const TuneSettings &settings, const Scena
       // stays +inf: said in the verdict
     }
   });
-  const bool all = std::all_of(report.test_rmse_given.begin(), report.test_rmse_given.end(),
-                               [](double v) { return std::isfinite(v) && v > 0; }) &&
-                   std::all_of(report.test_rmse_tuned.begin(), report.test_rmse_tuned.end(),
-                               [](double v) { return std::isfinite(v) && v > 0; });
-  if (report.recorded)
+  const auto positive = [](const std::vector<double> &v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
+  };
+  const auto finite = [](const std::vector<double> &v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+  };
+  const bool all = finite(report.test_objective_given) && finite(report.test_objective_tuned);
+  if (report.recorded) {
     report.verdict = "one track: no seeds to test on (the rest of the track, one number each)";
-  else if (!all)
+  } else if (!all) {
     report.verdict = "a test run failed: no seed test";
-  else if ((report.seed_test = metrics::seed_test(report.test_rmse_tuned, report.test_rmse_given)))
-    report.verdict = metrics::seed_verdict(*report.seed_test);
-  else
-    report.verdict = "too few seeds to tell";
+  } else {
+    // The verdict is on the objective tuned; the RMSE's test stands beside it.
+    report.objective_test =
+        metrics::sign_test(report.test_objective_tuned, report.test_objective_given);
+    report.verdict = metrics::sign_verdict(*report.objective_test);
+    if (positive(report.test_rmse_given) && positive(report.test_rmse_tuned))
+      report.seed_test = metrics::seed_test(report.test_rmse_tuned, report.test_rmse_given);
+  }
 }
 
 } // namespace
@@ -280,6 +308,7 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
       report.recorded ? std::vector<std::optional<std::uint64_t>>{std::nullopt}
                       : std::vector<std::optional<std::uint64_t>>(settings.train_seeds.begin(),
                                                                   settings.train_seeds.end());
+  refuse_unused(base, settings, train.front());
 
   const auto evaluate = [&](const std::vector<double> &values) {
     TuneEvaluation e;

@@ -80,13 +80,21 @@ std::string tune_json(const TuneReport &r, const TuneSettings &t) {
   test["objective_tuned"] = numbers(r.test_objective_tuned);
   test["rmse_3d_given"] = numbers(r.test_rmse_given);
   test["rmse_3d_tuned"] = numbers(r.test_rmse_tuned);
-  if (r.seed_test) {
+  if (r.objective_test) { // the verdict's: on the objective, seed by seed
+    const auto &s = *r.objective_test;
+    test["objective_test"] = {{"test", "sign test, two-sided, exact"},
+                              {"seeds", s.pairs},
+                              {"lower", s.lower},
+                              {"higher", s.higher},
+                              {"p_value", s.p_value}};
+  }
+  if (r.seed_test) { // beside it: the RMSE at the first term's horizon
     const auto &s = *r.seed_test;
-    test["seed_test"] = {{"seeds", s.seeds},
-                         {"rmse_ratio", s.rmse_ratio},
-                         {"ratio_interval_95", {s.ratio_lower, s.ratio_upper}},
-                         {"t_p_value", s.t_p_value},
-                         {"wilcoxon_p_value", s.wilcoxon_p_value}};
+    test["rmse_seed_test"] = {{"seeds", s.seeds},
+                              {"rmse_ratio", s.rmse_ratio},
+                              {"ratio_interval_95", {s.ratio_lower, s.ratio_upper}},
+                              {"t_p_value", s.t_p_value},
+                              {"wilcoxon_p_value", s.wilcoxon_p_value}};
   }
   j["test"] = test;
   return j.dump(2) + "\n";

@@ -6,12 +6,14 @@
 #include "chaostrack/scenarios/run/tuning.hpp"
 
 #include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -86,6 +88,17 @@ TEST(Tune, TheLogScoreRecoversBothNoises) {
   const auto r = tune(cv_truth(), cv_settings("log_score@1"));
   EXPECT_NEAR(tuned(r, "process_noise") / 0.5, 1.0, 0.1) << r.stop_reason;
   EXPECT_NEAR(tuned(r, "measurement_noise") / 2.0, 1.0, 0.1) << r.stop_reason;
+  // The verdict is on the objective tuned (the log score, here negative
+  // where the RMSE is not), seed by seed, not on the RMSE.
+  ASSERT_TRUE(r.objective_test);
+  std::size_t lower = 0;
+  for (std::size_t i = 0; i < r.test_objective_tuned.size(); ++i)
+    lower += r.test_objective_tuned[i] < r.test_objective_given[i];
+  EXPECT_EQ(r.objective_test->pairs, 6u);
+  EXPECT_EQ(r.objective_test->lower, lower);
+  EXPECT_EQ(r.verdict, chaostrack::metrics::sign_verdict(*r.objective_test));
+  EXPECT_EQ(lower, 6u) << r.verdict;
+  EXPECT_EQ(r.verdict.rfind("better: lower in 6 of 6 seeds", 0), 0u) << r.verdict;
 }
 
 TEST(Tune, BadSettingsAreNamed) {
@@ -223,4 +236,57 @@ TEST(Tune, TheReportTextSaysTheSearchEachParameterAndTheTest) {
             "  test (2 seeds): objective 1.5 given, 0.75 tuned; tuned against given: better\n");
   r.recorded = true;
   EXPECT_NE(tune_report_text(r).find("test (the rest of the track)"), std::string::npos);
+}
+
+// Under a radar that states each measurement's covariance, a filter takes it
+// in place of its measurement_noise: the run says so once (a warning and
+// metrics.json's unused_parameters), and tune refuses to tune it, naming why;
+// with covariance: false it is used and tuned.
+TEST(Tune, AParameterTheRunOverridesIsRefusedWithTheReason) {
+  const std::string text = R"(name: radar-cov
+source: {type: kinematic, model: cv, process_noise: 0.5, position: [0, 0, 1000], velocity: [30, 5, 0]}
+sampling: {interval: 0.5, samples: 120}
+sensor:
+  radar: {site: [500, -800, 0], range_sigma: 5, azimuth_sigma: 0.3 deg, elevation_sigma: 0.3 deg,
+          covariance: COV}
+predictors: [{type: cv-kalman, process_noise: 1, measurement_noise: 10}]
+metrics: {warmup: 20}
+)";
+  const auto with = [&](const std::string &cov) {
+    std::string t = text;
+    t.replace(t.find("COV"), 3, cov);
+    return parse_scenario(t, "radar-cov.yaml");
+  };
+  const auto r = run_scenario(with("true"));
+  ASSERT_EQ(r.predictors[0].unused.size(), 1u);
+  EXPECT_EQ(r.predictors[0].unused[0].first, "measurement_noise");
+  const auto &w = r.series.warnings;
+  EXPECT_EQ(std::count_if(w.begin(), w.end(),
+                          [](const std::string &s) {
+                            return s.find("measurement_noise is unused") != std::string::npos;
+                          }),
+            1);
+  EXPECT_EQ(metrics_json(
+                with("true"), r,
+                nlohmann::json::array())["predictors"][0]["unused_parameters"]["measurement_noise"],
+            "the sensor states each measurement's covariance, which it took in its place");
+  EXPECT_TRUE(run_scenario(with("false")).predictors[0].unused.empty());
+
+  TuneSettings t;
+  t.predictor = {"cv-kalman"};
+  t.predictor.parameters.set("measurement_noise", 10.0);
+  t.params = {"process_noise", "measurement_noise"};
+  t.train_seeds = {1, 2};
+  t.test_seeds = {3, 4};
+  t.budget = 4;
+  try {
+    tune(with("true"), t);
+    FAIL() << "measurement_noise was tuned where the radar overrides it";
+  } catch (const std::invalid_argument &e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cv-kalman: measurement_noise cannot be tuned on radar-cov: it is unused there (the "
+              "sensor states each measurement's covariance, which it took in its place); tune the "
+              "others, or let the sensor state no covariance (radar covariance: false)");
+  }
+  EXPECT_NO_THROW(tune(with("false"), t));
 }

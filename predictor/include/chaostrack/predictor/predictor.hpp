@@ -63,6 +63,12 @@ public:
   virtual bool set_measurement_variance(double /*variance*/) { return false; }
 };
 
+// The doc of a filter's measurement_noise, one for every filter that takes
+// the sensor's covariance in its place (set_measurement_covariance).
+inline constexpr const char *kMeasurementNoiseDoc =
+    "std of the position measurement; unused where the sensor states each measurement's "
+    "covariance (a radar with covariance: true), which the filter takes in its place";
+
 // What a run tells its predictors before the first step.
 struct RunInfo {
   double interval = 0;              // s between samples

@@ -59,4 +59,21 @@ double wilcoxon_exact_p(double w_plus, std::size_t n);
 // seeds "too few seeds to tell (3 < 5)"; with identical ratios "cannot tell".
 std::string seed_verdict(const SeedTest &test, double level = 0.05);
 
+// The exact two-sided sign test of paired values a[i] against b[i] (Conover,
+// "Practical Nonparametric Statistics", 3rd ed., 1999, Sec. 3.4): of the
+// pairs that differ, `lower` have a[i] < b[i]; under no difference each is
+// lower with probability 1/2, p = 2 min(P(X <= lower), P(X >= lower)), X ~
+// binomial(n, 1/2), at most 1. It needs no sign or scale of the values, so
+// it tests any objective, a log score among them. Throws
+// std::invalid_argument for sizes that differ or a value that is not finite.
+struct SignTest {
+  std::size_t pairs = 0, lower = 0, higher = 0; // ties: pairs - lower - higher
+  double p_value = 1;
+};
+SignTest sign_test(const std::vector<double> &a, const std::vector<double> &b);
+// In words, for an objective that is lower when better: "better: lower in k
+// of n seeds (sign test p = ...)", "worse: ...", "cannot tell at 5 %: ..."; "too
+// few seeds to tell (3 < 5)" with fewer than kMinSeeds pairs.
+std::string sign_verdict(const SignTest &test, double level = 0.05);
+
 } // namespace chaostrack::metrics

@@ -79,7 +79,10 @@ struct PredictorRun {
   std::string name, type;
   predictor::Parameters parameters; // every parameter in force, seed included
   predictor::CalibrationSpec calibrate;
-  std::string tuned;                // JSON: what its `tune:` fitted it on; empty if not tuned
+  std::string tuned; // JSON: what its `tune:` fitted it on; empty if not tuned
+  // Its parameters that did nothing in this run, with why (measurement_noise
+  // where it took every measurement's stated covariance in its place).
+  std::vector<std::pair<std::string, std::string>> unused;
   predictor::Counters counters;     // after the last step
   std::vector<HorizonRun> horizons; // ascending; the first is h = 1, the step's own
   std::vector<double> step_time_us; // wall time of each step

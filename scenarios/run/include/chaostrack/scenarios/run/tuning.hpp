@@ -82,8 +82,11 @@ struct TuneReport {
   std::vector<std::uint64_t> test_seeds;
   std::vector<double> test_objective_given, test_objective_tuned;
   std::vector<double> test_rmse_given, test_rmse_tuned;
-  std::optional<metrics::SeedTest> seed_test; // tuned against given, on the RMSE
-  std::string verdict;                        // metrics::seed_verdict, or why none
+  // The verdict's test: tuned against given on the objective that was tuned,
+  // seed by seed (the sign test: any objective, a log score too).
+  std::optional<metrics::SignTest> objective_test;
+  std::optional<metrics::SeedTest> seed_test; // beside it: tuned against given on the RMSE
+  std::string verdict;                        // metrics::sign_verdict, or why none
   double seconds = 0;
 };
 
