@@ -307,3 +307,20 @@ TEST(Report, JunitCountsAndEscapes) {
             "a\xEF\xBF\xBD"
             "b");
 }
+
+// JUnit names are unique within a suite: two expectations on one subject
+// (a min and a max, say) get " #2", as CI reports key cases by name.
+TEST(Report, JunitNamesAreUniqueWithinASuite) {
+  auto m = metrics("s", {{"a", 1.0}});
+  const json one = {{"scenario", "s"},
+                    {"predictor", "a"},
+                    {"metric", "rmse_3d"},
+                    {"passed", true},
+                    {"message", "ok"}};
+  m["expectations"] = json::array({one, one, one});
+  const auto suite = run_suite(m, 1.0);
+  ASSERT_EQ(suite.cases.size(), 4u);
+  EXPECT_EQ(suite.cases[1].name, "expect a rmse_3d");
+  EXPECT_EQ(suite.cases[2].name, "expect a rmse_3d #2");
+  EXPECT_EQ(suite.cases[3].name, "expect a rmse_3d #3");
+}

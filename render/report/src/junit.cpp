@@ -46,6 +46,13 @@ void add_expectation_cases(TestSuite &suite, const nlohmann::json &outcomes) {
     c.name = fmt::format("expect {} {}", o.value("predictor", ""), o.value("metric", ""));
     if (scenario != suite.name) // a sweep's curve: name the setting
       c.name += " (" + scenario + ")";
+    // Names unique within the suite (two expectations on one subject, say):
+    // a CI's report keys its cases by name.
+    int same = 0;
+    for (const auto &other : suite.cases)
+      same += other.name == c.name || other.name.rfind(c.name + " #", 0) == 0;
+    if (same > 0)
+      c.name += fmt::format(" #{}", same + 1);
     const std::string message = o.value("message", "");
     if (!o.value("passed", false))
       c.failure = message;

@@ -413,6 +413,10 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Sweep &sweep,
         where += fmt::format(" outliers={}", number(*curve.outlier_rate));
       if (curve.dropout)
         where += fmt::format(" dropout={}", number(*curve.dropout));
+      if (curve.detection_probability) // every swept axis: a verdict names its setting
+        where += fmt::format(" Pd={}", number(*curve.detection_probability));
+      if (curve.delay)
+        where += fmt::format(" delay={} s", number(*curve.delay));
       for (const auto &point : curve.points) {
         if (e.sigma && std::abs(point.sigma - *e.sigma) > 1e-12 * std::max(1.0, *e.sigma))
           continue;

@@ -64,6 +64,7 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
     for (double v : r.rmse)
       j["rmse"].push_back(scored(r.scored, v));
     j["scored"] = r.scored;
+    j["measurement_error"] = r.measurement_error;
     j["horizons"] = nlohmann::json::array();
     for (const auto &h : r.horizons)
       j["horizons"].push_back(
@@ -106,6 +107,8 @@ CaseResult from_json(const Sweep &s, const nlohmann::json &j) {
     r.rmse_3d = number("rmse_3d");
     r.max_3d = number("max_3d");
     r.fraction_above = number("fraction_above");
+    if (const auto it = j.find("measurement_error"); it != j.end()) // absent in older files
+      r.measurement_error = it->get<double>();
     for (const auto &v : j.at("rmse"))
       r.rmse.push_back(v.is_null() ? std::nan("") : v.get<double>());
     r.scored = j.at("scored").get<std::size_t>();

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 
@@ -55,6 +56,34 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
   return s;
 }
 
+namespace {
+
+// A radar's measurement error per axis (CaseResult::measurement_error).
+double measurement_error(const Series &s) {
+  const auto d = static_cast<double>(s.axes.size());
+  double sum = 0;
+  long n = 0;
+  const bool stated = s.measurement_covariance.size() > 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (!s.measured_valid[k])
+      continue;
+    if (stated && s.covariance_valid[k]) {
+      for (Eigen::Index a = 0; a < static_cast<Eigen::Index>(d); ++a)
+        sum += s.measurement_covariance(static_cast<Eigen::Index>(k),
+                                        a * static_cast<Eigen::Index>(d) + a);
+      ++n;
+    } else if (!stated && s.truth_valid[k]) {
+      sum +=
+          (s.measured.row(static_cast<Eigen::Index>(k)) - s.truth.row(static_cast<Eigen::Index>(k)))
+              .squaredNorm();
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / (static_cast<double>(n) * d)) : 0.0;
+}
+
+} // namespace
+
 CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
   CaseResult r;
   r.id = c.id;
@@ -62,7 +91,8 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
   try {
     RunOptions options;
     options.seed = c.seed; // so `chaostrack run SCENARIO --seed SEED` repeats the case
-    const RunResult run = run_scenario(case_scenario(sweep, c), options);
+    const Scenario scenario = case_scenario(sweep, c);
+    const RunResult run = run_scenario(scenario, options);
     const auto &p = run.predictors.at(0);
     if (!p.unscored.empty())
       throw std::runtime_error(p.unscored);
@@ -73,6 +103,8 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
     for (const auto &a : m.axes)
       r.rmse.push_back(a.rmse);
     r.scored = m.scored;
+    // A position sensor's stated sigma; a radar's from its readings.
+    r.measurement_error = scenario.sensor.radar ? measurement_error(run.series) : c.sigma;
     for (const auto &h : p.horizons) {
       HorizonResult hr;
       hr.horizon = h.horizon;

@@ -231,29 +231,33 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     for (const auto &[sigma, rs] : by_sigma) {
       SweepPoint p;
       p.sigma = sigma;
-      std::vector<double> rmse, max;
+      std::vector<double> rmse, max, noise;
       for (const auto *r : rs) {
         if (!r->ok) {
           ++p.failed;
           continue;
         }
         ++p.runs;
+        noise.push_back(r->measurement_error > 0 ? r->measurement_error : sigma);
         if (r->scored == 0)
           continue;
         rmse.push_back(r->rmse_3d);
         max.push_back(r->max_3d);
       }
       set_spreads(p, rmse, max);
+      std::sort(noise.begin(), noise.end());
+      p.measurement_median = noise.empty() ? sigma : percentile(noise, 0.5);
       p.horizons = horizon_points(rs);
       curve.points.push_back(p);
     }
     // Broken down from the smallest sigma > 0 on which the median stays above
-    // factor x sigma at every larger sigma too: the error grows faster than
-    // the noise. (A model error that only shows at a small sigma is not it.)
+    // factor x the measurement's own error at every larger sigma too: the
+    // error grows faster than the noise. (A model error that only shows at a
+    // small sigma is not it.)
     for (auto p = curve.points.rbegin(); p != curve.points.rend(); ++p) {
       if (p->sigma <= 0 || p->runs == 0)
         continue;
-      if (!(p->rmse_median > sweep.breakdown_factor * p->sigma))
+      if (!(p->rmse_median > sweep.breakdown_factor * p->measurement_median))
         break;
       curve.breakdown_sigma = p->sigma;
     }
@@ -397,8 +401,9 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
   std::string md =
       fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
                   "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
-                  "smallest sigma > 0 from which on the median exceeds {:g} x sigma "
-                  "at every larger sigma; against the best at that sigma, in words, "
+                  "smallest sigma > 0 from which on the median exceeds {:g} x the "
+                  "measurement's own error (sigma; under a radar its converted noise "
+                  "per axis) at every larger sigma; against the best at that sigma, in words, "
                   "with the pooled RMSE ratio and the paired t test of the per-seed "
                   "log RMSE ratios, Holm-adjusted over the table (summary.csv also "
                   "has the Wilcoxon signed-rank p and a bootstrap interval of the "

@@ -10,7 +10,9 @@
 #include "test_paths.hpp"
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include <cmath>
 #include <tuple>
@@ -355,4 +357,44 @@ TEST(Expectations, NotWorseThanIsTestedAcrossTheRunsOfAComparison) {
   const auto few = evaluate_expectations(e, run_comparison_experiment(e));
   EXPECT_FALSE(few[1].passed);
   EXPECT_EQ(few[1].message, "cannot tell: too few seeds (3 < 5)");
+}
+
+// A sweep's verdict names every swept axis of its curve: detection
+// probability and delay beside outliers and dropout; two curves that differ
+// only there get different names.
+TEST(Expectations, ASweepVerdictNamesEverySweptAxis) {
+  SweepSummary summary;
+  for (const double pd : {0.9, 0.5})
+    for (const double delay : {0.0, 0.5}) {
+      SweepCurve curve;
+      curve.scenario = "radar";
+      curve.predictor = "cv";
+      curve.detection_probability = pd;
+      curve.delay = delay;
+      SweepPoint point;
+      point.sigma = 5;
+      point.runs = 5;
+      point.rmse_median = 10 * pd + delay;
+      point.horizons.push_back(HorizonPoint{});
+      point.horizons.back().rmse_median = point.rmse_median;
+      curve.points.push_back(point);
+      summary.curves.push_back(curve);
+    }
+  Sweep sweep;
+  Expectation x;
+  x.predictor = "cv";
+  x.metric = "rmse_3d";
+  x.max = 8;
+  sweep.expect = {x};
+  const auto out = evaluate_expectations(sweep, summary);
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0].scenario, "radar Pd=0.9 delay=0 s");
+  EXPECT_EQ(out[1].scenario, "radar Pd=0.9 delay=0.5 s");
+  EXPECT_EQ(out[2].scenario, "radar Pd=0.5 delay=0 s");
+  EXPECT_FALSE(out[0].passed); // 9 > 8
+  EXPECT_TRUE(out[2].passed);  // 5
+  std::set<std::string> names;
+  for (const auto &o : out)
+    names.insert(o.scenario + " " + o.predictor + " " + o.subject);
+  EXPECT_EQ(names.size(), 4u);
 }

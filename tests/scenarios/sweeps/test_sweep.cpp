@@ -405,6 +405,16 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   EXPECT_EQ(curve.points[1].max_median, 50.0);
   ASSERT_TRUE(curve.breakdown_sigma.has_value()); // 5 > 3 x 1
   EXPECT_EQ(*curve.breakdown_sigma, 1.0);
+  // Against the measurement's own error, not sigma: where the sensor's error
+  // at sigma 1 is 2 per axis (a radar's cross-range noise), 5 < 3 x 2.
+  {
+    auto radar = fake;
+    for (auto &r : radar)
+      r.measurement_error = r.id < 3 ? 0.0 : 2.0; // sigma 0: none
+    const auto at_radar = summarise_sweep(s, radar);
+    EXPECT_EQ(at_radar.curves.at(0).points[1].measurement_median, 2.0);
+    EXPECT_FALSE(at_radar.curves.at(0).breakdown_sigma.has_value());
+  }
   const std::string md = sweep_summary_markdown(summary);
   EXPECT_NE(md.find("| cv-kalman | 2 [1.2, 2.8] best | 5 [4.2, 5.8] best | 1 |"), std::string::npos)
       << md;

@@ -85,6 +85,11 @@ struct CaseResult {
   double rmse_3d = 0, max_3d = 0, fraction_above = 0; // the next sample's
   std::vector<double> rmse;                           // per axis
   std::size_t scored = 0;
+  // The measurement's own error per axis, m, what "breaks down" is measured
+  // against: a position sensor's sigma; under a radar sqrt(mean trace(R) /
+  // d) of its converted covariances where it states them, else the RMS of
+  // (measurement - truth) over the measured samples and axes.
+  double measurement_error = 0;
   std::vector<HorizonResult> horizons; // every scored horizon, 1 first
   int axes = 3;                        // of the NEES (its chi-square degrees of freedom)
   double step_us = 0, seconds = 0;     // timing: not part of a result's identity
@@ -196,6 +201,7 @@ struct SweepPoint {
   int runs = 0, failed = 0;
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0; // the next sample's
   double max_median = 0, max_p10 = 0, max_p90 = 0;
+  double measurement_median = 0;      // of the cases' measurement_error
   std::vector<HorizonPoint> horizons; // every horizon the cases scored, 1 first
   // Against the predictor of least median RMSE at this setting and sigma
   // (`best`): tests across seeds of the cases' RMSE (metrics/seed_tests.hpp),
@@ -211,7 +217,9 @@ struct SweepCurve {
   std::optional<double> outlier_rate, dropout, detection_probability, delay;
   std::vector<SweepPoint> points; // by increasing sigma
   // The smallest sigma > 0 from which on (at it and every larger sigma) the
-  // median RMSE exceeds breakdown_factor x sigma.
+  // median RMSE exceeds breakdown_factor x the measurement's own error
+  // (SweepPoint::measurement_median: under a radar, its converted noise,
+  // not its range sigma).
   std::optional<double> breakdown_sigma;
 };
 struct SweepSummary {
