@@ -7,8 +7,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace chaostrack::render {
 namespace {
@@ -27,7 +29,20 @@ std::string group_name(const scenarios::SweepCurve &c) {
 }
 
 // One panel: median line and 10-90 % band per predictor, y = log10 of the error.
-cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rmse,
+// The median, 10 % and 90 % of a point's error at horizon `horizon` (1: the
+// next sample's), NaN where that horizon was not scored.
+std::array<double, 3> spread(const scenarios::SweepPoint &p, bool rmse, int horizon) {
+  if (horizon == 1)
+    return rmse ? std::array<double, 3>{p.rmse_median, p.rmse_p10, p.rmse_p90}
+                : std::array<double, 3>{p.max_median, p.max_p10, p.max_p90};
+  for (const auto &h : p.horizons)
+    if (h.horizon == horizon)
+      return rmse ? std::array<double, 3>{h.rmse_median, h.rmse_p10, h.rmse_p90}
+                  : std::array<double, 3>{h.max_median, h.max_p10, h.max_p90};
+  return {NAN, NAN, NAN};
+}
+
+cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rmse, int horizon,
               const std::string &title) {
   cv::Mat image(600, 900, CV_8UC3, cv::Scalar(255, 255, 255));
   std::vector<double> sigmas;
@@ -44,8 +59,7 @@ cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rms
   const auto lg = [](double v) { return v > 0 && std::isfinite(v) ? std::log10(v) : NAN; };
   for (const auto *c : curves)
     for (const auto &p : c->points)
-      for (double v : rmse ? std::vector<double>{p.rmse_p10, p.rmse_p90}
-                           : std::vector<double>{p.max_p10, p.max_p90})
+      for (double v : {spread(p, rmse, horizon)[1], spread(p, rmse, horizon)[2]})
         if (std::isfinite(lg(v))) {
           lo = std::min(lo, lg(v));
           hi = std::max(hi, lg(v));
@@ -60,15 +74,18 @@ cv::Mat panel(const std::vector<const scenarios::SweepCurve *> &curves, bool rms
     xt.emplace_back(static_cast<double>(i), fmt::format("{:g}", sigmas[i]));
   const Axes::Ticks yt = log10_ticks(lo, hi);
   axes.frame(image, title, "sensor sigma (a radar: its range sigma), m (even spacing)",
-             rmse ? "3-D RMSE (m, log scale)" : "max 3-D error (m, log scale)", xt, yt);
+             rmse ? "3-D RMSE (m, log; median, 10-90 % over seeds)"
+                  : "max 3-D error (m, log; median, 10-90 %)",
+             xt, yt);
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     std::vector<double> x, mid, p10, p90;
     for (const auto &p : curves[i]->points) {
+      const auto v = spread(p, rmse, horizon);
       x.push_back(position(p.sigma));
-      mid.push_back(lg(rmse ? p.rmse_median : p.max_median));
-      p10.push_back(lg(rmse ? p.rmse_p10 : p.max_p10));
-      p90.push_back(lg(rmse ? p.rmse_p90 : p.max_p90));
+      mid.push_back(lg(v[0]));
+      p10.push_back(lg(v[1]));
+      p90.push_back(lg(v[2]));
     }
     const cv::Scalar colour = predictor_colour(i);
     axes.band(image, x, p10, p90, colour, 0.15);
@@ -88,14 +105,24 @@ std::vector<std::filesystem::path> write_sweep_plots(const scenarios::SweepSumma
   for (const auto &c : summary.curves)
     groups[group_name(c)].push_back(&c);
   std::vector<std::filesystem::path> written;
-  for (const auto &[name, curves] : groups)
-    for (bool rmse : {true, false}) {
-      const auto path = dir / (name + (rmse ? "-rmse.png" : "-max.png"));
-      write_png(path, panel(curves, rmse,
-                            fmt::format("{}: {}, m (log scale; median, 10-90 % over seeds)", name,
-                                        rmse ? "3-D RMSE" : "largest 3-D error")));
-      written.push_back(path);
-    }
+  for (const auto &[name, curves] : groups) {
+    std::set<int> horizons = {1}; // every horizon the cases scored
+    for (const auto *c : curves)
+      for (const auto &p : c->points)
+        for (const auto &h : p.horizons)
+          horizons.insert(h.horizon);
+    for (const int h : horizons)
+      for (bool rmse : {true, false}) {
+        // The next sample's keep their names; a horizon of H samples adds -hH.
+        const std::string suffix = h == 1 ? "" : fmt::format("-h{}", h);
+        const auto path = dir / (name + (rmse ? "-rmse" : "-max") + suffix + ".png");
+        write_png(path, panel(curves, rmse, h,
+                              fmt::format("{}: {}, {}", name, rmse ? "3-D RMSE" : "max 3-D error",
+                                          h == 1 ? "next sample"
+                                                 : fmt::format("{} samples ahead", h))));
+        written.push_back(path);
+      }
+  }
   return written;
 }
 

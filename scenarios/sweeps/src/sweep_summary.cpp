@@ -184,6 +184,86 @@ void add_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
   }
 }
 
+// The same at every horizon: each point's HorizonPoint against the best
+// curve's at that horizon, on the cases' RMSE there, Holm over the table's
+// points at that horizon.
+void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
+  std::vector<CurveKey> keys;
+  for (const auto &[key, by_sigma] : groups)
+    keys.push_back(key);
+  const auto same_setting = [&](std::size_t a, std::size_t b) {
+    return std::get<0>(keys[a]) == std::get<0>(keys[b]) &&
+           std::get<1>(keys[a]) == std::get<1>(keys[b]) &&
+           std::get<2>(keys[a]) == std::get<2>(keys[b]) &&
+           std::get<3>(keys[a]) == std::get<3>(keys[b]) &&
+           std::get<4>(keys[a]) == std::get<4>(keys[b]);
+  };
+  const auto at = [](SweepPoint &p, int horizon) -> HorizonPoint * {
+    for (auto &h : p.horizons)
+      if (h.horizon == horizon)
+        return &h;
+    return nullptr;
+  };
+  // seed -> the case's RMSE at `horizon`, of the cases that scored it.
+  const auto by_seed = [&](std::size_t curve, double sigma, int horizon) {
+    std::map<std::uint64_t, double> out;
+    for (const auto *r : groups.at(keys[curve]).at(sigma))
+      if (r->ok)
+        for (const auto &h : r->horizons)
+          if (h.horizon == horizon && h.scored > 0 && h.rmse_3d > 0)
+            out[sweep.cases.at(r->id).seed] = h.rmse_3d;
+    return out;
+  };
+  std::map<std::pair<std::string, int>, std::vector<HorizonPoint *>> tables;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < s.curves[i].points.size(); ++j) {
+      SweepPoint &point = s.curves[i].points[j];
+      for (auto &mine : point.horizons) {
+        std::optional<std::size_t> best;
+        double best_median = 0;
+        for (std::size_t o = 0; o < keys.size(); ++o) {
+          if (!same_setting(o, i) || j >= s.curves[o].points.size() ||
+              s.curves[o].points[j].sigma != point.sigma || s.curves[o].points[j].runs == 0)
+            continue;
+          const HorizonPoint *theirs = at(s.curves[o].points[j], mine.horizon);
+          if (theirs && (!best || theirs->rmse_median < best_median)) {
+            best = o;
+            best_median = theirs->rmse_median;
+          }
+        }
+        if (!best)
+          continue;
+        mine.best = s.curves[*best].predictor;
+        if (*best == i)
+          continue;
+        const auto reference = by_seed(*best, point.sigma, mine.horizon);
+        std::vector<double> a, b;
+        for (const auto &[seed, v] : by_seed(i, point.sigma, mine.horizon))
+          if (const auto it = reference.find(seed); it != reference.end()) {
+            a.push_back(v);
+            b.push_back(it->second);
+          }
+        mine.vs_best = metrics::seed_test(a, b, sweep.cases.at(0).seed);
+        if (mine.vs_best)
+          tables[{s.curves[i].scenario + setting_name(s.curves[i]), mine.horizon}].push_back(
+              &mine);
+        else
+          mine.verdict =
+              fmt::format("too few seeds to tell ({} < {})", a.size(), metrics::kMinSeeds);
+      }
+    }
+  for (auto &[title, points] : tables) {
+    std::vector<double> p;
+    for (const auto *q : points)
+      p.push_back(q->vs_best->t_p_value);
+    const auto adjusted = metrics::holm_adjust(p);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      points[k]->vs_best->holm_p_value = adjusted[k];
+      points[k]->verdict = metrics::seed_verdict(*points[k]->vs_best);
+    }
+  }
+}
+
 } // namespace
 
 SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &results) {
@@ -264,6 +344,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     s.curves.push_back(std::move(curve));
   }
   add_seed_tests(sweep, groups, s);
+  add_horizon_seed_tests(sweep, groups, s);
   return s;
 }
 
@@ -321,6 +402,10 @@ std::string horizons_markdown(const SweepSummary &s) {
                               100 * it->coverage_median.value_or(NAN));
           if (it->anees && it->anees->steps > 0)
             md += fmt::format("; ANEES in band {:.0f} %", 100 * it->anees->inside);
+          if (it->best == c->predictor)
+            md += " best";
+          else if (!it->verdict.empty())
+            md += " " + it->verdict;
           md += " |";
         }
         md += "\n";
@@ -464,7 +549,7 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         h.max_median = p.max_median, h.max_p10 = p.max_p10, h.max_p90 = p.max_p90;
         rows.push_back(h);
       }
-      // The test against the best is of the next sample's RMSE: on its row only.
+      // The next sample's test against the best: the point's.
       std::string versus = ",,,,,,,";
       if (const auto &t = p.vs_best)
         versus = fmt::format("{},{},{},{},{},{},{},{}", t->seeds, t->rmse_ratio, t->ratio_lower,
@@ -472,6 +557,17 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
                              p.verdict);
       else if (!p.verdict.empty())
         versus = ",,,,,,," + p.verdict;
+      // Each horizon's test against the best at that horizon (the next
+      // sample's: the point's own, the same test).
+      const auto versus_of = [&](const HorizonPoint &h) {
+        if (h.horizon == 1 || (!h.vs_best && h.verdict.empty()))
+          return h.horizon == 1 ? versus : std::string(",,,,,,,");
+        if (const auto &t = h.vs_best)
+          return fmt::format("{},{},{},{},{},{},{},{}", t->seeds, t->rmse_ratio, t->ratio_lower,
+                             t->ratio_upper, t->t_p_value, t->wilcoxon_p_value, t->holm_p_value,
+                             h.verdict);
+        return ",,,,,,," + h.verdict;
+      };
       for (const auto &h : rows)
         fmt::print(
             csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
@@ -479,7 +575,8 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
             csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
             csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10),
             csv(h.max_p90), csv(c.breakdown_sigma), h.horizon, csv(h.nees_median),
-            csv(h.coverage_median), p.best, h.horizon == 1 ? versus : std::string(",,,,,,,"),
+            csv(h.coverage_median), h.horizon == 1 || h.best.empty() ? p.best : h.best,
+            versus_of(h),
             h.anees ? fmt::format("{},{},{},{}", h.anees->steps, csv(h.anees->inside),
                                   csv(h.anees->lower), csv(h.anees->upper))
                     : std::string(",,,"));

@@ -441,8 +441,8 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   const std::string md5 = sweep_summary_markdown(by_horizon);
   EXPECT_NE(
       md5.find(
-          "| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % | 15 [12.6, 17.4]; "
-          "NEES 8, 90 %; ANEES in band 50 % |"),
+          "| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % best | 15 [12.6, "
+          "17.4]; NEES 8, 90 %; ANEES in band 50 % best |"),
       std::string::npos)
       << md5;
   // Breakdown: above 3 sigma from some sigma on, at every larger one too.
@@ -762,4 +762,39 @@ TEST(Sweep, ShardTextsAndFilesAreReadByTheirNames) {
   EXPECT_EQ(shard_results_files(dir), (std::vector<fs::path>{dir / "results.shard-0-of-2.jsonl",
                                                              dir / "results.shard-1-of-2.jsonl"}));
   fs::remove_all(dir);
+}
+
+// Every horizon has its own best and its own test against it: here the
+// filter is best at the next sample and persistence at 5 samples ahead; with
+// 3 seeds, too few to tell, said at that horizon.
+TEST_F(SweepTest, EveryHorizonHasItsBestAndItsSeedTest) {
+  const Sweep s = write_and_load();
+  std::vector<CaseResult> fake;
+  for (const auto &c : s.cases) {
+    CaseResult r;
+    r.id = c.id;
+    r.ok = c.predictor != 1; // krls: failed
+    const bool filter = c.predictor == 0;
+    r.rmse_3d = filter ? 1.0 + 0.01 * c.seed : 2.0;
+    r.max_3d = 2 * r.rmse_3d;
+    r.scored = 50;
+    r.horizons = {{1, r.rmse_3d, r.max_3d, 50, std::nullopt, std::nullopt, std::nullopt,
+                   std::nullopt, {}},
+                  {5, filter ? 10.0 : 5.0 + 0.01 * c.seed, 0, 50, std::nullopt, std::nullopt,
+                   std::nullopt, std::nullopt, {}}};
+    fake.push_back(r);
+  }
+  const auto summary = summarise_sweep(s, fake);
+  const auto &filter = summary.curves.at(0).points.at(0), &persistence = summary.curves.at(2).points.at(0);
+  ASSERT_EQ(summary.curves.at(2).predictor, "persistence");
+  ASSERT_EQ(filter.horizons.size(), 2u);
+  EXPECT_EQ(filter.horizons[0].best, "cv-kalman");
+  EXPECT_EQ(filter.horizons[1].best, "persistence");
+  EXPECT_EQ(filter.horizons[1].verdict, "too few seeds to tell (3 < 5)");
+  EXPECT_EQ(persistence.horizons[0].verdict, "too few seeds to tell (3 < 5)");
+  EXPECT_TRUE(persistence.horizons[1].verdict.empty()); // the best itself
+  const std::string md = sweep_summary_markdown(summary);
+  EXPECT_NE(md.find("| cv-kalman | 5 | 10 [10, 10] too few seeds to tell (3 < 5) |"),
+            std::string::npos)
+      << md;
 }

@@ -195,6 +195,12 @@ struct HorizonPoint {
   // fraction of samples every seed scored at which the NEES averaged over
   // the seeds lies inside chi2(M d) / M; where every seed states a covariance.
   std::optional<metrics::MonteCarloNees> anees;
+  // Against the predictor of least median RMSE at this horizon, setting and
+  // sigma, as SweepPoint's at the next sample: the seed-level test of the
+  // cases' RMSE at this horizon, Holm-adjusted over the table's points at it.
+  std::string best;
+  std::optional<metrics::SeedTest> vs_best;
+  std::string verdict;
 };
 struct SweepPoint {
   double sigma = 0;
