@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include "chaostrack/report/compare.hpp"
+#include "chaostrack/report/sweep_compare.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
@@ -47,6 +48,10 @@ int compare_command(const std::vector<std::string> &args) {
       "coverage_95 where a predictor states a covariance (flagged when they move away\n"
       "from their ideal: the dimension, 0.95). A scenario or predictor of BASE missing\n"
       "from NEW is a regression unless --allow-missing; one only in NEW is listed.\n"
+      "Two sweep folders (of `chaostrack sweep`): per scenario, setting, sigma, predictor\n"
+      "and horizon, the median rmse_3d over the seeds, and the paired seed-level test\n"
+      "(t on the per-seed log ratios); a regression needs the test's support (p < 0.05),\n"
+      "fewer than 5 common seeds is 'not measured'.\n"
       "exit codes: 0 no regression; 2 bad input (not a results folder, an option,\n"
       "  nothing in common to compare); 3 a regression\nOptions");
   d.add_options()("help,h", "show this help")("tolerance",
@@ -93,9 +98,17 @@ int compare_command(const std::vector<std::string> &args) {
   }
   int regressions = 0;
   const int status = report_errors("compare", [&] {
-    const auto now = report::read_results_folder(folders[0]);
-    const auto base = report::read_results_folder(folders[1]);
-    const auto result = report::compare_results(now, base, options);
+    // Two sweep folders: per point and horizon, with the seed-level test.
+    const bool sweeps[2] = {report::is_sweep_folder(folders[0]),
+                            report::is_sweep_folder(folders[1])};
+    if (sweeps[0] != sweeps[1])
+      throw std::invalid_argument(
+          fmt::format("{} is a sweep's folder and {} is not: compare a sweep with a sweep",
+                      folders[sweeps[0] ? 0 : 1], folders[sweeps[0] ? 1 : 0]));
+    const auto result =
+        sweeps[0] ? report::compare_sweeps(folders[0], folders[1], options)
+                  : report::compare_results(report::read_results_folder(folders[0]),
+                                            report::read_results_folder(folders[1]), options);
     if (result.comparisons() == 0)
       throw std::invalid_argument(fmt::format(
           "nothing to compare: no scenario x predictor of {} is measured in {} (renamed?)",

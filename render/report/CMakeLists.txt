@@ -5,6 +5,6 @@
 chaostrack_add_library(
   report
   SOURCES src/results_folder.cpp src/junit.cpp src/summary_markdown.cpp src/compare.cpp
-          src/html_report.cpp
+          src/html_report.cpp src/sweep_compare.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json
-  PRIVATE_DEPS chaostrack::sim fmt::fmt)
+  PRIVATE_DEPS chaostrack::sim chaostrack::metrics fmt::fmt)

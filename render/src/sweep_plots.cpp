@@ -116,10 +116,10 @@ std::vector<std::filesystem::path> write_sweep_plots(const scenarios::SweepSumma
         // The next sample's keep their names; a horizon of H samples adds -hH.
         const std::string suffix = h == 1 ? "" : fmt::format("-h{}", h);
         const auto path = dir / (name + (rmse ? "-rmse" : "-max") + suffix + ".png");
-        write_png(path, panel(curves, rmse, h,
-                              fmt::format("{}: {}, {}", name, rmse ? "3-D RMSE" : "max 3-D error",
-                                          h == 1 ? "next sample"
-                                                 : fmt::format("{} samples ahead", h))));
+        write_png(path,
+                  panel(curves, rmse, h,
+                        fmt::format("{}: {}, {}", name, rmse ? "3-D RMSE" : "max 3-D error",
+                                    h == 1 ? "next sample" : fmt::format("{} samples ahead", h))));
         written.push_back(path);
       }
   }

@@ -5,6 +5,7 @@
 #include "chaostrack/report/junit.hpp"
 #include "chaostrack/report/results_folder.hpp"
 #include "chaostrack/report/summary_markdown.hpp"
+#include "chaostrack/report/sweep_compare.hpp"
 
 #include <gtest/gtest.h>
 
@@ -323,4 +324,62 @@ TEST(Report, JunitNamesAreUniqueWithinASuite) {
   EXPECT_EQ(suite.cases[1].name, "expect a rmse_3d");
   EXPECT_EQ(suite.cases[2].name, "expect a rmse_3d #2");
   EXPECT_EQ(suite.cases[3].name, "expect a rmse_3d #3");
+}
+
+namespace {
+// A sweep folder with one results file: predictor "p" at sigma 1, seeds
+// 1..n, horizon 1 RMSE (1 + 0.01 seed) factor (1 + jitter (seed mod 3)) and
+// horizon 5 twice that.
+std::filesystem::path sweep_folder(const std::string &name, int seeds, double factor,
+                                   double jitter = 0) {
+  const auto dir = std::filesystem::temp_directory_path() / ("chaostrack_sweep_compare_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream out(dir / "results.jsonl");
+  out << json{{"schema", "chaostrack.sweep/1"}, {"sweep", "s"}}.dump() << '\n';
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const double rmse = (1 + 0.01 * seed) * factor * (1 + jitter * (seed % 3));
+    out << json{{"scenario", "sc"},
+                {"predictor", "p"},
+                {"sigma", 1.0},
+                {"seed", seed},
+                {"status", "ok"},
+                {"detection_probability", 0.9},
+                {"horizons",
+                 json::array({{{"horizon", 1}, {"scored", 10}, {"rmse_3d", rmse}},
+                              {{"horizon", 5}, {"scored", 10}, {"rmse_3d", 2 * rmse}}})}}
+               .dump()
+        << '\n';
+  }
+  return dir;
+}
+} // namespace
+
+// Two sweep folders: a predictor 10 % worse on every seed is a regression at
+// every horizon with the paired test's support; within the tolerance it is
+// not; with 3 common seeds there is no test and no verdict of "ok".
+TEST(Report, SweepFoldersCompareWithTheSeedLevelTest) {
+  const auto base = sweep_folder("base", 8, 1.0), worse = sweep_folder("worse", 8, 1.1, 0.001);
+  ASSERT_TRUE(is_sweep_folder(base));
+  EXPECT_FALSE(is_sweep_folder(std::filesystem::temp_directory_path() / "no-such-sweep"));
+  CompareOptions o;
+  o.tolerance = 0.05;
+  const auto r = compare_sweeps(worse, base, o);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].scenario, "sc Pd=0.9 sigma=1");
+  EXPECT_EQ(r.rows[0].metric, "rmse_3d");
+  EXPECT_EQ(r.rows[1].metric, "rmse_3d@h5");
+  for (const auto &row : r.rows) {
+    EXPECT_EQ(row.status, ChangeStatus::regressed) << row.metric;
+    EXPECT_NEAR(*row.change, 0.1, 0.003);
+  }
+  EXPECT_EQ(r.regressions(), 2);
+  o.tolerance = 0.2;
+  EXPECT_EQ(compare_sweeps(worse, base, o).regressions(), 0);
+  o.tolerance = 0.05;
+  const auto few = compare_sweeps(sweep_folder("few", 3, 1.1, 0.001), base, o);
+  EXPECT_EQ(few.rows[0].status, ChangeStatus::unmeasured);
+  EXPECT_EQ(few.rows[0].note, "too few common seeds to tell (3 < 5)");
+  o.metrics = {"nees"};
+  EXPECT_THROW(compare_sweeps(worse, base, o), std::invalid_argument);
 }

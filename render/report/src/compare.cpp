@@ -259,7 +259,7 @@ CompareReport compare_results(const std::vector<RunRecord> &now, const std::vect
       for (const auto &metric : metrics) {
         const auto m = *parse_metric(metric);
         CompareRow row{
-            name, pname, metric, std::nullopt, std::nullopt, std::nullopt, ChangeStatus::same};
+            name, pname, metric, std::nullopt, std::nullopt, std::nullopt, ChangeStatus::same, {}};
         if (!pb || !pn) {
           row.status = pb ? ChangeStatus::only_base : ChangeStatus::only_new;
           if (pb)
@@ -315,9 +315,10 @@ std::string compare_text(const CompareReport &r, const CompareOptions &o) {
   std::string s = fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>10}  {:>10}  {:>9}  {}\n", "scenario", ws,
                               "predictor", wp, "metric", wm, "base", "new", "change", "status");
   for (const auto &row : r.rows)
-    s += fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>10}  {:>10}  {:>9}  {}\n", row.scenario, ws,
+    s += fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>10}  {:>10}  {:>9}  {}{}\n", row.scenario, ws,
                      row.predictor, wp, row.metric, wm, cell(row.base), cell(row.now),
-                     percent(row.change), status_name(row.status));
+                     percent(row.change), status_name(row.status),
+                     row.note.empty() ? "" : " (" + row.note + ")");
   for (const auto &n : r.only_new_scenarios)
     s += fmt::format("scenario {}: only in new\n", n);
   for (const auto &n : r.only_base_scenarios)
@@ -336,10 +337,11 @@ std::string compare_markdown(const CompareReport &r, const CompareOptions &o) {
   s += "| scenario | predictor | metric | base | new | change | status |\n";
   s += "|---|---|---|---:|---:|---:|---|\n";
   for (const auto &row : r.rows)
-    s += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", row.scenario, row.predictor,
+    s += fmt::format("| {} | {} | {} | {} | {} | {} | {}{} |\n", row.scenario, row.predictor,
                      row.metric, cell(row.base), cell(row.now), percent(row.change),
                      row.status == ChangeStatus::regressed ? "**REGRESSION**"
-                                                           : status_name(row.status));
+                                                           : status_name(row.status),
+                     row.note.empty() ? "" : " (" + row.note + ")");
   for (const auto &n : r.only_new_scenarios)
     s += fmt::format("\nScenario {} is only in the new results.\n", n);
   for (const auto &n : r.only_base_scenarios)

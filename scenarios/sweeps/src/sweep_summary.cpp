@@ -245,8 +245,7 @@ void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSumma
           }
         mine.vs_best = metrics::seed_test(a, b, sweep.cases.at(0).seed);
         if (mine.vs_best)
-          tables[{s.curves[i].scenario + setting_name(s.curves[i]), mine.horizon}].push_back(
-              &mine);
+          tables[{s.curves[i].scenario + setting_name(s.curves[i]), mine.horizon}].push_back(&mine);
         else
           mine.verdict =
               fmt::format("too few seeds to tell ({} < {})", a.size(), metrics::kMinSeeds);
@@ -569,17 +568,17 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
         return ",,,,,,," + h.verdict;
       };
       for (const auto &h : rows)
-        fmt::print(
-            csvf.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout),
-            csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
-            csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median), csv(h.max_p10),
-            csv(h.max_p90), csv(c.breakdown_sigma), h.horizon, csv(h.nees_median),
-            csv(h.coverage_median), h.horizon == 1 || h.best.empty() ? p.best : h.best,
-            versus_of(h),
-            h.anees ? fmt::format("{},{},{},{}", h.anees->steps, csv(h.anees->inside),
-                                  csv(h.anees->lower), csv(h.anees->upper))
-                    : std::string(",,,"));
+        fmt::print(csvf.stream(),
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                   c.scenario, c.predictor, csv(c.outlier_rate), csv(c.dropout),
+                   csv(c.detection_probability), csv(c.delay), p.sigma, p.runs, p.failed,
+                   csv(h.rmse_median), csv(h.rmse_p10), csv(h.rmse_p90), csv(h.max_median),
+                   csv(h.max_p10), csv(h.max_p90), csv(c.breakdown_sigma), h.horizon,
+                   csv(h.nees_median), csv(h.coverage_median),
+                   h.horizon == 1 || h.best.empty() ? p.best : h.best, versus_of(h),
+                   h.anees ? fmt::format("{},{},{},{}", h.anees->steps, csv(h.anees->inside),
+                                         csv(h.anees->lower), csv(h.anees->upper))
+                           : std::string(",,,"));
     }
   csvf.commit();
   sim::AtomicOutputFile md(dir / "summary.md");

@@ -440,9 +440,8 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   EXPECT_EQ(*h[1].nees_median, 2.0); // of 0, 2, 4
   const std::string md5 = sweep_summary_markdown(by_horizon);
   EXPECT_NE(
-      md5.find(
-          "| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % best | 15 [12.6, "
-          "17.4]; NEES 8, 90 %; ANEES in band 50 % best |"),
+      md5.find("| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % best | 15 [12.6, "
+               "17.4]; NEES 8, 90 %; ANEES in band 50 % best |"),
       std::string::npos)
       << md5;
   // Breakdown: above 3 sigma from some sigma on, at every larger one too.
@@ -778,14 +777,22 @@ TEST_F(SweepTest, EveryHorizonHasItsBestAndItsSeedTest) {
     r.rmse_3d = filter ? 1.0 + 0.01 * c.seed : 2.0;
     r.max_3d = 2 * r.rmse_3d;
     r.scored = 50;
-    r.horizons = {{1, r.rmse_3d, r.max_3d, 50, std::nullopt, std::nullopt, std::nullopt,
-                   std::nullopt, {}},
-                  {5, filter ? 10.0 : 5.0 + 0.01 * c.seed, 0, 50, std::nullopt, std::nullopt,
-                   std::nullopt, std::nullopt, {}}};
+    r.horizons = {
+        {1, r.rmse_3d, r.max_3d, 50, std::nullopt, std::nullopt, std::nullopt, std::nullopt, {}},
+        {5,
+         filter ? 10.0 : 5.0 + 0.01 * c.seed,
+         0,
+         50,
+         std::nullopt,
+         std::nullopt,
+         std::nullopt,
+         std::nullopt,
+         {}}};
     fake.push_back(r);
   }
   const auto summary = summarise_sweep(s, fake);
-  const auto &filter = summary.curves.at(0).points.at(0), &persistence = summary.curves.at(2).points.at(0);
+  const auto &filter = summary.curves.at(0).points.at(0),
+             &persistence = summary.curves.at(2).points.at(0);
   ASSERT_EQ(summary.curves.at(2).predictor, "persistence");
   ASSERT_EQ(filter.horizons.size(), 2u);
   EXPECT_EQ(filter.horizons[0].best, "cv-kalman");

@@ -41,6 +41,7 @@ struct CompareRow {
   std::optional<double> base, now;
   std::optional<double> change; // (now - base) / base
   ChangeStatus status = ChangeStatus::same;
+  std::string note; // what the status rests on (a sweep's seed test); empty for runs
 };
 
 struct CompareReport {
