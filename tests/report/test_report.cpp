@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 using namespace chaostrack::report;
 using nlohmann::json;
@@ -382,4 +383,54 @@ TEST(Report, SweepFoldersCompareWithTheSeedLevelTest) {
   EXPECT_EQ(few.rows[0].note, "too few common seeds to tell (3 < 5)");
   o.metrics = {"nees"};
   EXPECT_THROW(compare_sweeps(worse, base, o), std::invalid_argument);
+}
+
+// compare judges what is reported: the interval score beside coverage by
+// default (a region that grows is worse), and no NEES of a calibrated region
+// (an older base reported one, 4e30; the new results rightly report none).
+TEST(Report, CompareJudgesTheIntervalScoreAndNoNeesOfACalibratedRegion) {
+  auto base = metrics("s", {{"p", 1.0}}), now = metrics("s", {{"p", 1.0}});
+  base["predictors"][0]["horizons"][0]["consistency"] = {
+      {"scored", 80},
+      {"against", "the measurement (calibrated region)"},
+      {"nees", 4.07e30},
+      {"coverage_95", 0.95},
+      {"interval_score", 10.0}};
+  now["predictors"][0]["horizons"][0]["consistency"] = {
+      {"scored", 80}, {"nees", nullptr}, {"coverage_95", 0.95}, {"interval_score", 12.0}};
+  const auto r = compare_results({record(now)}, {record(base)}, CompareOptions{});
+  std::map<std::string, const CompareRow *> by;
+  for (const auto &x : r.rows)
+    by[x.metric] = &x;
+  EXPECT_FALSE(by.count("nees"));
+  ASSERT_TRUE(by.count("interval_score"));
+  EXPECT_EQ(by["interval_score"]->status, ChangeStatus::regressed);
+  EXPECT_NEAR(*by["interval_score"]->change, 0.2, 1e-12);
+  EXPECT_EQ(by["coverage_95"]->status, ChangeStatus::same);
+  EXPECT_EQ(r.regressions(), 1);
+}
+
+// report.html shows each region's size and whole-space share beside its
+// coverage, and its flags.
+TEST(Report, TheRunPageShowsSharpnessBesideCoverage) {
+  auto m = metrics("s", {{"p", 1.0}});
+  m["predictors"][0]["consistency"] = {
+      {"scored", 80},
+      {"coverage_95", 0.95},
+      {"sharpness_95", 12.5},
+      {"whole_space_share", 0.25},
+      {"flags", {"uninformative: the whole space in more than 1 % of its predictions"}}};
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack_report_sharpness";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  write_run_report({"s", dir, m});
+  std::ifstream in(dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("<th>95 % region, mean semi-axis (m)</th><th>whole space</th>"),
+            std::string::npos);
+  EXPECT_NE(html.find("title=\"uninformative: the whole space in more than 1 % of its "
+                      "predictions\">!</span></td><td class=\"n\">12.5</td><td "
+                      "class=\"n\">25.0 %</td>"),
+            std::string::npos)
+      << html.substr(html.find("<tbody>"), 800);
 }

@@ -57,6 +57,11 @@ std::optional<MetricName> parse_metric(const std::string &text) {
 }
 
 bool is_consistency(const std::string &base) { return base == "nees" || base == "coverage_95"; }
+// The size and score of a horizon's regions (consistency.sharpness_95,
+// consistency.interval_score): lower is better, as for errors.
+bool is_region_size(const std::string &base) {
+  return base == "sharpness_95" || base == "interval_score";
+}
 
 // The object of `section` ("against_truth", "consistency") at the metric's
 // horizon, or nullptr: a look-up, not a copy of the per-block arrays.
@@ -85,7 +90,7 @@ std::optional<double> metric_of(const json &p, const MetricName &m) {
     return json_number(p.value("step_time_us", json()), "median");
   if (m.base == "step_time_p95_us")
     return json_number(p.value("step_time_us", json()), "p95");
-  if (is_consistency(m.base)) {
+  if (is_consistency(m.base) || is_region_size(m.base)) {
     const json *c = at_horizon(p, "consistency", m.horizon);
     if (!c || c->value("scored", 0) == 0)
       return std::nullopt;
@@ -104,6 +109,13 @@ std::optional<double> metric_of(const json &p, const MetricName &m) {
   if (m.base == "fraction_above_threshold")
     return json_number(truth, "fraction_above_threshold");
   return json_number(truth, m.base.c_str());
+}
+
+// Whether the NEES at m's horizon is of a calibrated region (an older
+// metrics.json reported one, "against": "the measurement (calibrated region)").
+bool calibrated_nees(const json &p, const MetricName &m) {
+  const json *c = at_horizon(p, "consistency", m.horizon);
+  return c && c->value("against", "").find("calibrated") != std::string::npos;
 }
 
 // How far a consistency metric is from its ideal: |ln(NEES / n)| for the
@@ -144,9 +156,13 @@ std::vector<std::string> default_metrics(const RunRecord &now, const RunRecord &
   std::vector<std::string> metrics;
   for (const int h : horizons)
     metrics.push_back(name("rmse_3d", h));
+  // The interval score too: a proper score, it punishes a region's width as
+  // well as its misses (coverage alone rewards a useless region). NEES only
+  // where a side reports one (a predictor's own Gaussian).
   for (const int h : consistent) {
     metrics.push_back(name("nees", h));
     metrics.push_back(name("coverage_95", h));
+    metrics.push_back(name("interval_score", h));
   }
   return metrics;
 }
@@ -160,10 +176,17 @@ std::string percent(const std::optional<double> &c) {
 } // namespace
 
 const std::vector<std::string> &compare_metric_names() {
-  static const std::vector<std::string> names{
-      "rmse_3d",     "max_error_3d",        "fraction_above_threshold", "nees",
-      "coverage_95", "step_time_median_us", "step_time_p95_us",         "rmse",
-      "mae"};
+  static const std::vector<std::string> names{"rmse_3d",
+                                              "max_error_3d",
+                                              "fraction_above_threshold",
+                                              "nees",
+                                              "coverage_95",
+                                              "sharpness_95",
+                                              "interval_score",
+                                              "step_time_median_us",
+                                              "step_time_p95_us",
+                                              "rmse",
+                                              "mae"};
   return names;
 }
 
@@ -181,7 +204,8 @@ void CompareOptions::validate() const {
     if (!is_compare_metric(m))
       throw std::invalid_argument(fmt::format(
           "unknown metric '{}'; expected rmse_3d, max_error_3d, fraction_above_threshold, "
-          "nees, coverage_95, step_time_median_us, step_time_p95_us, rmse[AXIS] or mae[AXIS], "
+          "nees, coverage_95, sharpness_95, interval_score, step_time_median_us, "
+          "step_time_p95_us, rmse[AXIS] or mae[AXIS], "
           "error metrics with "
           "an optional @hN (N samples ahead)",
           m));
@@ -266,15 +290,21 @@ CompareReport compare_results(const std::vector<RunRecord> &now, const std::vect
             row.base = metric_of(*pb, m);
           if (pn)
             row.now = metric_of(*pn, m);
-          if (by_default && !row.base && !row.now && is_consistency(m.base))
+          if (by_default && !row.base && !row.now &&
+              (is_consistency(m.base) || is_region_size(m.base)))
             continue; // no covariance on the side it is on
           report.rows.push_back(row);
           continue;
         }
         row.base = metric_of(*pb, m);
         row.now = metric_of(*pn, m);
-        if (by_default && !row.base && !row.now && is_consistency(m.base))
+        if (by_default && !row.base && !row.now &&
+            (is_consistency(m.base) || is_region_size(m.base)))
           continue; // a predictor that states no covariance on either side
+        // An older base's NEES of a calibrated region: no Gaussian's, no
+        // longer reported, so not lost.
+        if (by_default && m.base == "nees" && !row.now && row.base && calibrated_nees(*pb, m))
+          continue;
         if (!row.now && row.base) {
           row.status = ChangeStatus::regressed; // measured before, not now
         } else if (!row.now || !row.base) {

@@ -79,6 +79,7 @@ std::string metrics_section(const json &m) {
   for (const auto &h : horizons)
     head += fmt::format("<th>3-D RMSE (m) at {}</th>", html_escape(horizon_label(h)));
   head += "<th>max 3-D error (m)</th><th>fraction above threshold</th><th>coverage 95 %</th>"
+          "<th>95 % region, mean semi-axis (m)</th><th>whole space</th>"
           "<th>step median (us)</th>";
   std::string rows;
   for (const auto &p : preds) {
@@ -97,11 +98,21 @@ std::string metrics_section(const json &m) {
       rows += fmt::format("<td class=\"n\">{}</td>", num(v));
     }
     const bool scored = truth.value("scored", 0) > 0;
+    // Coverage beside the region's size, flagged where it says little.
+    const json regions = p.value("consistency", json());
+    std::string coverage = num(json_number(regions, "coverage_95"));
+    if (regions.is_object())
+      for (const auto &flag : regions.value("flags", json::array()))
+        coverage += fmt::format(" <span class=\"flag\" title=\"{}\">!</span>",
+                                html_escape(flag.get<std::string>()));
+    const auto whole = json_number(regions, "whole_space_share");
     rows += fmt::format("<td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>"
-                        "<td class=\"n\">{}</td></tr>\n",
+                        "<td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>"
+                        "</tr>\n",
                         num(scored ? json_number(p, "max_error_3d") : std::nullopt),
                         num(scored ? json_number(truth, "fraction_above_threshold") : std::nullopt),
-                        num(json_number(p.value("consistency", json()), "coverage_95")),
+                        coverage, num(json_number(regions, "sharpness_95")),
+                        whole ? fmt::format("{:.1f} %", 100 * *whole) : std::string("-"),
                         num(json_number(p.value("step_time_us", json()), "median")));
   }
   return fmt::format("<h2>Metrics (against the truth)</h2>\n<table class=\"sortable\" "

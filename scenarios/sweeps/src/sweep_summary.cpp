@@ -374,8 +374,9 @@ std::string horizons_markdown(const SweepSummary &s) {
     if (horizons.size() <= 1 && !consistency)
       continue;
     md += fmt::format("\n### {}: by horizon (samples)\n\nMedian 3-D RMSE (m) over the seeds "
-                      "[10 %, 90 %]; NEES and coverage of the 95 % ellipsoid (medians) for "
-                      "predictors with a covariance.\n\n| predictor | horizon |",
+                      "[10 %, 90 %]; NEES of a predictor's own covariance and coverage of the 95 % "
+                      "region, with the region's mean semi-axis (medians), where there is "
+                      "one.\n\n| predictor | horizon |",
                       title);
     const auto &sigmas = curves.front()->points;
     for (const auto &p : sigmas)
@@ -396,9 +397,17 @@ std::string horizons_markdown(const SweepSummary &s) {
           }
           md += fmt::format(" {} [{}, {}]", num(it->rmse_median), num(it->rmse_p10),
                             num(it->rmse_p90));
+          // The own Gaussian's NEES; every region's coverage, size and
+          // whole-space share (a region that is the whole space says little).
           if (it->nees_median)
             md += fmt::format("; NEES {}, {:.0f} %", num(*it->nees_median),
                               100 * it->coverage_median.value_or(NAN));
+          else if (it->coverage_median)
+            md += fmt::format("; {:.0f} %", 100 * *it->coverage_median);
+          if (it->sharpness_median)
+            md += fmt::format(", region {} m", num(*it->sharpness_median));
+          if (it->whole_space_median && *it->whole_space_median > 0.01)
+            md += fmt::format(", whole space {:.0f} %", 100 * *it->whole_space_median);
           if (it->anees && it->anees->steps > 0)
             md += fmt::format("; ANEES in band {:.0f} %", 100 * it->anees->inside);
           if (it->best == c->predictor)

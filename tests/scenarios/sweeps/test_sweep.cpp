@@ -440,8 +440,9 @@ TEST_F(SweepTest, SummaryTakesMediansAndBandsOverSeedsAndFindsTheBreakdown) {
   EXPECT_EQ(*h[1].nees_median, 2.0); // of 0, 2, 4
   const std::string md5 = sweep_summary_markdown(by_horizon);
   EXPECT_NE(
-      md5.find("| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %; ANEES in band 50 % best | 15 [12.6, "
-               "17.4]; NEES 8, 90 %; ANEES in band 50 % best |"),
+      md5.find(
+          "| cv-kalman | 5 | 6 [3.6, 8.4]; NEES 2, 90 %, region 1.5 m; ANEES in band 50 % best | "
+          "15 [12.6, 17.4]; NEES 8, 90 %, region 1.5 m; ANEES in band 50 % best |"),
       std::string::npos)
       << md5;
   // Breakdown: above 3 sigma from some sigma on, at every larger one too.
