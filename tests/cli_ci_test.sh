@@ -114,6 +114,41 @@ code=$?
   fail "compare of a non-results folder: exit $code, $(cat err.txt)"
 "$bin" compare one one --tolerance 5x >/dev/null 2>err.txt
 [ $? -eq 2 ] || fail "a bad tolerance is not bad input"
+# The tolerance in each written form, against a change of exactly +7 %: the
+# cv filter's every rmse_3d scaled by 1.07.
+cp -r one seven
+"$python" - seven/metrics.json <<'PY' || fail "could not scale seven/metrics.json"
+import json, sys
+m = json.load(open(sys.argv[1]))
+def scale(o):
+    if isinstance(o, dict):
+        for k, v in o.items():
+            if k == "rmse_3d" and isinstance(v, (int, float)):
+                o[k] = v * 1.07
+            else:
+                scale(v)
+    elif isinstance(o, list):
+        for v in o:
+            scale(v)
+for p in m["predictors"]:
+    if p["name"] == "cv":
+        scale(p)
+json.dump(m, open(sys.argv[1], "w"))
+PY
+for t in 5% 0.05 6.9%; do
+  "$bin" compare seven one --metric rmse_3d --tolerance "$t" >out.txt 2>&1
+  [ $? -eq 3 ] && grep -q 'cv .* rmse_3d .* +7.0 %  REGRESSION' out.txt ||
+    fail "+7 % against --tolerance $t is no regression: $(cat out.txt)"
+done
+for t in 7.1% 0.071 10%; do
+  "$bin" compare seven one --metric rmse_3d --tolerance "$t" >out.txt 2>&1 ||
+    fail "+7 % against --tolerance $t is a regression: $(cat out.txt)"
+done
+for t in "5 %" 5%% -1 "" 0x5; do
+  "$bin" compare seven one --tolerance "$t" >/dev/null 2>err.txt
+  [ $? -eq 2 ] && grep -q -- '--tolerance must be' err.txt ||
+    fail "--tolerance '$t' is not bad input: $(cat err.txt)"
+done
 
 # A comparison experiment and a sweep carry expectations too.
 cat >exp.yaml <<'YAML'

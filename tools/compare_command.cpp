@@ -27,7 +27,9 @@ double parse_tolerance(const std::string &text) {
   } catch (const std::exception &) {
     used = 0;
   }
-  if (digits.empty() || used != digits.size() || !(v >= 0) || !std::isfinite(v))
+  // Decimal only: stod also reads hexadecimal ("0x5" would be 5) and "inf".
+  if (digits.empty() || digits.find_first_not_of("0123456789.eE+-") != std::string::npos ||
+      used != digits.size() || !(v >= 0) || !std::isfinite(v))
     throw std::invalid_argument(
         fmt::format("--tolerance must be a number >= 0 or a percentage (5%), got '{}'", text));
   return percent ? v / 100 : v;

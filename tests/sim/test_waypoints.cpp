@@ -139,6 +139,10 @@ TEST(Waypoints, ATimedWaypointIsReachedAtItsTime) {
   ASSERT_TRUE(t.waypoints.at(0).reached);
   ASSERT_TRUE(t.waypoints[0].time_error);
   EXPECT_LE(std::abs(*t.waypoints[0].time_error), route.time_tolerance);
+  // The value, not only the tolerance: captured within one 0.2 s sample of
+  // 25 s, and the error is the arrival minus the time asked.
+  EXPECT_NEAR(t.waypoints[0].t, 25.0, 0.2);
+  EXPECT_DOUBLE_EQ(*t.waypoints[0].time_error, t.waypoints[0].t - 25.0);
   EXPECT_TRUE(t.warnings.empty()) << joined(t.warnings);
 }
 

@@ -266,8 +266,8 @@ outputs: {plots: false, video: false}
   }
 }
 
-// In an experiment (means over runs) and a sweep (medians over seeds) each
-// consistency name reads its own number at its own horizon.
+// In an experiment (the mean over the runs) and a sweep (medians over seeds)
+// each consistency name reads its own number at its own horizon.
 TEST(Expectations, ConsistencyNamesReadTheirOwnNumbersInExperimentsAndSweeps) {
   ComparisonReport report;
   report.name = "x";
@@ -279,8 +279,10 @@ TEST(Expectations, ConsistencyNamesReadTheirOwnNumbersInExperimentsAndSweeps) {
        std::vector<std::tuple<int, double, double>>{{1, 3.1, 0.94}, {5, 3.7, 0.91}}) {
     HorizonSpread s;
     s.horizon = h;
-    s.nees = Spread{nees, 0, nees, nees};
-    s.coverage_95 = Spread{coverage, 0, coverage, coverage};
+    // The mean is judged: min, max and sd differ from it, so reading any of
+    // them instead fails.
+    s.nees = Spread{nees, 0.2, nees - 1, nees + 1};
+    s.coverage_95 = Spread{coverage, 0.01, coverage - 0.05, coverage + 0.03};
     row.horizons.push_back(s);
   }
   report.rows.push_back(row);

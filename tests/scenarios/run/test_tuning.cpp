@@ -290,3 +290,45 @@ metrics: {warmup: 20}
   }
   EXPECT_NO_THROW(tune(with("false"), t));
 }
+
+// A recorded track trains on its first floor(split n) samples and is tested
+// on the rest: the given settings' training objective is the RMSE of a run
+// cut at 60 of 200 samples (split 0.3), and their test objective the RMSE of
+// the whole track scored from sample 60 on.
+TEST(Tune, ARecordedTrackIsSplitIntoItsTrainingAndTestParts) {
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack_tune_split";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "track.csv");
+    csv << "t,x,y,z\n";
+    for (int k = 0; k < 200; ++k) // a curving track: every split point sees another error
+      csv << 0.5 * k << ',' << 10.0 * k + 0.02 * k * k << ',' << 3.0 * std::sin(0.05 * k) * k
+          << ",100\n";
+  }
+  const auto track = parse_scenario(R"(name: track
+source: {type: csv, file: track.csv}
+predictors: [{type: cv-kalman}]
+metrics: {warmup: 10}
+)",
+                                    "track.yaml", dir);
+  TuneSettings t;
+  t.predictor = {"cv-kalman"};
+  t.predictor.parameters.set("process_noise", 2.0);
+  t.predictor.parameters.set("measurement_noise", 1.0);
+  t.params = {"process_noise"};
+  t.split = 0.3;
+  t.budget = 3;
+  const auto r = tune(track, t);
+  ASSERT_TRUE(r.recorded);
+  Scenario given = track;
+  given.predictors = {t.predictor};
+  RunOptions cut;
+  cut.max_samples = 60;
+  EXPECT_DOUBLE_EQ(r.evaluations.front().objective,
+                   run_scenario(given, cut).predictors[0].next().against_truth.rmse_3d);
+  given.metrics.options.warmup = 60;
+  const auto rest = run_scenario(given).predictors[0].next().against_truth;
+  ASSERT_EQ(r.test_objective_given.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.test_objective_given[0], rest.rmse_3d);
+  EXPECT_EQ(rest.scored, 140u);
+}
