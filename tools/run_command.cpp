@@ -169,6 +169,8 @@ int run_command(const std::vector<std::string> &args) {
       files = shipped_scenarios();
     for (const auto &f : files) { // every scenario is checked before any runs
       scenarios.push_back(load_scenario(f));
+      for (const auto &py : o.python) // recorded: the resolved scenario says how to rerun it
+        scenarios.back().python_files.push_back(fs::absolute(py).lexically_normal().string());
       for (const auto &w : scenarios.back().warnings)
         std::cerr << w << '\n';
     }

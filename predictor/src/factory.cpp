@@ -182,12 +182,21 @@ PredictorType user_type(const std::string &name, const std::vector<std::string> 
 
 } // namespace
 
+// The parameters in force: the defaults, then what was given.
+static Parameters in_force(const Parameters &defaults, const Parameters &given) {
+  Parameters all = defaults;
+  for (const auto &[key, value] : given.values())
+    all.set(key, value);
+  return all;
+}
+
 void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
-                             ScalarFactory make, const std::string &summary) {
+                             ScalarFactory make, const std::string &summary,
+                             const Parameters &defaults) {
   if (!make)
     throw std::invalid_argument(fmt::format("predictor type '{}': no factory", name));
   PredictorType t = user_type(name, parameters, summary);
-  t.build = [name, make](const Parameters &p, int dimension) {
+  t.build = [name, make, defaults](const Parameters &p, int dimension) {
     std::vector<std::unique_ptr<ScalarPredictor>> axes;
     for (int a = 0; a < dimension; ++a) {
       Parameters axis = p; // each axis its own stream, as the built-in types
@@ -200,17 +209,19 @@ void register_predictor_type(const std::string &name, const std::vector<std::str
         throw std::invalid_argument(
             fmt::format("predictor type '{}': its factory gave no predictor for axis {}", name, a));
     }
-    return BuiltPredictor{std::make_unique<PerAxisPredictor>(std::move(axes)), p};
+    return BuiltPredictor{std::make_unique<PerAxisPredictor>(std::move(axes)),
+                          in_force(defaults, p)};
   };
   predictor_registry().add(std::move(t));
 }
 
 void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
-                             WholeFactory make, const std::string &summary) {
+                             WholeFactory make, const std::string &summary,
+                             const Parameters &defaults) {
   if (!make)
     throw std::invalid_argument(fmt::format("predictor type '{}': no factory", name));
   PredictorType t = user_type(name, parameters, summary);
-  t.build = [name, make](const Parameters &p, int dimension) {
+  t.build = [name, make, defaults](const Parameters &p, int dimension) {
     auto predictor = make(p, dimension);
     if (!predictor)
       throw std::invalid_argument(fmt::format("predictor type '{}': its factory gave none", name));
@@ -218,7 +229,7 @@ void register_predictor_type(const std::string &name, const std::vector<std::str
       throw std::invalid_argument(
           fmt::format("predictor type '{}': made for {} axes, the source has {}", name,
                       predictor->dimension(), dimension));
-    return BuiltPredictor{std::move(predictor), p};
+    return BuiltPredictor{std::move(predictor), in_force(defaults, p)};
   };
   predictor_registry().add(std::move(t));
 }

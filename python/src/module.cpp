@@ -11,11 +11,11 @@
 #include "chaostrack/render/sweep_plots.hpp"
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/scenarios/expectations/expectations.hpp"
+#include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
-#include "chaostrack/scenarios/file/scenario.hpp"
-#include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "chaostrack/scenarios/run/tuning.hpp"
+#include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "chaostrack/sim/sensor.hpp"
 
 #include "python_predictor.hpp"
@@ -323,6 +323,29 @@ void chaostrack::python::define_module(py::module_ &m) {
       [](const std::string &name, const py::object &cls, const std::vector<std::string> &keys,
          const std::string &summary) {
         auto *held = new py::object(cls); // as long as the registry: the process
+        // Its keyword defaults (numbers, flags, text), so that the parameters
+        // in force in metrics.json list them too.
+        predictor::Parameters defaults;
+        try {
+          const py::module_ inspect = py::module_::import("inspect");
+          const py::object empty = inspect.attr("Parameter").attr("empty");
+          const py::object signature = inspect.attr("signature")(cls).attr("parameters");
+          for (const auto &key : keys) {
+            if (!signature.contains(py::str(key)))
+              continue;
+            const py::object d = signature[py::str(key)].attr("default");
+            if (d.is(empty) || d.is_none())
+              continue;
+            if (py::isinstance<py::bool_>(d))
+              defaults.set(key, d.cast<bool>());
+            else if (py::isinstance<py::int_>(d) || py::isinstance<py::float_>(d))
+              defaults.set(key, d.cast<double>());
+            else if (py::isinstance<py::str>(d))
+              defaults.set(key, d.cast<std::string>());
+          }
+        } catch (const py::error_already_set &) {
+          // no signature to read (a builtin): its parameters are those given
+        }
         predictor::register_predictor_type(
             name, keys,
             predictor::WholeFactory([held, name](const predictor::Parameters &p, int dimension) {
@@ -337,7 +360,7 @@ void chaostrack::python::define_module(py::module_ &m) {
                 throw std::invalid_argument(python::python_error_line(e));
               }
             }),
-            summary.empty() ? "a Python predictor" : summary);
+            summary.empty() ? "a Python predictor" : summary, defaults);
       },
       py::arg("name"), py::arg("cls"), py::arg("parameters") = std::vector<std::string>{},
       py::arg("summary") = "",

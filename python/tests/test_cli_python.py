@@ -27,6 +27,11 @@ def test_a_registered_python_type_runs_in_the_cli_as_in_python(chaostrack_bin, t
             "--no-video", "--no-plots")
     assert r.returncode == 0, r.stdout + r.stderr
     metrics = json.loads((out / "metrics.json").read_text())
+    # The resolved scenario and metrics.json say where its Python types came from.
+    source = str(pathlib.Path(FILE).resolve())
+    assert metrics["python_files"] == [source]
+    lines = (out / "scenario.resolved.yaml").read_text().splitlines()
+    assert f"# its predictor types come from Python files: run it with --python {source}" in lines
     mine = next(p for p in metrics["predictors"] if p["name"] == "cv-kalman-py")
     assert [h["horizon"] for h in mine["horizons"]] == [1, 5, 25]
     assert all(h["consistency"]["own"]["against"] == "the truth" for h in mine["horizons"])  # its own

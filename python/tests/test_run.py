@@ -151,6 +151,9 @@ def test_a_registered_python_type_is_named_in_files_and_swept(shipped, tmp_path)
     r = ct.run(s, samples=80, predictors=[{"type": "persistence"},
                                           {"type": "py-scaled", "scale": 1.0}])
     assert np.array_equal(r.prediction("persistence"), r.prediction("py-scaled"), equal_nan=True)
+    # The parameters in force list the class's keyword defaults, not only the keys given.
+    r = ct.run(s, samples=40, predictors=[{"type": "py-scaled"}])
+    assert r.metrics["predictors"][0]["parameters"] == {"scale": 1.0}
     with pytest.raises(ct.ScenarioError, match=r"unknown parameter 'scal' \(did you mean "
                                                 r"'scale'\?\)"):
         ct.Scenario.from_dict({"source": {"type": "lorenz"}, "name": "x",

@@ -403,15 +403,14 @@ int VideoFrames::row_height() const {
 
 // Per predictor with components: its name, then a row per component: the
 // label, a bar as long as the weight and the weight in percent. Rows that do
-// not fit are left out, and the last row says how many.
+// not fit one column go on in the next (each at least 200 px wide, as a
+// mixture's default members need at 1280 x 720); those that fit in none are
+// left out, and the last row says how many.
 void VideoFrames::draw_weights(cv::Mat &frame, std::size_t k) const {
   const cv::Rect &area = layout_.weights;
   cv::rectangle(frame, area, kWhite, cv::FILLED);
   const double scale = text_scale_;
-  const int row = row_height(), x = area.x + 8, width = area.width - 16;
-  const int label_width = width * 2 / 5, value_width = text_width("100%", scale) + 6;
-  const int bar_x = x + label_width + 6;
-  const int bar_width = std::max(4, width - label_width - 6 - value_width);
+  const int row = row_height();
   std::vector<std::pair<std::size_t, int>> rows; // predictor, component (-1: its name)
   for (std::size_t p = 0; p < result_.predictors.size(); ++p)
     if (result_.predictors[p].has_components()) {
@@ -419,10 +418,20 @@ void VideoFrames::draw_weights(cv::Mat &frame, std::size_t k) const {
       for (std::size_t c = 0; c < result_.predictors[p].component_labels.size(); ++c)
         rows.emplace_back(p, static_cast<int>(c));
     }
-  const std::size_t fit = static_cast<std::size_t>(std::max(1, (area.height - 4) / row));
+  const std::size_t per_column = static_cast<std::size_t>(std::max(1, (area.height - 4) / row));
+  const std::size_t most_columns = static_cast<std::size_t>(std::max(1, (area.width - 16) / 200));
+  const std::size_t columns =
+      std::min(most_columns, std::max<std::size_t>(1, (rows.size() + per_column - 1) / per_column));
+  const std::size_t fit = per_column * columns;
   const std::size_t shown = rows.size() <= fit ? rows.size() : fit - 1;
+  const int column_width = (area.width - 16) / static_cast<int>(columns);
+  const int width = column_width - (columns > 1 ? 12 : 0);
+  const int label_width = width * 2 / 5, value_width = text_width("100%", scale) + 6;
+  const int bar_width = std::max(4, width - label_width - 6 - value_width);
   for (std::size_t i = 0; i < shown; ++i) {
-    const int y = area.y + static_cast<int>(i + 1) * row;
+    const int x = area.x + 8 + static_cast<int>(i / per_column) * column_width;
+    const int y = area.y + static_cast<int>(i % per_column + 1) * row;
+    const int bar_x = x + label_width + 6;
     const auto [p, c] = rows[i];
     const auto &run = result_.predictors[p];
     if (c < 0) {
@@ -443,12 +452,14 @@ void VideoFrames::draw_weights(cv::Mat &frame, std::size_t k) const {
     const int filled = static_cast<int>(std::lround(w * bar_width));
     if (filled > 0)
       cv::rectangle(frame, corner, {bar_x + filled, y},
-                    component_colour(result_, label, static_cast<std::size_t>(c)), cv::FILLED);
+                    component_colour(result_, run, static_cast<std::size_t>(c)), cv::FILLED);
     draw_text(frame, fmt::format("{:.0f}%", 100 * w), {bar_x + bar_width + 6, y}, scale, kInk);
   }
-  if (shown < rows.size())
+  if (shown < rows.size()) {
+    const int x = area.x + 8 + static_cast<int>(shown / per_column) * column_width;
     draw_text(frame, fmt::format("+{} more rows", rows.size() - shown),
-              {x + 8, area.y + static_cast<int>(shown + 1) * row}, scale, kInk);
+              {x + 8, area.y + static_cast<int>(shown % per_column + 1) * row}, scale, kInk);
+  }
 }
 
 } // namespace chaostrack::render

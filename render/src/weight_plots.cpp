@@ -11,10 +11,30 @@ namespace chaostrack::render {
 
 using scenarios::RunResult;
 
-cv::Scalar component_colour(const RunResult &r, const std::string &label, std::size_t c) {
-  for (std::size_t p = 0; p < r.predictors.size(); ++p)
-    if (r.predictors[p].name == label)
-      return predictor_colour(p);
+namespace {
+// A spec's parameters but those that name or seed it.
+predictor::Parameters configuration(const predictor::Parameters &p) {
+  predictor::Parameters out;
+  for (const auto &[key, value] : p.values())
+    if (key != "type" && key != "label" && key != "seed")
+      out.set(key, value);
+  return out;
+}
+} // namespace
+
+cv::Scalar component_colour(const RunResult &r, const scenarios::PredictorRun &owner,
+                            std::size_t c) {
+  const auto &label = owner.component_labels.at(c);
+  const auto members = owner.parameters.specs("members"); // a mixture's, in order
+  for (std::size_t p = 0; p < r.predictors.size(); ++p) {
+    const auto &q = r.predictors[p];
+    if (q.name != label)
+      continue;
+    if (c < members.size() && (members[c].text("type", "") != q.type ||
+                               !(configuration(members[c]) == configuration(q.parameters))))
+      continue; // the same name, configured otherwise
+    return predictor_colour(p);
+  }
   return predictor_colour(r.predictors.size() + c); // none of the run's predictors' colours
 }
 
@@ -37,8 +57,7 @@ cv::Mat component_weight_plot(const RunResult &r, cv::Size panel) {
     const auto &run = r.predictors[weighted[i]];
     std::vector<std::pair<std::string, cv::Scalar>> entries;
     for (std::size_t c = 0; c < run.component_labels.size(); ++c)
-      entries.emplace_back(run.component_labels[c],
-                           component_colour(r, run.component_labels[c], c));
+      entries.emplace_back(run.component_labels[c], component_colour(r, run, c));
     const cv::Rect area = legend_beside(
         image, {0, static_cast<int>(i) * panel.height, panel.width, panel.height}, entries);
     const Axes axes({area.x, area.y, std::min(area.width, axes_width), area.height}, data_range(t),

@@ -585,8 +585,22 @@ TEST(VideoFrames, WeightBarsAreAsLongAsTheWeights) {
     return longest;
   };
   // Neither label is a predictor's name: palette entries 2 and 3, after the run's two.
-  EXPECT_EQ(render::component_colour(r, "first", 0), render::predictor_colour(2));
-  EXPECT_EQ(render::component_colour(r, r.predictors[0].name, 1), render::predictor_colour(0));
+  EXPECT_EQ(render::component_colour(r, r.predictors[1], 0), render::predictor_colour(2));
+  {
+    // A member named as predictor 0 takes its colour only if configured as it is.
+    auto named = r;
+    auto &owner = named.predictors[1];
+    owner.component_labels[1] = named.predictors[0].name;
+    EXPECT_EQ(render::component_colour(named, owner, 1), render::predictor_colour(0));
+    chaostrack::predictor::Parameters same = named.predictors[0].parameters, other = same;
+    same.set("type", named.predictors[0].type);
+    other.set("type", named.predictors[0].type);
+    other.set("measurement_noise", 123.0);
+    owner.parameters.set("members", chaostrack::predictor::ParameterList{same, same, same});
+    EXPECT_EQ(render::component_colour(named, owner, 1), render::predictor_colour(0));
+    owner.parameters.set("members", chaostrack::predictor::ParameterList{same, other, same});
+    EXPECT_EQ(render::component_colour(named, owner, 1), render::predictor_colour(3));
+  }
   const int first = longest_run(render::predictor_colour(2)),
             second = longest_run(render::predictor_colour(3));
   // The empty bar's frame, light grey, is as long as a full bar (and one pixel).
@@ -769,4 +783,29 @@ TEST(Plot, TheStepTimePlotLabelsMillisecondsFromAThousandMicrosecondsAndKeysItsB
   };
   EXPECT_TRUE(has_swatch(cv::Scalar(120, 120, 120)));
   EXPECT_TRUE(has_swatch(cv::Scalar(120, 120, 120) * 0.6));
+}
+
+// The default mixture (six members) beside an IMM (two modes) at 1280 x 720:
+// every weight is shown (in two columns), none cut as "+N more rows", and no
+// text overlaps another.
+TEST(VideoFrames, EveryWeightOfAMixtureAndAnImmIsShownAt1280x720) {
+  auto r = line_run(5);
+  give_components(r, 1, {"cv", "ct"}, Eigen::RowVector2d(0.5, 0.5));
+  Eigen::RowVectorXd six = Eigen::RowVectorXd::Constant(6, 1.0 / 6);
+  give_components(
+      r, 4, {"analog", "analog-position", "imm", "otp-ssct-robust", "cv-kalman", "singer"}, six);
+  render::VideoFrames frames(r, {1280, 720});
+  cv::Mat m;
+  render::TextBoxRecorder texts;
+  frames.draw(30, m);
+  const auto &boxes = texts.boxes();
+  EXPECT_FALSE(std::any_of(boxes.begin(), boxes.end(), [](const auto &b) {
+    return b.text.find("more rows") != std::string::npos;
+  }));
+  EXPECT_EQ(
+      std::count_if(boxes.begin(), boxes.end(), [](const auto &b) { return b.text == "17%"; }), 6);
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_EQ((boxes[i].box & boxes[j].box).area(), 0)
+          << "'" << boxes[i].text << "' overlaps '" << boxes[j].text << "'";
 }

@@ -284,6 +284,12 @@ std::string predictor_yaml(const predictor::PredictorSpec &spec) {
 
 std::string save_scenario(const Scenario &s) {
   YAML::Emitter out;
+  if (!s.python_files.empty()) { // types a Python file registers: it must be given again
+    std::string how = "its predictor types come from Python files: run it with";
+    for (const auto &f : s.python_files)
+      how += " --python " + f;
+    out << YAML::Comment(how) << YAML::Newline;
+  }
   out << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << s.name;
   out << YAML::Key << "description" << YAML::Value << YAML::DoubleQuoted << s.description;

@@ -146,6 +146,7 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
   j["scenario"] = r.scenario;
   j["description"] = sc.description;
   j["seed"] = r.seed;
+  j["python_files"] = r.resolved.python_files; // where its Python types came from
   j["samples"] = r.series.size();
   j["warnings"] = sc.warnings;
   for (const auto &w : r.series.warnings)

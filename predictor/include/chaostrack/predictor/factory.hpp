@@ -27,10 +27,15 @@ PredictorRegistry &predictor_registry();
 // std::invalid_argument for a name registered twice (naming it).
 using ScalarFactory = std::function<std::unique_ptr<ScalarPredictor>(const Parameters &, int axis)>;
 using WholeFactory = std::function<std::unique_ptr<Predictor>(const Parameters &, int dimension)>;
+// `defaults`: the values the type uses for keys not given (e.g. a Python
+// class's keyword defaults), so that a run's parameters in force list them;
+// the factory still gets only what was given.
 void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
-                             ScalarFactory make, const std::string &summary = "");
+                             ScalarFactory make, const std::string &summary = "",
+                             const Parameters &defaults = {});
 void register_predictor_type(const std::string &name, const std::vector<std::string> &parameters,
-                             WholeFactory make, const std::string &summary = "");
+                             WholeFactory make, const std::string &summary = "",
+                             const Parameters &defaults = {});
 
 // Names of predictor_registry()'s types.
 std::set<std::string> predictor_types();

@@ -41,11 +41,12 @@ cv::Mat nees_plot(const scenarios::RunResult &result, cv::Size size = {1400, 900
 // One panel of `panel` size per predictor with components (a mixture's
 // members, an IMM's modes): each component's weight against time.
 cv::Mat component_weight_plot(const scenarios::RunResult &result, cv::Size panel = {1400, 360});
-// A component's colour: that of the run's predictor of the same name (a
-// member also run alone), else the palette entry after the run's
-// predictors' and c before it.
-cv::Scalar component_colour(const scenarios::RunResult &result, const std::string &label,
-                            std::size_t c);
+// The colour of component c of `owner`: that of the run's predictor of the
+// same name, type and parameters (a mixture's member also run alone, as
+// configured), else the palette entry after the run's predictors' and c
+// before it (a member of the same type configured otherwise is another).
+cv::Scalar component_colour(const scenarios::RunResult &result,
+                            const scenarios::PredictorRun &owner, std::size_t c);
 
 // Writes `image` as PNG under a temporary name, renamed when complete.
 void write_png(const std::filesystem::path &path, const cv::Mat &image);

@@ -162,6 +162,10 @@ struct Scenario {
   std::string description;
   std::uint64_t seed = 1;
   std::vector<std::string> plugins; // absolute paths, loaded by parse_scenario
+  // Where its Python predictor types came from (`--python`, absolute paths),
+  // set by the command that loaded them: saved as a comment saying how to
+  // run the file again, and in metrics.json; not read from a file.
+  std::vector<std::string> python_files;
   Source source;
   Sampling sampling;
   SensorSpec sensor;
