@@ -246,16 +246,23 @@ void test_settings(TuneReport &report, const TuneSettings &settings, const Scena
       // stays +inf: said in the verdict
     }
   });
+  judge_tuned(report);
+}
+
+} // namespace
+
+void judge_tuned(TuneReport &report) {
   const auto positive = [](const std::vector<double> &v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && x > 0; });
   };
   const auto finite = [](const std::vector<double> &v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
   };
-  const bool all = finite(report.test_objective_given) && finite(report.test_objective_tuned);
+  report.objective_test.reset();
+  report.seed_test.reset();
   if (report.recorded) {
     report.verdict = "one track: no seeds to test on (the rest of the track, one number each)";
-  } else if (!all) {
+  } else if (!finite(report.test_objective_given) || !finite(report.test_objective_tuned)) {
     report.verdict = "a test run failed: no seed test";
   } else {
     // The verdict is on the objective tuned; the RMSE's test stands beside it.
@@ -266,8 +273,6 @@ void test_settings(TuneReport &report, const TuneSettings &settings, const Scena
       report.seed_test = metrics::seed_test(report.test_rmse_tuned, report.test_rmse_given);
   }
 }
-
-} // namespace
 
 TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
                 const std::function<void(const TuneEvaluation &, std::size_t)> &progress) {

@@ -400,3 +400,41 @@ TEST(Expectations, ASweepVerdictNamesEverySweptAxis) {
     names.insert(o.scenario + " " + o.predictor + " " + o.subject);
   EXPECT_EQ(names.size(), 4u);
 }
+
+// The region metrics of a run read their own numbers at their own horizon:
+// sharpness, the interval score, the whole-space share and the share of
+// samples with a region, each bound at exactly its value.
+TEST(Expectations, RegionMetricsReadTheirOwnNumbers) {
+  const auto sc = parse_scenario(R"(name: regions
+source: {type: kinematic, model: cv, process_noise: 0.5, seed: 3}
+sampling: {interval: 0.2, samples: 200}
+sensor: {gaussian: {sigma: 1.0}}
+predictors: [{type: persistence}]
+metrics: {horizons: [5]}
+outputs: {plots: false, video: false}
+)",
+                                 "r.yaml");
+  const auto r = run_scenario(sc);
+  const auto &g = r.predictors[0].horizons[1].regions;
+  ASSERT_GT(g.finite, 0u);
+  ASSERT_NE(g.sharpness_95, g.interval_score);
+  for (const auto &[metric, value] : std::vector<std::pair<std::string, double>>{
+           {"sharpness_95", g.sharpness_95},
+           {"interval_score", g.interval_score},
+           {"whole_space_share", g.whole_space_share()},
+           {"region_rests_on", g.rests_on()}}) {
+    SCOPED_TRACE(metric);
+    auto with = sc;
+    Expectation x;
+    x.predictor = "persistence";
+    x.metric = metric;
+    x.horizon = 5;
+    x.max = value;
+    with.expect = {x};
+    const auto out = evaluate_expectations(with, r);
+    ASSERT_EQ(out.size(), 1u);
+    ASSERT_TRUE(out[0].value);
+    EXPECT_EQ(*out[0].value, value);
+    EXPECT_TRUE(out[0].passed);
+  }
+}

@@ -332,3 +332,26 @@ metrics: {warmup: 10}
   EXPECT_DOUBLE_EQ(r.test_objective_given[0], rest.rmse_3d);
   EXPECT_EQ(rest.scored, 140u);
 }
+
+// The verdict follows the objective tuned, seed by seed, where the RMSE at
+// its first horizon says the opposite (the case a trial met: "objective
+// 34.83 given, 34.79 tuned; worse" from the RMSE).
+TEST(Tune, TheVerdictIsOnTheObjectiveWhereTheRmseDisagrees) {
+  TuneReport r;
+  r.test_objective_given = {10, 11, 12, 13, 14, 15};
+  r.test_objective_tuned = {9, 10, 11, 12, 13, 14};       // lower in every seed
+  r.test_rmse_given = {5, 5.1, 5.2, 5.3, 5.4, 5.5};
+  r.test_rmse_tuned = {6, 6.2, 6.1, 6.4, 6.3, 6.6};       // higher in every seed
+  judge_tuned(r);
+  ASSERT_TRUE(r.objective_test && r.seed_test);
+  EXPECT_EQ(r.objective_test->lower, 6u);
+  EXPECT_EQ(r.verdict, "better: lower in 6 of 6 seeds, higher in 0 (sign test p = 0.0312)");
+  EXPECT_GT(r.seed_test->rmse_ratio, 1.0); // the RMSE's own test, beside it, says worse
+  EXPECT_NE(tune_report_text(r).find("tuned against given: better: lower in 6 of 6"),
+            std::string::npos)
+      << tune_report_text(r);
+  r.test_objective_tuned[0] = INFINITY; // a failed test run
+  judge_tuned(r);
+  EXPECT_EQ(r.verdict, "a test run failed: no seed test");
+  EXPECT_FALSE(r.objective_test);
+}

@@ -90,6 +90,10 @@ struct TuneReport {
   double seconds = 0;
 };
 
+// The test of a report's per-seed test figures: objective_test, seed_test
+// and the verdict (from the objective, seed by seed; the RMSE's beside it).
+void judge_tuned(TuneReport &report);
+
 // Tunes settings.predictor on `scenario` (its predictors replaced by that
 // one). Bad input throws std::invalid_argument with one message: an unknown
 // type or parameter, one that is not numeric, an empty or inverted range,
