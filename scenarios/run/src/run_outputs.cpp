@@ -122,6 +122,9 @@ json consistency_object(const HorizonRun &h) {
   if (g.uninformative())
     j["flags"].push_back("uninformative: the whole space in more than 1 % of its predictions");
   const bool own = h.consistency && h.consistency->scored > 0;
+  if (own && g.of > 0 && 2 * g.own < g.of)
+    j["flags"].push_back("the NEES rests on under half of the scored samples (its own "
+                         "covariance's rows)");
   j["nees"] = own ? json(h.consistency->nees) : json(nullptr);
   j["nees_interval_95"] =
       own ? json({h.consistency->nees_lower, h.consistency->nees_upper}) : json(nullptr);
@@ -494,15 +497,25 @@ void print_table(std::ostream &out, const RunResult &r) {
       flagged = flagged || !flags.empty();
       fmt::print(out, "  {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>5.1f}% {:>5.0f}%  {}{}\n",
                  p.name.substr(0, 22), h.horizon,
-                 own ? fmt::format("{:.3g}", h.consistency->nees) : "-",
+                 own ? fmt::format("{:.3g}{}", h.consistency->nees,
+                                   g.of > 0 && 2 * g.own < g.of ? "*" : "")
+                     : "-",
                  g.scored ? fmt::format("{:.3f}", g.coverage_95()) : "-",
                  g.finite ? fmt::format("{:.3g}", g.sharpness_95) : "-",
                  g.finite ? fmt::format("{:.3g}", g.interval_score) : "-",
                  100 * g.whole_space_share(), 100 * g.rests_on(), source, flags);
     }
+  bool starred = false;
+  for (const auto &p : r.predictors)
+    for (const auto &h : p.horizons)
+      starred = starred || (h.consistency && h.consistency->scored > 0 && h.regions.of > 0 &&
+                            2 * h.regions.own < h.regions.of);
   if (flagged)
     fmt::print(out, "  flagged: a coverage on under half of the scored samples, or a region that "
                     "is the whole space in over 1 % of its predictions, says little\n");
+  if (starred)
+    fmt::print(out, "  *: a NEES on under half of the scored samples (the rows of its own "
+                    "covariance), says little\n");
 }
 
 } // namespace chaostrack::scenarios

@@ -260,16 +260,33 @@ LivePredictors prepare_predictors(RunResult &result, const std::vector<std::stri
   info.axes = s.axes;
   info.late_samples = live.delivered.late_samples;
   info.sample_times = s.t;
-  if (!result.resolved.sensor.radar && !std::holds_alternative<CsvSource>(result.resolved.source)) {
-    // A simulated position sensor: its Gaussian noise is known.
-    const auto &sigma = result.resolved.sensor.sigma;
-    info.measurement_covariance = Eigen::MatrixXd::Zero(d, d);
-    for (int a = 0; a < d; ++a) {
-      const double sa = sigma[static_cast<std::size_t>(std::min(a, 2))];
-      info.measurement_covariance(a, a) = sa * sa;
-    }
-  }
+  // R for the calibration's check of a stated covariance: a simulated
+  // position sensor's Gaussian noise where the run knows it; else the noise
+  // the predictor declares (measurement_noise, as the scoring of a recorded
+  // track takes it); else none, its covariance taken as one for the
+  // measurement, the only reference there is. A radar that states each
+  // covariance gives it per step instead.
+  const bool known =
+      !result.resolved.sensor.radar && !std::holds_alternative<CsvSource>(result.resolved.source);
+  const auto diagonal = [d](const std::vector<double> &sd) {
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(d, d);
+    for (int a = 0; a < d; ++a)
+      R(a, a) = sd[static_cast<std::size_t>(a)] * sd[static_cast<std::size_t>(a)];
+    return R;
+  };
   for (std::size_t p = 0; p < live.predictors.size(); ++p) {
+    const auto &parameters = result.predictors[p].parameters;
+    if (known) {
+      const auto &sigma = result.resolved.sensor.sigma;
+      std::vector<double> sd;
+      for (int a = 0; a < d; ++a)
+        sd.push_back(sigma[static_cast<std::size_t>(std::min(a, 2))]);
+      info.measurement_covariance = diagonal(sd);
+    } else if (parameters.has("measurement_noise")) {
+      info.measurement_covariance = diagonal(parameters.per_axis("measurement_noise", 1.0, d));
+    } else {
+      info.measurement_covariance = Eigen::MatrixXd::Zero(d, d);
+    }
     info.label = result.predictors[p].name;
     live.predictors[p]->prepare(info);
     for (auto &w : live.predictors[p]->warnings())

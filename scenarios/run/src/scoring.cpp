@@ -13,13 +13,14 @@ namespace {
 // On a recorded track the only truth is the measurement: a prediction's
 // error against it has covariance P + R, R the measurement's: the radar's
 // converted covariance where the run gives one, else the R the predictor
-// declares (its measurement_noise, a std per axis). None if it declares none.
+// declares (its measurement_noise, a std per axis); P alone if it declares
+// none (an analogue's spread of measured futures is one for the measurement).
 std::optional<Eigen::MatrixXd> with_measurement_covariance(const HorizonRun &h, const Series &s,
                                                            const predictor::Parameters &p) {
   const auto n = h.covariance.rows(), d = h.prediction.cols();
   const bool radar = s.measurement_covariance.size() > 0;
   if (!radar && !p.has("measurement_noise"))
-    return std::nullopt;
+    return h.covariance; // it declares no noise: its covariance as one for the measurement
   Eigen::MatrixXd total = h.covariance;
   const auto sigma = p.per_axis("measurement_noise", 1.0, static_cast<int>(d));
   for (Eigen::Index k = 0; k < n; ++k)
@@ -154,7 +155,9 @@ void score(HorizonRun &h, const Series &s, const MetricsSpec &m, const predictor
     } else if (const auto total = with_measurement_covariance(h, s, p)) {
       h.consistency = metrics::evaluate_consistency(h.prediction, h.predicted, *total, own,
                                                     s.measured, s.measured_valid, options);
-      h.consistency_against = "the measurement, with P + R";
+      h.consistency_against = s.measurement_covariance.size() > 0 || p.has("measurement_noise")
+                                  ? "the measurement, with P + R"
+                                  : "the measurement (P alone: it declares no noise)";
     }
   }
   summarise_regions(h, s);
