@@ -293,15 +293,25 @@ TEST(Analog, ThinningKeepsTheLibraryWithinItsLimit) {
 TEST(Analog, CovarianceIsSymmetricAndPositiveAndForecastsStopAtTheLargestHorizon) {
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 1);
-  AnalogPredictor p({}, 3);
+  AnalogOptions o;
+  o.spread = true; // by default none is stated: the spread is no error covariance
+  AnalogPredictor p(o, 3), quiet({}, 3);
   p.prepare(run_info({1, 10}));
+  quiet.prepare(run_info({1, 10}));
   Eigen::MatrixXd track = circle(400, 60, 6, 0.2);
   for (int k = 0; k < track.cols(); ++k)
     track.col(k) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
   Forecast f;
-  for (int k = 0; k < track.cols(); ++k)
+  for (int k = 0; k < track.cols(); ++k) {
     p.step(k, track.col(k), true, k + 1);
+    quiet.step(k, track.col(k), true, k + 1);
+  }
+  ASSERT_TRUE(quiet.forecast({400, 409}, f));
+  EXPECT_TRUE(f.covariance.empty());
+  EXPECT_EQ(quiet.covariance(), nullptr);
+  ASSERT_NE(p.covariance(), nullptr);
   ASSERT_TRUE(p.forecast({400, 409}, f));
+  ASSERT_EQ(f.covariance.size(), 2u);
   for (const Eigen::MatrixXd &S : f.covariance) {
     EXPECT_LT((S - S.transpose()).norm(), 1e-12 * S.norm());
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().minCoeff(), 0);

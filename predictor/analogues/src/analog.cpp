@@ -70,7 +70,11 @@ const ParameterTable<AnalogOptions> &AnalogOptions::parameters() {
                 o.forget = v == "oldest" ? Forget::oldest : Forget::thin;
               },
               "when the library is full: drop the oldest window, or every other of the older "
-              "half");
+              "half")
+          .add(
+              "spread", [](O &o) -> bool & { return o.spread; }, Range::any(), "",
+              "state the neighbours' futures' spread as the covariance (no error covariance of "
+              "their weighted mean: it covers 0.5-0.65); false: none, the run calibrates one");
   return table;
 }
 
@@ -345,7 +349,7 @@ const Eigen::VectorXd *AnalogPredictor::step(double t,
 }
 
 const Eigen::MatrixXd *AnalogPredictor::covariance() const {
-  return predicted_ ? &spreads_[0] : nullptr;
+  return predicted_ && o_.spread ? &spreads_[0] : nullptr;
 }
 
 bool AnalogPredictor::forecast(const std::vector<double> &times, Forecast &out) {
@@ -353,11 +357,12 @@ bool AnalogPredictor::forecast(const std::vector<double> &times, Forecast &out) 
     return false;
   const auto T = static_cast<Eigen::Index>(times.size());
   out.mean.resize(dimension_, T);
-  out.covariance.resize(times.size());
+  out.covariance.resize(o_.spread ? times.size() : 0);
   for (Eigen::Index j = 0; j < T; ++j) {
     const int h = samples_ahead(t_, t_next_, times[static_cast<std::size_t>(j)]);
     out.mean.col(j) = history_.col(count_ - 1) + means_.col(h - 1);
-    out.covariance[static_cast<std::size_t>(j)] = spreads_[static_cast<std::size_t>(h - 1)];
+    if (o_.spread)
+      out.covariance[static_cast<std::size_t>(j)] = spreads_[static_cast<std::size_t>(h - 1)];
   }
   return true;
 }

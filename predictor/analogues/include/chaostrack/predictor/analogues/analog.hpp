@@ -46,6 +46,10 @@ struct AnalogOptions {
   bool mirror = true;  // heading: each window also enters mirrored (y -> -y)
   int library = 10000; // the most windows kept (a mirrored one counts)
   Forget forget = Forget::oldest;
+  // The spread of the neighbours' futures as the covariance: it is no error
+  // covariance of their weighted mean (measured: it covers 0.5-0.65), so by
+  // default none is stated and the run calibrates a region.
+  bool spread = false;
   void validate() const;
   static const ParameterTable<AnalogOptions> &parameters();
 };
