@@ -127,6 +127,21 @@ CurveKey curve_key(const SweepCase &c) {
 using Groups = std::map<CurveKey, std::map<double, std::vector<const CaseResult *>>>;
 
 // Each curve's points against the best predictor of their setting and sigma.
+// Holm over each table: its points' t p-values adjusted together, and each
+// point's verdict from its own adjusted test (a SweepPoint or a HorizonPoint).
+template <class Key, class Point> void holm_verdicts(std::map<Key, std::vector<Point *>> &tables) {
+  for (auto &[title, points] : tables) {
+    std::vector<double> p;
+    for (const auto *q : points)
+      p.push_back(q->vs_best->t_p_value);
+    const auto adjusted = metrics::holm_adjust(p);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      points[k]->vs_best->holm_p_value = adjusted[k];
+      points[k]->verdict = metrics::seed_verdict(*points[k]->vs_best);
+    }
+  }
+}
+
 void add_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
   // groups and s.curves are in the same (key) order.
   std::vector<CurveKey> keys;
@@ -172,16 +187,7 @@ void add_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
     for (auto &p : c.points)
       if (p.vs_best)
         tables[c.scenario + setting_name(c)].push_back(&p);
-  for (auto &[title, points] : tables) {
-    std::vector<double> p;
-    for (const auto *q : points)
-      p.push_back(q->vs_best->t_p_value);
-    const auto adjusted = metrics::holm_adjust(p);
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      points[k]->vs_best->holm_p_value = adjusted[k];
-      points[k]->verdict = metrics::seed_verdict(*points[k]->vs_best);
-    }
-  }
+  holm_verdicts(tables);
 }
 
 // The same at every horizon: each point's HorizonPoint against the best
@@ -251,16 +257,7 @@ void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSumma
               fmt::format("too few seeds to tell ({} < {})", a.size(), metrics::kMinSeeds);
       }
     }
-  for (auto &[title, points] : tables) {
-    std::vector<double> p;
-    for (const auto *q : points)
-      p.push_back(q->vs_best->t_p_value);
-    const auto adjusted = metrics::holm_adjust(p);
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      points[k]->vs_best->holm_p_value = adjusted[k];
-      points[k]->verdict = metrics::seed_verdict(*points[k]->vs_best);
-    }
-  }
+  holm_verdicts(tables);
 }
 
 } // namespace
