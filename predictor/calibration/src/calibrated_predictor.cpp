@@ -163,18 +163,19 @@ const Eigen::MatrixXd *CalibratedPredictor::issue(Horizon &h, double target,
   // The calibration learns from every prediction, whichever region is stated.
   const bool calibrated = calibrate(h, slot);
   if (own && spec_.mode == CalibrationSpec::Mode::automatic) {
-    // The own region's outcome, for the trust test: against P + R.
-    own_total_ = *own;
-    if (measurement_covariance_.rows() == own->rows() &&
-        measurement_covariance_.cols() == own->cols())
-      own_total_ += measurement_covariance_;
-    llt_.compute(own_total_);
-    // Judged only where R is known: against P alone a consistent filter
-    // would seem overconfident by the sensor's noise.
-    if (measurement_covariance_.size() > 0 && llt_.info() == Eigen::Success) {
-      slot.own_inverse.setIdentity();
-      llt_.solveInPlace(slot.own_inverse);
-      slot.own = slot.own_inverse.allFinite();
+    // The own region's outcome, for the trust test: against P + R. Judged
+    // only while trusted (distrust is for the rest of the run) and where the
+    // run gave R (RunInfo, or per measurement): without it a consistent
+    // filter would seem overconfident by the sensor's noise.
+    if (h.own_trusted && measurement_covariance_.rows() == own->rows() &&
+        measurement_covariance_.cols() == own->cols()) {
+      own_total_ = *own + measurement_covariance_;
+      llt_.compute(own_total_);
+      if (llt_.info() == Eigen::Success) {
+        slot.own_inverse.setIdentity();
+        llt_.solveInPlace(slot.own_inverse);
+        slot.own = slot.own_inverse.allFinite();
+      }
     }
     if (h.own_trusted || !calibrated) {
       h.last = RegionSource::own;

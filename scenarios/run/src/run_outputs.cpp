@@ -474,13 +474,15 @@ void print_table(std::ostream &out, const RunResult &r) {
   // of every region; `rests` the share of scored samples with a region.
   fmt::print(out, "  {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>6} {:>6}  {}\n", "regions", "horizon",
              "nees", "cover95", "sharp95", "int.score", "whole", "rests", "source");
-  bool flagged = false;
+  bool flagged = false, starred = false;
   for (const auto &p : r.predictors)
     for (const auto &h : p.horizons) {
       const auto &g = h.regions;
       if (g.with_region() == 0)
         continue;
       const bool own = h.consistency && h.consistency->scored > 0;
+      const bool few_own = own && g.of > 0 && 2 * g.own < g.of; // its NEES on under half
+      starred = starred || few_own;
       std::string source =
           g.own ? fmt::format("own {:.0f} %", 100.0 * g.own / g.with_region()) : "";
       if (const auto cal = g.calibrated + g.corrected + g.whole_space)
@@ -497,19 +499,12 @@ void print_table(std::ostream &out, const RunResult &r) {
       flagged = flagged || !flags.empty();
       fmt::print(out, "  {:<22} {:>7} {:>8} {:>8} {:>9} {:>9} {:>5.1f}% {:>5.0f}%  {}{}\n",
                  p.name.substr(0, 22), h.horizon,
-                 own ? fmt::format("{:.3g}{}", h.consistency->nees,
-                                   g.of > 0 && 2 * g.own < g.of ? "*" : "")
-                     : "-",
+                 own ? fmt::format("{:.3g}{}", h.consistency->nees, few_own ? "*" : "") : "-",
                  g.scored ? fmt::format("{:.3f}", g.coverage_95()) : "-",
                  g.finite ? fmt::format("{:.3g}", g.sharpness_95) : "-",
                  g.finite ? fmt::format("{:.3g}", g.interval_score) : "-",
                  100 * g.whole_space_share(), 100 * g.rests_on(), source, flags);
     }
-  bool starred = false;
-  for (const auto &p : r.predictors)
-    for (const auto &h : p.horizons)
-      starred = starred || (h.consistency && h.consistency->scored > 0 && h.regions.of > 0 &&
-                            2 * h.regions.own < h.regions.of);
   if (flagged)
     fmt::print(out, "  flagged: a coverage on under half of the scored samples, or a region that "
                     "is the whole space in over 1 % of its predictions, says little\n");

@@ -487,3 +487,51 @@ outputs: {plots: false, video: false}
   EXPECT_NE(error_of("{gama: 0.1}").find("did you mean 'gamma'"), std::string::npos)
       << error_of("{gama: 0.1}");
 }
+
+// ACI at gamma 0.1 goes to the whole space after each miss: those regions
+// are counted apart (the whole-space share, flagged above 1 %), covered by
+// definition, and kept out of sharpness and the score; counted here from the
+// rows' sources and the measurements, independently of the summary.
+TEST(Calibration, WholeSpaceRegionsAreCountedApartAndFlagged) {
+  const auto sc = parse_scenario(R"(name: whole
+source: {type: kinematic, model: cv, process_noise: 0.5, seed: 3}
+sampling: {interval: 0.2, samples: 300}
+sensor: {gaussian: {sigma: 1.0}}
+predictors: [{type: persistence, calibrate: {method: aci, gamma: 0.1}}]
+metrics: {horizons: [5]}
+outputs: {plots: false, video: false}
+)",
+                                 "w.yaml");
+  const auto r = run_scenario(sc);
+  for (const auto &h : r.predictors[0].horizons) {
+    SCOPED_TRACE(h.horizon);
+    std::size_t whole = 0, whole_measured = 0, finite = 0;
+    for (std::size_t k = static_cast<std::size_t>(h.first_scored); k < h.predicted.size(); ++k) {
+      if (!h.predicted[k] || !r.series.truth_valid[k] || !h.covariance_valid[k])
+        continue;
+      const auto source = h.region_source[k];
+      if (source == chaostrack::predictor::RegionSource::whole_space) {
+        ++whole;
+        whole_measured += r.series.measured_valid[k];
+      } else if (source == chaostrack::predictor::RegionSource::calibrated) {
+        finite += r.series.measured_valid[k];
+      }
+    }
+    const auto &g = h.regions;
+    ASSERT_GT(whole, 0u);
+    EXPECT_EQ(g.whole_space, whole);
+    EXPECT_EQ(g.finite, finite);
+    ASSERT_TRUE(h.calibrated_consistency);
+    EXPECT_EQ(h.calibrated_consistency->scored, finite);
+    EXPECT_EQ(g.scored, finite + whole_measured);
+    EXPECT_EQ(g.covered, static_cast<std::size_t>(std::lround(
+                             h.calibrated_consistency->coverage_95 * static_cast<double>(finite))) +
+                             whole_measured);
+    EXPECT_DOUBLE_EQ(g.whole_space_share(), double(whole) / double(g.with_region()));
+    EXPECT_TRUE(g.uninformative());
+    const auto json = metrics_json(sc, r, kNoExpectations);
+    const auto &flags =
+        json["predictors"][0]["horizons"][h.horizon == 1 ? 0 : 1]["consistency"]["flags"];
+    EXPECT_NE(flags.dump().find("uninformative"), std::string::npos) << flags.dump();
+  }
+}
