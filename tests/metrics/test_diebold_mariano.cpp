@@ -36,6 +36,24 @@ TEST(DieboldMariano, HandComputedWithOneLag) {
   EXPECT_EQ(p_value_text(0.0), "p < 1e-16"); // erfc underflows: not "p = 0"
 }
 
+TEST(DieboldMariano, CopiesOfOneRunTestAsOneRun) {
+  // Ten runs that are copies of {1, 2, 3, 4} (the runs do not vary): the
+  // statistic of the one run, not of 40 samples.
+  const std::vector<std::vector<double>> copies(10, {1, 2, 3, 4});
+  const auto one = diebold_mariano({{1, 2, 3, 4}}, 1), ten = diebold_mariano(copies, 1);
+  ASSERT_TRUE(ten.has_value());
+  EXPECT_EQ(ten->samples, 4u);
+  EXPECT_EQ(ten->copies, 9u);
+  EXPECT_EQ(ten->statistic, one->statistic);
+  EXPECT_EQ(ten->p_value, one->p_value);
+  // A run that differs by 1e-9 relative is a run of its own.
+  auto differ = copies;
+  differ[3][2] *= 1 + 1e-9;
+  EXPECT_EQ(diebold_mariano(differ, 1)->copies, 8u);
+  // Constant differentials up to rounding: no test.
+  EXPECT_FALSE(diebold_mariano({{0.1 + 0.2, 0.3, 0.3, 0.1 + 0.2}}, 0).has_value());
+}
+
 TEST(DieboldMariano, NeweyWestKeepsTheSizeUnderAutocorrelation) {
   // Equal accuracy, AR(1) differentials (phi 0.5): the 5 % test must reject
   // about 5 % of 2000 replications with Newey-West, far more without it.

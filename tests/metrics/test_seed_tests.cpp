@@ -61,7 +61,33 @@ TEST(SeedTests, TheBootstrapIsSeededAndBracketsThePooledRatio) {
   EXPECT_NEAR(same->ratio_upper, 2, 1e-14);
   EXPECT_TRUE(same->identical);
   EXPECT_EQ(seed_verdict(*same),
-            "cannot tell: every seed gave the same ratio (do the seeds vary the data?)");
+            "the same ratio in every run (the runs do not vary them): no test");
+}
+
+TEST(SeedTests, CopiesUpToRoundingAreNoTestButRunsThatDifferBy1e9Are) {
+  // Table 4's deterministic baselines: 50 copies of 0.3 / 0.0384. The mean of
+  // the log ratios rounds, leaving a variance of about 1e-30 and, before the
+  // guard, p = 0 ("worse, p < 1e-16").
+  const std::vector<double> a(50, 0.3), b(50, 0.0384);
+  const auto copies = seed_test(a, b);
+  ASSERT_TRUE(copies);
+  EXPECT_TRUE(copies->identical);
+  EXPECT_EQ(copies->t_p_value, 1);
+  EXPECT_EQ(copies->wilcoxon_p_value, 1);
+  EXPECT_NEAR(copies->rmse_ratio, 0.3 / 0.0384, 1e-12);
+  EXPECT_EQ(copies->ratio_lower, copies->rmse_ratio);
+  EXPECT_EQ(copies->ratio_upper, copies->rmse_ratio);
+  EXPECT_EQ(seed_verdict(*copies).rfind("the same ratio in every run", 0), 0u);
+  // Runs that differ by 1e-9 relative are runs that differ: a test, and with
+  // A's ratio larger in every run, "worse".
+  std::vector<double> near(a);
+  for (std::size_t i = 0; i < near.size(); ++i)
+    near[i] *= 1 + 1e-9 * static_cast<double>(i % 7 + 1);
+  const auto differ = seed_test(near, b);
+  EXPECT_FALSE(differ->identical);
+  EXPECT_LT(differ->t_p_value, 1e-10);
+  EXPECT_LT(differ->wilcoxon_p_value, 1e-8); // tied ranks: the normal approximation
+  EXPECT_EQ(seed_verdict(*differ), "worse");
 }
 
 TEST(SeedTests, HolmAdjustsStepDownAndVerdictsUseIt) {

@@ -23,11 +23,14 @@ std::string dm_cell(const HorizonSpread &h) {
   if (h.verdict.empty() && !h.vs_best)
     return h.best.empty() ? "-" : "best";
   std::string cell = h.verdict.empty() ? "-" : h.verdict;
-  if (h.across_runs && h.across_runs->seeds >= metrics::kMinSeeds)
+  if (h.across_runs && h.across_runs->seeds >= metrics::kMinSeeds && !h.across_runs->identical)
     cell += fmt::format(", x{:.3g} (Holm {})", h.across_runs->rmse_ratio,
                         metrics::p_value_text(h.across_runs->holm_p_value));
   if (h.vs_best)
-    cell += fmt::format("; DM {}", metrics::p_value_text(h.vs_best->p_value));
+    cell += h.vs_best->copies > 0
+                ? fmt::format("; DM {} ({} copies of a run left out)",
+                              metrics::p_value_text(h.vs_best->p_value), h.vs_best->copies)
+                : fmt::format("; DM {}", metrics::p_value_text(h.vs_best->p_value));
   return cell;
 }
 

@@ -19,13 +19,37 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
   if (lags < 0 || horizon < 1)
     throw std::invalid_argument(fmt::format(
         "Diebold-Mariano: lags {} must be >= 0 and the horizon {} >= 1", lags, horizon));
-  double sum = 0;
-  std::size_t T = 0;
+  double largest = 0;
   for (const auto &s : segments)
     for (double d : s) {
       if (!std::isfinite(d))
         throw std::invalid_argument("Diebold-Mariano: a loss differential is not finite");
+      largest = std::max(largest, std::abs(d));
+    }
+  const double close = kConstantTolerance * largest;
+  const auto same = [close](const std::vector<double> &x, const std::vector<double> &y) {
+    if (x.size() != y.size())
+      return false;
+    for (std::size_t t = 0; t < x.size(); ++t)
+      if (std::abs(x[t] - y[t]) > close)
+        return false;
+    return true;
+  };
+  std::vector<const std::vector<double> *> distinct;
+  std::size_t copies = 0;
+  for (const auto &s : segments) {
+    const bool copy = std::any_of(distinct.begin(), distinct.end(),
+                                  [&](const std::vector<double> *d) { return same(*d, s); });
+    copies += copy ? 1 : 0;
+    if (!copy)
+      distinct.push_back(&s);
+  }
+  double sum = 0, magnitude = 0;
+  std::size_t T = 0;
+  for (const auto *s : distinct)
+    for (double d : *s) {
       sum += d;
+      magnitude += std::abs(d);
       ++T;
     }
   if (T < 2)
@@ -34,15 +58,18 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
   // gamma_k over pairs within a segment, divided by T (the usual biased estimator).
   const auto gamma = [&](int k) {
     double g = 0;
-    for (const auto &s : segments)
-      for (std::size_t t = static_cast<std::size_t>(k); t < s.size(); ++t)
+    for (const auto *d : distinct)
+      for (std::size_t t = static_cast<std::size_t>(k), n = d->size(); t < n; ++t) {
+        const auto &s = *d;
         g += (s[t] - mean) * (s[t - static_cast<std::size_t>(k)] - mean);
+      }
     return g / static_cast<double>(T);
   };
   double variance = gamma(0);
   for (int k = 1; k <= lags; ++k)
     variance += 2.0 * (1.0 - k / (lags + 1.0)) * gamma(k);
-  if (!(variance > 0))
+  const double rounding = kConstantTolerance * magnitude / static_cast<double>(T);
+  if (!(variance > 0) || std::sqrt(gamma(0)) <= rounding)
     return std::nullopt;
   DieboldMariano dm;
   dm.mean_differential = mean;
@@ -55,6 +82,7 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
   dm.p_value = 2 * boost::math::cdf(boost::math::complement(student, std::abs(dm.statistic)));
   dm.samples = T;
   dm.lags = lags;
+  dm.copies = copies;
   return dm;
 }
 

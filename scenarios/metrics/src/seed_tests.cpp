@@ -138,7 +138,9 @@ std::optional<SeedTest> seed_test(const std::vector<double> &a, const std::vecto
     ss += (v - mean) * (v - mean);
   const double variance = ss / static_cast<double>(n - 1);
   t.mean_log_ratio = mean;
-  if (variance > 0) {
+  // The spread of the log ratios is the ratios' relative spread: below
+  // kConstantTolerance it is rounding, not runs that differ.
+  if (std::sqrt(variance) > kConstantTolerance) {
     const auto [stat, p] =
         boost::math::statistics::one_sample_t_test(mean, variance, static_cast<double>(n), 0.0);
     t.t_statistic = stat;
@@ -147,10 +149,15 @@ std::optional<SeedTest> seed_test(const std::vector<double> &a, const std::vecto
     t.identical = true;
   }
   t.holm_p_value = t.t_p_value;
-  signed_rank(x, t);
   std::vector<std::size_t> all(n);
   std::iota(all.begin(), all.end(), 0);
   t.rmse_ratio = pooled_ratio(a, b, all);
+  if (t.identical) { // no Wilcoxon p and no bootstrap of copies: the ratio, as it is
+    t.wilcoxon_p_value = 1;
+    t.ratio_lower = t.ratio_upper = t.rmse_ratio;
+    return t;
+  }
+  signed_rank(x, t);
   std::mt19937_64 rng(bootstrap_seed);
   std::uniform_int_distribution<std::size_t> pick(0, n - 1);
   std::vector<double> ratios(static_cast<std::size_t>(resamples));
@@ -184,7 +191,7 @@ std::string seed_verdict(const SeedTest &t, double level) {
   if (t.seeds < kMinSeeds)
     return fmt::format("too few seeds to tell ({} < {})", t.seeds, kMinSeeds);
   if (t.identical)
-    return "cannot tell: every seed gave the same ratio (do the seeds vary the data?)";
+    return "the same ratio in every run (the runs do not vary them): no test";
   if (t.holm_p_value < level)
     return t.mean_log_ratio < 0 ? "better" : "worse";
   return fmt::format("indistinguishable at {:g} %", 100 * level);

@@ -12,6 +12,8 @@
 // the statistic is corrected by Harvey, Leybourne and Newbold (1997),
 // DM* = DM sqrt((T + 1 - 2h + h (h - 1) / T) / T) for h-step forecasts, and
 // p is two-sided from Student's t with T - 1 degrees of freedom.
+#include "chaostrack/metrics/seed_tests.hpp"
+
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -24,8 +26,9 @@ struct DieboldMariano {
   double statistic = 0;         // DM*, corrected (HLN); > 0 where A's loss is the larger
   double uncorrected = 0;       // DM
   double p_value = 1;
-  std::size_t samples = 0; // T, over all segments
+  std::size_t samples = 0; // T, over the distinct segments
   int lags = 0;            // Newey-West truncation L
+  std::size_t copies = 0;  // segments left out as copies of an earlier one
 };
 
 // L = max(h - 1, floor(4 (T / 100)^(2/9))): an h-step forecast error is
@@ -33,8 +36,11 @@ struct DieboldMariano {
 // of thumb for T samples otherwise.
 int newey_west_lags(std::size_t samples, int horizon);
 
-// nullopt for fewer than 2 differentials or a zero variance (identical
-// losses). Throws std::invalid_argument for negative lags, a horizon < 1 or a
+// A segment equal to an earlier one within kConstantTolerance (relative to
+// the largest |d|) is a copy, not a replication: left out and counted, so
+// that 50 copies of one run test as one. nullopt for fewer than 2
+// differentials or a variance that rounding explains (a standard deviation
+// below kConstantTolerance times the mean |d|: constant losses). Throws std::invalid_argument for negative lags, a horizon < 1 or a
 // non-finite value.
 std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
                                               int lags, int horizon = 1);

@@ -24,6 +24,12 @@ namespace chaostrack::metrics {
 // Below this many seeds a verdict says "too few seeds to tell".
 constexpr std::size_t kMinSeeds = 5;
 
+// Runs whose ratios spread by less than this, relative to the ratio (the
+// standard deviation of the log ratios), are copies up to rounding: 50
+// copies of one ratio spread by about 1e-15 from the mean's rounding alone,
+// while runs that differ by 1e-9 relative spread by about that.
+constexpr double kConstantTolerance = 1e-12;
+
 struct SeedTest {
   std::size_t seeds = 0;
   double rmse_ratio = 1;                   // the pooled ratio: > 1 where A's errors are larger
@@ -34,8 +40,9 @@ struct SeedTest {
   double wilcoxon_p_value = 1;             // two-sided
   bool wilcoxon_exact = true;
   double holm_p_value = 1; // t_p_value, Holm-adjusted over its table (holm_adjust)
-  // Every seed gave the same ratio (two deterministic predictors on runs
-  // that vary only the predictors' seeds): no variance, no test; t_p_value 1.
+  // Every seed gave the same ratio up to kConstantTolerance (two
+  // deterministic predictors on runs that vary only the predictors' seeds):
+  // no test. t and Wilcoxon p are 1, the interval is the ratio itself.
   bool identical = false;
 };
 
@@ -56,7 +63,8 @@ double wilcoxon_exact_p(double w_plus, std::size_t n);
 
 // In words, from the Holm-adjusted t p at `level`: "better" (A's errors
 // smaller), "worse", "indistinguishable at 5 %"; with fewer than kMinSeeds
-// seeds "too few seeds to tell (3 < 5)"; with identical ratios "cannot tell".
+// seeds "too few seeds to tell (3 < 5)"; with identical ratios "every run
+// gave the same ratio (...): no test".
 std::string seed_verdict(const SeedTest &test, double level = 0.05);
 
 // The exact two-sided sign test of paired values a[i] against b[i] (Conover,
