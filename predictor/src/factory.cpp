@@ -108,13 +108,22 @@ PredictorType mixture_type() {
     std::vector<std::unique_ptr<Predictor>> built;
     std::vector<std::string> labels;
     ParameterList in_force;
+    std::vector<std::string> names; // members seeded by name, not by place
+    for (const auto &m : specs) {
+      try {
+        names.push_back(member_spec(m).display_name());
+      } catch (const std::invalid_argument &) {
+        names.push_back(""); // refused below, with the member's number
+      }
+    }
+    const auto keys = seed_keys(names);
     for (std::size_t i = 0; i < specs.size(); ++i) {
       PredictorSpec spec;
       try {
         spec = member_spec(specs[i]);
         const PredictorType *type = predictor_registry().find(spec.type);
         if (type && type->seeded() && !spec.parameters.has("seed"))
-          spec.parameters.set("seed", static_cast<double>(derive_seed(seed, {i}) & kMaxSeed));
+          spec.parameters.set("seed", static_cast<double>(predictor_seed(seed, keys[i])));
         BuiltPredictor b = predictor_registry().build(spec, dimension);
         built.push_back(std::move(b.predictor));
         in_force.push_back(as_member({spec.type, spec.label, b.in_force}));

@@ -111,6 +111,14 @@ Parameters as_member(const PredictorSpec &spec) {
   return p;
 }
 
+std::vector<std::string> display_names(const std::vector<PredictorSpec> &specs) {
+  std::vector<std::string> names;
+  names.reserve(specs.size());
+  for (const auto &s : specs)
+    names.push_back(s.display_name());
+  return names;
+}
+
 PredictorSpec member_spec(const Parameters &member) {
   PredictorSpec spec;
   spec.type = member.text("type", "");

@@ -156,7 +156,10 @@ void match_a_brute_force_search(bool heading) {
   struct Window {
     Eigen::VectorXd features, futures;
   };
-  std::vector<Window> windows;
+  // One library per scored horizon (a tier): tier 1's windows enter with
+  // their 1-step future known, tier H's with their H-step one.
+  const int tiers[2] = {1, H};
+  std::vector<Window> windows[2];
   const auto embed = [&](int end, Eigen::VectorXd &f, double &c, double &s) {
     f.resize(3 * m);
     for (int k = 0; k < m; ++k)
@@ -184,45 +187,51 @@ void match_a_brute_force_search(bool heading) {
     seen.col(k) = observed[k] ? Eigen::Vector3d(track.col(k)) : last_prediction;
     ASSERT_NE(next, nullptr);
     last_prediction = *next;
-    const int j = k - H;
-    if (j - m >= 0 && observed[j]) {
+    for (int tier = 0; tier < 2; ++tier) {
+      const int T = tiers[tier], j = k - T;
+      if (j - m < 0 || !observed[j])
+        continue;
       Window w;
       double c, s;
       embed(j, w.features, c, s);
-      w.futures.resize(3 * H);
-      for (int h = 1; h <= H; ++h) {
+      w.futures.resize(3 * T);
+      for (int h = 1; h <= T; ++h) {
         Eigen::Vector3d d = seen.col(j + h) - seen.col(j);
         if (!observed[j + h])
           d.setConstant(NAN);
         w.futures.segment(3 * (h - 1), 3) << c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2];
       }
-      windows.push_back(w);
+      windows[tier].push_back(w);
       if (heading) { // and mirrored
         Window mirrored = w;
         for (int q = 0; q < m; ++q)
           mirrored.features[3 * q + 1] *= -1;
-        for (int h = 0; h < H; ++h)
+        for (int h = 0; h < T; ++h)
           mirrored.futures[3 * h + 1] *= -1;
-        windows.push_back(mirrored);
+        windows[tier].push_back(mirrored);
       }
     }
-    if (k < m + 1 || static_cast<int>(windows.size()) < K)
+    if (k < m + 1)
       continue;
-    const int first = std::max(0, static_cast<int>(windows.size()) - limit);
     Eigen::VectorXd q;
     double c, s;
     embed(k, q, c, s);
-    std::vector<std::pair<double, int>> d2;
-    for (int i = first; i < static_cast<int>(windows.size()); ++i)
-      d2.push_back({(windows[i].features - q).squaredNorm(), i});
-    std::sort(d2.begin(), d2.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
     ASSERT_TRUE(p.forecast({k + 1.0, k + static_cast<double>(H)}, got));
     for (int col = 0; col < 2; ++col) {
+      const auto &library = windows[col];
+      if (static_cast<int>(library.size()) < K)
+        continue;
+      const int first = std::max(0, static_cast<int>(library.size()) - limit);
+      std::vector<std::pair<double, int>> d2;
+      for (int i = first; i < static_cast<int>(library.size()); ++i)
+        d2.push_back({(library[i].features - q).squaredNorm(), i});
+      std::sort(d2.begin(), d2.end(),
+                [](const auto &a, const auto &b) { return a.first < b.first; });
       const int h = col == 0 ? 1 : H;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       double total = 0;
       for (int i = 0; i < K; ++i) {
-        const Eigen::Vector3d f = windows[d2[i].second].futures.segment(3 * (h - 1), 3);
+        const Eigen::Vector3d f = library[d2[i].second].futures.segment(3 * (h - 1), 3);
         if (std::isnan(f[0]))
           continue;
         const double w = 1 / std::sqrt(d2[i].first);
@@ -248,6 +257,32 @@ TEST(Analog, MatchesABruteForceSearchOfTheSameDefinition) { match_a_brute_force_
 
 TEST(Analog, InvariantToPositionOnlyMatchesABruteForceSearchToo) {
   match_a_brute_force_search(false);
+}
+
+TEST(Analog, OneStepForecastsDoNotDependOnTheOtherHorizons) {
+  // A window serves a horizon as soon as that horizon's future is known: the
+  // 1-step predictions with horizons [1] and [1, 5, 25, 110] are the same bits.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.5);
+  Eigen::MatrixXd track = circle(600, 80, 9, 0.15);
+  for (int k = 0; k < track.cols(); ++k)
+    track.col(k) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  AnalogPredictor one({}, 3), many({}, 3);
+  one.prepare(run_info({1}));
+  many.prepare(run_info({1, 5, 25, 110}));
+  int same = 0;
+  for (int k = 0; k < track.cols(); ++k) {
+    const Eigen::VectorXd *a = one.step(k, track.col(k), true, k + 1);
+    const Eigen::VectorXd *b = many.step(k, track.col(k), true, k + 1);
+    ASSERT_EQ(a == nullptr, b == nullptr) << "sample " << k;
+    if (a) {
+      ASSERT_EQ(*a, *b) << "sample " << k;
+      ++same;
+    }
+  }
+  EXPECT_GT(same, 590);
+  // library_size is the 1-step tier's: the same windows in both.
+  EXPECT_EQ(one.library_size(), many.library_size());
 }
 
 TEST(Analog, MeasurementsArrivingLateFillTheirStandIns) {

@@ -99,7 +99,7 @@ TEST_F(Registry, ASeededTypeGetsDerivedSeedsPerAxis) {
   seen.clear();
   const auto r = scenarios::run_scenario(sc);
   const auto seed = static_cast<std::uint64_t>(r.predictors[0].parameters.number("seed", -1));
-  EXPECT_EQ(seed, predictor::predictor_seed(sc.seed, 0));
+  EXPECT_EQ(seed, predictor::predictor_seed(sc.seed, "test-seeded"));
   ASSERT_EQ(seen.size(), 3u);
   for (std::uint64_t a = 0; a < 3; ++a)
     EXPECT_EQ(seen[a], static_cast<double>(predictor::derive_seed(seed, {a})));

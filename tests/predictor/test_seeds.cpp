@@ -16,7 +16,22 @@ TEST(Seeds, AreStdSeedSeqOfTheWordsOfThePath) {
   s.generate(out, out + 2);
   const std::uint64_t expected = (std::uint64_t{out[1]} << 32) | out[0];
   EXPECT_EQ(derive_seed(0x0123456789abcdefULL, {5, 7}), expected);
-  EXPECT_EQ(predictor_seed(0x0123456789abcdefULL, 5, 7), expected & kMaxSeed);
+  // A predictor's: its name's FNV-1a hash for the index. FNV-1a of "a" is
+  // (offset basis ^ 0x61) * prime mod 2^64 = 0xaf63dc4c8601ec8c.
+  EXPECT_EQ(key_hash("a"), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(key_hash(""), 0xcbf29ce484222325ULL);
+  std::seed_seq named{0x89abcdefu, 0x01234567u, 0x8601ec8cu, 0xaf63dc4cu, 7u, 0u};
+  named.generate(out, out + 2);
+  EXPECT_EQ(predictor_seed(0x0123456789abcdefULL, "a", 7),
+            ((std::uint64_t{out[1]} << 32) | out[0]) & kMaxSeed);
+}
+
+TEST(Seeds, ComeFromTheNameNotThePlaceAndRepeatsGetTheirOwn) {
+  EXPECT_EQ(seed_keys({"ours", "lstm", "ours", "ours"}),
+            (std::vector<std::string>{"ours", "lstm", "ours#2", "ours#3"}));
+  EXPECT_EQ(predictor_seed(1, "lstm"), predictor_seed(1, seed_keys({"ours", "lstm"})[1]));
+  EXPECT_EQ(predictor_seed(1, "lstm"), predictor_seed(1, seed_keys({"lstm", "ours"})[0]));
+  EXPECT_NE(predictor_seed(1, "ours"), predictor_seed(1, "ours#2"));
 }
 
 TEST(Seeds, NoTwoStreamsOfARunOrOfTwoRunsStartAlike) {
@@ -29,7 +44,7 @@ TEST(Seeds, NoTwoStreamsOfARunOrOfTwoRunsStartAlike) {
   for (std::uint64_t master : {1u, 2u})
     for (std::uint64_t run : {0u, 1u})
       for (std::size_t p = 0; p < 12; ++p) {
-        const std::uint64_t s = predictor_seed(master, p, run);
+        const std::uint64_t s = predictor_seed(master, "p" + std::to_string(p), run);
         EXPECT_LE(s, kMaxSeed);
         for (std::uint64_t axis = 0; axis < 3; ++axis)
           for (std::uint64_t role : {kFirstSearch, kWarmSearch, kWeights}) {

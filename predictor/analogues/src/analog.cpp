@@ -107,23 +107,35 @@ AnalogPredictor::AnalogPredictor(AnalogPredictor &&) noexcept = default;
 AnalogPredictor &AnalogPredictor::operator=(AnalogPredictor &&) noexcept = default;
 
 void AnalogPredictor::prepare(const RunInfo &info) {
-  horizon_ = info.horizons.empty() ? 1 : std::max(1, info.horizons.back());
+  tiers_.clear();
+  for (int h : info.horizons)
+    if (h >= 1 && (tiers_.empty() || h > tiers_.back()))
+      tiers_.push_back(h);
+  if (tiers_.empty())
+    tiers_ = {1};
+  horizon_ = tiers_.back();
   late_ = std::max(0, info.late_samples);
-  // The library's columns (a window and its futures) stay within 1 GiB.
-  const double bytes = 8.0 * (features_ + static_cast<double>(dimension_) * horizon_) *
-                       (o_.library + pending_limit(o_.library) + 2);
+  // The libraries' columns (windows and their futures) stay within 1 GiB.
+  const double columns = o_.library + pending_limit(o_.library) + 2;
+  const double bytes =
+      8.0 * columns *
+      (static_cast<double>(features_) * static_cast<double>(tiers_.size()) +
+       static_cast<double>(dimension_) * horizon_);
   if (bytes > 1024.0 * 1024 * 1024)
     throw std::invalid_argument(fmt::format(
-        "analog: a library of {} windows with futures to {} samples ahead needs {:.1f} GiB "
-        "(at most 1): lower library or the largest horizon",
-        o_.library, horizon_, bytes / (1024.0 * 1024 * 1024)));
+        "analog: {} libraries of {} windows with futures to {} samples ahead need {:.1f} GiB "
+        "(at most 1): lower library, the largest horizon or the number of horizons",
+        tiers_.size(), o_.library, horizon_, bytes / (1024.0 * 1024 * 1024)));
   // Kept samples: a window, its futures, and the late ones that may still change.
   const int keep = span_ + horizon_ + late_ + 2;
   history_.setZero(dimension_, 2 * keep);
   observed_.assign(static_cast<std::size_t>(history_.cols()), 0);
   count_ = 0;
-  library_ = std::make_unique<Library>(features_, dimension_ * horizon_,
-                                       o_.library + pending_limit(o_.library) + 2);
+  libraries_.clear();
+  for (std::size_t i = 0; i < tiers_.size(); ++i)
+    libraries_.push_back(std::make_unique<Library>(
+        features_, dimension_ * (tiers_[i] - (i == 0 ? 0 : tiers_[i - 1])),
+        o_.library + pending_limit(o_.library) + 2));
   means_.setZero(dimension_, horizon_);
   spreads_.assign(static_cast<std::size_t>(horizon_),
                   Eigen::MatrixXd::Zero(dimension_, dimension_));
@@ -131,7 +143,7 @@ void AnalogPredictor::prepare(const RunInfo &info) {
   fallbacks_ = 0;
 }
 
-int AnalogPredictor::library_size() const { return library_->live; }
+int AnalogPredictor::library_size() const { return libraries_.front()->live; }
 
 void AnalogPredictor::push(const Eigen::Ref<const Eigen::VectorXd> &x, bool observed) {
   if (count_ == history_.cols()) { // keep the newest half
@@ -177,42 +189,47 @@ bool AnalogPredictor::embed(int end, Eigen::Ref<Eigen::VectorXd> features, doubl
 }
 
 void AnalogPredictor::learn() {
-  // The window ending at j has futures to j + horizon_; it enters once no
-  // late measurement can change it. Its features may hold stand-ins (the
-  // predictor's own predictions for missing samples); a future whose sample
-  // or anchor was missing is NaN, and that neighbour sits out that horizon.
-  const int j = count_ - 1 - horizon_ - late_;
-  if (j - span_ < 0 || !observed_[static_cast<std::size_t>(j)])
-    return;
+  // The window ending at j enters tier i's library once its futures to
+  // tiers_[i] are known and no late measurement can change them. Its
+  // features may hold stand-ins (the predictor's own predictions for missing
+  // samples); a future whose sample or anchor was missing is NaN, and that
+  // neighbour sits out that lag.
   Eigen::VectorXd &features = window_, &futures = futures_;
   features.resize(features_);
-  futures.resize(dimension_ * horizon_);
-  double c, s;
-  if (!embed(j, features, c, s) || !features.allFinite())
-    return; // a stand-in from before the first measurement
-  for (int h = 1; h <= horizon_; ++h) {
-    Eigen::Ref<Eigen::VectorXd> d = futures.segment((h - 1) * dimension_, dimension_);
-    if (!observed_[static_cast<std::size_t>(j + h)]) {
-      d.setConstant(std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < tiers_.size(); ++i) {
+    const int top = tiers_[i], first = i == 0 ? 1 : tiers_[i - 1] + 1;
+    const int j = count_ - 1 - top - late_;
+    if (j - span_ < 0 || !observed_[static_cast<std::size_t>(j)])
       continue;
+    double c, s;
+    if (!embed(j, features, c, s) || !features.allFinite())
+      continue; // a stand-in from before the first measurement
+    futures.resize(dimension_ * (top - first + 1));
+    for (int h = first; h <= top; ++h) {
+      Eigen::Ref<Eigen::VectorXd> d = futures.segment((h - first) * dimension_, dimension_);
+      if (!observed_[static_cast<std::size_t>(j + h)]) {
+        d.setConstant(std::numeric_limits<double>::quiet_NaN());
+        continue;
+      }
+      d = history_.col(j + h) - history_.col(j);
+      if (heading_) {
+        const double rx = c * d[0] + s * d[1], ry = -s * d[0] + c * d[1];
+        d[0] = rx, d[1] = ry;
+      }
     }
-    d = history_.col(j + h) - history_.col(j);
-    if (heading_) {
-      const double rx = c * d[0] + s * d[1], ry = -s * d[0] + c * d[1];
-      d[0] = rx, d[1] = ry;
+    Library &library = *libraries_[i];
+    library.add(features, futures, o_.library, o_.forget);
+    if (o_.mirror && heading_) { // the same window flown the other way round
+      for (int k = 0; k < o_.windows; ++k)
+        features[k * dimension_ + 1] = -features[k * dimension_ + 1];
+      for (int h = 0; h <= top - first; ++h)
+        futures[h * dimension_ + 1] = -futures[h * dimension_ + 1];
+      library.add(features, futures, o_.library, o_.forget);
     }
-  }
-  library_->add(features, futures, o_.library, o_.forget);
-  if (o_.mirror && heading_) { // the same window flown the other way round
-    for (int k = 0; k < o_.windows; ++k)
-      features[k * dimension_ + 1] = -features[k * dimension_ + 1];
-    for (int h = 0; h < horizon_; ++h)
-      futures[h * dimension_ + 1] = -futures[h * dimension_ + 1];
-    library_->add(features, futures, o_.library, o_.forget);
   }
 }
 
-void AnalogPredictor::extrapolate() {
+void AnalogPredictor::extrapolate(int from, int to) {
   // Too few analogues: the least-squares velocity of the newest observed
   // samples (a single increment would carry twice the noise), extrapolated
   // from the newest sample, with its own spread as the covariance.
@@ -222,11 +239,89 @@ void AnalogPredictor::extrapolate() {
     v[a] = newest_slope(
         count_, observed_.data(), [&](int i) { return history_(a, i); }, newest);
   }
-  for (int h = 1; h <= horizon_; ++h) {
+  for (int h = from; h <= to; ++h) {
     means_.col(h - 1) = h * v;
     spreads_[static_cast<std::size_t>(h - 1)] =
         Eigen::MatrixXd::Identity(dimension_, dimension_) * (h * v.squaredNorm() + 1e-12);
   }
+}
+
+bool AnalogPredictor::predict_tier(std::size_t tier) {
+  const Library &library = *libraries_[tier];
+  const int first = tier == 0 ? 1 : tiers_[tier - 1] + 1, top = tiers_[tier];
+  std::vector<int> &index = neighbour_index_;
+  std::vector<double> &distance = neighbour_distance_;
+  library.nearest(query_, o_.neighbours, index, distance);
+  if (static_cast<int>(index.size()) < o_.neighbours)
+    return false;
+  const int K = o_.neighbours;
+  Eigen::VectorXd w(K);
+  const double nearest = std::sqrt(distance[0]);
+  for (int i = 0; i < K; ++i) {
+    const double d = std::sqrt(distance[static_cast<std::size_t>(i)]);
+    switch (o_.weighting) {
+    case AnalogOptions::Weighting::simplex:
+      w[i] = nearest > 0 ? std::exp(-d / nearest) : (d == 0 ? 1.0 : 0.0);
+      break;
+    case AnalogOptions::Weighting::inverse:
+      w[i] = nearest > 0 ? 1.0 / d : (d == 0 ? 1.0 : 0.0);
+      break;
+    case AnalogOptions::Weighting::uniform:
+      w[i] = 1.0;
+      break;
+    }
+  }
+  for (int h = first; h <= top; ++h) {
+    // The neighbours whose future at h was measured, their weights renormalised.
+    const auto future = [&](int i) {
+      return library.D.col(index[static_cast<std::size_t>(i)])
+          .segment((h - first) * dimension_, dimension_);
+    };
+    double total = 0, squares = 0;
+    auto mean = means_.col(h - 1);
+    mean.setZero();
+    for (int i = 0; i < K; ++i) {
+      const auto d = future(i);
+      if (std::isnan(d[0]))
+        continue;
+      mean += w[i] * d;
+      total += w[i];
+      squares += w[i] * w[i];
+    }
+    Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h - 1)];
+    if (!(total > 0)) {
+      means_.col(h - 1).setConstant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    mean /= total;
+    S.setZero();
+    for (int i = 0; i < K; ++i) {
+      const auto d = future(i);
+      if (std::isnan(d[0]))
+        continue;
+      deviation_ = d - mean;
+      S.noalias() += (w[i] / total) * deviation_ * deviation_.transpose();
+    }
+    // The weighted spread, unbiased for reliability weights: / (1 - sum w^2).
+    const double effective = 1.0 - squares / (total * total);
+    if (effective > 1e-12)
+      S /= effective;
+    S.diagonal().array() += 1e-12 * (1.0 + mean.squaredNorm()); // never singular
+  }
+  if (heading_) { // back to the world frame: the mean by R, the spread R S R^T
+    rotation_.setIdentity(dimension_, dimension_);
+    rotation_(0, 0) = cos_, rotation_(0, 1) = -sin_, rotation_(1, 0) = sin_, rotation_(1, 1) = cos_;
+    for (int h = first; h <= top; ++h) {
+      auto m = means_.col(h - 1);
+      if (std::isnan(m[0]))
+        continue;
+      const double x = cos_ * m[0] - sin_ * m[1], y = sin_ * m[0] + cos_ * m[1];
+      m[0] = x, m[1] = y;
+      Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h - 1)];
+      S = (rotation_ * S * rotation_.transpose()).eval();
+    }
+  }
+  return true;
 }
 
 void AnalogPredictor::predict() {
@@ -235,101 +330,23 @@ void AnalogPredictor::predict() {
   if (!predicted_)
     return;                                                   // nothing measured yet
   if (!embed(n, query_, cos_, sin_) || !query_.allFinite()) { // a window not seen yet
-    extrapolate();
+    extrapolate(1, horizon_);
     ++fallbacks_;
     prediction_ = history_.col(n) + means_.col(0);
     return;
   }
-  std::vector<int> &index = neighbour_index_;
-  std::vector<double> &distance = neighbour_distance_;
-  library_->nearest(query_, o_.neighbours, index, distance);
-  if (static_cast<int>(index.size()) < o_.neighbours) {
-    extrapolate();
-    ++fallbacks_;
-    heading_back_ = false; // the extrapolation is in the world frame already
-  } else {
-    heading_back_ = heading_;
-    const int K = o_.neighbours;
-    Eigen::VectorXd w(K);
-    const double nearest = std::sqrt(distance[0]);
-    for (int i = 0; i < K; ++i) {
-      const double d = std::sqrt(distance[static_cast<std::size_t>(i)]);
-      switch (o_.weighting) {
-      case AnalogOptions::Weighting::simplex:
-        w[i] = nearest > 0 ? std::exp(-d / nearest) : (d == 0 ? 1.0 : 0.0);
-        break;
-      case AnalogOptions::Weighting::inverse:
-        w[i] = nearest > 0 ? 1.0 / d : (d == 0 ? 1.0 : 0.0);
-        break;
-      case AnalogOptions::Weighting::uniform:
-        w[i] = 1.0;
-        break;
-      }
+  for (std::size_t i = 0; i < tiers_.size(); ++i)
+    if (!predict_tier(i)) { // too few analogues yet: counted by the first tier
+      extrapolate(i == 0 ? 1 : tiers_[i - 1] + 1, tiers_[i]);
+      fallbacks_ += i == 0 ? 1 : 0;
     }
-    for (int h = 1; h <= horizon_; ++h) {
-      // The neighbours whose future at h was measured, their weights renormalised.
-      double total = 0, squares = 0;
-      auto mean = means_.col(h - 1);
-      mean.setZero();
-      for (int i = 0; i < K; ++i) {
-        const auto d = library_->D.col(index[static_cast<std::size_t>(i)])
-                           .segment((h - 1) * dimension_, dimension_);
-        if (std::isnan(d[0]))
-          continue;
-        mean += w[i] * d;
-        total += w[i];
-        squares += w[i] * w[i];
-      }
-      Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h - 1)];
-      if (!(total > 0)) {
-        means_.col(h - 1).setConstant(std::numeric_limits<double>::quiet_NaN());
-        continue;
-      }
-      mean /= total;
-      S.setZero();
-      for (int i = 0; i < K; ++i) {
-        const auto d = library_->D.col(index[static_cast<std::size_t>(i)])
-                           .segment((h - 1) * dimension_, dimension_);
-        if (std::isnan(d[0]))
-          continue;
-        deviation_ = d - mean;
-        S.noalias() += (w[i] / total) * deviation_ * deviation_.transpose();
-      }
-      // The weighted spread, unbiased for reliability weights: / (1 - sum w^2).
-      const double effective = 1.0 - squares / (total * total);
-      if (effective > 1e-12)
-        S /= effective;
-      S.diagonal().array() += 1e-12 * (1.0 + mean.squaredNorm()); // never singular
-    }
-  }
-  if (heading_back_) { // back to the world frame: the mean by R, the spread R S R^T
-    rotation_.setIdentity(dimension_, dimension_);
-    rotation_(0, 0) = cos_, rotation_(0, 1) = -sin_, rotation_(1, 0) = sin_, rotation_(1, 1) = cos_;
-    for (int h = 0; h < horizon_; ++h) {
-      auto m = means_.col(h);
-      if (std::isnan(m[0]))
-        continue;
-      const double x = cos_ * m[0] - sin_ * m[1], y = sin_ * m[0] + cos_ * m[1];
-      m[0] = x, m[1] = y;
-      Eigen::MatrixXd &S = spreads_[static_cast<std::size_t>(h)];
-      S = (rotation_ * S * rotation_.transpose()).eval();
-    }
-  }
-  // A horizon no neighbour has a measured future for: extrapolated (rare).
+  // A lag no neighbour has a measured future for: extrapolated (rare).
   for (int h = 1; h <= horizon_; ++h)
-    if (std::isnan(means_(0, h - 1))) {
-      const Eigen::MatrixXd keep = means_;
-      const std::vector<Eigen::MatrixXd> spreads = spreads_;
-      extrapolate();
-      for (int g = 1; g <= horizon_; ++g)
-        if (!std::isnan(keep(0, g - 1))) {
-          means_.col(g - 1) = keep.col(g - 1);
-          spreads_[static_cast<std::size_t>(g - 1)] = spreads[static_cast<std::size_t>(g - 1)];
-        }
-      break;
-    }
+    if (std::isnan(means_(0, h - 1)))
+      extrapolate(h, h);
   prediction_ = history_.col(n) + means_.col(0);
 }
+
 const Eigen::VectorXd *AnalogPredictor::step(double t,
                                              const Eigen::Ref<const Eigen::VectorXd> &observation,
                                              bool valid, double t_next) {
@@ -387,9 +404,12 @@ bool AnalogPredictor::insert(double t, const Eigen::Ref<const Eigen::VectorXd> &
 }
 
 Counters AnalogPredictor::counters() const {
-  return {{"library", {static_cast<double>(library_->live)}},
+  long rebuilds = 0;
+  for (const auto &l : libraries_)
+    rebuilds += l->rebuilds;
+  return {{"library", {static_cast<double>(libraries_.front()->live)}},
           {"fallbacks", {static_cast<double>(fallbacks_)}},
-          {"rebuilds", {static_cast<double>(library_->rebuilds)}}};
+          {"rebuilds", {static_cast<double>(rebuilds)}}};
 }
 
 void register_analogues(PredictorRegistry &registry) {

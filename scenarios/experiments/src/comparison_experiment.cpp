@@ -210,11 +210,12 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
   std::vector<RunResult> results(e.runs);
   const auto run = [&](int k) {
     Scenario s = e.scenario;
+    const auto keys = predictor::seed_keys(predictor::display_names(s.predictors));
     for (std::size_t i = 0; i < s.predictors.size(); ++i) {
       auto &p = s.predictors[i];
       if (predictor::predictor_registry().at(p.type).seeded() && !p.parameters.has("seed"))
         p.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
-                                     e.seed, i, static_cast<std::uint64_t>(k))));
+                                     e.seed, keys[i], static_cast<std::uint64_t>(k))));
     }
     s.outputs = {false, false, false, false};
     RunOptions options;

@@ -37,10 +37,11 @@ Scenario resolve_seeds(const Scenario &sc, const RunOptions &options) {
   if (auto *c = std::get_if<CsvSource>(&r.source)) // readable from wherever the copy is saved
     c->file = std::filesystem::absolute(sc.base_directory / c->file).lexically_normal().string();
   const auto &registry = predictor::predictor_registry();
+  const auto keys = predictor::seed_keys(predictor::display_names(r.predictors));
   for (std::size_t i = 0; i < r.predictors.size(); ++i) {
     auto &spec = r.predictors[i];
     if (registry.at(spec.type).seeded() && !spec.parameters.has("seed"))
-      spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(r.seed, i)));
+      spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(r.seed, keys[i])));
   }
   return r;
 }

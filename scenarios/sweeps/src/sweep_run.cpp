@@ -22,11 +22,11 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
   predictor::PredictorSpec spec = p.spec;
   for (const auto &key : p.follow_sigma)
     spec.parameters.set(key, std::max(c.sigma, sweep.sigma_floor));
-  // The case's own streams: derived from its seed and the predictor's place in
-  // the sweep, the same at every noise setting (common random numbers).
+  // The case's own streams: derived from its seed and the predictor's name
+  // (unique in a sweep), the same at every noise setting (common random numbers).
   if (predictor::predictor_registry().at(spec.type).seeded() && !spec.parameters.has("seed"))
-    spec.parameters.set("seed", static_cast<double>(predictor::predictor_seed(
-                                    c.seed, static_cast<std::size_t>(c.predictor))));
+    spec.parameters.set("seed",
+                        static_cast<double>(predictor::predictor_seed(c.seed, spec.display_name())));
   s.predictors = {spec};
   if (auto &radar = s.sensor.radar) { // sigma is the range's; the angles follow (load_sweep: > 0)
     const double scale = c.sigma / radar->range_sigma;

@@ -57,9 +57,11 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   std::vector<std::vector<double>> differential; // lstm's squared 3-D error minus cv's, per run
   for (int r = 0; r < 3; ++r) {
     Scenario s = e.scenario;
-    // Run r's seed of predictor 0: derived from the experiment's seed (Seeds tests the derivation).
+    // Run r's seed of predictor 0: derived from the experiment's seed and its
+    // name (Seeds tests the derivation).
     s.predictors[0].parameters.set(
-        "seed", static_cast<double>(chaostrack::predictor::predictor_seed(e.seed, 0, r)));
+        "seed", static_cast<double>(chaostrack::predictor::predictor_seed(
+                    e.seed, s.predictors[0].display_name(), r)));
     const auto run = run_scenario(s);
     rmse_x.push_back(run.predictors[0].next().against_truth.axes[0].rmse);
     rmse_3d.push_back(run.predictors[0].next().against_truth.rmse_3d);

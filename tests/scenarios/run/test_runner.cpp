@@ -5,6 +5,7 @@
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -533,5 +534,27 @@ outputs: {plots: false, video: false}
     const auto &flags =
         json["predictors"][0]["horizons"][h.horizon == 1 ? 0 : 1]["consistency"]["flags"];
     EXPECT_NE(flags.dump().find("uninformative"), std::string::npos) << flags.dump();
+  }
+}
+
+TEST(Runner, ReorderingThePredictorsChangesNoMetric) {
+  // The shipped paper case, shortened: its seeded predictors (the LSTM,
+  // OTP-SSCT's swarm) draw by name, so the list reversed gives every
+  // predictor's metrics bit for bit.
+  Scenario s = load_scenario(chaostrack::test::shipped_scenarios() / "paper-uav.yaml");
+  s.sampling.samples = 120;
+  s.outputs = {false, false, false, false};
+  Scenario reversed = s;
+  std::reverse(reversed.predictors.begin(), reversed.predictors.end());
+  const auto a = run_scenario(s), b = run_scenario(reversed);
+  ASSERT_EQ(a.predictors.size(), b.predictors.size());
+  const std::size_t n = a.predictors.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto &p = a.predictors[i], &q = b.predictors[n - 1 - i];
+    ASSERT_EQ(p.name, q.name);
+    EXPECT_EQ(p.parameters.number("seed", -1), q.parameters.number("seed", -1)) << p.name;
+    for (std::size_t h = 0; h < p.horizons.size(); ++h)
+      EXPECT_EQ(p.horizons[h].against_truth.rmse_3d, q.horizons[h].against_truth.rmse_3d)
+          << p.name << " at horizon " << p.horizons[h].horizon;
   }
 }

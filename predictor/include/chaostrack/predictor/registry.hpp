@@ -38,6 +38,9 @@ struct PredictorSpec {
   }
 };
 
+// Each spec's display_name(), in order (predictor_seed's keys).
+std::vector<std::string> display_names(const std::vector<PredictorSpec> &specs);
+
 // A spec as a member of a list (ParameterList): its parameters with "type"
 // and, where given, "label"; and back (throws ParameterError without a type,
 // and for a member's `calibrate`, which only a run's predictors have).

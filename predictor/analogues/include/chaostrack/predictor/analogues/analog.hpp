@@ -83,9 +83,14 @@ private:
   // The embedding of the window ending at history column `end` (rotated),
   // and its rotation (cos, sin); false if the history is too short.
   bool embed(int end, Eigen::Ref<Eigen::VectorXd> features, double &c, double &s) const;
-  void learn();       // adds the newest window whose futures are all known
-  void predict();     // the neighbours and every horizon's mean and covariance
-  void extrapolate(); // the newest velocity, every lag
+  // Each tier's newest window whose futures to the tier's horizon are known.
+  void learn();
+  void predict(); // each tier's neighbours and its lags' means and covariances
+  // Tier i's lags (tiers_[i - 1], tiers_[i]] from its own library; false
+  // (nothing set) with fewer than K analogues.
+  bool predict_tier(std::size_t i);
+  // The newest velocity, at lags [from, to].
+  void extrapolate(int from, int to);
 
   AnalogOptions o_;
   int dimension_, features_ = 0, span_, horizon_ = 1, late_ = 0;
@@ -93,7 +98,12 @@ private:
   Eigen::MatrixXd history_; // dimension x capacity, samples [0, count_)
   std::vector<char> observed_;
   int count_ = 0;
-  std::unique_ptr<Library> library_;
+  // One library per scored horizon (a tier): a window serves lags up to
+  // tiers_[i] once its tiers_[i]-step future is known, so a lag's forecast
+  // does not depend on the longer horizons asked for. libraries_[i] holds
+  // the futures at lags (tiers_[i - 1], tiers_[i]].
+  std::vector<int> tiers_;
+  std::vector<std::unique_ptr<Library>> libraries_;
   Eigen::VectorXd query_, prediction_;
   Eigen::VectorXd window_, futures_, deviation_; // scratch of learn() and predict()
   Eigen::MatrixXd rotation_;
@@ -102,7 +112,7 @@ private:
   double cos_ = 1, sin_ = 0;
   Eigen::MatrixXd means_;                // dimension x horizon_: each lag's mean displacement
   std::vector<Eigen::MatrixXd> spreads_; // each lag's covariance
-  bool predicted_ = false, heading_back_ = false;
+  bool predicted_ = false;
   long fallbacks_ = 0;
   double t_ = 0, t_next_ = 0;
 };
