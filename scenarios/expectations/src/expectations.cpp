@@ -57,7 +57,9 @@ std::optional<double> run_value(const PredictorRun &p, const std::vector<std::st
       return std::nullopt;
     return m == "sharpness_95" ? g.sharpness_95 : g.interval_score;
   }
-  const auto &t = h->against_truth;
+  // A bound of its own: its own samples; against another predictor: the
+  // samples every predictor scored, so that abstaining cannot pass it.
+  const auto &t = e.relative() && h->on_common ? *h->on_common : h->against_truth;
   if (t.scored == 0)
     return std::nullopt;
   if (m == "rmse_3d")
@@ -350,11 +352,17 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
     std::vector<Candidate> all;
     for (const auto &p : result.predictors)
       all.push_back({p.name, p.type, run_value(p, result.series.axes, e)});
-    // Diebold-Mariano (HLN) on the squared 3-D errors at the samples both score.
+    // Diebold-Mariano (HLN) on the squared 3-D errors at the common samples.
     const auto test = [&](std::size_t i, std::size_t j) -> OneSided {
       const auto &a = horizon_of(result.predictors[i], e.horizon),
                  &b = horizon_of(result.predictors[j], e.horizon);
-      const std::vector<std::vector<double>> d = {squared_error_differential(a, b, result.series)};
+      const auto at = static_cast<std::size_t>(
+          std::find(result.horizons.begin(), result.horizons.end(), a.horizon) -
+          result.horizons.begin());
+      const std::vector<std::vector<double>> d = {
+          at < result.common.size()
+              ? squared_error_differential(a, b, result.series, result.common[at])
+              : squared_error_differential(a, b, result.series)};
       const auto dm =
           metrics::diebold_mariano(d, metrics::newey_west_lags(d[0].size(), e.horizon), e.horizon);
       if (!dm)

@@ -62,6 +62,21 @@ Spread spread(const std::vector<double> &v) {
   return s;
 }
 
+// The figures a comparison shows: on the common samples where the run has
+// them (two or more predictors), else the predictor's own.
+const metrics::PredictionMetrics &common_metrics(const HorizonRun &h) {
+  return h.on_common ? *h.on_common : h.against_truth;
+}
+
+// What the runs of `e` differ in, in words.
+std::string varied_in_words(const ComparisonExperiment &e) {
+  if (e.vary != "all")
+    return "the runs vary the predictors' seeds only: one flight, one noise draw";
+  return std::holds_alternative<KinematicSource>(e.scenario.source)
+             ? "over flights and noise: each run its own noise draw and random-maneuver flight"
+             : "over noise on one flight: each run its own noise draw";
+}
+
 } // namespace
 
 ComparisonExperiment load_comparison_experiment(const std::filesystem::path &path) {
@@ -149,8 +164,8 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
         continue;
       std::vector<double> mine, theirs; // per run: the seed-level replications
       for (const auto &result : results) {
-        const auto &a = result.predictors[p].horizons[i].against_truth,
-                   &b = result.predictors[*best].horizons[i].against_truth;
+        const auto &a = *result.predictors[p].horizons[i].on_common,
+                   &b = *result.predictors[*best].horizons[i].on_common;
         if (a.scored > 0 && b.scored > 0 && a.rmse_3d > 0 && b.rmse_3d > 0) {
           mine.push_back(a.rmse_3d);
           theirs.push_back(b.rmse_3d);
@@ -163,7 +178,8 @@ void add_diebold_mariano(ComparisonReport &report, const std::vector<RunResult> 
       std::size_t longest = 0;
       for (const auto &result : results) {
         auto d = squared_error_differential(result.predictors[p].horizons[i],
-                                            result.predictors[*best].horizons[i], result.series);
+                                            result.predictors[*best].horizons[i], result.series,
+                                            result.common[i]);
         longest = std::max(longest, d.size());
         segments.push_back(std::move(d));
       }
@@ -250,7 +266,7 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     std::vector<std::vector<double>> mse(A), rmse(A), mae(A), mape(A), r2(A);
     std::vector<double> rmse3, max3, above, step;
     for (const auto &result : results) {
-      const auto &m = result.predictors[p].next().against_truth;
+      const auto &m = common_metrics(result.predictors[p].next());
       step.push_back(result.predictors[p].step_time.mean);
       if (m.scored == 0) // a metric of nothing is no value, not a perfect 0
         continue;
@@ -285,11 +301,16 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
       int inside = 0;
       for (const auto &result : results) {
         const auto &hr = result.predictors[p].horizons[i];
-        h.rmse_3d_runs.push_back(hr.against_truth.scored > 0 ? hr.against_truth.rmse_3d : 0.0);
-        if (hr.against_truth.scored > 0) {
-          r3.push_back(hr.against_truth.rmse_3d);
-          m3.push_back(hr.against_truth.max_error_3d);
+        const auto &m = common_metrics(hr);
+        h.rmse_3d_runs.push_back(m.scored > 0 ? m.rmse_3d : 0.0);
+        if (m.scored > 0) {
+          r3.push_back(m.rmse_3d);
+          m3.push_back(m.max_error_3d);
         }
+        const double runs = static_cast<double>(results.size());
+        h.scored += static_cast<double>(hr.against_truth.scored) / runs;
+        h.common += static_cast<double>(result.common_count(i)) / runs;
+        h.any += static_cast<double>(result.any_count(i)) / runs;
         if (hr.consistency && hr.consistency->scored > 0) {
           nees.push_back(hr.consistency->nees);
           coverage.push_back(hr.regions.coverage_95());
@@ -308,11 +329,39 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
         h.anees = monte_carlo_anees(results, p, i);
       row.horizons.push_back(h);
     }
+    row.scored = row.horizons.front().scored;
+    row.common = row.horizons.front().common;
+    row.any = row.horizons.front().any;
     if (const auto it = e.paper.find(row.name); it != e.paper.end())
       row.paper = it->second;
     report.rows.push_back(std::move(row));
   }
   add_diebold_mariano(report, results);
+  report.varied = varied_in_words(e);
+  for (int k = 0; k < e.runs; ++k)
+    for (const auto &p : results[k].predictors)
+      for (std::size_t i = 0; i < p.horizons.size(); ++i) {
+        const auto &h = p.horizons[i];
+        const auto &m = common_metrics(h);
+        ComparisonReport::RunRow row;
+        row.run = k + 1;
+        row.predictor = p.name;
+        row.horizon = h.horizon;
+        row.seed = results[k].seed;
+        if (p.parameters.has("seed"))
+          row.predictor_seed = p.parameters.number("seed", 0);
+        row.scored = h.against_truth.scored;
+        row.common = results[k].common.empty() ? h.against_truth.scored
+                                               : results[k].common_count(i);
+        row.any = results[k].scored_by_any.empty() ? h.against_truth.scored
+                                                   : results[k].any_count(i);
+        row.rmse_3d = m.scored > 0 ? m.rmse_3d : std::nan("");
+        row.max_3d = m.scored > 0 ? m.max_error_3d : std::nan("");
+        row.own_rmse_3d = h.against_truth.scored > 0 ? h.against_truth.rmse_3d : std::nan("");
+        if (h.regions.scored > 0)
+          row.coverage_95 = h.regions.coverage_95();
+        report.per_run.push_back(std::move(row));
+      }
   return report;
 }
 

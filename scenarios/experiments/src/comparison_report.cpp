@@ -18,6 +18,22 @@ std::string cell(const std::optional<double> &v) { return v ? cell(*v) : "-"; }
 std::string csv(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 std::string csv(const std::optional<double> &v) { return v ? csv(*v) : ""; }
 
+// "3-D RMSE" for x, y, z; "RMSE of x" for one axis (a Lorenz coordinate).
+std::string rmse_name(const ComparisonReport &r) {
+  const auto &axes = r.rows.empty() ? std::vector<std::string>{} : r.rows[0].axes;
+  return axes.size() == 1 ? "RMSE of " + axes[0] : fmt::format("{}-D RMSE", axes.size());
+}
+std::string error_name(const ComparisonReport &r) {
+  const auto &axes = r.rows.empty() ? std::vector<std::string>{} : r.rows[0].axes;
+  return axes.size() == 1 ? "error of " + axes[0] : fmt::format("{}-D error", axes.size());
+}
+
+// "200 (71 %)": its own count, and its share of the samples any scored.
+std::string scored_cell(double scored, double any) {
+  return any > 0 ? fmt::format("{:.0f} ({:.0f} %)", scored, 100 * scored / any)
+                 : fmt::format("{:.0f}", scored);
+}
+
 // "worse, x1.8 (Holm p = 0.004; DM p = 0.003)", "best" or "-".
 std::string dm_cell(const HorizonSpread &h) {
   if (h.verdict.empty() && !h.vs_best)
@@ -40,9 +56,15 @@ std::string comparison_markdown(const ComparisonReport &r) {
   std::string md = fmt::format("## {}\n\n", r.name);
   if (!r.description.empty())
     md += r.description + "\n\n";
-  md += fmt::format("Means over {} seeded runs; the paper's values in the columns marked "
+  md += fmt::format("Means over {} seeded runs ({}); the paper's values in the columns marked "
                     "\"paper\" (- where it gives none).\n\n",
-                    r.runs);
+                    r.runs, r.varied);
+  if (!r.rows.empty() && r.rows.size() > 1)
+    md += fmt::format("Every figure is on the common samples, those every predictor scored in a "
+                      "run ({:.0f} of the {:.0f} any scored at the next sample); `scored` is each "
+                      "predictor's own count and its share of those any scored, so that "
+                      "abstaining cannot win the table.\n\n",
+                      r.rows[0].common, r.rows[0].any);
   if (!r.tuned.empty()) {
     md += "Baselines declared tuned (`tune:`, on seeds disjoint from the scored ones):\n\n";
     for (const auto &t : r.tuned)
@@ -63,19 +85,19 @@ std::string comparison_markdown(const ComparisonReport &r) {
                         cell(pv.r2));
     }
   md +=
-      fmt::format("\n| predictor | 3-D RMSE (sd over runs) | against the best, over the runs "
-                  "| largest 3-D error (worst run) | paper | errors > {} | paper | step time, us | "
+      fmt::format("\n| predictor | scored | {} (sd over runs) | against the best, over the runs "
+                  "| largest {} (worst run) | paper | errors > {} | paper | step time, us | "
                   "paper, us |\n"
-                  "|---|---|---|---|---|---|---|---|---|\n",
-                  r.threshold);
+                  "|---|---|---|---|---|---|---|---|---|---|\n",
+                  rmse_name(r), error_name(r), r.threshold);
   for (const auto &row : r.rows) {
     const auto paper = [&](auto member) -> std::optional<double> {
       return row.paper ? (*row.paper).*member : std::nullopt;
     };
     const auto step_paper = paper(&PaperValues::step_ms);
     md += fmt::format(
-        "| {} | {} ({}) | {} | {} ({}) | {} | {:.1f} % | {} | {} | {} |\n", row.name,
-        cell(row.rmse_3d.mean), cell(row.rmse_3d.sd),
+        "| {} | {} | {} ({}) | {} | {} ({}) | {} | {:.1f} % | {} | {} | {} |\n", row.name,
+        scored_cell(row.scored, row.any), cell(row.rmse_3d.mean), cell(row.rmse_3d.sd),
         row.horizons.empty() ? std::string("-") : dm_cell(row.horizons[0]), cell(row.max_3d.mean),
         cell(row.max_3d.max), cell(paper(&PaperValues::max_3d)), 100 * row.fraction_above.mean,
         paper(&PaperValues::fraction_above)
@@ -88,17 +110,18 @@ std::string comparison_markdown(const ComparisonReport &r) {
     return md;
   md += "\n| predictor |";
   for (const auto &h : r.rows[0].horizons)
-    md += fmt::format(" 3-D RMSE, h = {} (sd) | against {} | NEES, coverage |", h.horizon,
-                      h.best.empty() ? "the best" : h.best);
+    md += fmt::format(" {}, h = {} (sd) | scored | against {} | NEES, coverage |", rmse_name(r),
+                      h.horizon, h.best.empty() ? "the best" : h.best);
   md += "\n|---|";
   for (std::size_t i = 0; i < r.rows[0].horizons.size(); ++i)
-    md += "---|---|---|";
+    md += "---|---|---|---|";
   md += "\n";
   for (const auto &row : r.rows) {
     md += fmt::format("| {} |", row.name);
     for (const auto &h : row.horizons)
       md += fmt::format(
-          " {} ({}) | {} | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd), dm_cell(h),
+          " {} ({}) | {} | {} | {} |", cell(h.rmse_3d.mean), cell(h.rmse_3d.sd),
+          scored_cell(h.scored, h.any), dm_cell(h),
           h.nees ? fmt::format("{}, {:.1f} %{}", cell(h.nees->mean), 100 * h.coverage_95->mean,
                                h.anees && h.anees->steps > 0
                                    ? fmt::format("; ANEES in its band at {:.0f} % of {} samples",
@@ -190,6 +213,16 @@ void write_comparison_report(const ComparisonReport &r, const std::filesystem::p
                        k < r.t.size() ? csv(r.t[k]) : "", h.anees->runs[k], csv(h.anees->anees[k]),
                        csv(h.anees->lower), csv(h.anees->upper));
   anees.commit();
+  // Each run's figures, enough to recompute every test across the runs.
+  sim::AtomicOutputFile runs(dir / "runs.csv");
+  runs.stream() << "run,seed,predictor,predictor_seed,horizon,scored,common,any,rmse_3d,max_3d,"
+                   "own_rmse_3d,coverage_95\n";
+  for (const auto &row : r.per_run)
+    fmt::print(runs.stream(), "{},{},{},{},{},{},{},{},{},{},{},{}\n", row.run, row.seed,
+               row.predictor, row.predictor_seed ? fmt::format("{:.0f}", *row.predictor_seed) : "",
+               row.horizon, row.scored, row.common, row.any, csv(row.rmse_3d), csv(row.max_3d),
+               csv(row.own_rmse_3d), csv(row.coverage_95));
+  runs.commit();
   sim::AtomicOutputFile md(dir / "table.md");
   md.stream() << comparison_markdown(r);
   md.commit();

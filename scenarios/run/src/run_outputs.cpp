@@ -215,6 +215,8 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
       eh["predicted"] = std::count(h.predicted.begin(), h.predicted.end(), true);
       eh["first_scored"] = h.first_scored; // the first sample this horizon scores
       eh["against_truth"] = metrics_object(h.against_truth, r.series.axes, threshold);
+      if (h.on_common) // on the samples every predictor scored at this horizon
+        eh["on_common"] = metrics_object(*h.on_common, r.series.axes, threshold);
       if (h.against_measurements)
         eh["against_measurements"] =
             metrics_object(*h.against_measurements, r.series.axes, threshold);
@@ -440,27 +442,39 @@ void print_table(std::ostream &out, const RunResult &r) {
   std::string header = fmt::format("  {:<22}", "predictor");
   for (const auto &a : r.series.axes)
     header += fmt::format(" {:>10}", "rmse_" + a);
-  header += fmt::format(" {:>10} {:>10} {:>9} {:>9}", "rmse_3d", "max_3d", "step_us", "p95_us");
+  header += fmt::format(" {:>10} {:>10} {:>9} {:>9} {:>7}", "rmse_3d", "max_3d", "step_us",
+                        "p95_us", "scored");
   fmt::print(out, "{}\n", header);
+  // A predictor that abstains where others predict: its figures rest on
+  // other samples, so the comparison below is on the common ones.
+  bool differ = false;
   for (const auto &p : r.predictors) {
     const auto &m = p.next().against_truth;
+    differ = differ || (!r.common.empty() && m.scored != r.common_count(0));
     std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
     for (const auto &am : m.axes)
       row += scored_column(m, am.rmse, 10);
     row += scored_column(m, m.rmse_3d, 10) + scored_column(m, m.max_error_3d, 10) +
-           fmt::format(" {:>9.3g} {:>9.3g}", p.step_time.median, p.step_time.p95);
+           fmt::format(" {:>9.3g} {:>9.3g} {:>7}", p.step_time.median, p.step_time.p95, m.scored);
     fmt::print(out, "{}\n", row);
   }
-  if (r.horizons.size() > 1) {
+  if (r.horizons.size() > 1 || differ) {
+    if (!r.common.empty()) {
+      std::string counts;
+      for (std::size_t i = 0; i < r.horizons.size(); ++i)
+        counts += fmt::format("{}{} of {}", i ? ", " : "", r.common_count(i), r.any_count(i));
+      fmt::print(out, "  on the samples every predictor scored ({} any scored):\n", counts);
+    }
     std::string h = fmt::format("  {:<22}", "rmse_3d at horizon");
     for (int v : r.horizons)
       h += fmt::format(" {:>10}", fmt::format("{} ({:.3g}s)", v, v * interval_of(r.series)));
     fmt::print(out, "{}\n", h);
     for (const auto &p : r.predictors) {
       std::string row = fmt::format("  {:<22}", p.name.substr(0, 22));
-      for (const auto &hr : p.horizons)
-        row += hr.against_truth.scored > 0 ? fmt::format(" {:>10.4g}", hr.against_truth.rmse_3d)
-                                           : fmt::format(" {:>10}", "-");
+      for (const auto &hr : p.horizons) {
+        const auto &m = hr.on_common ? *hr.on_common : hr.against_truth;
+        row += m.scored > 0 ? fmt::format(" {:>10.4g}", m.rmse_3d) : fmt::format(" {:>10}", "-");
+      }
       fmt::print(out, "{}\n", row);
     }
   }

@@ -434,6 +434,7 @@ void score_predictors(const LivePredictors &live, RunResult &result, bool allow_
         run.unscored = why + "; write 'allow_unscored: true' in the scenario if that is expected";
     }
   }
+  score_common_samples(result);
 }
 
 } // namespace

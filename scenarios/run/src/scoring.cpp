@@ -169,6 +169,71 @@ std::vector<bool> own_regions(const HorizonRun &h) {
   return rows_of(h, {predictor::RegionSource::own});
 }
 
+std::vector<bool> scored_rows(const HorizonRun &h, const Series &s) {
+  const auto n = static_cast<std::size_t>(s.truth.rows());
+  std::vector<bool> rows(n, false);
+  for (std::size_t k = static_cast<std::size_t>(std::max(h.first_scored, 0));
+       k < n && k < h.predicted.size(); ++k)
+    rows[k] = s.truth_valid[k] && h.predicted[k];
+  return rows;
+}
+
+std::size_t RunResult::common_count(std::size_t i) const {
+  return i < common.size() ? static_cast<std::size_t>(
+                                 std::count(common[i].begin(), common[i].end(), true))
+                           : 0;
+}
+
+std::size_t RunResult::any_count(std::size_t i) const {
+  return i < scored_by_any.size()
+             ? static_cast<std::size_t>(
+                   std::count(scored_by_any[i].begin(), scored_by_any[i].end(), true))
+             : 0;
+}
+
+void score_common_samples(RunResult &result) {
+  result.common.clear();
+  result.scored_by_any.clear();
+  if (result.predictors.size() < 2)
+    return;
+  const auto &s = result.series;
+  metrics::MetricOptions options = result.resolved.metrics.options;
+  options.warmup = 0; // the rows say what is scored
+  for (std::size_t i = 0; i < result.predictors.front().horizons.size(); ++i) {
+    std::vector<bool> all, any;
+    for (const auto &p : result.predictors) {
+      const auto rows = scored_rows(p.horizons[i], s);
+      if (all.empty()) {
+        all = any = rows;
+        continue;
+      }
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        all[k] = all[k] && rows[k];
+        any[k] = any[k] || rows[k];
+      }
+    }
+    for (auto &p : result.predictors)
+      p.horizons[i].on_common =
+          metrics::evaluate(p.horizons[i].prediction, all, s.truth, s.truth_valid, options);
+    result.common.push_back(std::move(all));
+    result.scored_by_any.push_back(std::move(any));
+  }
+}
+
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &s, const std::vector<bool> &rows) {
+  std::vector<double> d;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k])
+      d.push_back((a.prediction.row(static_cast<Eigen::Index>(k)) -
+                   s.truth.row(static_cast<Eigen::Index>(k)))
+                      .squaredNorm() -
+                  (b.prediction.row(static_cast<Eigen::Index>(k)) -
+                   s.truth.row(static_cast<Eigen::Index>(k)))
+                      .squaredNorm());
+  return d;
+}
+
 std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
                                                const Series &s) {
   std::vector<double> d;

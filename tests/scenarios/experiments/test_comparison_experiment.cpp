@@ -131,7 +131,8 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   EXPECT_EQ(worse.horizons[0].verdict, "too few seeds to tell (3 < 5)");
   const std::string md = comparison_markdown(report);
   EXPECT_NE(
-      md.find("| 3-D RMSE, h = 25 (sd) | against " + lstm.horizons[2].best + " | NEES, coverage |"),
+      md.find("| 3-D RMSE, h = 25 (sd) | scored | against " + lstm.horizons[2].best +
+              " | NEES, coverage |"),
       std::string::npos)
       << md;
   EXPECT_NE(md.find("| best |"), std::string::npos);

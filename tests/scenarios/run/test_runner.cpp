@@ -2,11 +2,14 @@
 // derivation (given in each test), so that a loop that fed the truth instead
 // of the measurement, scored the wrong sample or dropped a rule would fail.
 #include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "registry_fixture.hpp"
 #include "test_paths.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -557,4 +560,72 @@ TEST(Runner, ReorderingThePredictorsChangesNoMetric) {
       EXPECT_EQ(p.horizons[h].against_truth.rmse_3d, q.horizons[h].against_truth.rmse_3d)
           << p.name << " at horizon " << p.horizons[h].horizon;
   }
+}
+
+namespace {
+// Persistence that abstains on every fifth step: 20 % of the samples.
+class AbstainsEveryFifth : public chaostrack::predictor::ScalarPredictor {
+public:
+  std::optional<double> step(double, std::optional<double> value, double) override {
+    if (value)
+      last_ = *value;
+    if (++steps_ % 5 == 0 || !last_)
+      return std::nullopt;
+    return last_;
+  }
+
+private:
+  std::optional<double> last_;
+  long steps_ = 0;
+};
+class CommonSamples : public chaostrack::test::RestoresGlobalRegistry {};
+} // namespace
+
+TEST_F(CommonSamples, EveryPredictorIsScoredWhereAllScoredWithItsOwnCountBeside) {
+  chaostrack::predictor::register_predictor_type(
+      "test-abstains", {}, chaostrack::predictor::ScalarFactory([](const auto &, int) {
+        return std::make_unique<AbstainsEveryFifth>();
+      }));
+  Scenario s = straight_level(0.5);
+  s.predictors = {{"persistence", "", {}}, {"test-abstains", "", {}}};
+  const auto r = run_scenario(s);
+  const auto &persistence = r.predictors[0].next(), &abstains = r.predictors[1].next();
+  // By hand: the rows the abstainer scored are the common ones, and
+  // persistence's RMSE there is the root mean of its squared errors on them.
+  ASSERT_EQ(r.common.size(), r.horizons.size());
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < r.common[0].size(); ++k) {
+    const bool both = static_cast<int>(k) >= std::max(persistence.first_scored,
+                                                      abstains.first_scored) &&
+                      r.series.truth_valid[k] && persistence.predicted[k] && abstains.predicted[k];
+    ASSERT_EQ(r.common[0][k], both) << "row " << k;
+    if (both) {
+      sum += (persistence.prediction.row(k) - r.series.truth.row(k)).squaredNorm();
+      ++n;
+    }
+  }
+  EXPECT_EQ(r.common_count(0), n);
+  EXPECT_EQ(abstains.against_truth.scored, n);
+  EXPECT_NEAR(static_cast<double>(n) / static_cast<double>(persistence.against_truth.scored), 0.8,
+              0.01);
+  ASSERT_TRUE(persistence.on_common.has_value());
+  EXPECT_EQ(persistence.on_common->scored, n);
+  EXPECT_NEAR(persistence.on_common->rmse_3d, std::sqrt(sum / static_cast<double>(n)), 1e-12);
+  EXPECT_NE(persistence.on_common->rmse_3d, persistence.against_truth.rmse_3d);
+  // A comparison's table: on the common samples, each predictor's own count
+  // and share beside it.
+  ComparisonExperiment e;
+  e.name = "abstaining";
+  e.scenario = s;
+  e.runs = 2;
+  const auto report = run_comparison_experiment(e, 1);
+  EXPECT_EQ(report.rows[0].rmse_3d.mean, persistence.on_common->rmse_3d);
+  EXPECT_EQ(report.rows[0].scored, static_cast<double>(persistence.against_truth.scored));
+  EXPECT_EQ(report.rows[1].scored, static_cast<double>(n));
+  const std::string md = comparison_markdown(report);
+  EXPECT_NE(md.find(fmt::format("| persistence | {} (100 %) |", persistence.against_truth.scored)),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find(fmt::format("| test-abstains | {} (80 %) |", n)), std::string::npos) << md;
 }

@@ -58,8 +58,13 @@ struct Spread {
 // the 95 % ellipsoid where the predictor states a covariance.
 struct HorizonSpread {
   int horizon = 1;
+  // On the common samples (HorizonRun::on_common: those every predictor
+  // scored in that run), so that abstaining cannot win the table.
   Spread rmse_3d, max_3d;
   std::vector<double> rmse_3d_runs; // each run's, in run order; 0 where it scored nothing
+  // Mean counts over the runs: the samples it scored itself, those every
+  // predictor scored (the figures' samples) and those any scored.
+  double scored = 0, common = 0, any = 0;
   std::optional<Spread> nees, coverage_95;
   // The fraction of runs whose mean NEES lies inside that run's own 95 %
   // interval (ConsistencyMetrics: for its effective sample count).
@@ -86,6 +91,8 @@ struct ComparisonRow {
   // Per axis, over the runs (MAPE / R2: over the runs that have them).
   std::vector<Spread> mse, rmse, mae, mape, r2;
   Spread rmse_3d, max_3d, fraction_above, step_us; // step_us: each run's mean step time
+  // The figures above are on the common samples at horizon 1 (as horizons[0]).
+  double scored = 0, common = 0, any = 0;
   std::vector<HorizonSpread> horizons;             // every horizon scored, 1 first
   std::optional<PaperValues> paper;
 };
@@ -97,6 +104,22 @@ struct ComparisonReport {
   std::vector<double> t; // the runs' sample times (every run has the same)
   std::vector<ComparisonRow> rows;
   std::vector<std::string> tuned; // predictors declared tuned (`tune:`), in words
+  // What differs run to run, in words ("over flights and noise"); empty: the
+  // predictors' seeds only.
+  std::string varied;
+  // One row per run, predictor and horizon: enough to recompute each test.
+  struct RunRow {
+    int run = 0;
+    std::string predictor;
+    int horizon = 1;
+    std::uint64_t seed = 0;                 // the run's noise and truth seed
+    std::optional<double> predictor_seed;   // a seeded predictor's
+    std::size_t scored = 0, common = 0, any = 0;
+    double rmse_3d = 0, max_3d = 0;         // on the common samples (NaN: none)
+    double own_rmse_3d = 0;                 // on its own scored samples
+    std::optional<double> coverage_95;
+  };
+  std::vector<RunRow> per_run;
 };
 
 // `jobs` runs at a time (0 = one per core); results do not depend on it.

@@ -37,6 +37,11 @@ struct HorizonRun {
   std::vector<bool> covariance_valid;
   metrics::PredictionMetrics against_truth;
   std::optional<metrics::PredictionMetrics> against_measurements;
+  // Against the truth on the common samples: those every predictor of the
+  // run scored at this horizon (RunResult::common), so that no predictor's
+  // figure rests on samples another abstained on. Set where the run has
+  // two or more predictors; comparisons use it, against_truth is its own.
+  std::optional<metrics::PredictionMetrics> on_common;
   // Row k: where its region came from (own, calibrated, corrected, whole
   // space, none), decided per prediction.
   std::vector<predictor::RegionSource> region_source;
@@ -112,9 +117,20 @@ struct RunResult {
   Series series;
   std::vector<int> horizons; // scored, ascending, 1 first
   std::vector<PredictorRun> predictors;
+  // Per horizon (as `horizons`): row k is common if every predictor scored
+  // it (scored_rows), and scored by any if any did; empty with one predictor.
+  std::vector<std::vector<bool>> common, scored_by_any;
+  std::size_t common_count(std::size_t horizon) const;
+  std::size_t any_count(std::size_t horizon) const;
   // Why each predictor that scored nothing did, in words (PredictorRun::unscored).
   std::vector<std::string> unscored() const;
 };
+
+// The rows `h` scores against the truth: from first_scored, predicted, truth valid.
+std::vector<bool> scored_rows(const HorizonRun &h, const Series &series);
+// Sets result.common, scored_by_any and each horizon's on_common (two or
+// more predictors; a no-op otherwise).
+void score_common_samples(RunResult &result);
 
 // The scenario with the seed, noise seeds and every predictor's seed made
 // explicit (a predictor's seed, unless given: predictor::predictor_seed of the
@@ -133,6 +149,10 @@ RunResult run_scenario(const Scenario &scenario, const RunOptions &options = {})
 // first_scored, truth valid), in time order.
 std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
                                                const Series &series);
+// The same on the rows of `rows` only (a run's common samples).
+std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
+                                               const Series &series,
+                                               const std::vector<bool> &rows);
 // Throws ScenarioError if n samples x `predictors` x `horizons` of d-axis
 // predictions with covariances need more than kMaxPredictionBytes.
 void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
