@@ -56,7 +56,12 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
   const auto &s = r.series;
   const int d = static_cast<int>(s.axes.size());
   const int block = std::max(1, r.resolved.metrics.options.block);
-  const int rows = static_cast<int>(r.horizons.size());
+  // At most 8 panels, the horizons spread evenly from the first to the last.
+  const std::size_t n = r.horizons.size(), shown = std::min<std::size_t>(n, 8);
+  std::vector<std::size_t> panel(shown);
+  for (std::size_t j = 0; j < shown; ++j)
+    panel[j] = shown < 2 ? j : (j * (n - 1) + (shown - 1) / 2) / (shown - 1);
+  const int rows = static_cast<int>(shown);
   const int h = size.height / std::max(rows, 1);
   // The band a block average of a consistent predictor lies in, 95 % of the time.
   const auto [band_lo, band_hi] = metrics::nees_interval(block, d);
@@ -70,7 +75,7 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
     std::vector<std::vector<double>> times(r.predictors.size()), values(r.predictors.size());
     std::vector<double> all = {lg(band_lo), lg(band_hi)};
     for (std::size_t p = 0; p < r.predictors.size(); ++p) {
-      const auto &hr = r.predictors[p].horizons[i];
+      const auto &hr = r.predictors[p].horizons[panel[static_cast<std::size_t>(i)]];
       if (hr.covariance.size() == 0)
         continue;
       // NEES only of a predictor's own Gaussian: a calibrated region's means
@@ -100,7 +105,7 @@ cv::Mat nees_plot(const RunResult &r, cv::Size size) {
     const auto ticks = nice_ticks(s.t.front(), s.t.back());
     for (double t : ticks)
       xt.emplace_back(t, format_tick(t, ticks.size() > 1 ? ticks[1] - ticks[0] : 1));
-    const int horizon = r.horizons[i];
+    const int horizon = r.horizons[panel[static_cast<std::size_t>(i)]];
     const std::string title =
         i == 0 ? fmt::format("{}: NEES, mean of {} samples (log), h = {}; grey: its 95 % band",
                              r.scenario, block, horizon)

@@ -204,8 +204,11 @@ expect:
   const auto r = run_scenario(sc);
   const auto out = evaluate_expectations(sc, r);
   ASSERT_EQ(out.size(), 6u);
-  const double cv = r.predictors[1].next().against_truth.rmse_3d;
-  const double persistence = r.predictors[0].next().against_truth.rmse_3d;
+  // Relative bounds compare on the samples both scored (the common ones):
+  // there the ratio differs from that of each one's own RMSE.
+  const double cv = r.predictors[1].next().on_common->rmse_3d;
+  const double persistence = r.predictors[0].next().on_common->rmse_3d;
+  ASSERT_NE(r.predictors[0].next().against_truth.scored, r.predictors[0].next().on_common->scored);
   ASSERT_LT(cv, 0.5 * persistence);
   EXPECT_TRUE(out[0].passed) << out[0].message;
   EXPECT_EQ(out[0].subject, "rmse_3d / persistence");

@@ -223,10 +223,33 @@ TEST(Horizons, BadListsAreRefusedAtTheirLineAndColumn) {
   EXPECT_EQ(error_of(head + "{horizons: [2.5]}\n"),
             "s.yaml:3:22: a horizon must be a whole number, got '2.5'");
   EXPECT_EQ(error_of(head + "{horizons: []}\n"),
-            "s.yaml:3:21: metrics horizons needs 1 to 16 entries, got 0");
+            "s.yaml:3:21: metrics horizons needs 1 to 128 entries, got 0");
   EXPECT_EQ(error_of(head + "{horizons_s: [-1]}\n"),
             "s.yaml:3:24: a horizon in seconds must be in (0, 1e7], got -1");
   EXPECT_EQ(error_of(head + "{horizons: 5}\n"), "s.yaml:3:21: metrics horizons must be a list");
+  std::string many = "[1";
+  for (int h = 2; h <= 129; ++h)
+    many += ", " + std::to_string(h);
+  EXPECT_EQ(error_of(head + "{horizons: " + many + "]}\n"),
+            "s.yaml:3:21: metrics horizons needs 1 to 128 entries, got 129");
+}
+
+TEST(Horizons, MoreThanSixteenAreScoredEachOnItsOwn) {
+  // 40 horizons (a researcher's every-step curve): each scored, persistence
+  // on a straight line at 3 m per sample off by exactly 3 h m at horizon h.
+  std::string list = "[1";
+  for (int h = 2; h <= 40; ++h)
+    list += ", " + std::to_string(h);
+  const auto sc = parse_scenario(
+      "name: t\nsource: {type: kinematic, model: cv, process_noise: 0, position: [0, 0, 0], "
+      "velocity: [3, 0, 0]}\nsampling: {interval: 1, samples: 120}\npredictors: [{type: "
+      "persistence}]\nmetrics: {warmup: 5, horizons: " +
+          list + "]}\noutputs: {plots: false, video: false}\n",
+      "s.yaml");
+  const auto r = run_scenario(sc);
+  ASSERT_EQ(r.horizons.size(), 40u);
+  for (const auto &h : r.predictors[0].horizons)
+    EXPECT_NEAR(h.against_truth.rmse_3d, 3.0 * h.horizon, 1e-9) << "horizon " << h.horizon;
 }
 
 TEST(Horizons, OutputsHoldEveryHorizonInFixedColumns) {

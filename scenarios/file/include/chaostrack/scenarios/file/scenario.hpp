@@ -142,7 +142,9 @@ struct SensorSpec {
 // resolved scenario lists them in samples). Horizon 1, the next sample, is
 // always scored.
 constexpr int kMaxHorizon = 10000;       // samples
-constexpr std::size_t kMaxHorizons = 16; // entries of the list
+// Entries of the list: each costs a prediction matrix per predictor, which
+// check_prediction_memory bounds; nees.png draws at most 8 of them.
+constexpr std::size_t kMaxHorizons = 128;
 struct MetricsSpec {
   metrics::MetricOptions options;
   bool against_measurements = false;
