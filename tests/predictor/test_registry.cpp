@@ -2,8 +2,8 @@
 // a built-in one in YAML, runs, sweeps and comparison experiments.
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
-#include "chaostrack/scenarios/run/runner.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "consumer/alpha_beta.hpp"
 #include "registry_fixture.hpp"

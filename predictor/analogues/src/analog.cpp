@@ -117,10 +117,9 @@ void AnalogPredictor::prepare(const RunInfo &info) {
   late_ = std::max(0, info.late_samples);
   // The libraries' columns (windows and their futures) stay within 1 GiB.
   const double columns = o_.library + pending_limit(o_.library) + 2;
-  const double bytes =
-      8.0 * columns *
-      (static_cast<double>(features_) * static_cast<double>(tiers_.size()) +
-       static_cast<double>(dimension_) * horizon_);
+  const double bytes = 8.0 * columns *
+                       (static_cast<double>(features_) * static_cast<double>(tiers_.size()) +
+                        static_cast<double>(dimension_) * horizon_);
   if (bytes > 1024.0 * 1024 * 1024)
     throw std::invalid_argument(fmt::format(
         "analog: {} libraries of {} windows with futures to {} samples ahead need {:.1f} GiB "

@@ -157,7 +157,8 @@ CompareReport compare_sweeps(const fs::path &now_dir, const fs::path &base_dir,
     if (!test || test->seeds < 5 || test->identical) {
       row.note = !test || test->seeds < 5
                      ? fmt::format("too few common seeds to tell ({} < 5)", mine.size())
-                     : "every seed gave the same ratio (the seeds do not vary what tells these apart): no test";
+                     : "every seed gave the same ratio (the seeds do not vary what tells these "
+                       "apart): no test";
       row.status = beyond_up || beyond_down ? ChangeStatus::unmeasured : ChangeStatus::same;
     } else {
       row.note = fmt::format("{} seeds, ratio {:.4g}, t p = {:.3g}", test->seeds, test->rmse_ratio,

@@ -351,10 +351,10 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
         if (p.parameters.has("seed"))
           row.predictor_seed = p.parameters.number("seed", 0);
         row.scored = h.against_truth.scored;
-        row.common = results[k].common.empty() ? h.against_truth.scored
-                                               : results[k].common_count(i);
-        row.any = results[k].scored_by_any.empty() ? h.against_truth.scored
-                                                   : results[k].any_count(i);
+        row.common =
+            results[k].common.empty() ? h.against_truth.scored : results[k].common_count(i);
+        row.any =
+            results[k].scored_by_any.empty() ? h.against_truth.scored : results[k].any_count(i);
         row.rmse_3d = m.scored > 0 ? m.rmse_3d : std::nan("");
         row.max_3d = m.scored > 0 ? m.max_error_3d : std::nan("");
         row.own_rmse_3d = h.against_truth.scored > 0 ? h.against_truth.rmse_3d : std::nan("");

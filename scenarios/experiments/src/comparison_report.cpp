@@ -84,12 +84,11 @@ std::string comparison_markdown(const ComparisonReport &r) {
                         cell(pv.rmse), cell(row.mape[a].mean), cell(pv.mape), cell(row.r2[a].mean),
                         cell(pv.r2));
     }
-  md +=
-      fmt::format("\n| predictor | scored | {} (sd over runs) | against the best, over the runs "
-                  "| largest {} (worst run) | paper | errors > {} | paper | step time, us | "
-                  "paper, us |\n"
-                  "|---|---|---|---|---|---|---|---|---|---|\n",
-                  rmse_name(r), error_name(r), r.threshold);
+  md += fmt::format("\n| predictor | scored | {} (sd over runs) | against the best, over the runs "
+                    "| largest {} (worst run) | paper | errors > {} | paper | step time, us | "
+                    "paper, us |\n"
+                    "|---|---|---|---|---|---|---|---|---|---|\n",
+                    rmse_name(r), error_name(r), r.threshold);
   for (const auto &row : r.rows) {
     const auto paper = [&](auto member) -> std::optional<double> {
       return row.paper ? (*row.paper).*member : std::nullopt;

@@ -179,16 +179,15 @@ std::vector<bool> scored_rows(const HorizonRun &h, const Series &s) {
 }
 
 std::size_t RunResult::common_count(std::size_t i) const {
-  return i < common.size() ? static_cast<std::size_t>(
-                                 std::count(common[i].begin(), common[i].end(), true))
-                           : 0;
+  return i < common.size()
+             ? static_cast<std::size_t>(std::count(common[i].begin(), common[i].end(), true))
+             : 0;
 }
 
 std::size_t RunResult::any_count(std::size_t i) const {
-  return i < scored_by_any.size()
-             ? static_cast<std::size_t>(
-                   std::count(scored_by_any[i].begin(), scored_by_any[i].end(), true))
-             : 0;
+  return i < scored_by_any.size() ? static_cast<std::size_t>(std::count(
+                                        scored_by_any[i].begin(), scored_by_any[i].end(), true))
+                                  : 0;
 }
 
 void score_common_samples(RunResult &result) {

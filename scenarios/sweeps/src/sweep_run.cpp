@@ -25,8 +25,8 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
   // The case's own streams: derived from its seed and the predictor's name
   // (unique in a sweep), the same at every noise setting (common random numbers).
   if (predictor::predictor_registry().at(spec.type).seeded() && !spec.parameters.has("seed"))
-    spec.parameters.set("seed",
-                        static_cast<double>(predictor::predictor_seed(c.seed, spec.display_name())));
+    spec.parameters.set(
+        "seed", static_cast<double>(predictor::predictor_seed(c.seed, spec.display_name())));
   s.predictors = {spec};
   if (auto &radar = s.sensor.radar) { // sigma is the range's; the angles follow (load_sweep: > 0)
     const double scale = c.sigma / radar->range_sigma;

@@ -421,11 +421,11 @@ outputs: {plots: false, video: false}
   const auto &g = r.predictors[0].horizons[1].regions;
   ASSERT_GT(g.finite, 0u);
   ASSERT_NE(g.sharpness_95, g.interval_score);
-  for (const auto &[metric, value] : std::vector<std::pair<std::string, double>>{
-           {"sharpness_95", g.sharpness_95},
-           {"interval_score", g.interval_score},
-           {"whole_space_share", g.whole_space_share()},
-           {"region_rests_on", g.rests_on()}}) {
+  for (const auto &[metric, value] :
+       std::vector<std::pair<std::string, double>>{{"sharpness_95", g.sharpness_95},
+                                                   {"interval_score", g.interval_score},
+                                                   {"whole_space_share", g.whole_space_share()},
+                                                   {"region_rests_on", g.rests_on()}}) {
     SCOPED_TRACE(metric);
     auto with = sc;
     Expectation x;

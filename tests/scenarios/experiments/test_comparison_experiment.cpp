@@ -59,9 +59,9 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
     Scenario s = e.scenario;
     // Run r's seed of predictor 0: derived from the experiment's seed and its
     // name (Seeds tests the derivation).
-    s.predictors[0].parameters.set(
-        "seed", static_cast<double>(chaostrack::predictor::predictor_seed(
-                    e.seed, s.predictors[0].display_name(), r)));
+    s.predictors[0].parameters.set("seed",
+                                   static_cast<double>(chaostrack::predictor::predictor_seed(
+                                       e.seed, s.predictors[0].display_name(), r)));
     const auto run = run_scenario(s);
     rmse_x.push_back(run.predictors[0].next().against_truth.axes[0].rmse);
     rmse_3d.push_back(run.predictors[0].next().against_truth.rmse_3d);
@@ -130,10 +130,9 @@ TEST(ComparisonExperiment, AveragesOverRunsSeededOneByOne) {
   EXPECT_EQ(worse.horizons[0].across_runs->seeds, 3u);
   EXPECT_EQ(worse.horizons[0].verdict, "too few seeds to tell (3 < 5)");
   const std::string md = comparison_markdown(report);
-  EXPECT_NE(
-      md.find("| 3-D RMSE, h = 25 (sd) | scored | against " + lstm.horizons[2].best +
-              " | NEES, coverage |"),
-      std::string::npos)
+  EXPECT_NE(md.find("| 3-D RMSE, h = 25 (sd) | scored | against " + lstm.horizons[2].best +
+                    " | NEES, coverage |"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("| best |"), std::string::npos);
 }

@@ -596,9 +596,9 @@ TEST_F(CommonSamples, EveryPredictorIsScoredWhereAllScoredWithItsOwnCountBeside)
   double sum = 0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < r.common[0].size(); ++k) {
-    const bool both = static_cast<int>(k) >= std::max(persistence.first_scored,
-                                                      abstains.first_scored) &&
-                      r.series.truth_valid[k] && persistence.predicted[k] && abstains.predicted[k];
+    const bool both =
+        static_cast<int>(k) >= std::max(persistence.first_scored, abstains.first_scored) &&
+        r.series.truth_valid[k] && persistence.predicted[k] && abstains.predicted[k];
     ASSERT_EQ(r.common[0][k], both) << "row " << k;
     if (both) {
       sum += (persistence.prediction.row(k) - r.series.truth.row(k)).squaredNorm();

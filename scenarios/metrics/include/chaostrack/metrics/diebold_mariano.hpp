@@ -40,8 +40,8 @@ int newey_west_lags(std::size_t samples, int horizon);
 // the largest |d|) is a copy, not a replication: left out and counted, so
 // that 50 copies of one run test as one. nullopt for fewer than 2
 // differentials or a variance that rounding explains (a standard deviation
-// below kConstantTolerance times the mean |d|: constant losses). Throws std::invalid_argument for negative lags, a horizon < 1 or a
-// non-finite value.
+// below kConstantTolerance times the mean |d|: constant losses). Throws std::invalid_argument for
+// negative lags, a horizon < 1 or a non-finite value.
 std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<double>> &segments,
                                               int lags, int horizon = 1);
 

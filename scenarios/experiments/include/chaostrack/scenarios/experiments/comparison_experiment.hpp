@@ -93,7 +93,7 @@ struct ComparisonRow {
   Spread rmse_3d, max_3d, fraction_above, step_us; // step_us: each run's mean step time
   // The figures above are on the common samples at horizon 1 (as horizons[0]).
   double scored = 0, common = 0, any = 0;
-  std::vector<HorizonSpread> horizons;             // every horizon scored, 1 first
+  std::vector<HorizonSpread> horizons; // every horizon scored, 1 first
   std::optional<PaperValues> paper;
 };
 
@@ -112,11 +112,11 @@ struct ComparisonReport {
     int run = 0;
     std::string predictor;
     int horizon = 1;
-    std::uint64_t seed = 0;                 // the run's noise and truth seed
-    std::optional<double> predictor_seed;   // a seeded predictor's
+    std::uint64_t seed = 0;               // the run's noise and truth seed
+    std::optional<double> predictor_seed; // a seeded predictor's
     std::size_t scored = 0, common = 0, any = 0;
-    double rmse_3d = 0, max_3d = 0;         // on the common samples (NaN: none)
-    double own_rmse_3d = 0;                 // on its own scored samples
+    double rmse_3d = 0, max_3d = 0; // on the common samples (NaN: none)
+    double own_rmse_3d = 0;         // on its own scored samples
     std::optional<double> coverage_95;
   };
   std::vector<RunRow> per_run;

@@ -141,7 +141,7 @@ struct SensorSpec {
 // to the nearest whole number of sample intervals, ties up, at least 1; the run's
 // resolved scenario lists them in samples). Horizon 1, the next sample, is
 // always scored.
-constexpr int kMaxHorizon = 10000;       // samples
+constexpr int kMaxHorizon = 10000; // samples
 // Entries of the list: each costs a prediction matrix per predictor, which
 // check_prediction_memory bounds; nees.png draws at most 8 of them.
 constexpr std::size_t kMaxHorizons = 128;

@@ -151,8 +151,7 @@ std::vector<double> squared_error_differential(const HorizonRun &a, const Horizo
                                                const Series &series);
 // The same on the rows of `rows` only (a run's common samples).
 std::vector<double> squared_error_differential(const HorizonRun &a, const HorizonRun &b,
-                                               const Series &series,
-                                               const std::vector<bool> &rows);
+                                               const Series &series, const std::vector<bool> &rows);
 // Throws ScenarioError if n samples x `predictors` x `horizons` of d-axis
 // predictions with covariances need more than kMaxPredictionBytes.
 void check_prediction_memory(const std::string &scenario, std::size_t n, std::size_t predictors,
