@@ -96,10 +96,12 @@ int experiment_command(const std::vector<std::string> &args) {
       write_comparison_report(report, dir);
       if (const auto plot = render::write_anees_plot(report, dir))
         std::cout << fmt::format("  Monte Carlo NEES -> {}\n", plot->string());
+      if (const auto plot = render::write_truths_plot(report, dir))
+        std::cout << fmt::format("  the runs' flights -> {}\n", plot->string());
       const std::string table = comparison_markdown(report);
       std::cout << table
                 << fmt::format("\n-> {0}/table.md, {0}/table.csv, {0}/summary.csv, "
-                               "{0}/index.html\n",
+                               "{0}/runs.csv, {0}/index.html\n",
                                dir);
       CiOutputs ci;
       ci.title = report.name;

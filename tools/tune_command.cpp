@@ -48,6 +48,7 @@ int tune_command(const std::vector<std::string> &args) {
   std::vector<std::string> bounds, plugins, python_files;
   double split = 0.5;
   int budget = 60;
+  std::string vary = "noise";
   po::options_description d(
       "chaostrack tune SCENARIO.yaml --predictor SPEC --params a,b [options]\n\n"
       "Fits the named numeric parameters of any predictor type (built-in, plugin, external,\n"
@@ -72,6 +73,9 @@ int tune_command(const std::vector<std::string> &args) {
       "algorithm", po::value(&algorithm)->default_value(algorithm),
       "bobyqa, neldermead, sbplx, cobyla (local); direct, crs (global)")(
       "budget", po::value(&budget)->default_value(budget), "evaluations at most")(
+      "vary", po::value(&vary)->default_value(vary),
+      "noise: each seed its noise on the scenario's flight; all: each seed also its own flight "
+      "(random maneuvers redrawn, the initial state and waypoints within the default spreads)")(
       "bounds", po::value(&bounds)->composing(), "narrow a range: NAME=LO:HI (repeatable)")(
       "out", po::value(&out), "output directory (default results/tune-<scenario>)")(
       "plugin", po::value(&plugins)->composing(),
@@ -120,6 +124,7 @@ int tune_command(const std::vector<std::string> &args) {
     t.split = split;
     t.algorithm = algorithm;
     t.budget = budget;
+    t.vary = vary;
     for (const auto &b : bounds) {
       const auto eq = b.find('='), colon = b.find(':');
       if (eq == std::string::npos || colon == std::string::npos || colon < eq)

@@ -82,4 +82,33 @@ std::optional<std::filesystem::path> write_anees_plot(const scenarios::Compariso
   return path;
 }
 
+std::optional<std::filesystem::path> write_truths_plot(const scenarios::ComparisonReport &r,
+                                                       const std::filesystem::path &dir) {
+  std::vector<double> xs, ys;
+  for (const auto &run : r.truths)
+    for (const auto &[x, y] : run) {
+      xs.push_back(x);
+      ys.push_back(y);
+    }
+  if (xs.size() < 2)
+    return std::nullopt;
+  const int width = 900, height = 800;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const Axes axes({0, 0, width, height}, data_range(xs), data_range(ys));
+  axes.frame(image,
+             fmt::format("{}: the truth of each of its {} runs, x-y", r.name, r.truths.size()),
+             "x (m)", "y (m)");
+  for (std::size_t k = 0; k < r.truths.size(); ++k) {
+    std::vector<double> x, y;
+    for (const auto &[a, b] : r.truths[k]) {
+      x.push_back(a);
+      y.push_back(b);
+    }
+    axes.line(image, x, y, predictor_colour(k), 1);
+  }
+  const auto path = dir / "truths.png";
+  write_png(path, image);
+  return path;
+}
+
 } // namespace chaostrack::render

@@ -68,15 +68,6 @@ const metrics::PredictionMetrics &common_metrics(const HorizonRun &h) {
   return h.on_common ? *h.on_common : h.against_truth;
 }
 
-// What the runs of `e` differ in, in words.
-std::string varied_in_words(const ComparisonExperiment &e) {
-  if (e.vary != "all")
-    return "the runs vary the predictors' seeds only: one flight, one noise draw";
-  return std::holds_alternative<KinematicSource>(e.scenario.source)
-             ? "over flights and noise: each run its own noise draw and random-maneuver flight"
-             : "over noise on one flight: each run its own noise draw";
-}
-
 } // namespace
 
 ComparisonExperiment load_comparison_experiment(const std::filesystem::path &path) {
@@ -85,7 +76,7 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
   const YAML::Node root = detail::load_yaml_map(r, path, "experiment");
   r.expect_map(root, "the experiment",
                {"experiment", "name", "description", "scenario", "runs", "seed", "vary",
-                "predictors", "paper", "expect"});
+                "variation", "predictors", "paper", "expect"});
   if (r.text(root, "experiment", "") != "comparison")
     r.fail(root, "this file is not a comparison experiment (experiment: comparison)");
   ComparisonExperiment e;
@@ -101,6 +92,13 @@ ComparisonExperiment load_comparison_experiment(const std::filesystem::path &pat
   }
   e.runs = r.whole(root, "runs", e.runs, 1, 100000);
   e.vary = r.choice(root, "vary", e.vary, {"predictors", "all"});
+  e.variation = read_variation(r, root["variation"]);
+  if (root["variation"] && e.vary != "all")
+    r.fail(root["variation"], "variation spreads the flights of vary: all; this file has vary: "
+                              "predictors (one flight)");
+  if (e.vary == "all" && what_varies(e.scenario, e.variation).empty())
+    r.fail(root["vary"], "vary: all varies no flight of this source with these spreads (all 0): "
+                         "give a spread in variation, or vary: predictors");
   if (const auto seed = r.optional_seed(root, "seed"))
     e.seed = *seed;
   const int axes = scenario_axes(e.scenario);
@@ -235,8 +233,10 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     }
     s.outputs = {false, false, false, false};
     RunOptions options;
-    if (e.vary == "all") // run k's noise and truth seeds, derived as a sweep's are
+    if (e.vary == "all") { // run k's noise seeds, derived as a sweep's are, and its flight
       options.seed = sim::derive_seed(e.seed, static_cast<std::uint64_t>(k));
+      s = vary_flight(s, e.variation, *options.seed);
+    }
     results[k] = run_scenario(s, options);
   };
   tbb::task_arena arena(jobs == 0 ? tbb::task_arena::automatic : jobs);
@@ -337,7 +337,19 @@ ComparisonReport run_comparison_experiment(const ComparisonExperiment &e, int jo
     report.rows.push_back(std::move(row));
   }
   add_diebold_mariano(report, results);
-  report.varied = varied_in_words(e);
+  report.varied = e.vary == "all" ? varied_in_words(e.scenario, e.variation, true)
+                                  : "the runs vary the predictors' seeds only: one flight, one "
+                                    "noise draw";
+  for (const auto &result : results) {
+    const auto &truth = result.series.truth;
+    const Eigen::Index n = truth.rows(), step = std::max<Eigen::Index>(1, n / 2000);
+    std::vector<std::pair<double, double>> xy;
+    if (truth.cols() >= 2)
+      for (Eigen::Index k = 0; k < n; k += step)
+        if (result.series.truth_valid[static_cast<std::size_t>(k)])
+          xy.emplace_back(truth(k, 0), truth(k, 1));
+    report.truths.push_back(std::move(xy));
+  }
   for (int k = 0; k < e.runs; ++k)
     for (const auto &p : results[k].predictors)
       for (std::size_t i = 0; i < p.horizons.size(); ++i) {

@@ -148,6 +148,8 @@ void emit_source(YAML::Emitter &out, const Source &source) {
           << YAML::EndMap;
     if (c.max_gap)
       out << YAML::Key << "max_gap" << YAML::Value << num(*c.max_gap);
+    if (c.start_share)
+      out << YAML::Key << "start_share" << YAML::Value << num(*c.start_share);
   }
   out << YAML::EndMap;
 }

@@ -237,12 +237,14 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   s.format = format;
   const std::string what = fmt::format("source ({})", format);
   if (format == "csv")
-    r.expect_map(node, what,
-                 {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap"});
+    r.expect_map(
+        node, what,
+        {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap", "start_share"});
   else if (format == "igc")
-    r.expect_map(node, what, {"type", "file", "altitude", "resample", "origin", "max_gap"});
+    r.expect_map(node, what,
+                 {"type", "file", "altitude", "resample", "origin", "max_gap", "start_share"});
   else
-    r.expect_map(node, what, {"type", "file", "resample", "origin", "max_gap"});
+    r.expect_map(node, what, {"type", "file", "resample", "origin", "max_gap", "start_share"});
   if (!node["file"])
     r.fail(node, fmt::format("{} needs file: path/to/track.{}", what, format));
   s.file = r.text(node["file"], "file");
@@ -287,6 +289,8 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   }
   if (node["max_gap"])
     s.max_gap = r.bounded(node, "max_gap", 0, 0, kInf, sim::Quantity::time, true);
+  if (node["start_share"])
+    s.start_share = r.bounded(node, "start_share", 0, 0, 1, false, true);
   return s;
 }
 

@@ -140,10 +140,20 @@ SourceTruth lorenz_truth(const Scenario &sc, const LorenzSource *l,
 SourceTruth recorded_truth(const Scenario &sc, const CsvSource &c, const RunOptions &options) {
   SourceTruth source;
   const auto path = sc.base_directory / c.file;
-  const auto track =
-      c.format == "igc"   ? load_track_igc(path, parse_igc_altitude(c.altitude), c.origin)
-      : c.format == "gpx" ? load_track_gpx(path, c.origin)
-                          : load_track_csv(path, {c.columns, c.column_map, c.time_unit}, c.origin);
+  auto track = c.format == "igc" ? load_track_igc(path, parse_igc_altitude(c.altitude), c.origin)
+               : c.format == "gpx"
+                   ? load_track_gpx(path, c.origin)
+                   : load_track_csv(path, {c.columns, c.column_map, c.time_unit}, c.origin);
+  if (c.start_share && *c.start_share > 0) { // a seeded cut: from that share of its duration on
+    const double from = track.t.front() + *c.start_share * (track.t.back() - track.t.front());
+    const auto first = static_cast<long>(
+        std::lower_bound(track.t.begin(), track.t.end(), from - 1e-9) - track.t.begin());
+    if (track.t.size() - static_cast<std::size_t>(first) < 2)
+      throw ScenarioError(fmt::format("{}: start_share {:g} leaves fewer than 2 samples of {}",
+                                      sc.name, *c.start_share, path.string()));
+    track.t.erase(track.t.begin(), track.t.begin() + first);
+    track.position.erase(track.position.begin(), track.position.begin() + first);
+  }
   // Times read as seconds that step like milliseconds (or far finer than a
   // tracker samples) are most likely a unit mistake: said, not guessed.
   const double step = median_step(track.t);

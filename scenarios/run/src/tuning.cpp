@@ -74,6 +74,8 @@ void TuneSettings::validate() const {
     throw std::invalid_argument(fmt::format("xtol_rel must be > 0, got {}", xtol_rel));
   if (!(split > 0 && split < 1))
     throw std::invalid_argument(fmt::format("the split must be in (0, 1), got {}", split));
+  if (vary != "noise" && vary != "all")
+    throw std::invalid_argument(fmt::format("vary must be noise or all, got '{}'", vary));
   algorithm_of(algorithm);
   if (train_seeds.empty() || test_seeds.empty())
     throw std::invalid_argument("the training and the test seeds must not be empty");
@@ -170,8 +172,9 @@ predictor::PredictorSpec with_values(const predictor::PredictorSpec &spec,
 // The objective of `spec` on one seed (or the track): the weighted terms.
 double objective_of(const Scenario &base, const predictor::PredictorSpec &spec,
                     const std::vector<ObjectiveTerm> &terms, std::optional<std::uint64_t> seed,
-                    std::optional<int> samples, int scored_from, double *rmse) {
-  Scenario s = base;
+                    std::optional<int> samples, int scored_from, double *rmse,
+                    const FlightVariation *vary) {
+  Scenario s = vary && seed ? vary_flight(base, *vary, *seed) : base;
   s.predictors = {spec};
   s.expect.clear();
   s.metrics.options.warmup = std::max(s.metrics.options.warmup, scored_from);
@@ -223,6 +226,7 @@ void refuse_unused(const Scenario &base, const TuneSettings &settings,
 // The test: both settings on the test seeds, or the rest of the track.
 void test_settings(TuneReport &report, const TuneSettings &settings, const Scenario &base,
                    const std::vector<ObjectiveTerm> &terms, int test_from) {
+  const FlightVariation *flights = settings.vary == "all" ? &settings.variation : nullptr;
   const std::vector<std::optional<std::uint64_t>> test =
       report.recorded ? std::vector<std::optional<std::uint64_t>>{std::nullopt}
                       : std::vector<std::optional<std::uint64_t>>(settings.test_seeds.begin(),
@@ -241,7 +245,7 @@ void test_settings(TuneReport &report, const TuneSettings &settings, const Scena
       (tuned ? report.test_objective_tuned : report.test_objective_given)[i] =
           objective_of(base, tuned ? report.tuned : report.given, terms, test[i],
                        report.recorded ? std::nullopt : settings.max_samples, test_from,
-                       &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i]);
+                       &(tuned ? report.test_rmse_tuned : report.test_rmse_given)[i], flights);
     } catch (const std::exception &) {
       // stays +inf: said in the verdict
     }
@@ -290,6 +294,15 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
   report.algorithm = settings.algorithm;
   report.objective = settings.objective;
   report.recorded = recorded(scenario);
+  if (settings.vary == "all" && report.recorded)
+    throw std::invalid_argument("--vary all: a recorded track is split into training and test "
+                                "parts, not varied per seed; give no --vary");
+  if (settings.vary == "all" && what_varies(scenario, settings.variation).empty())
+    throw std::invalid_argument(
+        fmt::format("--vary all varies no flight of {} with these spreads", scenario.name));
+  report.varied = report.recorded
+                      ? "the first part of one recording, tested on the rest"
+                      : varied_in_words(scenario, settings.variation, settings.vary == "all");
   report.given = settings.predictor;
   report.parameters = search_space(settings);
 
@@ -314,6 +327,7 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
                       : std::vector<std::optional<std::uint64_t>>(settings.train_seeds.begin(),
                                                                   settings.train_seeds.end());
   refuse_unused(base, settings, train.front());
+  const FlightVariation *flights = settings.vary == "all" ? &settings.variation : nullptr;
 
   const auto evaluate = [&](const std::vector<double> &values) {
     TuneEvaluation e;
@@ -325,7 +339,8 @@ TuneReport tune(const Scenario &scenario, const TuneSettings &settings,
     std::vector<std::exception_ptr> bad_input(train.size());
     tbb::parallel_for(std::size_t{0}, train.size(), [&](std::size_t i) {
       try {
-        e.per_seed[i] = objective_of(base, spec, terms, train[i], train_samples, 0, nullptr);
+        e.per_seed[i] =
+            objective_of(base, spec, terms, train[i], train_samples, 0, nullptr, flights);
       } catch (const std::invalid_argument &) {
         bad_input[i] = std::current_exception();
       } catch (const std::exception &x) {

@@ -132,7 +132,7 @@ Sweep load_sweep(const std::filesystem::path &path) {
   const YAML::Node root = detail::load_yaml_map(r, path, "sweep");
   r.expect_map(root, "the sweep",
                {"experiment", "name", "description", "plugins", "scenarios", "predictors", "grid",
-                "list", "seeds", "noise", "breakdown_factor", "expect"});
+                "list", "seeds", "noise", "breakdown_factor", "expect", "vary", "variation"});
   if (r.text(root, "experiment", "") != "sweep")
     r.fail(root, "this file is not a sweep (experiment: sweep)");
   Sweep s;
@@ -141,6 +141,11 @@ Sweep load_sweep(const std::filesystem::path &path) {
     r.fail(root["name"] ? root["name"] : root,
            "name must be non-empty, without '/' (it names the output folder)");
   s.description = r.text(root, "description", "");
+  s.vary = r.choice(root, "vary", s.vary, {"noise", "all"});
+  s.variation = read_variation(r, root["variation"]);
+  if (root["variation"] && s.vary != "all")
+    r.fail(root["variation"], "variation spreads the flights of vary: all; this sweep has vary: "
+                              "noise (one flight per scenario)");
   s.plugins = detail::read_plugins(r, root["plugins"], path.parent_path());
   const auto list = root["scenarios"];
   if (!list)
@@ -335,6 +340,15 @@ Sweep load_sweep(const std::filesystem::path &path) {
                       c.seed));
     if (c.detection_probability || c.delay) // only then: older sweeps keep their fingerprints
       f.add(fmt::format("{} {}", c.detection_probability.value_or(-1.0), c.delay.value_or(-1.0)));
+  }
+  if (s.vary == "all") { // only then: older sweeps keep their fingerprints
+    f.add(fmt::format("vary all {} {} {} {} {}", s.variation.position, s.variation.heading,
+                      s.variation.waypoints, s.variation.lorenz, s.variation.track_start));
+    for (std::size_t i = 0; i < s.scenarios.size(); ++i)
+      if (what_varies(s.scenarios[i], s.variation).empty())
+        r.fail(root["vary"], fmt::format("vary: all varies no flight of scenario {} ({}) with "
+                                         "these spreads: give a spread in variation",
+                                         i + 1, s.scenarios[i].name));
   }
   s.fingerprint = fmt::format("{:016x}", f.h);
   return s;

@@ -17,7 +17,9 @@
 namespace chaostrack::scenarios {
 
 Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
-  Scenario s = sweep.scenarios.at(c.scenario);
+  Scenario s = sweep.vary == "all"
+                   ? vary_flight(sweep.scenarios.at(c.scenario), sweep.variation, c.seed)
+                   : sweep.scenarios.at(c.scenario);
   const SweepPredictor &p = sweep.predictors.at(c.predictor);
   predictor::PredictorSpec spec = p.spec;
   for (const auto &key : p.follow_sigma)

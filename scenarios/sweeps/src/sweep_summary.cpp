@@ -267,6 +267,9 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   s.name = sweep.name;
   s.cases = static_cast<int>(sweep.cases.size());
   s.breakdown_factor = sweep.breakdown_factor;
+  s.varied = sweep.scenarios.empty()
+                 ? "over noise on one flight"
+                 : varied_in_words(sweep.scenarios.front(), sweep.variation, sweep.vary == "all");
   for (const auto &p : sweep.predictors)
     if (const auto &t = p.spec.tune)
       s.tuned.push_back(fmt::format("{}: {} tuned for {} on seeds {} before each case",
@@ -488,17 +491,17 @@ std::string versus_best(const SweepPoint &p, const std::string &predictor) {
 } // namespace
 
 std::string sweep_summary_markdown(const SweepSummary &s) {
-  std::string md =
-      fmt::format("## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
-                  "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
-                  "smallest sigma > 0 from which on the median exceeds {:g} x the "
-                  "measurement's own error (sigma; under a radar its converted noise "
-                  "per axis) at every larger sigma; against the best at that sigma, in words, "
-                  "with the pooled RMSE ratio and the paired t test of the per-seed "
-                  "log RMSE ratios, Holm-adjusted over the table (summary.csv also "
-                  "has the Wilcoxon signed-rank p and a bootstrap interval of the "
-                  "ratio); below {} seeds: too few to tell.\n",
-                  s.name, s.completed, s.cases, s.failed, s.breakdown_factor, metrics::kMinSeeds);
+  std::string md = fmt::format(
+      "## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
+      "(m) over the seeds, [10 %, 90 %] in brackets; breaks down at: the "
+      "smallest sigma > 0 from which on the median exceeds {:g} x the "
+      "measurement's own error (sigma; under a radar its converted noise "
+      "per axis) at every larger sigma; against the best at that sigma, in words, "
+      "with the pooled RMSE ratio and the paired t test of the per-seed "
+      "log RMSE ratios, Holm-adjusted over the table (summary.csv also "
+      "has the Wilcoxon signed-rank p and a bootstrap interval of the "
+      "ratio); below {} seeds: too few to tell. The seeds vary: {}.\n",
+      s.name, s.completed, s.cases, s.failed, s.breakdown_factor, metrics::kMinSeeds, s.varied);
   std::string last;
   for (const auto &c : s.curves) {
     const std::string title = c.scenario + setting_name(c);

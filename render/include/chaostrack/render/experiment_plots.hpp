@@ -15,4 +15,10 @@ namespace chaostrack::render {
 std::optional<std::filesystem::path> write_anees_plot(const scenarios::ComparisonReport &report,
                                                       const std::filesystem::path &directory);
 
+// Writes truths.png into `directory`: each run's truth in the horizontal
+// plane, a colour per run, so that a reader sees whether the runs flew one
+// flight or many. Nothing (nullopt) for one-axis truths.
+std::optional<std::filesystem::path> write_truths_plot(const scenarios::ComparisonReport &report,
+                                                       const std::filesystem::path &directory);
+
 } // namespace chaostrack::render

@@ -78,7 +78,8 @@ enum NoiseStream : std::uint64_t {
   kTruthStream = 4, // a random truth (the kinematic source)
   kRadarNoiseStream = 5,
   kDetectionStream = 6,
-  kLatencyStream = 7
+  kLatencyStream = 7,
+  kFlightStream = 8 // a flight varied per run (vary: all)
 };
 
 // Applies, per valid sample: truth + bias + Gaussian (or the radar's converted

@@ -8,6 +8,7 @@
 #include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/metrics/seed_tests.hpp"
+#include "chaostrack/scenarios/file/flight_variation.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
 
 #include <cstdint>
@@ -38,11 +39,12 @@ struct ComparisonExperiment {
   std::uint64_t seed = 1;
   // What differs between runs: "predictors" (the paper's protocol: one
   // flight and its noise, the seeded predictors reseeded each run) or "all"
-  // (each run also its own noise and kinematic truth, from
-  // sim::derive_seed(seed, run)): only then are runs replications of the
-  // data, as the Monte Carlo consistency test and tests across seeds of
-  // deterministic predictors need.
+  // (each run also its own noise, from sim::derive_seed(seed, run), and its
+  // own flight: vary_flight within `variation`): only then are runs
+  // replications of the data, as the Monte Carlo consistency test and tests
+  // across seeds of deterministic predictors need.
   std::string vary = "predictors";
+  FlightVariation variation;
   std::map<std::string, PaperValues> paper; // by our predictor label
   std::vector<Expectation> expect;          // on the means over the runs
 };
@@ -120,6 +122,9 @@ struct ComparisonReport {
     std::optional<double> coverage_95;
   };
   std::vector<RunRow> per_run;
+  // Each run's truth in the horizontal plane (x, y; every sample up to 2000
+  // of them), for truths.png: the flights the runs flew.
+  std::vector<std::vector<std::pair<double, double>>> truths;
 };
 
 // `jobs` runs at a time (0 = one per core); results do not depend on it.

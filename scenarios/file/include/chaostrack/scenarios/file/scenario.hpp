@@ -67,6 +67,9 @@ struct CsvSource {
   // Recorded samples further apart than this are a gap (missing grid samples);
   // default 1.5 sampling intervals, so timestamp jitter is not a gap.
   std::optional<double> max_gap;
+  // The run starts this share of the recording's duration after its first
+  // sample (a varied flight's seeded cut, vary: all); none: at the first.
+  std::optional<double> start_share;
 };
 
 // A truth drawn from a Kalman filter's own motion model (sim/kinematic.hpp):

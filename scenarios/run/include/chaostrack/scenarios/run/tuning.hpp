@@ -8,6 +8,7 @@
 // and the given settings scored side by side on the test seeds (the rest of
 // the track) with the seed-level test of chaostrack::metrics.
 #include "chaostrack/metrics/seed_tests.hpp"
+#include "chaostrack/scenarios/file/flight_variation.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/file/seed_list.hpp"
 
@@ -50,6 +51,10 @@ struct TuneSettings {
   double xtol_rel = 1e-4;           // stop when the step is this small (relative)
   std::optional<int> max_samples;   // every run shortened so (a shortened run tunes so too)
   bool test = true;                 // score both settings on the test seeds after the search
+  // noise: every seed its noise on the scenario's one flight; all: each seed
+  // also its own flight (vary_flight within `variation`), training and test alike.
+  std::string vary = "noise";
+  FlightVariation variation;
   // Throws std::invalid_argument naming the problem (see tune()).
   void validate() const;
 };
@@ -71,6 +76,7 @@ struct TuneEvaluation {
 
 struct TuneReport {
   std::string scenario, algorithm, objective;
+  std::string varied;    // what its seeds vary, in words
   bool recorded = false; // a recorded track: split, not seeds
   std::vector<TunedParameter> parameters;
   std::vector<TuneEvaluation> evaluations; // in the order made

@@ -11,6 +11,7 @@
 #include "chaostrack/metrics/consistency.hpp"
 #include "chaostrack/metrics/diebold_mariano.hpp"
 #include "chaostrack/metrics/seed_tests.hpp"
+#include "chaostrack/scenarios/file/flight_variation.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
 
 #include <cstdint>
@@ -56,6 +57,11 @@ struct Sweep {
   double breakdown_factor = 3.0;   // see SweepCurve::breakdown_sigma
   std::vector<Expectation> expect; // on the summary's medians over seeds
   std::string fingerprint;         // of everything that decides the results
+  // vary: noise (each seed its noise on the scenario's one flight) or all
+  // (each seed also its own flight, vary_flight within `variation`, the same
+  // at every noise setting of that seed).
+  std::string vary = "noise";
+  FlightVariation variation;
 };
 
 // Throws ScenarioError (file:line:column) on bad input.
@@ -230,6 +236,7 @@ struct SweepCurve {
 };
 struct SweepSummary {
   std::string name;
+  std::string varied; // what the seeds vary, in words ("over noise on one flight")
   int cases = 0, completed = 0, failed = 0;
   double breakdown_factor = 3.0;
   std::vector<SweepCurve> curves;
