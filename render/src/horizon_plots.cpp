@@ -35,8 +35,9 @@ cv::Mat horizon_error_plot(const RunResult &r, cv::Size size) {
       all.push_back(lg(h.against_truth.scored ? h.against_truth.rmse_3d : NAN));
   const Range xr = log10_range(x), yr = log10_range(all);
   const Axes axes({0, 0, size.width - 240, size.height}, xr, yr);
-  axes.frame(image, fmt::format("{}: 3-D RMSE against horizon (log scales)", r.scenario),
-             "horizon (s, log scale)", "3-D RMSE (m, log scale)", log10_ticks(xr.lo, xr.hi),
+  const std::string norm = norm_name(r.series.axes);
+  axes.frame(image, fmt::format("{}: {} RMSE against horizon (log scales)", r.scenario, norm),
+             "horizon (s, log scale)", fmt::format("{} RMSE (m, log scale)", norm), log10_ticks(xr.lo, xr.hi),
              log10_ticks(yr.lo, yr.hi));
   std::vector<std::pair<std::string, cv::Scalar>> entries;
   for (std::size_t p = 0; p < r.predictors.size(); ++p) {

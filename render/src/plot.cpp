@@ -341,4 +341,10 @@ Range log10_range(const std::vector<double> &v) {
   return {std::floor(lo * 4) / 4 - 0.1, std::ceil(hi * 4) / 4 + 0.1};
 }
 
+std::string norm_name(const std::vector<std::string> &axes) {
+  if (axes.size() == 1)
+    return axes.front();
+  return fmt::format("{}-D", axes.size());
+}
+
 } // namespace chaostrack::render

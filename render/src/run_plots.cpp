@@ -178,8 +178,8 @@ cv::Mat block_mae_plot(const RunResult &r, cv::Size size) {
     if (t == std::floor(t))
       x_ticks.emplace_back(t, fmt::format("{:g}", t));
   axes.frame(image,
-             fmt::format("{}: 3-D MAE per block of {} samples", r.scenario,
-                         r.resolved.metrics.options.block),
+             fmt::format("{}: {} MAE per block of {} samples", r.scenario,
+                         norm_name(r.series.axes), r.resolved.metrics.options.block),
              "block", "MAE (m, log scale)", x_ticks, log10_ticks(yr.lo, yr.hi));
   for (std::size_t p = 0; p < r.predictors.size(); ++p) {
     std::vector<double> x, y;

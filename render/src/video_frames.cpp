@@ -352,7 +352,8 @@ void VideoFrames::draw_trace(cv::Mat &frame, std::size_t k) const {
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;
   for (double tt : ticks)
     x_ticks.emplace_back(tt, format_tick(tt, step));
-  trace.frame(frame, "3-D error of the next sample", "t (s)", "error (m)", x_ticks,
+  trace.frame(frame, fmt::format("{} error of the next sample", norm_name(result_.series.axes)),
+              "t (s)", "error (m)", x_ticks,
               log10_ticks(error_range_.lo, error_range_.hi));
   const std::size_t from = k > static_cast<std::size_t>(span) ? k - span - 1 : 0;
   std::vector<double> t(s.t.begin() + from, s.t.begin() + k + 1), e(t.size());
@@ -371,7 +372,9 @@ void VideoFrames::draw_rmse(cv::Mat &frame, std::size_t k) const {
   const double scale = text_scale_;
   const int row = row_height();
   const std::string head = fit_text(
-      fmt::format("running 3-D RMSE, t = {:.1f} s", result_.series.t[k]), area.width - 16, scale);
+      fmt::format("running {} RMSE, t = {:.1f} s", norm_name(result_.series.axes),
+                  result_.series.t[k]),
+      area.width - 16, scale);
   draw_text(frame, head, {area.x + 8, area.y + 20}, scale, kInk);
   const std::size_t P = result_.predictors.size();
   const int rows_fit = std::max(1, (area.height - 34) / row);

@@ -179,7 +179,8 @@ MetricsSpec read_metrics(const YamlReader &r, const YAML::Node &node) {
 
 int scenario_axes(const Scenario &s) {
   const auto *lorenz = std::get_if<LorenzSource>(&s.source);
-  return lorenz && lorenz->observe != "xyz" ? 1 : 3;
+  const auto *csv = std::get_if<CsvSource>(&s.source);
+  return (lorenz && lorenz->observe != "xyz") || (csv && csv->observe != "xyz") ? 1 : 3;
 }
 
 std::vector<std::string> detail::read_plugins(const YamlReader &r, const YAML::Node &node,
@@ -205,6 +206,8 @@ static detail::ExpectationTargets expectation_targets(const Scenario &s) {
   t.axes = {"x", "y", "z"};
   if (const auto *l = std::get_if<LorenzSource>(&s.source); l && l->observe != "xyz")
     t.axes = {l->observe};
+  if (const auto *c = std::get_if<CsvSource>(&s.source); c && c->observe != "xyz")
+    t.axes = {c->observe};
   if (s.metrics.horizons_s.empty()) // else known only once the interval is
     t.horizons = s.metrics.horizons;
   return t;

@@ -140,6 +140,8 @@ void emit_source(YAML::Emitter &out, const Source &source) {
     }
     if (c.format == "csv")
       out << YAML::Key << "time_unit" << YAML::Value << c.time_unit;
+    if (c.observe != "xyz")
+      out << YAML::Key << "observe" << YAML::Value << c.observe;
     out << YAML::Key << "resample" << YAML::Value << c.resample;
     if (c.origin)
       out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key

@@ -237,9 +237,9 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   s.format = format;
   const std::string what = fmt::format("source ({})", format);
   if (format == "csv")
-    r.expect_map(
-        node, what,
-        {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap", "start_share"});
+    r.expect_map(node, what,
+                 {"type", "file", "columns", "time_unit", "resample", "origin", "max_gap",
+                  "start_share", "observe"});
   else if (format == "igc")
     r.expect_map(node, what,
                  {"type", "file", "altitude", "resample", "origin", "max_gap", "start_share"});
@@ -289,6 +289,10 @@ CsvSource read_csv(const YamlReader &r, const YAML::Node &node, const std::files
   }
   if (node["max_gap"])
     s.max_gap = r.bounded(node, "max_gap", 0, 0, kInf, sim::Quantity::time, true);
+  if (format == "csv")
+    s.observe = r.choice(node, "observe", s.observe, {"xyz", "x", "y", "z"});
+  if (s.observe != "xyz" && s.columns == "geodetic")
+    r.fail(node["observe"], "observe: a one-axis track is x, y or z, not geodetic");
   if (node["start_share"])
     s.start_share = r.bounded(node, "start_share", 0, 0, 1, false, true);
   return s;

@@ -140,10 +140,11 @@ SourceTruth lorenz_truth(const Scenario &sc, const LorenzSource *l,
 SourceTruth recorded_truth(const Scenario &sc, const CsvSource &c, const RunOptions &options) {
   SourceTruth source;
   const auto path = sc.base_directory / c.file;
-  auto track = c.format == "igc" ? load_track_igc(path, parse_igc_altitude(c.altitude), c.origin)
-               : c.format == "gpx"
-                   ? load_track_gpx(path, c.origin)
-                   : load_track_csv(path, {c.columns, c.column_map, c.time_unit}, c.origin);
+  auto track =
+      c.format == "igc" ? load_track_igc(path, parse_igc_altitude(c.altitude), c.origin)
+      : c.format == "gpx"
+          ? load_track_gpx(path, c.origin)
+          : load_track_csv(path, {c.columns, c.column_map, c.time_unit, c.observe}, c.origin);
   if (c.start_share && *c.start_share > 0) { // a seeded cut: from that share of its duration on
     const double from = track.t.front() + *c.start_share * (track.t.back() - track.t.front());
     const auto first = static_cast<long>(
@@ -164,6 +165,10 @@ SourceTruth recorded_truth(const Scenario &sc, const CsvSource &c, const RunOpti
         path.string(), step, step > 30 ? "milliseconds" : "in another unit",
         step > 30 ? "time_unit: ms" : "s, ms or iso8601"));
   source.interval = sc.sampling.interval.value_or(step);
+  if (c.observe != "xyz") { // a one-axis track: that coordinate alone is observed
+    source.axes = {c.observe == "x" ? 0 : c.observe == "y" ? 1 : 2};
+    source.names = {c.observe};
+  }
   if (c.resample == "none") { // the recorded times: predictors take the true elapsed time
     if (sc.sampling.interval || sc.sensor.interval)
       throw ScenarioError(fmt::format("{}: resample: none keeps the recorded times and measures "

@@ -96,6 +96,7 @@ struct Layout {
   bool geodetic = false;
   std::array<std::size_t, 4> index{};
   std::array<std::string, 4> role;
+  std::array<bool, 4> used{true, true, true, true}; // a one-axis track reads t and its axis
 };
 
 } // namespace
@@ -196,27 +197,46 @@ RecordedTrack load_track_csv(const std::filesystem::path &path, const TrackForma
         }
     return found;
   };
-  Layout layout;
   const auto t = column("t");
   const std::array<std::optional<std::size_t>, 3> xyz{column("x"), column("y"), column("z")};
   const std::array<std::optional<std::size_t>, 3> geo{column("lat"), column("lon"), column("alt")};
   const auto all = [](const auto &c) { return c[0] && c[1] && c[2]; };
-  const bool want_geo =
-      format.columns == "geodetic" || (format.columns != "xyz" && !all(xyz) && all(geo));
-  if (!t || !(want_geo ? all(geo) : all(xyz)))
+  Layout layout;
+  if (format.observe != "xyz") { // one axis: t and that column
+    const int a = format.observe == "x" ? 0 : format.observe == "y" ? 1 : 2;
+    if (!t || !xyz[static_cast<std::size_t>(a)])
+      throw fail(fmt::format("header '{}' lacks {} (observe: {}: a one-axis track needs a time "
+                             "column, t, time or timestamp, and a column {})",
+                             trim(line), !t ? "a time column" : "the column " + format.observe,
+                             format.observe, format.observe));
+    layout.index = {*t, *t, *t, *t};
+    layout.index[static_cast<std::size_t>(a) + 1] = *xyz[static_cast<std::size_t>(a)];
+    layout.used = {true, a == 0, a == 1, a == 2};
+    layout.role = {header[*t], "x", "y", "z"};
+    layout.role[static_cast<std::size_t>(a) + 1] = header[*xyz[static_cast<std::size_t>(a)]];
+  }
+  const bool one_axis = format.observe != "xyz";
+  const bool want_geo = !one_axis && (format.columns == "geodetic" ||
+                                      (format.columns != "xyz" && !all(xyz) && all(geo)));
+  const int present = (xyz[0] ? 1 : 0) + (xyz[1] ? 1 : 0) + (xyz[2] ? 1 : 0);
+  if (!one_axis && (!t || !(want_geo ? all(geo) : all(xyz))))
     throw fail(fmt::format(
         "header '{}' lacks {} (columns: {}; names are found in any case and order: t, time or "
         "timestamp; x, y, z; or lat, lon, alt; else give columns: {{t: time, x: X, y: Y, z: Z}})",
         trim(line),
         !t         ? "a time column"
         : want_geo ? "one of lat, lon, alt"
-                   : "one of x, y, z",
+        : present == 1
+            ? "one of x, y, z (for a track of one axis, give the source observe: x, y or z)"
+            : "one of x, y, z",
         format.columns));
   layout.geodetic = want_geo;
-  layout.index = {*t, *(want_geo ? geo : xyz)[0], *(want_geo ? geo : xyz)[1],
-                  *(want_geo ? geo : xyz)[2]};
-  layout.role = {header[*t], header[layout.index[1]], header[layout.index[2]],
-                 header[layout.index[3]]};
+  if (!one_axis) {
+    layout.index = {*t, *(want_geo ? geo : xyz)[0], *(want_geo ? geo : xyz)[1],
+                    *(want_geo ? geo : xyz)[2]};
+    layout.role = {header[*t], header[layout.index[1]], header[layout.index[2]],
+                   header[layout.index[3]]};
+  }
 
   RecordedTrack track;
   std::optional<std::array<double, 3>> first;
@@ -231,6 +251,10 @@ RecordedTrack load_track_csv(const std::filesystem::path &path, const TrackForma
                                       fields.size(), header.size()));
     double v[4];
     for (int f = 0; f < 4; ++f) {
+      if (!layout.used[static_cast<std::size_t>(f)]) { // a one-axis track's other coordinates
+        v[f] = 0;
+        continue;
+      }
       const std::size_t c = layout.index[f];
       const std::string &token = fields[c];
       std::size_t at = 1; // the field's column in the line, for the message

@@ -271,3 +271,31 @@ TEST(RecordedTrack, ConsistencyIsAgainstTheMeasurementWithPPlusR) {
                          nlohmann::json::array())["predictors"][0]["consistency"]["own"]["against"],
             "the measurement, with P + R");
 }
+
+TEST(RecordedTrack, AOneAxisTrackIsReadAndRunOnItsAxis) {
+  // A researcher's 1-D series: t and x only, read with observe: x.
+  std::string text = "t,x\n";
+  for (int k = 0; k < 60; ++k)
+    text += std::to_string(0.5 * k) + "," + std::to_string(2.0 * k) + "\n";
+  const auto csv = write("one-axis.csv", text);
+  TrackFormat f;
+  f.observe = "x";
+  const auto t = load_track_csv(csv, f, std::nullopt);
+  ASSERT_EQ(t.t.size(), 60u);
+  EXPECT_EIGEN_NEAR(t.position[3], Eigen::Vector3d(6, 0, 0), 0.0);
+  // Without observe it is refused with the way out named.
+  EXPECT_NE(error_of(text).find("(for a track of one axis, give the source observe: x, y or z)"),
+            std::string::npos)
+      << error_of(text);
+  const auto sc =
+      parse_scenario("name: t\nsource: {type: csv, file: one-axis.csv, observe: x}\npredictors: "
+                     "[{type: persistence}, {type: cv-kalman}]\nmetrics: {warmup: 5}\n",
+                     "s.yaml", csv.parent_path());
+  EXPECT_EQ(scenario_axes(sc), 1);
+  const auto r = run_scenario(sc);
+  ASSERT_EQ(r.series.axes, (std::vector<std::string>{"x"}));
+  // Persistence on a line at 1 m per 0.5 s sample... 2 m per sample: off by 2 m.
+  EXPECT_NEAR(r.predictors[0].next().against_truth.rmse_3d, 2.0, 1e-12);
+  const auto saved = parse_scenario(save_scenario(sc), "saved.yaml", csv.parent_path());
+  EXPECT_EQ(std::get<CsvSource>(saved.source).observe, "x");
+}

@@ -85,6 +85,10 @@ cv::Rect draw_text(cv::Mat &image, const std::string &text, cv::Point origin, do
 cv::Rect draw_vertical_text(cv::Mat &image, const std::string &text, int x, int y_centre,
                             double scale, const cv::Scalar &colour);
 int text_width(const std::string &text, double scale, int thickness = 1);
+// What an error is the norm over: "3-D" for x, y, z; the axis itself ("x")
+// for a one-axis run (a Lorenz coordinate, a 1-D track).
+std::string norm_name(const std::vector<std::string> &axes);
+
 // `text`, shortened with ".." until it is at most `width` pixels wide.
 std::string fit_text(const std::string &text, int width, double scale, int thickness = 1);
 

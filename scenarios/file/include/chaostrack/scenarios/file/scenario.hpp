@@ -59,6 +59,7 @@ struct CsvSource {
   std::string columns = "auto";
   std::map<std::string, std::string> column_map;
   std::string time_unit = "s";  // s | ms | iso8601
+  std::string observe = "xyz";  // csv: xyz, or one axis x | y | z (a track of t and that column)
   bool time_unit_given = false; // written in the file (else a step that looks like ms is warned)
   // linear: onto the grid t0 + k dt by linear interpolation (dt: the sampling
   // interval, default the median step); none: the recorded times as they are.

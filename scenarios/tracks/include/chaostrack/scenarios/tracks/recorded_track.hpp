@@ -35,6 +35,9 @@ struct TrackFormat {
   std::string columns = "auto";
   std::map<std::string, std::string> column_map;
   std::string time_unit = "s";
+  // xyz, or one axis (x, y or z): a one-axis track needs only t and that
+  // column; the other coordinates are 0 and not observed.
+  std::string observe = "xyz";
 };
 
 // Throws ScenarioError naming file:line:column for a bad header, a missing
