@@ -71,6 +71,9 @@ std::vector<std::string> what_varies(const Scenario &s, const FlightVariation &v
 }
 
 std::string varied_in_words(const Scenario &s, const FlightVariation &v, bool vary) {
+  const auto *k = std::get_if<KinematicSource>(&s.source);
+  if (!vary && k) // a run's --seed draws its kinematic truth too
+    return "over flights and noise (the kinematic truth drawn from each seed)";
   if (!vary)
     return "over noise on one flight";
   const auto items = what_varies(s, v);

@@ -23,9 +23,9 @@ std::string tuned_yaml(const TuneReport &r, const TuneSettings &t) {
       fmt::format("# Tuned by chaostrack tune on {} ({} evaluations, {}; stopped by {}).\n",
                   r.scenario, r.evaluations.size(), r.algorithm, r.stop_reason);
   out += fmt::format("# Objective: {}, the mean over ", r.objective);
-  out += r.recorded
-             ? fmt::format("the first {:g} % of the track.\n", 100 * t.split)
-             : fmt::format("training seeds {} ({}).\n", seed_list_text(t.train_seeds), r.varied);
+  out += r.recorded ? fmt::format("the first {:g} % of the track.\n", 100 * t.split)
+                    : fmt::format("training seeds {}.\n# The seeds vary: {}.\n",
+                                  seed_list_text(t.train_seeds), r.varied);
   for (const auto &p : r.parameters)
     out += fmt::format("#   {}: {:.6g} (given {:.6g}; searched [{:.6g}, {:.6g}]{})\n", p.key,
                        p.tuned, p.start, p.lo, p.hi, p.log_scale ? " in log space" : "");

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 using namespace chaostrack::scenarios;
 namespace fs = std::filesystem;
@@ -240,3 +242,41 @@ TEST(ComparisonExperiment, BadFilesNameTheProblem) {
 }
 
 } // namespace
+
+TEST(ComparisonExperiment, RunsCsvRecomputesTheSeedLevelTest) {
+  // runs.csv holds each run's figures: from its RMSE column alone the
+  // seed-level test of lstm against cv-kalman is recomputed exactly.
+  auto e = short_experiment();
+  e.runs = 5;
+  const auto report = run_comparison_experiment(e, 1);
+  const fs::path dir = fs::temp_directory_path() / "chaostrack_comparison_runs";
+  fs::remove_all(dir);
+  write_comparison_report(report, dir);
+  std::ifstream in(dir / "runs.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "run,seed,predictor,predictor_seed,horizon,scored,common,any,rmse_3d,max_3d,"
+                  "own_rmse_3d,coverage_95");
+  std::map<std::string, std::vector<double>> rmse; // at horizon 1, in run order
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');)
+      f.push_back(x);
+    ASSERT_GE(f.size(), 11u) << line;
+    ++rows;
+    if (f[4] == "1")
+      rmse[f[2]].push_back(std::stod(f[8]));
+  }
+  EXPECT_EQ(rows, 5 * 2 * 3); // runs x predictors x horizons
+  // The row tested against the best at horizon 1 (the best has no test).
+  const std::size_t tested = report.rows[0].horizons[0].across_runs ? 0 : 1;
+  const auto &h = report.rows[tested].horizons[0];
+  ASSERT_TRUE(h.across_runs.has_value());
+  ASSERT_EQ(rmse[report.rows[tested].name].size(), 5u);
+  const auto again = chaostrack::metrics::seed_test(rmse[report.rows[tested].name], rmse[h.best]);
+  EXPECT_NEAR(again->t_p_value, h.across_runs->t_p_value, 1e-12);
+  EXPECT_NEAR(again->rmse_ratio, h.across_runs->rmse_ratio, 1e-12);
+  fs::remove_all(dir);
+}

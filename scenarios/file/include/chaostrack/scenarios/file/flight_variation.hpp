@@ -41,7 +41,9 @@ FlightVariation read_variation(const detail::YamlReader &reader, const YAML::Nod
 // if nothing (the caller refuses such a `vary: all`).
 std::vector<std::string> what_varies(const Scenario &scenario, const FlightVariation &variation);
 
-// "over flights and noise: ..." or "over noise on one flight".
+// "over flights and noise (...)" or "over noise on one flight", for runs
+// seeded one by one (sweeps, tune: each seed is the run's --seed, which
+// also draws a kinematic truth afresh) with vary: all or not.
 std::string varied_in_words(const Scenario &scenario, const FlightVariation &variation, bool vary);
 
 // The scenario with its flight redrawn from `seed`: random maneuvers'
