@@ -124,7 +124,7 @@ find_dependency(nlohmann_json 3.11 CONFIG)
 find_dependency(OpenCV 4.6 COMPONENTS core imgproc imgcodecs videoio)
 find_dependency(Threads)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_LIST_DIR}")
-# Only chaostrack::learners (and the factory, scenarios and render above it)
+# Only chaostrack::learners and chaostrack::metrics' GOSPA (and the factory, scenarios and render above them)
 # need dlib and libsvm: a program using the filters or OTP-SSCT alone does not.
 find_package(dlib 19.24 CONFIG QUIET)
 find_package(LIBSVM 3.24 QUIET)

@@ -20,7 +20,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     otp_ssct/test_window_support.cpp
     predictor/test_online_aggregation.cpp learners/test_windowed_regression.cpp reservoir/test_ngrc.cpp analogues/test_analog.cpp ensemble/test_mixture.cpp calibration/test_adaptive_conformal.cpp calibration/test_calibrated_predictor.cpp
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
-    metrics/test_seed_tests.cpp
+    metrics/test_seed_tests.cpp metrics/test_gospa.cpp
     scenarios/file/test_scenario.cpp scenarios/file/test_flight_variation.cpp
     scenarios/tracks/test_recorded_track.cpp
     scenarios/tracks/test_flight_logs.cpp scenarios/run/test_runner.cpp
