@@ -16,6 +16,7 @@ add_subdirectory(analogues)      # chaostrack::analogues (nanoflann)
 add_subdirectory(ensemble)       # chaostrack::ensemble (the mixture)
 add_subdirectory(external)       # chaostrack::external (a child process)
 add_subdirectory(calibration)    # chaostrack::calibration (adaptive conformal regions)
+add_subdirectory(tracking)       # chaostrack::tracking (gating and association)
 
 # Every built-in type in one registry: chaostrack::factory.
 # Every built-in type in one registry, and run-time plugins (dlopen) adding to it.
