@@ -3,6 +3,6 @@
 # tracker composed of any predictors.
 chaostrack_add_library(
   tracking
-  SOURCES src/association.cpp src/pda.cpp
+  SOURCES src/association.cpp src/pda.cpp src/jpda.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt Boost::headers dlib::dlib)

@@ -39,4 +39,10 @@ PdaUpdate pda_update(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const E
                      const Eigen::MatrixXd &R, const std::vector<Eigen::VectorXd> &detections,
                      const PdaParameters &parameters);
 
+// The same update with the association weights given (JPDA's): beta[i] for
+// detections[i], beta_none for none; they sum to 1.
+PdaUpdate pda_combine(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const Eigen::MatrixXd &H,
+                      const Eigen::MatrixXd &R, const std::vector<Eigen::VectorXd> &detections,
+                      const std::vector<double> &beta, double beta_none);
+
 } // namespace chaostrack::predictor::tracking
