@@ -5,4 +5,4 @@ chaostrack_add_library(
   tracking
   SOURCES src/association.cpp src/pda.cpp src/jpda.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt Boost::headers dlib::dlib)
+  PRIVATE_DEPS fmt::fmt Boost::headers dlib::dlib nanoflann::nanoflann)

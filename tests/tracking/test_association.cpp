@@ -105,3 +105,44 @@ TEST(Association, GnnMatchesABruteForceSearchOnSmallRandomScans) {
       EXPECT_LE(t, 1);
   }
 }
+
+TEST(Association, ManyDetectionsAreGatedThroughTheTreeAsByEveryPair) {
+  // 300 detections, past the k-d tree's threshold: the gates found in the
+  // tree give the assignment a search over every pair's distances gives.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-20, 20);
+  const double threshold = gate_threshold(0.99, 2);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<PredictedMeasurement> tracks;
+    for (int t = 0; t < 4; ++t) {
+      tracks.push_back(at({u(rng) / 4, u(rng) / 4}, 1.0 + 0.1 * t));
+      tracks.back().innovation_covariance(0, 1) = tracks.back().innovation_covariance(1, 0) = 0.3;
+    }
+    std::vector<Eigen::VectorXd> scan;
+    for (int j = 0; j < 300; ++j)
+      scan.push_back(z({u(rng), u(rng)}));
+    std::vector<std::vector<std::pair<std::size_t, double>>> gate(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i)
+      for (std::size_t j = 0; j < scan.size(); ++j)
+        if (const double d = squared_distance(tracks[i], scan[j]); d <= threshold)
+          gate[i].emplace_back(j, d);
+    double best = INFINITY;
+    std::vector<bool> used(scan.size(), false);
+    std::function<void(std::size_t, double)> search = [&](std::size_t i, double cost) {
+      if (i == tracks.size()) {
+        best = std::min(best, cost);
+        return;
+      }
+      search(i + 1, cost + threshold);
+      for (const auto &[j, d] : gate[i])
+        if (!used[j]) {
+          used[j] = true;
+          search(i + 1, cost + d);
+          used[j] = false;
+        }
+    };
+    search(0, 0);
+    EXPECT_NEAR(global_nearest_neighbour(tracks, scan, threshold).cost, best, 1e-9)
+        << "trial " << trial;
+  }
+}

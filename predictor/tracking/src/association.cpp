@@ -1,37 +1,152 @@
 #include "chaostrack/predictor/tracking/association.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <dlib/optimization/max_cost_assignment.h>
 #include <fmt/format.h>
+#include <nanoflann.hpp>
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <numeric>
 #include <stdexcept>
 
 namespace chaostrack::predictor::tracking {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kScale = 1099511627776.0; // 2^40
+// From this many detections on, the gate is searched in a k-d tree of them.
+constexpr std::size_t kTreeFrom = 32;
 
 void check_threshold(double threshold) {
   if (!(threshold > 0) || !std::isfinite(threshold))
     throw std::invalid_argument(fmt::format("a gate threshold must be > 0, got {}", threshold));
 }
 
-// d2[i][j] for every pair: +inf where not gated.
-std::vector<std::vector<double>> gated(const std::vector<PredictedMeasurement> &tracks,
-                                       const std::vector<Eigen::VectorXd> &detections,
-                                       double threshold) {
-  std::vector<std::vector<double>> d2(tracks.size(), std::vector<double>(detections.size(), kInf));
-  for (std::size_t i = 0; i < tracks.size(); ++i)
-    for (std::size_t j = 0; j < detections.size(); ++j) {
-      const double d = squared_distance(tracks[i], detections[j]);
-      if (d <= threshold)
-        d2[i][j] = d;
+// The detections as nanoflann's dataset (all of one dimension).
+struct Points {
+  const std::vector<Eigen::VectorXd> &z;
+  std::size_t kdtree_get_point_count() const { return z.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const {
+    return z[i][static_cast<Eigen::Index>(d)];
+  }
+  template <class Box> bool kdtree_get_bbox(Box &) const { return false; }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Points>,
+                                                 Points, -1, std::size_t>;
+
+// Each track's gated detections (index, d^2), ascending by index. A
+// detection within the gate is within sqrt(threshold lambda_max(S)) of the
+// predicted measurement (d^2 >= |nu|^2 / lambda_max): from many detections
+// on, that ball is searched in a k-d tree, so not every pair is tried.
+std::vector<std::vector<std::pair<long, double>>>
+gated(const std::vector<PredictedMeasurement> &tracks,
+      const std::vector<Eigen::VectorXd> &detections, double threshold) {
+  std::vector<std::vector<std::pair<long, double>>> out(tracks.size());
+  bool uniform = !detections.empty();
+  for (const auto &z : detections)
+    uniform = uniform && z.size() == detections.front().size() && z.allFinite();
+  const Points points{detections};
+  std::unique_ptr<Tree> tree;
+  if (uniform && detections.size() >= kTreeFrom) {
+    tree = std::make_unique<Tree>(static_cast<int>(detections.front().size()), points,
+                                  nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree->buildIndex();
+  }
+  std::vector<std::pair<std::size_t, double>> found;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const auto &t = tracks[i];
+    const auto n = t.mean.size();
+    if (t.innovation_covariance.rows() != n || t.innovation_covariance.cols() != n ||
+        !t.mean.allFinite())
+      continue;
+    const Eigen::LLT<Eigen::MatrixXd> llt(t.innovation_covariance);
+    if (llt.info() != Eigen::Success)
+      continue;
+    const auto distance = [&](const Eigen::VectorXd &z) {
+      return z.size() == n && z.allFinite() ? (llt.matrixL().solve(z - t.mean)).squaredNorm()
+                                            : kInf;
+    };
+    if (tree && n == detections.front().size()) {
+      const double largest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(t.innovation_covariance,
+                                                                            Eigen::EigenvaluesOnly)
+                                 .eigenvalues()
+                                 .maxCoeff();
+      found.clear();
+      nanoflann::SearchParams params;
+      params.sorted = false;
+      tree->radiusSearch(t.mean.data(), threshold * largest * (1 + 1e-12), found, params);
+      for (const auto &[j, unused] : found) {
+        const double d = distance(detections[j]);
+        if (d <= threshold)
+          out[i].emplace_back(static_cast<long>(j), d);
+      }
+      std::sort(out[i].begin(), out[i].end());
+    } else {
+      for (std::size_t j = 0; j < detections.size(); ++j) {
+        const double d = distance(detections[j]);
+        if (d <= threshold)
+          out[i].emplace_back(static_cast<long>(j), d);
+      }
     }
-  return d2;
+  }
+  return out;
 }
+
+std::size_t root(std::vector<std::size_t> &parent, std::size_t i) {
+  while (parent[i] != i)
+    i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// GNN on one cluster: its tracks and the detections gated to them.
+void assign_cluster(const std::vector<std::size_t> &cluster,
+                    const std::vector<std::vector<std::pair<long, double>>> &gates,
+                    double threshold, Assignment &out) {
+  std::vector<long> local; // the cluster's detections
+  for (std::size_t t : cluster)
+    for (const auto &[j, d] : gates[t])
+      local.push_back(j);
+  std::sort(local.begin(), local.end());
+  local.erase(std::unique(local.begin(), local.end()), local.end());
+  const long n = static_cast<long>(cluster.size()), m = static_cast<long>(local.size());
+  // Rows: tracks, then one per detection (left unassigned at no cost).
+  // Columns: detections, then each track's "missed" (the threshold).
+  // Gains, maximised: 2g - cost for an allowed entry (g the threshold
+  // scaled), and for a forbidden one less than any matching of allowed
+  // entries can lose, so the all-missed matching always beats it.
+  const long N = n + m;
+  const long g = static_cast<long>(kScale);
+  const long forbidden = -(N + 1) * 2 * g;
+  dlib::matrix<long> gain(N, N);
+  gain = 2 * g; // a detection's own row, or dummy against dummy: cost 0
+  for (long i = 0; i < n; ++i) {
+    for (long j = 0; j < N; ++j)
+      gain(i, j) = j - m == i ? g : forbidden; // its own "missed" column only
+    for (const auto &[det, d] : gates[cluster[static_cast<std::size_t>(i)]]) {
+      const long j = std::lower_bound(local.begin(), local.end(), det) - local.begin();
+      gain(i, j) = 2 * g - std::llround(kScale * d / threshold);
+    }
+  }
+  const auto a = dlib::max_cost_assignment(gain);
+  for (long i = 0; i < n; ++i) {
+    const std::size_t t = cluster[static_cast<std::size_t>(i)];
+    const long j = a[static_cast<std::size_t>(i)];
+    bool paired = false;
+    if (j < m)
+      for (const auto &[det, d] : gates[t])
+        if (det == local[static_cast<std::size_t>(j)]) {
+          out.detection[t] = det;
+          out.cost += d;
+          paired = true;
+        }
+    if (!paired)
+      out.cost += threshold;
+  }
+}
+
 } // namespace
 
 double squared_distance(const PredictedMeasurement &track, const Eigen::VectorXd &z) {
@@ -59,40 +174,33 @@ Assignment global_nearest_neighbour(const std::vector<PredictedMeasurement> &tra
                                     const std::vector<Eigen::VectorXd> &detections,
                                     double threshold) {
   check_threshold(threshold);
-  const long n = static_cast<long>(tracks.size()), m = static_cast<long>(detections.size());
-  const auto d2 = gated(tracks, detections, threshold);
-  // Rows: tracks, then one per detection (left unassigned at no cost).
-  // Columns: detections, then each track's "missed" (the threshold).
-  // Gains, maximised: 2g - cost for an allowed entry (g the threshold
-  // scaled), and for a forbidden one less than any matching of allowed
-  // entries can lose, so the all-missed matching always beats it.
-  const long N = n + m;
-  const long g = static_cast<long>(kScale);
-  const long forbidden = -(N + 1) * 2 * g;
-  dlib::matrix<long> gain(N, N);
-  for (long i = 0; i < N; ++i)
-    for (long j = 0; j < N; ++j) {
-      long v = 2 * g; // a detection's own row, or dummy against dummy: cost 0
-      if (i < n && j < m)
-        v = std::isfinite(d2[i][j]) ? 2 * g - std::llround(kScale * d2[i][j] / threshold)
-                                    : forbidden;
-      else if (i < n) // track i against a missed column: its own only
-        v = j - m == i ? g : forbidden;
-      gain(i, j) = v;
-    }
+  const auto gates = gated(tracks, detections, threshold);
+  const std::size_t T = tracks.size();
   Assignment out;
-  out.detection.assign(static_cast<std::size_t>(n), -1);
-  if (N == 0)
-    return out;
-  const auto a = dlib::max_cost_assignment(gain);
-  for (long i = 0; i < n; ++i) {
-    const long j = a[static_cast<std::size_t>(i)];
-    if (j < m && std::isfinite(d2[i][j])) {
-      out.detection[static_cast<std::size_t>(i)] = j;
-      out.cost += d2[i][j];
-    } else {
-      out.cost += threshold;
+  out.detection.assign(T, -1);
+  // Clusters: tracks joined by a shared gated detection; each solved alone
+  // (the assignment decomposes), a track with an empty gate at once.
+  std::vector<std::size_t> parent(T), owner(detections.size(), T);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (std::size_t t = 0; t < T; ++t)
+    for (const auto &[j, d] : gates[t]) {
+      auto &o = owner[static_cast<std::size_t>(j)];
+      if (o == T)
+        o = t;
+      else
+        parent[root(parent, t)] = root(parent, o);
     }
+  std::vector<std::vector<std::size_t>> clusters(T);
+  for (std::size_t t = 0; t < T; ++t)
+    clusters[root(parent, t)].push_back(t);
+  for (const auto &cluster : clusters) {
+    if (cluster.empty())
+      continue;
+    if (cluster.size() == 1 && gates[cluster[0]].empty()) {
+      out.cost += threshold;
+      continue;
+    }
+    assign_cluster(cluster, gates, threshold, out);
   }
   return out;
 }
@@ -100,20 +208,22 @@ Assignment global_nearest_neighbour(const std::vector<PredictedMeasurement> &tra
 Assignment nearest_neighbour(const std::vector<PredictedMeasurement> &tracks,
                              const std::vector<Eigen::VectorXd> &detections, double threshold) {
   check_threshold(threshold);
-  const auto d2 = gated(tracks, detections, threshold);
+  const auto gates = gated(tracks, detections, threshold);
   std::vector<bool> taken(detections.size(), false);
   Assignment out;
   out.detection.assign(tracks.size(), -1);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     long best = -1;
-    for (std::size_t j = 0; j < detections.size(); ++j)
-      if (!taken[j] && std::isfinite(d2[i][j]) &&
-          (best < 0 || d2[i][j] < d2[i][static_cast<std::size_t>(best)]))
-        best = static_cast<long>(j);
+    double least = kInf;
+    for (const auto &[j, d] : gates[i])
+      if (!taken[static_cast<std::size_t>(j)] && d < least) {
+        best = j;
+        least = d;
+      }
     if (best >= 0) {
       taken[static_cast<std::size_t>(best)] = true;
       out.detection[i] = best;
-      out.cost += d2[i][static_cast<std::size_t>(best)];
+      out.cost += least;
     } else {
       out.cost += threshold;
     }
