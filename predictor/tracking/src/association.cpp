@@ -37,13 +37,12 @@ struct Points {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Points>,
                                                  Points, -1, std::size_t>;
 
-// Each track's gated detections (index, d^2), ascending by index. A
-// detection within the gate is within sqrt(threshold lambda_max(S)) of the
-// predicted measurement (d^2 >= |nu|^2 / lambda_max): from many detections
-// on, that ball is searched in a k-d tree, so not every pair is tried.
+} // namespace
+
 std::vector<std::vector<std::pair<long, double>>>
-gated(const std::vector<PredictedMeasurement> &tracks,
-      const std::vector<Eigen::VectorXd> &detections, double threshold) {
+gate_detections(const std::vector<PredictedMeasurement> &tracks,
+                const std::vector<Eigen::VectorXd> &detections, double threshold) {
+  check_threshold(threshold);
   std::vector<std::vector<std::pair<long, double>>> out(tracks.size());
   bool uniform = !detections.empty();
   for (const auto &z : detections)
@@ -94,6 +93,8 @@ gated(const std::vector<PredictedMeasurement> &tracks,
   }
   return out;
 }
+
+namespace {
 
 std::size_t root(std::vector<std::size_t> &parent, std::size_t i) {
   while (parent[i] != i)
@@ -174,7 +175,7 @@ Assignment global_nearest_neighbour(const std::vector<PredictedMeasurement> &tra
                                     const std::vector<Eigen::VectorXd> &detections,
                                     double threshold) {
   check_threshold(threshold);
-  const auto gates = gated(tracks, detections, threshold);
+  const auto gates = gate_detections(tracks, detections, threshold);
   const std::size_t T = tracks.size();
   Assignment out;
   out.detection.assign(T, -1);
@@ -208,7 +209,7 @@ Assignment global_nearest_neighbour(const std::vector<PredictedMeasurement> &tra
 Assignment nearest_neighbour(const std::vector<PredictedMeasurement> &tracks,
                              const std::vector<Eigen::VectorXd> &detections, double threshold) {
   check_threshold(threshold);
-  const auto gates = gated(tracks, detections, threshold);
+  const auto gates = gate_detections(tracks, detections, threshold);
   std::vector<bool> taken(detections.size(), false);
   Assignment out;
   out.detection.assign(tracks.size(), -1);

@@ -38,29 +38,30 @@ JpdaResult jpda_update(const std::vector<KalmanTrack> &tracks,
     throw std::invalid_argument("JPDA: max_events must be >= 1");
   const std::size_t T = tracks.size(), M = detections.size();
   // Each track's gate: the detections within it and their densities.
-  std::vector<Gated> gate(T);
+  std::vector<PredictedMeasurement> predicted;
+  std::vector<double> log_norm;
   for (std::size_t t = 0; t < T; ++t) {
     const auto &k = tracks[t];
     if (k.measurement.cols() != k.state.size() || k.covariance.rows() != k.state.size() ||
         k.noise.rows() != k.measurement.rows())
       throw std::invalid_argument(fmt::format("JPDA: track {}'s x, P, H and R do not fit", t + 1));
-    PredictedMeasurement p{k.measurement * k.state,
-                           k.measurement * k.covariance * k.measurement.transpose() + k.noise};
-    const Eigen::LLT<Eigen::MatrixXd> llt(p.innovation_covariance);
+    predicted.push_back({k.measurement * k.state,
+                         k.measurement * k.covariance * k.measurement.transpose() + k.noise});
+    const Eigen::LLT<Eigen::MatrixXd> llt(predicted.back().innovation_covariance);
     if (llt.info() != Eigen::Success)
       throw std::invalid_argument(
           fmt::format("JPDA: track {}'s innovation covariance is not positive definite", t + 1));
     const double log_det = 2 * llt.matrixLLT().diagonal().array().log().sum();
-    const double log_norm =
-        -0.5 * (static_cast<double>(p.mean.size()) * std::log(2 * M_PI) + log_det);
-    for (std::size_t j = 0; j < M; ++j) {
-      const double d2 = squared_distance(p, detections[j]);
-      if (d2 <= threshold) {
-        gate[t].detections.push_back(j);
-        gate[t].density.push_back(std::exp(log_norm - 0.5 * d2));
-      }
-    }
+    log_norm.push_back(
+        -0.5 * (static_cast<double>(predicted.back().mean.size()) * std::log(2 * M_PI) + log_det));
   }
+  const auto gates = gate_detections(predicted, detections, threshold);
+  std::vector<Gated> gate(T);
+  for (std::size_t t = 0; t < T; ++t)
+    for (const auto &[j, d2] : gates[t]) {
+      gate[t].detections.push_back(static_cast<std::size_t>(j));
+      gate[t].density.push_back(std::exp(log_norm[t] - 0.5 * d2));
+    }
   // Clusters: tracks joined by a shared detection (union-find over tracks).
   std::vector<std::size_t> parent(T), owner(M, T);
   std::iota(parent.begin(), parent.end(), 0);

@@ -32,6 +32,16 @@ double squared_distance(const PredictedMeasurement &track, const Eigen::VectorXd
 // probability outside (0, 1).
 double gate_threshold(double probability, int dimension);
 
+// Each track's gated detections as (index, d^2), ascending by index. From
+// 32 detections of one dimension on, each gate is searched in a k-d tree of
+// the scan (nanoflann): a gated detection lies within sqrt(threshold
+// lambda_max(S)) of the predicted measurement, since d^2 >= |nu|^2 /
+// lambda_max; so not every pair is tried. A track whose S is not positive
+// definite gates nothing.
+std::vector<std::vector<std::pair<long, double>>>
+gate_detections(const std::vector<PredictedMeasurement> &tracks,
+                const std::vector<Eigen::VectorXd> &detections, double threshold);
+
 struct Assignment {
   std::vector<long> detection; // per track: the detection assigned, or -1
   double cost = 0;             // sum of d^2 over the pairs + the threshold per unassigned track
