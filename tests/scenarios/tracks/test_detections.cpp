@@ -1,0 +1,91 @@
+// Detection files: scans grouped by time, each covariance form, the origin
+// kept, a round trip through the writer, truths per target, and bad files
+// refused at their line and column.
+#include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/tracks/detections.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace chaostrack::scenarios;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path write(const std::string &name, const std::string &text) {
+  const auto dir = fs::temp_directory_path() / "chaostrack_detections";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+std::string error_of(const std::string &text) {
+  const auto path = write("bad.csv", text);
+  try {
+    load_detections_csv(path);
+  } catch (const ScenarioError &e) {
+    return std::string(e.what()).substr(path.string().size());
+  }
+  return "(no error)";
+}
+} // namespace
+
+TEST(Detections, RowsOfOneTimeAreOneScanWithTheirOriginAndCovariance) {
+  const auto path = write("scans.csv", "T,X,Y,Z,Origin,sigma,extra\n"
+                                       "0,1,2,3,a,2,q\n0,10,20,30,clutter,1,q\n"
+                                       "1,1.5,2,3,a,2,q\n\n2,5,5,5,b,0.5,q\n");
+  const auto scans = load_detections_csv(path);
+  ASSERT_EQ(scans.size(), 3u);
+  EXPECT_EQ(scans[0].t, 0);
+  ASSERT_EQ(scans[0].detections.size(), 2u);
+  EXPECT_EQ(scans[0].detections[1].origin, "clutter");
+  EXPECT_EQ(scans[0].detections[1].position, Eigen::Vector3d(10, 20, 30));
+  EXPECT_EQ(*scans[0].detections[0].covariance, Eigen::Matrix3d::Identity() * 4);
+  EXPECT_EQ(scans[2].detections[0].origin, "b");
+  // Written and read again: the same scans; six covariance terms where a
+  // covariance is not a multiple of the identity.
+  auto full = scans;
+  full[1].detections[0].covariance =
+      (Eigen::Matrix3d() << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2).finished();
+  const auto out = fs::temp_directory_path() / "chaostrack_detections" / "again.csv";
+  write_detections_csv(out, full);
+  const auto again = load_detections_csv(out);
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_EQ(*again[1].detections[0].covariance, *full[1].detections[0].covariance);
+  EXPECT_EQ(again[0].detections[1].origin, "clutter");
+  std::ifstream in(out);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,x,y,z,origin,sxx,sxy,sxz,syy,syz,szz");
+}
+
+TEST(Detections, TruthsArePerTargetInTimeOrder) {
+  const auto truths = load_truths_csv(
+      write("truths.csv", "t,target,x,y,z\n0,a,0,0,0\n0,b,5,5,5\n1,a,1,0,0\n1,b,6,5,5\n"));
+  ASSERT_EQ(truths.size(), 2u);
+  EXPECT_EQ(truths.at("a").t, (std::vector<double>{0, 1}));
+  EXPECT_EQ(truths.at("b").position[1], Eigen::Vector3d(6, 5, 5));
+  const auto path = write("back.csv", "t,target,x,y,z\n1,a,0,0,0\n1,a,1,0,0\n");
+  try {
+    load_truths_csv(path);
+    ADD_FAILURE() << "a repeated time was taken";
+  } catch (const ScenarioError &e) {
+    EXPECT_EQ(std::string(e.what()).substr(path.string().size()),
+              ":3:1: target a's time 1 is not after its previous one (1)");
+  }
+}
+
+TEST(Detections, BadFilesNameTheLineAndColumn) {
+  EXPECT_EQ(error_of("t,x,y\n0,1,2\n"), ":1:1: the header lacks a column z (m)");
+  EXPECT_EQ(error_of("t,x,y,z\n1,0,0,0\n0.5,0,0,0\n"),
+            ":3:1: time 0.5 is before the previous row's (1): rows are in time order, a scan's "
+            "rows at one time");
+  EXPECT_EQ(error_of("t,x,y,z\n0,a,0,0\n"), ":2:2: x 'a' is not a number");
+  EXPECT_EQ(error_of("t,x,y,z\n0,nan,0,0\n"), ":2:2: x is nan, not a finite number");
+  EXPECT_EQ(error_of("t,x,y,z,sigma\n0,0,0,0,-1\n"), ":2:5: sigma -1 is negative");
+  EXPECT_EQ(error_of("t,x,y,z,sxx,syy\n0,0,0,0,1,1\n"),
+            ":1:1: give all six of sxx, sxy, sxz, syy, syz, szz, or one sigma, or no covariance");
+  EXPECT_EQ(error_of("t,x,y,z,sxx,sxy,sxz,syy,syz,szz\n0,0,0,0,1,2,0,1,0,1\n"),
+            ":2:5: the covariance is not positive semi-definite (its least eigenvalue is -1)");
+  EXPECT_EQ(error_of("t,x,y,z\n0,0,0\n"), ":2: 3 fields, the header has 4");
+}
