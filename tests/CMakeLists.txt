@@ -7,7 +7,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     sim/test_cvode_integrator.cpp sim/test_erk_integrator.cpp sim/test_sundials_integrators.cpp
     sim/test_simulator.cpp sim/test_maneuver.cpp sim/test_sensor.cpp sim/test_radar.cpp
     sim/test_clutter.cpp tracking/test_association.cpp tracking/test_pda.cpp
-    tracking/test_jpda.cpp
+    tracking/test_jpda.cpp tracking/test_tracker.cpp
     sim/test_schedule_spec.cpp sim/test_csv_output.cpp sim/test_kinematic.cpp sim/test_units.cpp
     sim/test_waypoints.cpp
     predictor/test_parameter_table.cpp predictor/test_seeds.cpp predictor/test_factory.cpp
