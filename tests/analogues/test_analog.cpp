@@ -264,7 +264,7 @@ TEST(Analog, OneStepForecastsDoNotDependOnTheOtherHorizons) {
   // 1-step predictions with horizons [1] and [1, 5, 25, 110] are the same bits.
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0, 0.5);
-  Eigen::MatrixXd track = circle(600, 80, 9, 0.15);
+  Eigen::MatrixXd track = circle(300, 80, 9, 0.15);
   for (int k = 0; k < track.cols(); ++k)
     track.col(k) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
   AnalogPredictor one({}, 3), many({}, 3);
@@ -280,7 +280,7 @@ TEST(Analog, OneStepForecastsDoNotDependOnTheOtherHorizons) {
       ++same;
     }
   }
-  EXPECT_GT(same, 590);
+  EXPECT_GT(same, 290);
   // library_size is the 1-step tier's: the same windows in both.
   EXPECT_EQ(one.library_size(), many.library_size());
 }

@@ -280,3 +280,17 @@ TEST(ComparisonExperiment, RunsCsvRecomputesTheSeedLevelTest) {
   EXPECT_NEAR(again->rmse_ratio, h.across_runs->rmse_ratio, 1e-12);
   fs::remove_all(dir);
 }
+
+TEST(ComparisonExperiment, AOneAxisTableSaysWhichAxisItsRmseIsOf) {
+  // The paper's Lorenz x case: one axis, so no "3-D" anywhere in its table.
+  ComparisonExperiment e;
+  e.name = "lorenz-x";
+  e.scenario = load_scenario(chaostrack::test::shipped_scenarios() / "paper-lorenz-x.yaml");
+  e.scenario.sampling.samples = 260; // past its warm-up of 200
+  e.scenario.predictors = {{"persistence", "", {}}, {"cv-kalman", "", {}}};
+  e.runs = 2;
+  const std::string md = comparison_markdown(run_comparison_experiment(e, 1));
+  EXPECT_NE(md.find("| RMSE of x (sd over runs) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("largest error of x"), std::string::npos) << md;
+  EXPECT_EQ(md.find("3-D"), std::string::npos) << md;
+}

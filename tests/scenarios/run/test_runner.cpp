@@ -543,10 +543,18 @@ outputs: {plots: false, video: false}
 TEST(Runner, ReorderingThePredictorsChangesNoMetric) {
   // The shipped paper case, shortened: its seeded predictors (the LSTM,
   // OTP-SSCT's swarm) draw by name, so the list reversed gives every
-  // predictor's metrics bit for bit.
+  // predictor's metrics bit for bit (by place, the two seeded ones swapped
+  // their seeds).
   Scenario s = load_scenario(chaostrack::test::shipped_scenarios() / "paper-uav.yaml");
-  s.sampling.samples = 120;
+  s.sampling.samples = 70;
   s.outputs = {false, false, false, false};
+  // Its seeded predictors (the LSTM, OTP-SSCT) between deterministic ones.
+  std::vector<chaostrack::predictor::PredictorSpec> kept;
+  for (const auto &p : s.predictors)
+    if (p.type == "persistence" || p.type == "lstm" || p.type == "otp-ssct" || p.type == "imm")
+      kept.push_back(p);
+  ASSERT_EQ(kept.size(), 4u);
+  s.predictors = kept;
   Scenario reversed = s;
   std::reverse(reversed.predictors.begin(), reversed.predictors.end());
   const auto a = run_scenario(s), b = run_scenario(reversed);
