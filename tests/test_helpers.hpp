@@ -4,11 +4,23 @@
 
 #include <Eigen/Core>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 namespace chaostrack::test {
+
+// `text` written, as it is, to `name` in the temporary folder `folder`
+// (made if missing); its path.
+inline std::filesystem::path write_temp_file(const std::string &folder, const std::string &name,
+                                             const std::string &text) {
+  const auto dir = std::filesystem::temp_directory_path() / folder;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name, std::ios::binary) << text;
+  return dir / name;
+}
 
 // The std::invalid_argument message `f` throws, or "" if it throws none.
 template <class F> std::string message_of(F &&f) {

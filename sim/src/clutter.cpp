@@ -8,12 +8,6 @@
 #include <stdexcept>
 
 namespace chaostrack::sim {
-namespace {
-
-double unit(std::mt19937_64 &rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-} // namespace
-
 void ClutterModel::validate() const {
   if (rate.has_value() == density.has_value())
     throw std::invalid_argument("clutter: give exactly one of rate (per scan) and density");
@@ -41,7 +35,7 @@ long poisson_count(double mean, std::mt19937_64 &rng) {
     const double part = std::min(mean, 500.0);
     mean -= part;
     // Inversion: the smallest k with P(X <= k) >= u.
-    const double u = unit(rng);
+    const double u = unit_uniform(rng);
     double p = std::exp(-part), cdf = p;
     long k = 0;
     while (cdf < u && p > 0) {
@@ -68,9 +62,10 @@ std::vector<Polar> radar_clutter(const ClutterModel &model, const RadarModel &ra
   const long n = poisson_count(mean, rng);
   std::vector<Polar> out(static_cast<std::size_t>(n));
   for (auto &p : out) {
-    p.range = radar.max_range * unit(rng);
-    p.azimuth = radar.boresight_azimuth + radar.azimuth_half_width * (2 * unit(rng) - 1);
-    p.elevation = radar.min_elevation + (radar.max_elevation - radar.min_elevation) * unit(rng);
+    p.range = radar.max_range * unit_uniform(rng);
+    p.azimuth = radar.boresight_azimuth + radar.azimuth_half_width * (2 * unit_uniform(rng) - 1);
+    p.elevation =
+        radar.min_elevation + (radar.max_elevation - radar.min_elevation) * unit_uniform(rng);
   }
   return out;
 }
@@ -87,7 +82,7 @@ std::vector<Eigen::Vector3d> box_clutter(const ClutterModel &model, const Eigen:
   std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(n));
   for (auto &x : out)
     for (int a = 0; a < 3; ++a)
-      x[a] = lo[a] + side[a] * unit(rng);
+      x[a] = lo[a] + side[a] * unit_uniform(rng);
   return out;
 }
 

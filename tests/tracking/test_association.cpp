@@ -21,6 +21,40 @@ PredictedMeasurement at(std::initializer_list<double> mean, double variance) {
 Eigen::VectorXd z(std::initializer_list<double> v) {
   return Eigen::Map<const Eigen::VectorXd>(v.begin(), static_cast<Eigen::Index>(v.size()));
 }
+
+// Every pair's gating, by squared_distance, and the least cost over every
+// partial injection of the tracks into their gated detections: the brute
+// force GNN is checked against.
+std::vector<std::vector<std::pair<std::size_t, double>>>
+every_pair(const std::vector<PredictedMeasurement> &tracks,
+           const std::vector<Eigen::VectorXd> &scan, double threshold) {
+  std::vector<std::vector<std::pair<std::size_t, double>>> gate(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    for (std::size_t j = 0; j < scan.size(); ++j)
+      if (const double d = squared_distance(tracks[i], scan[j]); d <= threshold)
+        gate[i].emplace_back(j, d);
+  return gate;
+}
+double least_cost(const std::vector<std::vector<std::pair<std::size_t, double>>> &gate,
+                  std::size_t detections, double threshold) {
+  double best = INFINITY;
+  std::vector<bool> used(detections, false);
+  std::function<void(std::size_t, double)> search = [&](std::size_t i, double cost) {
+    if (i == gate.size()) {
+      best = std::min(best, cost);
+      return;
+    }
+    search(i + 1, cost + threshold);
+    for (const auto &[j, d] : gate[i])
+      if (!used[j]) {
+        used[j] = true;
+        search(i + 1, cost + d);
+        used[j] = false;
+      }
+  };
+  search(0, 0);
+  return best;
+}
 } // namespace
 
 TEST(Association, TheGateIsTheChiSquareQuantileAndTheDistanceMahalanobis) {
@@ -72,25 +106,7 @@ TEST(Association, GnnMatchesABruteForceSearchOnSmallRandomScans) {
     std::vector<Eigen::VectorXd> scan(static_cast<std::size_t>(count(rng)));
     for (auto &d : scan)
       d = z({u(rng), u(rng)});
-    // Every partial injection of tracks into detections.
-    double best = INFINITY;
-    std::vector<bool> used(scan.size(), false);
-    std::function<void(std::size_t, double)> search = [&](std::size_t i, double cost) {
-      if (i == tracks.size()) {
-        best = std::min(best, cost);
-        return;
-      }
-      search(i + 1, cost + threshold);
-      for (std::size_t j = 0; j < scan.size(); ++j) {
-        const double d = squared_distance(tracks[i], scan[j]);
-        if (!used[j] && d <= threshold) {
-          used[j] = true;
-          search(i + 1, cost + d);
-          used[j] = false;
-        }
-      }
-    };
-    search(0, 0);
+    const double best = least_cost(every_pair(tracks, scan, threshold), scan.size(), threshold);
     const auto gnn = global_nearest_neighbour(tracks, scan, threshold);
     EXPECT_NEAR(gnn.cost, best, 1e-9) << "trial " << trial;
     EXPECT_LE(gnn.cost, nearest_neighbour(tracks, scan, threshold).cost + 1e-9);
@@ -121,27 +137,7 @@ TEST(Association, ManyDetectionsAreGatedThroughTheTreeAsByEveryPair) {
     std::vector<Eigen::VectorXd> scan;
     for (int j = 0; j < 300; ++j)
       scan.push_back(z({u(rng), u(rng)}));
-    std::vector<std::vector<std::pair<std::size_t, double>>> gate(tracks.size());
-    for (std::size_t i = 0; i < tracks.size(); ++i)
-      for (std::size_t j = 0; j < scan.size(); ++j)
-        if (const double d = squared_distance(tracks[i], scan[j]); d <= threshold)
-          gate[i].emplace_back(j, d);
-    double best = INFINITY;
-    std::vector<bool> used(scan.size(), false);
-    std::function<void(std::size_t, double)> search = [&](std::size_t i, double cost) {
-      if (i == tracks.size()) {
-        best = std::min(best, cost);
-        return;
-      }
-      search(i + 1, cost + threshold);
-      for (const auto &[j, d] : gate[i])
-        if (!used[j]) {
-          used[j] = true;
-          search(i + 1, cost + d);
-          used[j] = false;
-        }
-    };
-    search(0, 0);
+    const double best = least_cost(every_pair(tracks, scan, threshold), scan.size(), threshold);
     EXPECT_NEAR(global_nearest_neighbour(tracks, scan, threshold).cost, best, 1e-9)
         << "trial " << trial;
   }

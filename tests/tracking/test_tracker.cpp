@@ -112,3 +112,23 @@ TEST(Tracker, BadOptionsAndDetectionsAreRefused) {
   Tracker t(make, info, {});
   EXPECT_THROW(t.scan(0, {Eigen::VectorXd::Zero(2)}, 1), std::invalid_argument);
 }
+
+TEST(Tracker, ATrackIsConfirmedAtItsThirdHitAndDeletedAtItsThirdMissInARow) {
+  predictor::RunInfo info;
+  info.measurement_covariance = Eigen::MatrixXd::Identity(3, 3);
+  Tracker tracker([](std::uint64_t) { return predictor::make_predictor({"cv-kalman"}, 3); }, info,
+                  {});
+  const auto at = [](double t) { return Eigen::Vector3d(10 * t, 0, 0); };
+  for (int k = 0; k < 3; ++k) {
+    tracker.scan(k, {at(k)}, k + 1);
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    EXPECT_EQ(tracker.tracks()[0].status, k < 2 ? TrackStatus::tentative : TrackStatus::confirmed)
+        << "scan " << k;
+  }
+  for (int k = 3; k < 6; ++k) {
+    tracker.scan(k, {}, k + 1);
+    EXPECT_EQ(tracker.tracks().size(), k < 5 ? 1u : 0u) << "scan " << k;
+  }
+  EXPECT_EQ(tracker.tracks_started(), 1);
+  EXPECT_EQ(tracker.tracks_confirmed(), 1);
+}

@@ -30,6 +30,32 @@ Eigen::LLT<Eigen::MatrixXd> innovation(const Eigen::VectorXd &x, const Eigen::Ma
   return llt;
 }
 
+// The update given S, its factor and the weights (pda_combine, pda_update).
+PdaUpdate combine(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const Eigen::MatrixXd &H,
+                  const Eigen::MatrixXd &S, const Eigen::LLT<Eigen::MatrixXd> &llt,
+                  const std::vector<Eigen::VectorXd> &detections, const std::vector<double> &beta,
+                  double beta_none) {
+  const Eigen::MatrixXd K = llt.solve(H * P).transpose(); // P H^T S^-1 (S, P symmetric)
+  const auto m = H.rows();
+  const Eigen::VectorXd predicted = H * x;
+  Eigen::VectorXd combined = Eigen::VectorXd::Zero(m);
+  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(m, m);
+  for (std::size_t i = 0; i < detections.size(); ++i) {
+    const Eigen::VectorXd nu = detections[i] - predicted;
+    combined += beta[i] * nu;
+    spread += beta[i] * nu * nu.transpose();
+  }
+  spread -= combined * combined.transpose();
+  PdaUpdate out;
+  out.beta = beta;
+  out.beta_none = beta_none;
+  out.state = x + K * combined;
+  const Eigen::MatrixXd updated = P - K * S * K.transpose();
+  out.covariance = beta_none * P + (1 - beta_none) * updated + K * spread * K.transpose();
+  out.covariance = (0.5 * (out.covariance + out.covariance.transpose())).eval();
+  return out;
+}
+
 } // namespace
 
 void PdaParameters::validate() const {
@@ -53,25 +79,7 @@ PdaUpdate pda_combine(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const 
         fmt::format("PDA: {} weights for {} detections", beta.size(), detections.size()));
   Eigen::MatrixXd S;
   const auto llt = innovation(x, P, H, R, detections, S);
-  const Eigen::MatrixXd K = llt.solve(H * P).transpose(); // P H^T S^-1 (S, P symmetric)
-  const auto m = H.rows();
-  const Eigen::VectorXd predicted = H * x;
-  Eigen::VectorXd combined = Eigen::VectorXd::Zero(m);
-  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(m, m);
-  for (std::size_t i = 0; i < detections.size(); ++i) {
-    const Eigen::VectorXd nu = detections[i] - predicted;
-    combined += beta[i] * nu;
-    spread += beta[i] * nu * nu.transpose();
-  }
-  spread -= combined * combined.transpose();
-  PdaUpdate out;
-  out.beta = beta;
-  out.beta_none = beta_none;
-  out.state = x + K * combined;
-  const Eigen::MatrixXd updated = P - K * S * K.transpose();
-  out.covariance = beta_none * P + (1 - beta_none) * updated + K * spread * K.transpose();
-  out.covariance = (0.5 * (out.covariance + out.covariance.transpose())).eval();
-  return out;
+  return combine(x, P, H, S, llt, detections, beta, beta_none);
 }
 
 PdaUpdate pda_update(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const Eigen::MatrixXd &H,
@@ -104,7 +112,7 @@ PdaUpdate pda_update(const Eigen::VectorXd &x, const Eigen::MatrixXd &P, const E
   std::vector<double> beta;
   for (double w : weight)
     beta.push_back(w / total);
-  return pda_combine(x, P, H, R, detections, beta, none / total);
+  return combine(x, P, H, S, llt, detections, beta, none / total);
 }
 
 } // namespace chaostrack::predictor::tracking

@@ -60,39 +60,10 @@ void Tracker::scan(double t, const std::vector<Eigen::VectorXd> &detections, dou
   std::vector<bool> taken(detections.size(), false);
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(d);
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    Track &k = tracks_[i];
     const long j = a.detection[i];
-    const bool hit = j >= 0;
-    const Eigen::VectorXd &z = hit ? detections[static_cast<std::size_t>(j)] : none;
-    const Eigen::VectorXd *next = nullptr;
-    try {
-      next = k.predictor->step(t, z, hit, t_next);
-    } catch (const std::exception &e) {
-      throw std::runtime_error(
-          fmt::format("track {}: its predictor failed at t = {}: {}", k.id, t, e.what()));
-    }
-    k.estimate = hit ? z : (k.predicts ? k.prediction : k.last_detection);
-    if (hit) {
+    if (j >= 0)
       taken[static_cast<std::size_t>(j)] = true;
-      k.last_detection = z;
-      k.last_detection_t = t;
-      ++k.hits;
-      k.misses_in_a_row = 0;
-    } else {
-      ++k.misses_in_a_row;
-    }
-    ++k.scans;
-    k.predicts = next && next->size() == d && next->allFinite();
-    if (k.predicts)
-      k.prediction = *next;
-    const Eigen::MatrixXd *P = k.predictor->covariance();
-    k.states_covariance = k.predicts && P && P->rows() == d && P->cols() == d && P->allFinite();
-    if (k.states_covariance)
-      k.covariance = *P;
-    if (k.status == TrackStatus::tentative && k.hits >= o_.confirm_hits) {
-      k.status = TrackStatus::confirmed;
-      ++confirmed_;
-    }
+    step(tracks_[i], t, j >= 0 ? detections[static_cast<std::size_t>(j)] : none, j >= 0, t_next);
   }
   // Deletion: a tentative track past its confirmation window, a confirmed
   // one after too many misses in a row.
@@ -109,27 +80,46 @@ void Tracker::scan(double t, const std::vector<Eigen::VectorXd> &detections, dou
       continue;
     Track k;
     k.id = next_id_++;
-    k.born = k.last_detection_t = t;
-    k.estimate = k.last_detection = detections[j];
+    k.born = t;
     k.predictor = make_(derive_seed(seed_, {static_cast<std::uint64_t>(k.id)}) & kMaxSeed);
     if (!k.predictor || k.predictor->dimension() != d)
       throw std::invalid_argument(
           fmt::format("tracker: the factory gave no predictor of dimension {}", d));
     k.predictor->prepare(info_);
-    const Eigen::VectorXd *next = k.predictor->step(t, detections[j], true, t_next);
-    k.scans = k.hits = 1;
-    k.predicts = next && next->size() == d && next->allFinite();
-    if (k.predicts)
-      k.prediction = *next;
-    const Eigen::MatrixXd *P = k.predictor->covariance();
-    k.states_covariance = k.predicts && P && P->rows() == d && P->cols() == d && P->allFinite();
-    if (k.states_covariance)
-      k.covariance = *P;
-    if (o_.confirm_hits <= 1) {
-      k.status = TrackStatus::confirmed;
-      ++confirmed_;
-    }
+    step(k, t, detections[j], true, t_next);
     tracks_.push_back(std::move(k));
+  }
+}
+
+void Tracker::step(Track &k, double t, const Eigen::VectorXd &z, bool hit, double t_next) {
+  const auto d = info_.measurement_covariance.rows();
+  const Eigen::VectorXd *next = nullptr;
+  try {
+    next = k.predictor->step(t, z, hit, t_next);
+  } catch (const std::exception &e) {
+    throw std::runtime_error(
+        fmt::format("track {}: its predictor failed at t = {}: {}", k.id, t, e.what()));
+  }
+  k.estimate = hit ? z : (k.predicts ? k.prediction : k.last_detection);
+  if (hit) {
+    k.last_detection = z;
+    k.last_detection_t = t;
+    ++k.hits;
+    k.misses_in_a_row = 0;
+  } else {
+    ++k.misses_in_a_row;
+  }
+  ++k.scans;
+  k.predicts = next && next->size() == d && next->allFinite();
+  if (k.predicts)
+    k.prediction = *next;
+  const Eigen::MatrixXd *P = k.predictor->covariance();
+  k.states_covariance = k.predicts && P && P->rows() == d && P->cols() == d && P->allFinite();
+  if (k.states_covariance)
+    k.covariance = *P;
+  if (k.status == TrackStatus::tentative && k.hits >= o_.confirm_hits) {
+    k.status = TrackStatus::confirmed;
+    ++confirmed_;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "chaostrack/scenarios/file/flight_variation.hpp"
 
 #include "chaostrack/scenarios/file/yaml_reader.hpp"
+#include "chaostrack/sim/clutter.hpp"
 #include "chaostrack/sim/sensor.hpp"
 
 #include <fmt/format.h>
@@ -12,10 +13,9 @@
 namespace chaostrack::scenarios {
 namespace {
 
-// Uniform on [0, 1) from the top 53 bits: the same numbers on every
-// standard library (std::uniform_real_distribution's are not specified).
-double unit(std::mt19937_64 &rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-double within(std::mt19937_64 &rng, double spread) { return spread * (2 * unit(rng) - 1); }
+double within(std::mt19937_64 &rng, double spread) {
+  return spread * (2 * sim::unit_uniform(rng) - 1);
+}
 
 bool has_random(const UavSource &u) {
   for (const auto &s : u.maneuvers)
@@ -98,9 +98,10 @@ Scenario vary_flight(const Scenario &scenario, const FlightVariation &v, std::ui
           // and a radius r^(1/3).
           double g[3];
           for (double &x : g)
-            x = std::sqrt(-2 * std::log(1 - unit(rng))) * std::cos(2 * M_PI * unit(rng));
+            x = std::sqrt(-2 * std::log(1 - sim::unit_uniform(rng))) *
+                std::cos(2 * M_PI * sim::unit_uniform(rng));
           const double norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-          const double radius = v.waypoints * std::cbrt(unit(rng));
+          const double radius = v.waypoints * std::cbrt(sim::unit_uniform(rng));
           const char *keys[3] = {"x", "y", "z"};
           for (int a = 0; a < 3; ++a)
             if (norm > 0)
@@ -111,7 +112,7 @@ Scenario vary_flight(const Scenario &scenario, const FlightVariation &v, std::ui
     for (double &x : l->initial)
       x += within(rng, v.lorenz);
   } else if (auto *c = std::get_if<CsvSource>(&s.source)) {
-    c->start_share = v.track_start * unit(rng);
+    c->start_share = v.track_start * sim::unit_uniform(rng);
   } else if (auto *k = std::get_if<KinematicSource>(&s.source)) {
     k->seed = sim::derive_seed(seed, sim::kTruthStream);
   }

@@ -65,11 +65,12 @@ std::optional<DieboldMariano> diebold_mariano(const std::vector<std::vector<doub
       }
     return g / static_cast<double>(T);
   };
-  double variance = gamma(0);
+  const double gamma0 = gamma(0);
+  double variance = gamma0;
   for (int k = 1; k <= lags; ++k)
     variance += 2.0 * (1.0 - k / (lags + 1.0)) * gamma(k);
   const double rounding = kConstantTolerance * magnitude / static_cast<double>(T);
-  if (!(variance > 0) || std::sqrt(gamma(0)) <= rounding)
+  if (!(variance > 0) || std::sqrt(gamma0) <= rounding)
     return std::nullopt;
   DieboldMariano dm;
   dm.mean_differential = mean;

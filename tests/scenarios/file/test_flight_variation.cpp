@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 using namespace chaostrack::scenarios;
@@ -58,6 +60,34 @@ TEST(FlightVariation, TenSeedsFlyTenFlightsWithinTheSpreadsAndOneSeedOneFlight) 
             "over flights and noise (random maneuvers redrawn, the initial position within "
             "+-100 m, the initial heading within +-10 deg)");
   EXPECT_EQ(varied_in_words(paper, v, false), "over noise on one flight");
+  // A kinematic truth is drawn from each run's seed even without vary: all.
+  const Scenario kinematic = parse_scenario("name: k\nsource: {type: kinematic}\n", "k.yaml");
+  EXPECT_EQ(varied_in_words(kinematic, v, false),
+            "over flights and noise (the kinematic truth drawn from each seed)");
+}
+
+TEST(FlightVariation, AComparisonThatWouldVaryNothingIsRefusedAtLoad) {
+  const auto dir = std::filesystem::temp_directory_path() / "chaostrack_variation";
+  std::filesystem::create_directories(dir);
+  const std::string scenario =
+      (chaostrack::test::shipped_scenarios() / "turn-30.yaml").string(); // no random maneuver
+  const auto error_of = [&](const std::string &tail) {
+    std::ofstream(dir / "e.yaml") << "experiment: comparison\nscenario: " << scenario << "\n"
+                                  << tail;
+    try {
+      load_comparison_experiment(dir / "e.yaml");
+    } catch (const ScenarioError &e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_NE(error_of("vary: all\nvariation: {position: 0, heading: 0, waypoints: 0}\n")
+                .find("vary: all varies no flight of this source"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("variation: {position: 10}\n").find("variation spreads the flights of vary: all"),
+      std::string::npos);
+  EXPECT_EQ(error_of("vary: all\nvariation: {position: 10}\n"), "(no error)");
 }
 
 TEST(FlightVariation, WaypointsMoveWithinTheirBallAndLorenzWithinItsBox) {
@@ -98,6 +128,10 @@ TEST(FlightVariation, ARecordingIsCutAtASeededStartInItsFirstShare) {
     EXPECT_GE(share, 0.0);
     EXPECT_LT(share, 0.2);
     starts.insert(run_scenario(cut).series.t.front());
+    // The cut is written into the scenario and read back.
+    const auto saved =
+        parse_scenario(save_scenario(cut), "saved.yaml", chaostrack::test::shipped_scenarios());
+    EXPECT_EQ(std::get<CsvSource>(saved.source).start_share, share);
   }
   EXPECT_EQ(starts.size(), 4u);
   EXPECT_GT(*starts.begin(), first);

@@ -621,6 +621,13 @@ TEST_F(CommonSamples, EveryPredictorIsScoredWhereAllScoredWithItsOwnCountBeside)
   EXPECT_EQ(persistence.on_common->scored, n);
   EXPECT_NEAR(persistence.on_common->rmse_3d, std::sqrt(sum / static_cast<double>(n)), 1e-12);
   EXPECT_NE(persistence.on_common->rmse_3d, persistence.against_truth.rmse_3d);
+  // The printed horizon table says it is on the common samples, and how many.
+  std::ostringstream printed;
+  print_table(printed, r);
+  EXPECT_NE(printed.str().find(fmt::format("on the samples every predictor scored ({} of {}", n,
+                                           persistence.against_truth.scored)),
+            std::string::npos)
+      << printed.str();
   // A comparison's table: on the common samples, each predictor's own count
   // and share beside it.
   ComparisonExperiment e;

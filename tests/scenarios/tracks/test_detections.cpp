@@ -3,6 +3,7 @@
 // refused at their line and column.
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/tracks/detections.hpp"
+#include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,10 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path write(const std::string &name, const std::string &text) {
-  const auto dir = fs::temp_directory_path() / "chaostrack_detections";
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  return chaostrack::test::write_temp_file("chaostrack_detections", name, text);
 }
 std::string error_of(const std::string &text) {
   const auto path = write("bad.csv", text);
@@ -42,8 +40,19 @@ TEST(Detections, RowsOfOneTimeAreOneScanWithTheirOriginAndCovariance) {
   EXPECT_EQ(scans[0].detections[1].position, Eigen::Vector3d(10, 20, 30));
   EXPECT_EQ(*scans[0].detections[0].covariance, Eigen::Matrix3d::Identity() * 4);
   EXPECT_EQ(scans[2].detections[0].origin, "b");
-  // Written and read again: the same scans; six covariance terms where a
+  // Written and read again: the same scans, one sigma where every
+  // covariance is a multiple of the identity; six covariance terms where a
   // covariance is not a multiple of the identity.
+  const auto plain = fs::temp_directory_path() / "chaostrack_detections" / "plain.csv";
+  write_detections_csv(plain, scans);
+  std::ifstream first(plain);
+  std::string head;
+  std::getline(first, head);
+  EXPECT_EQ(head, "t,x,y,z,origin,sigma");
+  const auto read = load_detections_csv(plain);
+  ASSERT_EQ(read.size(), 3u);
+  EXPECT_EQ(*read[2].detections[0].covariance, *scans[2].detections[0].covariance);
+  EXPECT_EQ(read[1].detections[0].position, scans[1].detections[0].position);
   auto full = scans;
   full[1].detections[0].covariance =
       (Eigen::Matrix3d() << 4, 1, 0, 1, 3, 0.5, 0, 0.5, 2).finished();

@@ -5,6 +5,7 @@
 #include "chaostrack/scenarios/tracks/flight_logs.hpp"
 
 #include "eigen_test_helpers.hpp"
+#include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path write(const std::string &name, const std::string &text) {
-  const auto dir = fs::temp_directory_path() / "chaostrack_flight_logs";
-  fs::create_directories(dir);
-  std::ofstream(dir / name, std::ios::binary) << text;
-  return dir / name;
+  return chaostrack::test::write_temp_file("chaostrack_flight_logs", name, text);
 }
 
 // Header, extension record, four fixes (one invalid) across UTC midnight.

@@ -5,6 +5,7 @@
 #include "chaostrack/scenarios/tracks/recorded_track.hpp"
 
 #include "eigen_test_helpers.hpp"
+#include "test_helpers.hpp"
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -21,10 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path write(const std::string &name, const std::string &text) {
-  const auto dir = fs::temp_directory_path() / "chaostrack_tracks";
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+  return chaostrack::test::write_temp_file("chaostrack_tracks", name, text);
 }
 
 std::string error_of(const std::string &text, const std::string &columns = "auto") {

@@ -33,6 +33,12 @@ struct ClutterModel {
   double mean(double volume) const;
 };
 
+// Uniform on [0, 1) from the top 53 bits of one draw: the same numbers on
+// every standard library (std::uniform_real_distribution's are not specified).
+inline double unit_uniform(std::mt19937_64 &rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
 // A Poisson count of mean `mean` from `rng`, by inversion of its CDF on
 // uniforms taken from the top 53 bits (portable: std::poisson_distribution's
 // numbers differ between standard libraries); means above 500 as a sum of

@@ -75,6 +75,9 @@ public:
   long tracks_confirmed() const { return confirmed_; }
 
 private:
+  // Steps track k's predictor with z (or none) and takes its prediction,
+  // covariance, counts and confirmation.
+  void step(Track &k, double t, const Eigen::VectorXd &z, bool hit, double t_next);
   Factory make_;
   RunInfo info_;
   TrackerOptions o_;
