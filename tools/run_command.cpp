@@ -3,12 +3,14 @@
 
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/render/run_render.hpp"
+#include "chaostrack/render/tracking_plots.hpp"
 #include "chaostrack/report/html_report.hpp"
 #include "chaostrack/report/junit.hpp"
 #include "chaostrack/scenarios/expectations/expectations.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/run/tracking_outputs.hpp"
 
 #include <boost/program_options.hpp>
 #include <fmt/format.h>
@@ -211,6 +213,16 @@ int run_command(const std::vector<std::string> &args) {
       suites.push_back(report::failed_run_suite(sc.name, names, e.what(), seconds()));
     };
     try {
+      if (sc.tracker) { // a tracker's run: its own outputs and table
+        const auto result = run_tracking(sc, run_options);
+        write_tracking_outputs(result, dir);
+        print_tracking_table(std::cout, result);
+        if (sc.outputs.plots && !vm.count("no-plots"))
+          render::write_tracking_plots(result, dir);
+        written.emplace_back(dir, sc.name);
+        std::cout << fmt::format("  -> {}\n", dir.string());
+        continue;
+      }
       const auto result = run_scenario(sc, run_options);
       for (const auto &w : result.series.warnings)
         std::cerr << fmt::format("chaostrack run: {}: warning: {}\n", sc.name, w);

@@ -50,6 +50,85 @@ const Eigen::MatrixXd *PerAxisPredictor::covariance() const {
 
 bool ScalarPredictor::forecast(const std::vector<double> &, ScalarForecast &) { return false; }
 
+std::optional<double> ScalarPredictor::step_associated(double t, const std::vector<double> &values,
+                                                       const std::vector<double> &beta, double,
+                                                       double t_next) {
+  double mean = 0, weight = 0;
+  for (std::size_t i = 0; i < values.size() && i < beta.size(); ++i) {
+    mean += beta[i] * values[i];
+    weight += beta[i];
+  }
+  return step(t, weight > 0 ? std::optional<double>(mean / weight) : std::nullopt, t_next);
+}
+
+bool weighted_detection(const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                        const std::vector<double> &beta, Eigen::VectorXd &mean) {
+  if (static_cast<std::size_t>(detections.cols()) != beta.size())
+    throw std::invalid_argument(
+        fmt::format("{} association weights for {} detections", beta.size(), detections.cols()));
+  double weight = 0;
+  for (double b : beta)
+    weight += b;
+  if (!(weight > 0))
+    return false;
+  mean = Eigen::VectorXd::Zero(detections.rows());
+  for (Eigen::Index i = 0; i < detections.cols(); ++i)
+    mean += beta[static_cast<std::size_t>(i)] * detections.col(i);
+  mean /= weight;
+  return true;
+}
+
+const Eigen::VectorXd *
+Predictor::step_associated(double t, const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                           const std::vector<double> &beta, double, double t_next) {
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(dimension());
+  const bool any = weighted_detection(detections, beta, mean);
+  return step(t, mean, any, t_next);
+}
+
+const Eigen::VectorXd *PerAxisPredictor::estimate() const {
+  estimate_.resize(dimension());
+  for (int a = 0; a < dimension(); ++a) {
+    const auto e = axes_[a]->estimate();
+    if (!e)
+      return nullptr;
+    estimate_[a] = *e;
+  }
+  return &estimate_;
+}
+
+bool PerAxisPredictor::takes_associated() const {
+  for (const auto &a : axes_)
+    if (!a->takes_associated())
+      return false;
+  return true;
+}
+
+const Eigen::VectorXd *
+PerAxisPredictor::step_associated(double t, const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                                  const std::vector<double> &beta, double beta_none,
+                                  double t_next) {
+  if (detections.rows() != dimension() ||
+      static_cast<std::size_t>(detections.cols()) != beta.size())
+    throw std::invalid_argument(fmt::format("{} detections of {} values and {} weights for a "
+                                            "predictor of {} axes",
+                                            detections.cols(), detections.rows(), beta.size(),
+                                            dimension()));
+  bool all = true;
+  for (int a = 0; a < dimension(); ++a) {
+    axis_values_.clear();
+    for (Eigen::Index i = 0; i < detections.cols(); ++i)
+      axis_values_.push_back(detections(a, i));
+    const auto p = axes_[a]->step_associated(t, axis_values_, beta, beta_none, t_next);
+    if (p)
+      prediction_[a] = *p;
+    else
+      all = false;
+  }
+  predicted_ = all;
+  return all ? &prediction_ : nullptr;
+}
+
 bool Predictor::forecast(const std::vector<double> &, Forecast &) { return false; }
 
 bool PerAxisPredictor::forecast(const std::vector<double> &times, Forecast &out) {

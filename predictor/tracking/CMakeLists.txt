@@ -5,4 +5,4 @@ chaostrack_add_library(
   tracking
   SOURCES src/association.cpp src/pda.cpp src/jpda.cpp src/tracker.cpp
   PUBLIC_DEPS chaostrack::predictor Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt Boost::headers dlib::dlib nanoflann::nanoflann)
+  PRIVATE_DEPS chaostrack::calibration fmt::fmt Boost::headers dlib::dlib nanoflann::nanoflann)

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 
 namespace chaostrack::predictor {
 
@@ -25,6 +27,25 @@ CalibratedPredictor::CalibratedPredictor(std::unique_ptr<Predictor> inner, Calib
   spec_.validate();
 }
 
+namespace {
+// The table for (window, alpha), computed once per process: a tracker
+// prepares a calibration for every track it starts, and the quantiles cost
+// about a millisecond a table.
+std::vector<long> most_misses_table(int window, double alpha) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, double>, std::vector<long>> tables;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto &table = tables[{window, alpha}];
+  if (table.empty()) {
+    table.assign(static_cast<std::size_t>(window) + 1, 0);
+    for (int n = 1; n <= window; ++n)
+      table[static_cast<std::size_t>(n)] =
+          static_cast<long>(boost::math::quantile(boost::math::binomial(n, alpha), 1 - 1e-5));
+  }
+  return table;
+}
+} // namespace
+
 void CalibratedPredictor::prepare(const RunInfo &info) {
   inner_->prepare(info);
   const int d = inner_->dimension();
@@ -36,10 +57,7 @@ void CalibratedPredictor::prepare(const RunInfo &info) {
   // most_misses_[n]: the 1 - 1e-5 quantile of binomial(n, alpha). Strict,
   // as the test is made after every outcome; an overconfident region's
   // misses (a third or more, as analog's own spread) pass it soon.
-  most_misses_.assign(static_cast<std::size_t>(spec_.window) + 1, 0);
-  for (int n = 1; n <= spec_.window; ++n)
-    most_misses_[static_cast<std::size_t>(n)] =
-        static_cast<long>(boost::math::quantile(boost::math::binomial(n, alpha), 1 - 1e-5));
+  most_misses_ = most_misses_table(spec_.window, alpha);
   measurement_covariance_ = info.measurement_covariance;
   const int most_ahead = info.horizons.empty() ? 1 : info.horizons.back();
   // A prediction waits its horizon and the latest a measurement arrives.
@@ -237,7 +255,21 @@ CalibratedPredictor::step(double t, const Eigen::Ref<const Eigen::VectorXd> &obs
   if (valid)
     resolve(t, observation);
   next_covariance_ = nullptr;
-  const Eigen::VectorXd *next = inner_->step(t, observation, valid, t_next);
+  return issue_next(inner_->step(t, observation, valid, t_next), t_next);
+}
+
+const Eigen::VectorXd *
+CalibratedPredictor::step_associated(double t, const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                                     const std::vector<double> &beta, double beta_none,
+                                     double t_next) {
+  Eigen::VectorXd mean;
+  if (weighted_detection(detections, beta, mean))
+    resolve(t, mean);
+  next_covariance_ = nullptr;
+  return issue_next(inner_->step_associated(t, detections, beta, beta_none, t_next), t_next);
+}
+
+const Eigen::VectorXd *CalibratedPredictor::issue_next(const Eigen::VectorXd *next, double t_next) {
   if (!horizons_.empty())
     horizons_.front().last = RegionSource::none;
   if (next && !horizons_.empty()) {

@@ -274,6 +274,16 @@ const Eigen::VectorXd *ImmPredictor::step(double t, const Eigen::Ref<const Eigen
   return &prediction_;
 }
 
+const Eigen::VectorXd *ImmPredictor::estimate() const {
+  if (!initialised_)
+    return nullptr;
+  estimate_.setZero();
+  for (std::size_t i = 0; i < models_.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      estimate_[a] += mu_[i] * models_[i].x[models_[i].position[a]];
+  return &estimate_;
+}
+
 bool ImmPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
   if (R.rows() != 3 || R.cols() != 3 || !R.allFinite())
     return false;

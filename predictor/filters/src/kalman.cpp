@@ -66,8 +66,12 @@ template <int N> void KinematicKalmanFilter<N>::predict_to(double t) {
   t_ = t;
 }
 
+template <int N> double KinematicKalmanFilter<N>::measurement_variance() const {
+  return next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise;
+}
+
 template <int N> void KinematicKalmanFilter<N>::update(double z) {
-  const double r = next_r_ ? *next_r_ : p_.measurement_noise * p_.measurement_noise;
+  const double r = measurement_variance();
   const double S = P_(0, 0) + r; // H = [1 0 ...]
   K_ = P_.col(0) / S;
   x_ += K_ * (z - x_[0]);
@@ -144,6 +148,36 @@ template <int N> bool KinematicKalmanFilter<N>::set_measurement_variance(double 
     return false;
   next_r_ = variance;
   return true;
+}
+
+template <int N>
+std::optional<double> KinematicKalmanFilter<N>::step_associated(double t,
+                                                                const std::vector<double> &values,
+                                                                const std::vector<double> &beta,
+                                                                double beta_none, double t_next) {
+  if (!initialised_ || values.size() != beta.size()) // the two-point start takes one value
+    return ScalarPredictor::step_associated(t, values, beta, beta_none, t_next);
+  predict_to(t);
+  // PDA (Bar-Shalom, Daum and Huang 2009, Eqs. (32)-(37)): the combined
+  // innovation nu and the spread of the innovations about it.
+  const double r = measurement_variance();
+  const double S = P_(0, 0) + r;
+  K_ = P_.col(0) / S;
+  double nu = 0, second = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double innovation = values[i] - x_[0];
+    nu += beta[i] * innovation;
+    second += beta[i] * innovation * innovation;
+  }
+  x_ += K_ * nu;
+  Matrix I_KH = Matrix::Identity();
+  I_KH.col(0) -= K_;
+  const Matrix updated = I_KH * P_ * I_KH.transpose() + r * K_ * K_.transpose();
+  P_ = beta_none * P_ + (1 - beta_none) * updated + (second - nu * nu) * K_ * K_.transpose();
+  ++(beta_none < 1 ? updates_ : coasts_);
+  next_r_.reset();
+  dt_next_ = t_next - t_;
+  return transition(dt_next_).row(0).dot(x_);
 }
 
 template <int N> std::optional<double> KinematicKalmanFilter<N>::variance() const {

@@ -30,30 +30,54 @@ std::size_t find(std::vector<std::size_t> &parent, std::size_t i) {
 JpdaResult jpda_update(const std::vector<KalmanTrack> &tracks,
                        const std::vector<Eigen::VectorXd> &detections, const PdaParameters &g,
                        double threshold, std::size_t max_events) {
-  g.validate();
-  if (!(threshold > 0) || !std::isfinite(threshold))
-    throw std::invalid_argument(
-        fmt::format("JPDA: the gate threshold must be > 0, got {}", threshold));
-  if (max_events < 1)
-    throw std::invalid_argument("JPDA: max_events must be >= 1");
-  const std::size_t T = tracks.size(), M = detections.size();
-  // Each track's gate: the detections within it and their densities.
   std::vector<PredictedMeasurement> predicted;
-  std::vector<double> log_norm;
-  for (std::size_t t = 0; t < T; ++t) {
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
     const auto &k = tracks[t];
     if (k.measurement.cols() != k.state.size() || k.covariance.rows() != k.state.size() ||
         k.noise.rows() != k.measurement.rows())
       throw std::invalid_argument(fmt::format("JPDA: track {}'s x, P, H and R do not fit", t + 1));
     predicted.push_back({k.measurement * k.state,
                          k.measurement * k.covariance * k.measurement.transpose() + k.noise});
-    const Eigen::LLT<Eigen::MatrixXd> llt(predicted.back().innovation_covariance);
-    if (llt.info() != Eigen::Success)
+    if (Eigen::LLT<Eigen::MatrixXd>(predicted.back().innovation_covariance).info() !=
+        Eigen::Success)
       throw std::invalid_argument(
           fmt::format("JPDA: track {}'s innovation covariance is not positive definite", t + 1));
+  }
+  const JpdaWeights w = jpda_weights(predicted, detections, g, threshold, max_events);
+  JpdaResult out;
+  out.clusters = w.clusters;
+  out.approximated = w.approximated;
+  out.largest_events = w.largest_events;
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    std::vector<Eigen::VectorXd> mine;
+    for (long j : w.detections[t])
+      mine.push_back(detections[static_cast<std::size_t>(j)]);
+    const auto &k = tracks[t];
+    out.tracks.push_back(pda_combine(k.state, k.covariance, k.measurement, k.noise, mine, w.beta[t],
+                                     w.beta_none[t]));
+  }
+  return out;
+}
+
+JpdaWeights jpda_weights(const std::vector<PredictedMeasurement> &predicted,
+                         const std::vector<Eigen::VectorXd> &detections, const PdaParameters &g,
+                         double threshold, std::size_t max_events) {
+  g.validate();
+  if (!(threshold > 0) || !std::isfinite(threshold))
+    throw std::invalid_argument(
+        fmt::format("JPDA: the gate threshold must be > 0, got {}", threshold));
+  if (max_events < 1)
+    throw std::invalid_argument("JPDA: max_events must be >= 1");
+  const std::size_t T = predicted.size(), M = detections.size();
+  // Each track's normalising constant; a track whose S is no covariance gates nothing.
+  std::vector<double> log_norm(T, 0.0);
+  for (std::size_t t = 0; t < T; ++t) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(predicted[t].innovation_covariance);
+    if (llt.info() != Eigen::Success)
+      continue;
     const double log_det = 2 * llt.matrixLLT().diagonal().array().log().sum();
-    log_norm.push_back(
-        -0.5 * (static_cast<double>(predicted.back().mean.size()) * std::log(2 * M_PI) + log_det));
+    log_norm[t] =
+        -0.5 * (static_cast<double>(predicted[t].mean.size()) * std::log(2 * M_PI) + log_det);
   }
   const auto gates = gate_detections(predicted, detections, threshold);
   std::vector<Gated> gate(T);
@@ -80,7 +104,7 @@ JpdaResult jpda_update(const std::vector<KalmanTrack> &tracks,
   // beta[t][k]: for gate[t].detections[k]; beta_none[t].
   std::vector<std::vector<double>> beta(T);
   std::vector<double> beta_none(T, 1.0);
-  JpdaResult out;
+  JpdaWeights out;
   for (const auto &cluster : members) {
     if (cluster.empty())
       continue;
@@ -206,14 +230,10 @@ JpdaResult jpda_update(const std::vector<KalmanTrack> &tracks,
       }
     }
   }
-  for (std::size_t t = 0; t < T; ++t) {
-    std::vector<Eigen::VectorXd> mine;
-    for (std::size_t j : gate[t].detections)
-      mine.push_back(detections[j]);
-    const auto &k = tracks[t];
-    out.tracks.push_back(
-        pda_combine(k.state, k.covariance, k.measurement, k.noise, mine, beta[t], beta_none[t]));
-  }
+  for (std::size_t t = 0; t < T; ++t)
+    out.detections.emplace_back(gate[t].detections.begin(), gate[t].detections.end());
+  out.beta = std::move(beta);
+  out.beta_none = std::move(beta_none);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include "chaostrack/scenarios/file/scenario.hpp"
 
 #include "chaostrack/predictor/plugin.hpp"
+#include "chaostrack/scenarios/file/tracking_load.hpp"
 #include "chaostrack/scenarios/file/yaml_reader.hpp"
 #include "chaostrack/sim/simulator.hpp"
 #include "chaostrack/sim/units.hpp"
@@ -75,9 +76,9 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
   SensorSpec s;
   if (!node)
     return s;
-  r.expect_map(
-      node, "sensor",
-      {"interval", "gaussian", "outliers", "dropout", "bias", "quantization", "radar", "latency"});
+  r.expect_map(node, "sensor",
+               {"interval", "gaussian", "outliers", "dropout", "bias", "quantization", "radar",
+                "latency", "clutter"});
   if (node["interval"])
     s.interval = r.bounded(node, "interval", 0, 0, kInf, sim::Quantity::time, true);
   if (const auto g = node["gaussian"]) {
@@ -125,6 +126,8 @@ SensorSpec read_sensor(const YamlReader &r, const YAML::Node &node) {
     spec.seed = r.optional_seed(l, "seed");
     s.latency = spec;
   }
+  if (const auto c = node["clutter"])
+    s.clutter = detail::read_clutter(r, c);
   return s;
 }
 
@@ -200,6 +203,29 @@ std::vector<std::string> detail::read_plugins(const YamlReader &r, const YAML::N
   return paths;
 }
 
+// What flies: `source:` (one target), `targets:` (several) or recorded
+// `detections:`, one of them; the last two need a tracker.
+static void read_what_flies(const detail::YamlReader &r, const YAML::Node &root, Scenario &s) {
+  const int given =
+      (root["source"] ? 1 : 0) + (root["targets"] ? 1 : 0) + (root["detections"] ? 1 : 0);
+  if (given > 1)
+    r.fail(root, "give source (one target), targets (several) or detections (recorded), one of "
+                 "them");
+  if (const auto t = root["tracker"])
+    s.tracker = detail::read_tracker(r, t);
+  if (root["targets"]) {
+    s.targets = detail::read_targets(r, root["targets"], s.base_directory);
+    s.source = s.targets.front().source;
+  } else if (root["detections"]) {
+    s.detections = detail::read_detections_source(r, root["detections"]);
+  } else {
+    s.source = detail::read_source(r, root, s.base_directory);
+  }
+  if ((root["targets"] || root["detections"]) && !s.tracker)
+    r.fail(root["targets"] ? root["targets"] : root["detections"],
+           "several targets or recorded detections need a tracker: (tracker: {association: gnn})");
+}
+
 static detail::ExpectationTargets expectation_targets(const Scenario &s) {
   detail::ExpectationTargets t;
   t.predictors = s.predictors;
@@ -220,8 +246,9 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   if (!root || root.IsNull())
     throw ScenarioError(fmt::format("{}: the scenario is empty", file));
   r.expect_map(root, "the scenario",
-               {"name", "description", "seed", "plugins", "source", "sampling", "sensor",
-                "predictors", "metrics", "outputs", "expect", "allow_unscored"});
+               {"name", "description", "seed", "plugins", "source", "targets", "detections",
+                "tracker", "sampling", "sensor", "predictors", "metrics", "outputs", "expect",
+                "allow_unscored"});
   Scenario s;
   s.base_directory = base_directory;
   s.plugins = detail::read_plugins(r, root["plugins"], base_directory);
@@ -238,10 +265,20 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   s.allow_unscored = r.boolean(root, "allow_unscored", false);
   if (const auto seed = r.optional_seed(root, "seed"))
     s.seed = *seed;
-  s.source = detail::read_source(r, root, base_directory);
+  read_what_flies(r, root, s);
   s.sampling = read_sampling(r, root["sampling"]);
   s.sensor = read_sensor(r, root["sensor"]);
-  if (const auto list = root["predictors"]) {
+  if (s.sensor.clutter && !s.tracker)
+    r.fail(root["sensor"]["clutter"], "clutter needs a tracker: (the predictors alone take one "
+                                      "detection a sample, always their target's)");
+  if (s.sensor.clutter && s.sensor.radar && !s.sensor.radar->max_range && !s.sensor.clutter->box)
+    r.fail(root["sensor"]["clutter"], "a radar's clutter is uniform over its field of view: give "
+                                      "the radar a max_range");
+  if (s.detections && root["sensor"])
+    r.fail(root["sensor"], "recorded detections were sensed already: no sensor: here");
+  if (!root["predictors"] && s.tracker) {
+    s.predictors = {{"cv-kalman", "", {}}}; // the tracking engineer's yardstick
+  } else if (const auto list = root["predictors"]) {
     r.expect_sequence(list, "predictors");
     for (const auto &item : list)
       s.predictors.push_back(detail::read_predictor(r, item, scenario_axes(s), base_directory));

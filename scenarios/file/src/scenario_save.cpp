@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace chaostrack::scenarios {
 namespace {
 
@@ -208,6 +210,23 @@ void emit_sensor(YAML::Emitter &out, const SensorSpec &s) {
       out << YAML::Key << "detection_seed" << YAML::Value << *r->detection_seed;
     out << YAML::EndMap;
   }
+  if (const auto &c = s.clutter) {
+    out << YAML::Key << "clutter" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    if (c->rate)
+      out << YAML::Key << "rate" << YAML::Value << num(*c->rate);
+    if (c->density)
+      out << YAML::Key << "density" << YAML::Value << num(*c->density);
+    if (c->box) {
+      out << YAML::Key << "box" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (double v : *c->box)
+        out << num(v);
+      out << YAML::EndSeq;
+    }
+    out << YAML::Key << "margin" << YAML::Value << num(c->margin);
+    if (c->seed)
+      out << YAML::Key << "seed" << YAML::Value << *c->seed;
+    out << YAML::EndMap;
+  }
   if (const auto &l = s.latency) {
     out << YAML::Key << "latency" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "delay" << YAML::Value << num(l->delay);
@@ -218,6 +237,52 @@ void emit_sensor(YAML::Emitter &out, const SensorSpec &s) {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
+}
+
+// What flies (one source, several targets or recorded detections) and the tracker.
+void emit_what_flies(YAML::Emitter &out, const Scenario &s) {
+  if (s.detections) {
+    out << YAML::Key << "detections" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "file" << YAML::Value << YAML::DoubleQuoted << s.detections->file;
+    if (!s.detections->truths.empty())
+      out << YAML::Key << "truths" << YAML::Value << YAML::DoubleQuoted << s.detections->truths;
+    out << YAML::EndMap;
+  } else if (!s.targets.empty()) {
+    out << YAML::Key << "targets" << YAML::Value << YAML::BeginSeq;
+    for (const auto &t : s.targets) {
+      out << YAML::BeginMap << YAML::Key << "id" << YAML::Value << YAML::DoubleQuoted << t.id;
+      if (t.start)
+        out << YAML::Key << "start" << YAML::Value << num(*t.start);
+      if (t.end)
+        out << YAML::Key << "end" << YAML::Value << num(*t.end);
+      emit_source(out, t.source);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  } else {
+    emit_source(out, s.source);
+  }
+  if (const auto &k = s.tracker) {
+    const auto &o = k->options;
+    out << YAML::Key << "tracker" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "association" << YAML::Value << o.association;
+    out << YAML::Key << "gate_probability" << YAML::Value << num(o.gate_probability);
+    out << YAML::Key << "max_speed" << YAML::Value << num(o.max_speed);
+    out << YAML::Key << "confirm_hits" << YAML::Value << o.confirm_hits;
+    out << YAML::Key << "confirm_scans" << YAML::Value << o.confirm_scans;
+    out << YAML::Key << "delete_misses" << YAML::Value << o.delete_misses;
+    if (std::isfinite(o.max_position_std))
+      out << YAML::Key << "max_position_std" << YAML::Value << num(o.max_position_std);
+    if (k->detection_probability_given)
+      out << YAML::Key << "detection_probability" << YAML::Value << num(o.detection_probability);
+    if (k->clutter_density_given)
+      out << YAML::Key << "clutter_density" << YAML::Value << num(o.clutter_density);
+    out << YAML::Key << "max_events" << YAML::Value << o.max_events;
+    out << YAML::Key << "gospa" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "c"
+        << YAML::Value << num(k->gospa.c) << YAML::Key << "p" << YAML::Value << num(k->gospa.p)
+        << YAML::Key << "alpha" << YAML::Value << num(k->gospa.alpha) << YAML::EndMap;
+    out << YAML::EndMap;
+  }
 }
 
 void emit_predictor(YAML::Emitter &out, const predictor::PredictorSpec &p) {
@@ -306,7 +371,7 @@ std::string save_scenario(const Scenario &s) {
       out << YAML::DoubleQuoted << p;
     out << YAML::EndSeq;
   }
-  emit_source(out, s.source);
+  emit_what_flies(out, s);
   out << YAML::Key << "sampling" << YAML::Value << YAML::BeginMap;
   if (s.sampling.interval)
     out << YAML::Key << "interval" << YAML::Value << num(*s.sampling.interval);
@@ -315,7 +380,8 @@ std::string save_scenario(const Scenario &s) {
   if (s.sampling.samples)
     out << YAML::Key << "samples" << YAML::Value << *s.sampling.samples;
   out << YAML::EndMap;
-  emit_sensor(out, s.sensor);
+  if (!s.detections) // recorded detections were sensed already
+    emit_sensor(out, s.sensor);
   out << YAML::Key << "predictors" << YAML::Value << YAML::BeginSeq;
   for (const auto &p : s.predictors)
     emit_predictor(out, p);

@@ -53,23 +53,6 @@ json metrics_object(const metrics::PredictionMetrics &m, const std::vector<std::
   return j;
 }
 
-json parameters_object(const predictor::Parameters &p) {
-  json j = json::object();
-  for (const auto &[key, value] : p.values())
-    std::visit(
-        [&, k = key](const auto &v) {
-          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, predictor::ParameterList>) {
-            j[k] = json::array();
-            for (const auto &member : v)
-              j[k].push_back(parameters_object(member));
-          } else {
-            j[k] = v;
-          }
-        },
-        value);
-  return j;
-}
-
 std::string cell(const std::optional<double> &v) { return v ? fmt::format("{}", *v) : ""; }
 
 json gaussian_object(const std::optional<metrics::ConsistencyMetrics> &c,
@@ -142,6 +125,23 @@ std::string sd_cell(const HorizonRun &h, std::size_t k, std::size_t a, std::size
 }
 
 } // namespace
+
+json parameters_object(const predictor::Parameters &p) {
+  json j = json::object();
+  for (const auto &[key, value] : p.values())
+    std::visit(
+        [&, k = key](const auto &v) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(v)>, predictor::ParameterList>) {
+            j[k] = json::array();
+            for (const auto &member : v)
+              j[k].push_back(parameters_object(member));
+          } else {
+            j[k] = v;
+          }
+        },
+        value);
+  return j;
+}
 
 json metrics_json(const Scenario &sc, const RunResult &r, const json &expectations) {
   json j;

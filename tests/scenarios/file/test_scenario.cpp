@@ -161,8 +161,8 @@ predictors: [{type: ca-kalman, process_noise: 0.5, measurement_noise: 0.01}]
 TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
   EXPECT_EQ(error_of("name: t\nsamplng: 3\n" + kMinimal.substr(8)),
             "s.yaml:2:1: unknown key 'samplng' in the scenario (did you mean 'sampling'?); "
-            "expected one of: allow_unscored, description, expect, metrics, name, outputs, "
-            "plugins, predictors, sampling, seed, sensor, source");
+            "expected one of: allow_unscored, description, detections, expect, metrics, name, "
+            "outputs, plugins, predictors, sampling, seed, sensor, source, targets, tracker");
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalman, proces_noise: 1}\n"),
             "s.yaml:7:23: predictor 'cv-kalman': unknown parameter 'proces_noise' (did you mean "
             "'process_noise'?); known: measurement_noise, process_noise");

@@ -61,6 +61,20 @@ public:
   // the sensor states one (a radar's converted covariance); false (the
   // default) if the predictor keeps its own.
   virtual bool set_measurement_variance(double /*variance*/) { return false; }
+
+  // A tracker's data association. The estimate of the value at the last
+  // step's t after that step (filtered), where the predictor keeps one.
+  virtual std::optional<double> estimate() const { return std::nullopt; }
+  // True if step_associated updates exactly from several detections (the
+  // Kalman family); false (the default) if it only takes their weighted mean.
+  virtual bool takes_associated() const { return false; }
+  // The step with several detections at t, values[i] the target's with
+  // probability beta[i] and none with beta_none (PDA; Bar-Shalom, Daum and
+  // Huang 2009, Eqs. (25)-(37)). The default steps with the beta-weighted
+  // mean of the values (with none where beta_none = 1).
+  virtual std::optional<double> step_associated(double t, const std::vector<double> &values,
+                                                const std::vector<double> &beta, double beta_none,
+                                                double t_next);
 };
 
 // The doc of a filter's measurement_noise, one for every filter that takes
@@ -120,7 +134,21 @@ public:
   virtual bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> & /*R*/) {
     return false;
   }
+  // As ScalarPredictor's, for every axis: the filtered estimate at the last
+  // step's t (nullptr if none), and the step with several detections (the
+  // columns of `detections`, weights beta and beta_none). The default
+  // step_associated steps with their weighted mean.
+  virtual const Eigen::VectorXd *estimate() const { return nullptr; }
+  virtual bool takes_associated() const { return false; }
+  virtual const Eigen::VectorXd *
+  step_associated(double t, const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                  const std::vector<double> &beta, double beta_none, double t_next);
 };
+
+// The beta-weighted mean of the columns of `detections`, normalised by
+// 1 - beta_none; false (mean untouched) if no detection weighs anything.
+bool weighted_detection(const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                        const std::vector<double> &beta, Eigen::VectorXd &mean);
 
 // One scalar predictor per axis; predicts only once every axis does.
 class PerAxisPredictor final : public Predictor {
@@ -139,9 +167,18 @@ public:
   // The diagonal, one variance per axis (the axes are independent: the
   // cross-axis terms are not used); true if every axis takes its own.
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
+  // Where every axis keeps one / takes them exactly; else as the default.
+  const Eigen::VectorXd *estimate() const override;
+  bool takes_associated() const override;
+  const Eigen::VectorXd *step_associated(double t,
+                                         const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                                         const std::vector<double> &beta, double beta_none,
+                                         double t_next) override;
 
 private:
   std::vector<std::unique_ptr<ScalarPredictor>> axes_;
+  mutable Eigen::VectorXd estimate_;
+  std::vector<double> axis_values_;
   Eigen::VectorXd prediction_;
   mutable Eigen::MatrixXd covariance_; // filled when asked for
   bool predicted_ = false;

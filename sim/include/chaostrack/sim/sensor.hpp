@@ -79,7 +79,9 @@ enum NoiseStream : std::uint64_t {
   kRadarNoiseStream = 5,
   kDetectionStream = 6,
   kLatencyStream = 7,
-  kFlightStream = 8 // a flight varied per run (vary: all)
+  kFlightStream = 8,  // a flight varied per run (vary: all)
+  kClutterStream = 9, // a sensor's false alarms
+  kTargetStream = 10  // the noise of a tracker scenario's second target on
 };
 
 // Applies, per valid sample: truth + bias + Gaussian (or the radar's converted

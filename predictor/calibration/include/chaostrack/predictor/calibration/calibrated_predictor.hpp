@@ -52,6 +52,14 @@ public:
   const Eigen::VectorXd *component_weights() const override { return inner_->component_weights(); }
   bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override;
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
+  // The inner predictor's; an associated step's outcome for the regions is
+  // the detections' weighted mean.
+  const Eigen::VectorXd *estimate() const override { return inner_->estimate(); }
+  bool takes_associated() const override { return inner_->takes_associated(); }
+  const Eigen::VectorXd *step_associated(double t,
+                                         const Eigen::Ref<const Eigen::MatrixXd> &detections,
+                                         const std::vector<double> &beta, double beta_none,
+                                         double t_next) override;
   // The source of the region issued last at the run's horizon of rank `i`
   // (0: the next sample): read after step() for rank 0, after forecast()
   // for the others.
@@ -89,6 +97,8 @@ private:
   // The calibrated region into h.region; false if too few errors yet.
   bool calibrate(Horizon &h, Issued &slot);
   void resolve(double t, const Eigen::Ref<const Eigen::VectorXd> &z);
+  // After the inner step: the region of its prediction `next` for t_next.
+  const Eigen::VectorXd *issue_next(const Eigen::VectorXd *next, double t_next);
   void judge_own(Horizon &h, bool miss);
   void add_error(Horizon &h, const Eigen::VectorXd &e);
 

@@ -68,6 +68,8 @@ public:
   std::vector<std::string> component_labels() const override;
   const Eigen::VectorXd *component_weights() const override; // the mode probabilities
   double turn_rate() const { return models_[1].x[4]; }
+  // The filtered position: the modes' positions weighted by mu (a tracker's estimate).
+  const Eigen::VectorXd *estimate() const override;
   // Each model's estimate after the last step (for tests).
   Cv cv_state() const { return models_[0].x; }
   CvCov cv_covariance() const { return models_[0].P; }
@@ -115,6 +117,7 @@ private:
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);
   Eigen::MatrixXd covariance_ = Eigen::MatrixXd::Zero(3, 3);
   mutable Eigen::VectorXd weights_; // filled when asked for
+  mutable Eigen::VectorXd estimate_ = Eigen::VectorXd::Zero(3);
 };
 
 } // namespace chaostrack::predictor

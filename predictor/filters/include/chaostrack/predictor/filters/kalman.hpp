@@ -47,6 +47,15 @@ public:
   // The next update's R instead of measurement_noise^2 (the initialisation
   // keeps measurement_noise); false for a value that is not finite and > 0.
   bool set_measurement_variance(double variance) override;
+  // The filtered position; PDA exactly once initialised (before, the
+  // weighted mean of the values starts it).
+  std::optional<double> estimate() const override {
+    return initialised_ ? std::optional<double>(x_[0]) : std::nullopt;
+  }
+  bool takes_associated() const override { return true; }
+  std::optional<double> step_associated(double t, const std::vector<double> &values,
+                                        const std::vector<double> &beta, double beta_none,
+                                        double t_next) override;
 
   bool initialised() const { return initialised_; }
   const Vector &state() const { return x_; }
@@ -59,6 +68,7 @@ public:
 private:
   void predict_to(double t);
   void update(double z);
+  double measurement_variance() const; // R of the next update
   void initialise();
 
   KalmanParameters p_;

@@ -19,6 +19,7 @@
 // on trees only). With no clutter a track's miss weighs 1e-12 of the largest
 // likelihood there, so that no weight is 0. Clusters of tracks far apart
 // are independent: JPDA of two tracks without a shared detection is two PDAs.
+#include "chaostrack/predictor/tracking/association.hpp"
 #include "chaostrack/predictor/tracking/pda.hpp"
 
 #include <Eigen/Core>
@@ -39,6 +40,20 @@ struct JpdaResult {
   std::size_t approximated = 0;   // of those, past max_events: cheap JPDA
   std::size_t largest_events = 0; // the most joint events enumerated in a cluster
 };
+
+// The association weights alone, for tracks of any predictor: per track
+// its gated detections (indices into the scan, ascending), beta for each and
+// beta_none. A track whose S is not positive definite gates nothing.
+struct JpdaWeights {
+  std::vector<std::vector<long>> detections;
+  std::vector<std::vector<double>> beta;
+  std::vector<double> beta_none;
+  std::size_t clusters = 0, approximated = 0, largest_events = 0; // as JpdaResult's
+};
+JpdaWeights jpda_weights(const std::vector<PredictedMeasurement> &tracks,
+                         const std::vector<Eigen::VectorXd> &detections,
+                         const PdaParameters &parameters, double threshold,
+                         std::size_t max_events = 100000);
 
 // Detections outside every gate (d^2 > threshold) are clutter. Throws
 // std::invalid_argument as pda_update does, and for a threshold that is not

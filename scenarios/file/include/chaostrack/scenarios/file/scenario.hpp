@@ -2,8 +2,10 @@
 // The scenario file room: the scenario as its file declares it.
 // A scenario: what flies, how it is sensed, which predictors are compared and
 // how they are scored. The YAML format is documented in scenarios/README.md.
+#include "chaostrack/metrics/gospa.hpp"
 #include "chaostrack/metrics/metrics.hpp"
 #include "chaostrack/predictor/factory.hpp"
+#include "chaostrack/predictor/tracking/tracker.hpp"
 #include "chaostrack/scenarios/file/expectation.hpp"
 #include "chaostrack/sim/maneuver.hpp"
 #include "chaostrack/sim/schedule_spec.hpp"
@@ -121,6 +123,18 @@ struct LatencySpec {
   std::optional<std::uint64_t> seed;
 };
 
+// A sensor's false alarms (sim::ClutterModel), Poisson per scan: `rate` (mean
+// per scan) or `density` (per unit of measurement space). A radar's are
+// uniform over its field of view (range, azimuth, elevation; it needs a
+// max_range); a position sensor's uniform in `box` (lo x, y, z, hi x, y, z),
+// or else in the truths' bounding box widened by `margin`.
+struct ClutterSpec {
+  std::optional<double> rate, density;
+  std::optional<std::array<double, 6>> box; // m
+  double margin = 500;                      // m
+  std::optional<std::uint64_t> seed;        // default: derived from the scenario's
+};
+
 struct SensorSpec {
   std::optional<double> interval; // default: the sampling interval
   std::array<double, 3> sigma{0.0, 0.0, 0.0};
@@ -139,6 +153,31 @@ struct SensorSpec {
   double quantization = 0.0;
   std::optional<RadarSpec> radar; // replaces the Gaussian noise
   std::optional<LatencySpec> latency;
+  std::optional<ClutterSpec> clutter; // false alarms (a tracker's scenario only)
+};
+
+// One target of several (`targets:`): a source as `source:` takes, its id,
+// and the span of the run it lives in (births and deaths).
+struct TargetSpec {
+  std::string id;
+  Source source;
+  std::optional<double> start, end; // s from the run's start; default: the whole run
+};
+
+// Recorded detections as a tracker's input (scenarios/README "Detection
+// files"): the detection file and, for scoring, the truths file (optional).
+struct DetectionsSource {
+  std::string file, truths; // as written, relative to the scenario file
+};
+
+// `tracker:`: every predictor of the scenario tracks in a tracker of its own
+// (these options), all on the same scans. Pd and the clutter density of
+// PDA and JPDA default to the sensor's (its detection probability; its
+// clutter's mean over its measurement space's volume).
+struct TrackerSpec {
+  predictor::tracking::TrackerOptions options;
+  bool detection_probability_given = false, clutter_density_given = false;
+  metrics::GospaParameters gospa;
 };
 
 // Horizons: `horizons` in samples, or `horizons_s` in seconds (each rounded
@@ -172,7 +211,10 @@ struct Scenario {
   // set by the command that loaded them: saved as a comment saying how to
   // run the file again, and in metrics.json; not read from a file.
   std::vector<std::string> python_files;
-  Source source;
+  Source source;                              // the only target, or the first of `targets`
+  std::vector<TargetSpec> targets;            // several targets (a tracker's scenario)
+  std::optional<DetectionsSource> detections; // recorded detections instead of a source
+  std::optional<TrackerSpec> tracker;         // absent: the single-target run
   Sampling sampling;
   SensorSpec sensor;
   std::vector<predictor::PredictorSpec> predictors;

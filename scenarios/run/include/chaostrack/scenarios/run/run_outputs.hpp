@@ -17,6 +17,8 @@ namespace chaostrack::scenarios {
 // (expectations_json(evaluate_expectations(scenario, result))), or [].
 nlohmann::json metrics_json(const Scenario &scenario, const RunResult &result,
                             const nlohmann::json &expectations);
+// A predictor's parameters as JSON (a mixture's members as objects).
+nlohmann::json parameters_object(const predictor::Parameters &parameters);
 void write_run_outputs(const Scenario &scenario, const RunResult &result,
                        const nlohmann::json &expectations, const std::filesystem::path &directory);
 void print_table(std::ostream &out, const RunResult &result);
