@@ -179,8 +179,8 @@ if(CHAOSTRACK_BUILD_BENCHMARKS)
   target_compile_definitions(chaostrack_bench_external PRIVATE CHAOSTRACK_PYTHON="${CHAOSTRACK_PYTHON}")
   add_dependencies(chaostrack_bench_external chaostrack_external_cv)
   chaostrack_configure_target(chaostrack_bench_external)
-  add_executable(chaostrack_bench_tracking bench_tracking.cpp)
-  target_link_libraries(chaostrack_bench_tracking PRIVATE chaostrack::tracking chaostrack::sim
+  add_executable(chaostrack_bench_tracking bench_tracking.cpp test_paths.cpp)
+  target_link_libraries(chaostrack_bench_tracking PRIVATE chaostrack::tracking chaostrack::scenarios
                                                           benchmark::benchmark)
   chaostrack_configure_target(chaostrack_bench_tracking)
   add_executable(chaostrack_bench_sweep bench_sweep.cpp test_paths.cpp)

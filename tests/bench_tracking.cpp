@@ -1,13 +1,20 @@
 // Association per scan: gating and GNN or JPDA of CV tracks in clutter, in
 // 3-D: 3 targets with 10 false alarms (the scan Stone Soup's GNN takes 13-15
 // ms and its JPDA 18-19 ms over), and 100 targets with 1000 (target: GNN at
-// 10 ms or less).
+// 10 ms or less). And the whole tracker (every track's cv-kalman, its
+// management, the snapshots a run keeps) per scan over a scenario's scans:
+// the scenario named by CHAOSTRACK_SCENARIO (tests/stonesoup_compare.py
+// gives one whose detections are the very file Stone Soup tracked), else
+// the shipped three-cv-targets-clutter; items per second are scans.
 #include "chaostrack/predictor/tracking/association.hpp"
 #include "chaostrack/predictor/tracking/jpda.hpp"
+#include "chaostrack/scenarios/run/tracking_run.hpp"
 #include "chaostrack/sim/clutter.hpp"
+#include "test_paths.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <random>
 
 using namespace chaostrack::predictor::tracking;
@@ -67,6 +74,25 @@ void BM_Jpda(benchmark::State &state) {
     benchmark::DoNotOptimize(jpda_update(s.tracks, s.detections, g, threshold));
 }
 BENCHMARK(BM_Jpda)->Args({3, 10})->Args({100, 1000})->Unit(benchmark::kMicrosecond);
+
+void tracker_on_file(benchmark::State &state, const char *association) {
+  const char *given = std::getenv("CHAOSTRACK_SCENARIO");
+  auto sc = chaostrack::scenarios::load_scenario(
+      given ? std::filesystem::path(given)
+            : chaostrack::test::shipped_scenarios() / "tracking/three-cv-targets-clutter.yaml");
+  sc.tracker->options.association = association;
+  const auto scans = chaostrack::scenarios::tracking_scans(sc);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(chaostrack::scenarios::track_scans(scans, 0));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(scans.scans.size()));
+  state.counters["scans"] = static_cast<double>(scans.scans.size());
+}
+BENCHMARK_CAPTURE(tracker_on_file, gnn, "gnn")
+    ->Name("BM_TrackerOnDetectionFile/gnn")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tracker_on_file, jpda, "jpda")
+    ->Name("BM_TrackerOnDetectionFile/jpda")
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace
 

@@ -77,27 +77,52 @@ void Tracker::scan(double t, const std::vector<Eigen::VectorXd> &detections, dou
                            Eigen::MatrixXd::Identity(d, d) * (r * r / threshold_)});
     }
   }
+  // Confirmed tracks first, on every detection; then tentative ones (GNN,
+  // or nearest neighbour) on those left; then what is still left starts
+  // tracks (track maintenance before initiation, as Stone Soup's
+  // MultiMeasurementInitiator holds its tracks).
   std::vector<bool> taken(detections.size(), false);
+  std::vector<std::size_t> confirmed, tentative;
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    (tracks_[i].status == TrackStatus::confirmed ? confirmed : tentative).push_back(i);
+  auto pick = [&](const std::vector<std::size_t> &which) {
+    std::vector<PredictedMeasurement> out;
+    for (std::size_t i : which)
+      out.push_back(predicted[i]);
+    return out;
+  };
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(d);
-  if (o_.association == "gnn" || o_.association == "nearest") {
-    const Assignment a = o_.association == "gnn"
-                             ? global_nearest_neighbour(predicted, detections, threshold_)
-                             : nearest_neighbour(predicted, detections, threshold_);
-    for (std::size_t i = 0; i < tracks_.size(); ++i) {
-      const long j = a.detection[i];
-      if (j >= 0)
-        taken[static_cast<std::size_t>(j)] = true;
-      const auto u = static_cast<std::size_t>(std::max(j, 0L));
-      step(tracks_[i], t, j >= 0 ? detections[u] : none, j >= 0, t_next,
-           j >= 0 && noise ? &(*noise)[u] : nullptr);
+  // One detection, or none, per track of `which` among the detections not taken.
+  auto assign = [&](const std::vector<std::size_t> &which, bool optimal) {
+    std::vector<std::size_t> free;
+    std::vector<Eigen::VectorXd> left;
+    for (std::size_t j = 0; j < detections.size(); ++j)
+      if (!taken[j]) {
+        free.push_back(j);
+        left.push_back(detections[j]);
+      }
+    const auto tracks = pick(which);
+    const Assignment a = optimal ? global_nearest_neighbour(tracks, left, threshold_)
+                                 : nearest_neighbour(tracks, left, threshold_);
+    for (std::size_t q = 0; q < which.size(); ++q) {
+      const long local = a.detection[q];
+      const std::size_t j = local >= 0 ? free[static_cast<std::size_t>(local)] : 0;
+      if (local >= 0)
+        taken[j] = true;
+      step(tracks_[which[q]], t, local >= 0 ? detections[j] : none, local >= 0, t_next,
+           local >= 0 && noise ? &(*noise)[j] : nullptr);
     }
+  };
+  if (o_.association == "gnn" || o_.association == "nearest") {
+    assign(confirmed, o_.association == "gnn");
   } else {
     const PdaParameters g{o_.detection_probability, o_.gate_probability, o_.clutter_density};
+    const auto tracks = pick(confirmed);
     JpdaWeights w;
     if (o_.association == "jpda") {
-      w = jpda_weights(predicted, detections, g, threshold_, o_.max_events);
+      w = jpda_weights(tracks, detections, g, threshold_, o_.max_events);
     } else { // PDA: each track on its own
-      for (const auto &p : predicted) {
+      for (const auto &p : tracks) {
         const auto one = jpda_weights({p}, detections, g, threshold_, o_.max_events);
         w.detections.push_back(one.detections[0]);
         w.beta.push_back(one.beta[0]);
@@ -107,13 +132,15 @@ void Tracker::scan(double t, const std::vector<Eigen::VectorXd> &detections, dou
     }
     clusters_ += w.clusters;
     approximated_ += w.approximated;
-    for (std::size_t i = 0; i < tracks_.size(); ++i) {
-      for (long j : w.detections[i])
-        taken[static_cast<std::size_t>(j)] = true; // in a gate: no new track
-      step_weighted(tracks_[i], t, detections, w.detections[i], w.beta[i], w.beta_none[i], t_next,
-                    R);
+    for (std::size_t q = 0; q < confirmed.size(); ++q) {
+      for (std::size_t e = 0; e < w.detections[q].size(); ++e) // likelier the track's than none
+        if (w.beta[q][e] > w.beta_none[q])
+          taken[static_cast<std::size_t>(w.detections[q][e])] = true;
+      step_weighted(tracks_[confirmed[q]], t, detections, w.detections[q], w.beta[q],
+                    w.beta_none[q], t_next, R);
     }
   }
+  assign(tentative, o_.association != "nearest");
   // Deletion: a tentative track past its confirmation window, a confirmed
   // one after too many misses in a row or past the covariance bound.
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
@@ -175,16 +202,19 @@ void Tracker::step_weighted(Track &k, double t, const std::vector<Eigen::VectorX
                             const std::vector<long> &gated, const std::vector<double> &beta,
                             double beta_none, double t_next, const Eigen::MatrixXd &R) {
   const auto d = info_.measurement_covariance.rows();
-  const bool hit = !gated.empty() && beta_none < 1;
+  const bool update = !gated.empty() && beta_none < 1;
+  bool hit = false; // some detection likelier the target's than none
+  for (double b : beta)
+    hit = hit || b > beta_none;
   const Eigen::VectorXd *next = nullptr;
   Eigen::MatrixXd Z(d, static_cast<Eigen::Index>(gated.size()));
   for (std::size_t i = 0; i < gated.size(); ++i)
     Z.col(static_cast<Eigen::Index>(i)) = detections[static_cast<std::size_t>(gated[i])];
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
-  if (hit)
+  if (update)
     weighted_detection(Z, beta, mean);
   try {
-    if (!hit) {
+    if (!update) {
       next = k.predictor->step(t, mean, false, t_next);
     } else if (k.predictor->takes_associated()) {
       k.predictor->set_measurement_covariance(R);
@@ -203,7 +233,7 @@ void Tracker::step_weighted(Track &k, double t, const std::vector<Eigen::VectorX
     throw std::runtime_error(
         fmt::format("track {}: its predictor failed at t = {}: {}", k.id, t, e.what()));
   }
-  if (hit) {
+  if (update) {
     k.last_detection = mean;
     k.last_detection_t = t;
   }

@@ -101,27 +101,55 @@ void track(const TrackingResult &r, const predictor::PredictorSpec &spec, std::u
   run.time_per_scan_us = K ? 1e6 * seconds / static_cast<double>(K) : 0.0;
 }
 
+// Predictor `i`'s tracker: its seed from the scenario's and its name.
+TrackerRun track_one(const TrackingResult &r, std::size_t i,
+                     std::vector<TrackForecasts> &forecasts) {
+  const auto keys = predictor::seed_keys(predictor::display_names(r.resolved.predictors));
+  const auto &spec = r.resolved.predictors.at(i);
+  TrackerRun run;
+  run.name = spec.display_name();
+  run.type = spec.type;
+  run.parameters = spec.parameters;
+  track(r, spec, predictor::predictor_seed(r.seed, "tracker " + keys[i]), run, forecasts);
+  return run;
+}
+
 } // namespace
 
-TrackingResult run_tracking(const Scenario &sc, const RunOptions &options) {
+TrackingResult tracking_scans(const Scenario &sc, const RunOptions &options) {
   if (!sc.tracker)
     throw ScenarioError(fmt::format("{}: no tracker: to run", sc.name));
   TrackingResult r;
   r.scenario = sc.name;
   r.resolved = resolve_seeds(sc, options);
   r.seed = r.resolved.seed;
+  auto absolute = [&](std::string &file) {
+    if (!file.empty()) // readable from wherever the resolved copy is saved
+      file = std::filesystem::absolute(sc.base_directory / file).lexically_normal().string();
+  };
+  for (auto &t : r.resolved.targets)
+    if (auto *c = std::get_if<CsvSource>(&t.source))
+      absolute(c->file);
+  if (r.resolved.detections) {
+    absolute(r.resolved.detections->file);
+    absolute(r.resolved.detections->truths);
+  }
   r.resolved.tracker->gospa.validate();
   build_tracking_scans(r.resolved, options, r);
   r.horizons = scored_horizons(r.resolved.metrics, r.interval);
-  const auto keys = predictor::seed_keys(predictor::display_names(r.resolved.predictors));
+  return r;
+}
+
+TrackerRun track_scans(const TrackingResult &r, std::size_t index) {
+  std::vector<TrackForecasts> forecasts;
+  return track_one(r, index, forecasts);
+}
+
+TrackingResult run_tracking(const Scenario &sc, const RunOptions &options) {
+  TrackingResult r = tracking_scans(sc, options);
   for (std::size_t i = 0; i < r.resolved.predictors.size(); ++i) {
-    const auto &spec = r.resolved.predictors[i];
-    TrackerRun run;
-    run.name = spec.display_name();
-    run.type = spec.type;
-    run.parameters = spec.parameters;
     std::vector<TrackForecasts> forecasts;
-    track(r, spec, predictor::predictor_seed(r.seed, "tracker " + keys[i]), run, forecasts);
+    TrackerRun run = track_one(r, i, forecasts);
     score_tracker(r, forecasts, r.resolved.tracker->gospa, run);
     r.trackers.push_back(std::move(run));
   }

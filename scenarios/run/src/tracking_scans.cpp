@@ -31,6 +31,10 @@ std::vector<SensedTarget> sense_targets(const Scenario &sc, const RunOptions &op
   for (std::size_t i = 0; i < targets.size(); ++i) {
     Scenario one = sc;
     one.source = targets[i].source;
+    if (std::holds_alternative<UavSource>(one.source)) { // a script flies its own length
+      one.sampling.duration.reset();
+      one.sampling.samples.reset();
+    }
     one.targets.clear();
     one.tracker.reset();
     one.sensor.clutter.reset();
@@ -84,8 +88,13 @@ void simulated_scans(const Scenario &sc, const RunOptions &options, TrackingResu
           fmt::format("{}: target '{}' is sampled every {} s, the first every {} s: "
                       "a tracker's targets share one scan interval",
                       sc.name, t.id, dt, r.interval));
-    K = std::max(K, std::lround((t.start + t.series.t.back() - t0) / r.interval) + 1);
+    K = std::max(K, std::lround((t.series.t.back() - t0) / r.interval) + 1);
   }
+  // The run lasts as its sampling says, else as the longest flight.
+  if (sc.sampling.samples)
+    K = *sc.sampling.samples;
+  else if (sc.sampling.duration)
+    K = std::lround(*sc.sampling.duration / r.interval) + 1;
   if (options.max_samples)
     K = std::min<long>(K, *options.max_samples);
   if (K > kMaxSamples)
@@ -115,8 +124,8 @@ void simulated_scans(const Scenario &sc, const RunOptions &options, TrackingResu
       d.position = s.measured.row(static_cast<Eigen::Index>(j)).transpose();
       d.origin = t.id;
       if (!s.covariance_valid.empty() && s.covariance_valid[j])
-        d.covariance = Eigen::Map<const Eigen::Matrix3d>(
-            s.measurement_covariance.row(static_cast<Eigen::Index>(j)).data());
+        d.covariance = s.measurement_covariance.row(static_cast<Eigen::Index>(j))
+                           .reshaped(3, 3); // column by column (the row is strided)
       else
         d.covariance = R;
       r.scans[static_cast<std::size_t>(k)].detections.push_back(d);

@@ -70,6 +70,18 @@ public:
   bool forecast(const std::vector<double> &times, ScalarForecast &out) override {
     return filter_.forecast(times, out);
   }
+  std::optional<double> estimate() const override { return filter_.estimate(); }
+  bool takes_associated() const override { return filter_.takes_associated(); }
+  // A tracker's step: not kept for re-filtering (a late measurement cannot
+  // go back past it, as its detections are not kept).
+  std::optional<double> step_associated(double t, const std::vector<double> &values,
+                                        const std::vector<double> &beta, double beta_none,
+                                        double t_next) override {
+    history_.clear();
+    if (const auto variance = std::exchange(next_variance_, std::nullopt))
+      filter_.set_measurement_variance(*variance);
+    return filter_.step_associated(t, values, beta, beta_none, t_next);
+  }
   const Filter &filter() const { return filter_; }
 
 private:
@@ -143,6 +155,7 @@ public:
   }
   std::vector<std::string> component_labels() const override { return filter_.component_labels(); }
   const Eigen::VectorXd *component_weights() const override { return filter_.component_weights(); }
+  const Eigen::VectorXd *estimate() const override { return filter_.estimate(); }
   const Filter &filter() const { return filter_; }
 
 private:

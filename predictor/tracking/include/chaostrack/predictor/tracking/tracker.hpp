@@ -3,9 +3,10 @@
 // track owns a predictor instance (built by the caller's factory, so any
 // registered type, a Python or an external one, can track); a scan's
 // detections are gated against each track's predicted measurement and
-// associated; each track is stepped with its detection(s), or with none;
-// detections no track took (GNN, nearest) or in no track's gate (PDA, JPDA)
-// start tentative tracks.
+// associated, the confirmed tracks' first, then the tentative ones' (GNN, or
+// nearest neighbour) on the detections left; each track is stepped with its
+// detection(s), or with none; detections no track took start tentative
+// tracks.
 //
 // The gate of a track: S = P + R where its predictor states a covariance P
 // of its prediction (a calibrated region, which is already one for the
@@ -14,9 +15,9 @@
 // about its last detection, S = r^2 / threshold I, so that d^2 <= threshold
 // is |nu| <= r.
 //
-// Association: nearest (each track in turn), gnn (optimal assignment),
-// pda (each track weighs the detections in its gate on its own) or jpda
-// (the weights of the joint events; jpda.hpp). Under PDA and JPDA a
+// Association of the confirmed tracks: nearest (each track in turn), gnn
+// (optimal assignment), pda (each track weighs the detections in its gate
+// on its own) or jpda (the weights of the joint events; jpda.hpp). Under PDA and JPDA a
 // Kalman-family predictor updates exactly (Predictor::step_associated);
 // any other gets the beta-weighted mean of its detections, with their
 // spread about that mean added to R (set_measurement_covariance, where it
@@ -28,7 +29,11 @@
 // by then; a confirmed track is deleted after `delete_misses` scans in a row
 // without a detection, or once the largest standard deviation of its stated
 // prediction passes `max_position_std`. (M of N: Blackman and Popoli 1999,
-// sec. 3.3.) Under PDA and JPDA a scan with a detection in the gate is a hit.
+// sec. 3.3.) Under PDA and JPDA every track is updated by the detections in
+// its gate, but a scan is a hit only where one of them is likelier the
+// target's than none is (beta_i > beta_0), and only such detections are
+// kept from starting tracks; the others may be new targets (the rule of
+// Stone Soup's mixture tracker, stonesoup/tracker/simple.py).
 #include "chaostrack/predictor/predictor.hpp"
 
 #include <Eigen/Core>

@@ -88,5 +88,9 @@ struct TrackingResult {
 // any scan, or targets whose sampling differs; std::runtime_error naming
 // the track whose predictor fails.
 TrackingResult run_tracking(const Scenario &scenario, const RunOptions &options = {});
+// Its phases, for the benchmarks: the scans alone (no tracker run yet),
+// then the tracker of predictor `index` over them, unscored.
+TrackingResult tracking_scans(const Scenario &scenario, const RunOptions &options = {});
+TrackerRun track_scans(const TrackingResult &scans, std::size_t index);
 
 } // namespace chaostrack::scenarios
