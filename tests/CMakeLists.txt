@@ -24,6 +24,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     metrics/test_metrics.cpp metrics/test_consistency.cpp metrics/test_diebold_mariano.cpp
     metrics/test_seed_tests.cpp metrics/test_gospa.cpp
     scenarios/file/test_scenario.cpp scenarios/file/test_flight_variation.cpp
+    scenarios/file/test_tracking_scenario.cpp scenarios/run/test_tracking_run.cpp
     scenarios/tracks/test_recorded_track.cpp scenarios/tracks/test_detections.cpp
     scenarios/tracks/test_flight_logs.cpp scenarios/run/test_runner.cpp
     scenarios/run/test_horizons.cpp scenarios/run/test_tuning.cpp scenarios/sweeps/test_sweep.cpp

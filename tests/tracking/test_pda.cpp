@@ -1,5 +1,6 @@
 // The PDA update: the Kalman update where it must be, closed forms in one
 // dimension, and the weights against the hypotheses' densities by hand.
+#include "chaostrack/predictor/filters/kalman.hpp"
 #include "chaostrack/predictor/tracking/pda.hpp"
 
 #include <Eigen/LU>
@@ -30,6 +31,32 @@ TEST(Pda, WithPdOneNoClutterAndOneDetectionItIsTheKalmanUpdate) {
   EXPECT_LT((u.covariance - kP).norm(), 1e-12);
   EXPECT_EQ(u.beta_none, 0);
   EXPECT_DOUBLE_EQ(u.beta[0], 1);
+}
+
+TEST(Pda, AKalmanFiltersAssociatedStepIsThePdaOfItsPredictedState) {
+  // Two filters fed alike; at t = 5 one coasts (its state is then the
+  // prediction), the other takes three detections with their weights.
+  using chaostrack::predictor::ConstantVelocityKalman;
+  ConstantVelocityKalman a({0.7, 2.0}), b({0.7, 2.0});
+  for (int k = 0; k < 5; ++k) {
+    a.step(k, 3.0 * k + (k % 2 ? 0.4 : -0.3), k + 1);
+    b.step(k, 3.0 * k + (k % 2 ? 0.4 : -0.3), k + 1);
+  }
+  b.step(5, std::nullopt, 6);
+  const std::vector<double> values{14.2, 15.9, 17.5}, beta{0.5, 0.3, 0.05};
+  const auto next = a.step_associated(5, values, beta, 0.15, 6);
+  std::vector<Eigen::VectorXd> z;
+  for (double v : values)
+    z.push_back(Eigen::VectorXd::Constant(1, v));
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, 2);
+  H(0, 0) = 1;
+  const auto u = pda_combine(b.state(), b.covariance(), H, Eigen::MatrixXd::Constant(1, 1, 4.0), z,
+                             beta, 0.15);
+  EXPECT_LT((a.state() - u.state).norm(), 1e-12);
+  EXPECT_LT((a.covariance() - u.covariance).norm(), 1e-12);
+  ASSERT_TRUE(next && a.estimate());
+  EXPECT_DOUBLE_EQ(*a.estimate(), a.state()[0]);
+  EXPECT_NEAR(*next, u.state[0] + u.state[1], 1e-12); // one second on
 }
 
 TEST(Pda, TwoDetectionsAboutThePredictionSpreadTheCovarianceByTheClosedForm) {

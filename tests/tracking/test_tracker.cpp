@@ -1,6 +1,7 @@
 // The tracker: two CV targets under 10 false alarms a scan and Pd 0.9, each
-// track a cv-kalman from the registry: both held by confirmed tracks, no
-// clutter confirmed, GOSPA near the sensor's noise; and bad options refused.
+// track a cv-kalman from the registry, by every association: both held by
+// confirmed tracks, no clutter confirmed, GOSPA below the sensor's noise;
+// and bad options refused.
 #include "chaostrack/metrics/gospa.hpp"
 #include "chaostrack/predictor/factory.hpp"
 #include "chaostrack/predictor/tracking/tracker.hpp"
@@ -33,6 +34,8 @@ Outcome run(const std::string &association, double clutter_rate, std::uint64_t s
   info.measurement_covariance = Eigen::MatrixXd::Identity(3, 3) * 25;
   TrackerOptions o;
   o.association = association;
+  o.detection_probability = 0.9;
+  o.clutter_density = clutter_rate / (3000.0 * 2000 * 1000); // the clutter box's volume
   Tracker tracker([&](std::uint64_t) { return predictor::make_predictor(spec, 3); }, info, o, seed);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0, 5);
@@ -76,7 +79,7 @@ Outcome run(const std::string &association, double clutter_rate, std::uint64_t s
 } // namespace
 
 TEST(Tracker, TwoTargetsInClutterAreHeldByConfirmedTracks) {
-  for (const std::string association : {"gnn", "nearest"}) {
+  for (const std::string association : {"gnn", "nearest", "pda", "jpda"}) {
     const Outcome o = run(association, 10, 3);
     std::printf("%s: mean GOSPA %.3g m (missed %.3g, false %.3g a scan), %ld tracks started, "
                 "%ld confirmed\n",
@@ -86,9 +89,9 @@ TEST(Tracker, TwoTargetsInClutterAreHeldByConfirmedTracks) {
     EXPECT_EQ(o.confirmed, 2) << association; // no clutter confirmed, no track broken
     EXPECT_LT(o.mean_missed, 0.05) << association;
     EXPECT_EQ(o.mean_false, 0) << association;
-    // Near the noise: the estimates are detections of 5 m per axis (about 8.7
-    // m in 3-D) or predictions where a detection was missed.
-    EXPECT_LT(o.mean_gospa, 15) << association;
+    // Below the noise of a detection (5 m per axis, 8.7 m in 3-D): the
+    // estimates are the filters'.
+    EXPECT_LT(o.mean_gospa, 8.7) << association;
   }
 }
 
