@@ -215,8 +215,10 @@ int run_command(const std::vector<std::string> &args) {
     try {
       if (sc.tracker) { // a tracker's run: its own outputs and table
         const auto result = run_tracking(sc, run_options);
-        write_tracking_outputs(result, dir);
+        const auto run_outcomes = evaluate_expectations(sc, result);
+        write_tracking_outputs(result, dir, expectations_json(run_outcomes));
         print_tracking_table(std::cout, result);
+        outcomes.insert(outcomes.end(), run_outcomes.begin(), run_outcomes.end());
         if (sc.outputs.plots && !vm.count("no-plots"))
           render::write_tracking_plots(result, dir);
         written.emplace_back(dir, sc.name);

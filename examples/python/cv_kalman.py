@@ -8,8 +8,9 @@ with --python and name it in any scenario, sweep or experiment.
 It uses all a Python predictor can: the radar's stated measurement
 covariance (the full 3 x 3, where the built-in per-axis cv-kalman keeps only
 its diagonal), late measurements (kept by time and the filter run again from
-the oldest kept one), the covariance of the next prediction, and forecasts
-with covariances at every horizon the run scores.
+the oldest kept one), the covariance of the next prediction, forecasts
+with covariances at every horizon the run scores, and its filtered estimate
+(what a tracker reports as its track's position).
 """
 import numpy as np
 
@@ -94,6 +95,7 @@ class CvKalmanPy(ct.Predictor):
         if valid:
             self._take(t, z)
         self.next_r = None
+        self.t = t
         if self.now is None:
             return None
         self.ahead = self.forecast([t_next])[0]
@@ -101,6 +103,13 @@ class CvKalmanPy(ct.Predictor):
 
     def covariance(self):
         return self.ahead["covariance"]
+
+    def estimate(self):
+        """The filtered position at the last step's t (a tracker's track estimate)."""
+        if self.now is None:
+            return None
+        t, x, P = self.now
+        return self._advance(x, P, self.t - t)[0][:3]
 
     def forecast(self, times):
         t, x, P = self.now

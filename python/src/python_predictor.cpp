@@ -59,7 +59,8 @@ PythonPredictor::PythonPredictor(py::object object, int dimension, std::string n
       prediction_(dimension), covariance_(dimension, dimension),
       has_covariance_method_(py::hasattr(object_, "covariance")),
       has_forecast_method_(py::hasattr(object_, "forecast")),
-      has_measurement_covariance_method_(py::hasattr(object_, "measurement_covariance")) {}
+      has_measurement_covariance_method_(py::hasattr(object_, "measurement_covariance")),
+      has_estimate_method_(py::hasattr(object_, "estimate")) {}
 
 std::runtime_error PythonPredictor::failure(const std::string &what, const std::string &why) const {
   return std::runtime_error(fmt::format("python predictor '{}' at sample {} (t = {}), {}: {}",
@@ -105,6 +106,20 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
   } catch (const py::error_already_set &e) {
     throw fail(python_error_line(e));
   }
+  has_estimate_ = false;
+  if (has_estimate_method_) {
+    try {
+      const py::object e = object_.attr("estimate")();
+      if (!e.is_none()) {
+        estimate_ = numbers(e, dimension_, "its estimate()");
+        has_estimate_ = true;
+      }
+    } catch (const py::error_already_set &e) {
+      throw failure("estimate()", python_error_line(e));
+    } catch (const std::invalid_argument &e) {
+      throw failure("estimate()", e.what());
+    }
+  }
   if (!has_covariance_method_)
     return &prediction_;
   try {
@@ -119,6 +134,10 @@ const Eigen::VectorXd *PythonPredictor::step(double t,
     throw failure("covariance()", e.what());
   }
   return &prediction_;
+}
+
+const Eigen::VectorXd *PythonPredictor::estimate() const {
+  return has_estimate_ ? &estimate_ : nullptr;
 }
 
 const Eigen::MatrixXd *PythonPredictor::covariance() const {

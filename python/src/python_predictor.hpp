@@ -32,6 +32,9 @@ public:
   // measurement_covariance(R): the d x d covariance of the measurement the
   // next step() or insert() gets (a radar's); taken unless it returns False.
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
+  // estimate(): None or d numbers, its filtered estimate at the last step's
+  // t (a tracker's track estimate), asked after each step.
+  const Eigen::VectorXd *estimate() const override;
 
 private:
   std::runtime_error failure(const std::string &what, const std::string &why) const;
@@ -41,8 +44,11 @@ private:
   Eigen::VectorXd prediction_;
   Eigen::MatrixXd covariance_;
   bool has_covariance_ = false;
+  Eigen::VectorXd estimate_;
+  bool has_estimate_ = false;
   // Looked up once (the GIL is held at construction), not at every step.
-  bool has_covariance_method_, has_forecast_method_, has_measurement_covariance_method_;
+  bool has_covariance_method_, has_forecast_method_, has_measurement_covariance_method_,
+      has_estimate_method_;
   long samples_ = 0;
   double t_ = 0;
 };

@@ -2,6 +2,7 @@
 
 #include "chaostrack/scenarios/experiments/comparison_experiment.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/run/tracking_run.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include "chaostrack/metrics/diebold_mariano.hpp"
@@ -370,6 +371,51 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
       return {one_sided(dm->p_value, dm->statistic), "Diebold-Mariano (HLN)", ""};
     };
     judge_among(e, result.scenario, all, test, out);
+  }
+  return out;
+}
+
+static std::optional<double> tracking_value(const TrackingResult &r, const TrackerRun &t,
+                                     const Expectation &e) {
+  long breaks = 0, switches = 0;
+  for (const auto &m : t.targets) {
+    breaks += m.breaks;
+    switches += m.id_switches;
+  }
+  if (e.metric == "gospa")
+    return t.mean_gospa;
+  if (e.metric == "gospa_localisation")
+    return t.mean_localisation;
+  if (e.metric == "gospa_missed")
+    return t.mean_missed;
+  if (e.metric == "gospa_false")
+    return t.mean_false;
+  if (e.metric == "ospa")
+    return t.mean_ospa;
+  if (e.metric == "track_breaks")
+    return static_cast<double>(breaks);
+  if (e.metric == "id_switches")
+    return static_cast<double>(switches);
+  if (e.metric == "false_tracks")
+    return static_cast<double>(t.false_tracks);
+  if (e.metric == "rmse_3d")
+    for (std::size_t h = 0; h < r.horizons.size(); ++h)
+      if (r.horizons[h] == e.horizon && t.scored[h] > 0)
+        return t.rmse[h];
+  return std::nullopt;
+}
+
+std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
+                                                      const TrackingResult &result) {
+  std::vector<ExpectationOutcome> out;
+  for (const auto &e : scenario.expect) {
+    std::vector<Candidate> all;
+    for (const auto &t : result.trackers)
+      all.push_back({t.name, t.type, tracking_value(result, t, e)});
+    const auto none = [](std::size_t, std::size_t) -> OneSided {
+      return {std::nullopt, "", "no test between trackers (refused at load)"};
+    };
+    judge_among(e, result.scenario, all, none, out);
   }
   return out;
 }

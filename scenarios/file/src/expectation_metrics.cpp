@@ -7,12 +7,18 @@ namespace {
 
 using C = ExpectationContext;
 const std::vector<C> kAll{C::run, C::comparison, C::sweep};
+const std::vector<C> kTracking{C::tracking};
 
 } // namespace
 
 const std::vector<ExpectationMetric> &expectation_metrics() {
   static const std::vector<ExpectationMetric> list{
-      {"rmse_3d", "m", "3-D RMSE against the truth", false, true, kAll},
+      {"rmse_3d",
+       "m",
+       "3-D RMSE against the truth (a tracker: of the holding tracks' predictions)",
+       false,
+       true,
+       {C::run, C::comparison, C::sweep, C::tracking}},
       {"max_error_3d", "m", "largest 3-D error", false, true, kAll},
       {"fraction_above_threshold",
        "",
@@ -67,6 +73,20 @@ const std::vector<ExpectationMetric> &expectation_metrics() {
        true,
        {C::run},
        false},
+      {"gospa", "m", "a tracker's mean GOSPA per scan", false, false, kTracking},
+      {"gospa_localisation", "m^p", "mean localisation part of GOSPA^p per scan", false, false,
+       kTracking},
+      {"gospa_missed", "m^p", "mean missed-target part of GOSPA^p per scan (c^p / 2 each)", false,
+       false, kTracking},
+      {"gospa_false", "m^p", "mean false-track part of GOSPA^p per scan (c^p / 2 each)", false,
+       false, kTracking},
+      {"ospa", "m", "a tracker's mean OSPA per scan", false, false, kTracking},
+      {"track_breaks", "", "times a held target lost its track, over every target", false, false,
+       kTracking},
+      {"id_switches", "", "times a target's holding track changed, over every target", false,
+       false, kTracking},
+      {"false_tracks", "", "confirmed tracks held to no target most of their life", false, false,
+       kTracking},
       {"step_time_median_us", "us", "median wall time of a step", false, false, {C::run}},
       {"step_time_p95_us", "us", "95th percentile of a step's wall time", false, false, {C::run}},
       {"step_time_mean_us",

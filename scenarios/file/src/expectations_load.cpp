@@ -24,6 +24,8 @@ const char *context_name(ExpectationContext c) {
     return "a comparison experiment";
   case ExpectationContext::sweep:
     return "a sweep";
+  case ExpectationContext::tracking:
+    return "a tracker's scenario";
   }
   return "";
 }
@@ -152,6 +154,9 @@ std::vector<Expectation> read_expectations(const YamlReader &r, const YAML::Node
     if (item["not_worse_than"]) {
       if (e.metric != "rmse_3d")
         r.fail(item["metric"], "expect: not_worse_than tests rmse_3d (the errors' squares)");
+      if (t.context == ExpectationContext::tracking)
+        r.fail(item["not_worse_than"], "expect: not_worse_than is for a single-target scenario or "
+                                       "a comparison experiment; use max_ratio or rank");
       if (sweep)
         r.fail(item["not_worse_than"],
                "expect: not_worse_than is for a scenario or a comparison experiment (a sweep's "

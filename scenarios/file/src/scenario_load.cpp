@@ -229,6 +229,8 @@ static void read_what_flies(const detail::YamlReader &r, const YAML::Node &root,
 static detail::ExpectationTargets expectation_targets(const Scenario &s) {
   detail::ExpectationTargets t;
   t.predictors = s.predictors;
+  if (s.tracker)
+    t.context = ExpectationContext::tracking;
   t.axes = {"x", "y", "z"};
   if (const auto *l = std::get_if<LorenzSource>(&s.source); l && l->observe != "xyz")
     t.axes = {l->observe};

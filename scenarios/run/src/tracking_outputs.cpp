@@ -81,7 +81,7 @@ json tracker_json(const TrackingResult &r, const TrackerRun &t) {
 
 } // namespace
 
-json tracking_json(const TrackingResult &r) {
+json tracking_json(const TrackingResult &r, const json &expectations) {
   json j;
   j["scenario"] = r.scenario;
   j["seed"] = r.seed;
@@ -105,10 +105,12 @@ json tracking_json(const TrackingResult &r) {
   for (const auto &t : r.trackers)
     trackers.push_back(tracker_json(r, t));
   j["tracking"]["trackers"] = trackers;
+  j["expectations"] = expectations;
   return j;
 }
 
-void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path &dir) {
+void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path &dir,
+                            const json &expectations) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
@@ -116,7 +118,7 @@ void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path
         fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
   {
     sim::AtomicOutputFile f(dir / "metrics.json");
-    f.stream() << tracking_json(r).dump(2) << '\n';
+    f.stream() << tracking_json(r, expectations).dump(2) << '\n';
     f.commit();
   }
   {

@@ -37,9 +37,15 @@ struct ComparisonExperiment;
 struct ComparisonReport;
 struct Sweep;
 struct SweepSummary;
+struct TrackingResult;
 // Each expectation of the scenario on the run's metrics (against the truth).
 std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
                                                       const RunResult &result);
+// On a tracker's run: each tracker's means (GOSPA and its parts, OSPA), its
+// counts over every target (breaks, switches, false tracks) and the RMSE of
+// its holding tracks' predictions; relative bounds among the trackers.
+std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
+                                                      const TrackingResult &result);
 // On the means over the experiment's runs.
 std::vector<ExpectationOutcome> evaluate_expectations(const ComparisonExperiment &experiment,
                                                       const ComparisonReport &report);

@@ -38,7 +38,8 @@ struct Expectation {
 };
 
 // What an expectation's metric is measured on.
-enum class ExpectationContext { run, comparison, sweep };
+// A tracker's run (tracker:) is its own context: its metrics are the tracks'.
+enum class ExpectationContext { run, comparison, sweep, tracking };
 
 struct ExpectationMetric {
   std::string name, unit, doc;

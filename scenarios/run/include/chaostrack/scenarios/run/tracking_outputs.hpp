@@ -14,8 +14,11 @@
 
 namespace chaostrack::scenarios {
 
-nlohmann::json tracking_json(const TrackingResult &result);
-void write_tracking_outputs(const TrackingResult &result, const std::filesystem::path &directory);
+// `expectations`: the outcomes of the scenario's `expect:` (expectations_json), or [].
+nlohmann::json tracking_json(const TrackingResult &result,
+                             const nlohmann::json &expectations = nlohmann::json::array());
+void write_tracking_outputs(const TrackingResult &result, const std::filesystem::path &directory,
+                            const nlohmann::json &expectations = nlohmann::json::array());
 void print_tracking_table(std::ostream &out, const TrackingResult &result);
 
 } // namespace chaostrack::scenarios
