@@ -17,7 +17,7 @@ set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 add_library(chaostrack_python_bindings STATIC src/module.cpp src/yaml_objects.cpp
-                                              src/python_predictor.cpp)
+                                              src/python_predictor.cpp src/tracking_bindings.cpp)
 target_link_libraries(chaostrack_python_bindings
                       PUBLIC pybind11::headers Python3::Module
                       PRIVATE chaostrack::render chaostrack::report chaostrack::scenarios

@@ -12,6 +12,7 @@ import tempfile as _tempfile
 from ._chaostrack import (HorizonRun, PredictorRun, RunResult, Scenario, ScenarioError, Series,
                           load_plugin, load_scenario, predictor_types, register_predictor,
                           sense, simulate)
+from ._chaostrack import TrackingResult as _TrackingResult
 from ._chaostrack import run as _run
 from ._chaostrack import sweep as _sweep
 from ._chaostrack import tune as _tune
@@ -122,15 +123,56 @@ class Result:
         self._raw.write(str(directory), plots, video)
 
 
+class TrackingResult:
+    """A tracker's run (a scenario with tracker:): each predictor's tracker on
+    the same scans. metrics is the dict metrics.json holds; tracks(name),
+    detections() and gospa(name) give numpy arrays."""
+
+    def __init__(self, raw):
+        self._raw = raw
+        self.trackers = list(raw.trackers)
+        self.horizons = list(raw.horizons)
+        self.interval = raw.interval
+        self.metrics = _json.loads(raw.metrics_json())
+        self.expectations = self.metrics["expectations"]
+        self.passed = all(e["passed"] for e in self.expectations)
+
+    def tracker(self, name):
+        """The tracker's metrics (metrics["tracking"]["trackers"] entry) by name."""
+        for t in self.metrics["tracking"]["trackers"]:
+            if t["name"] == name:
+                return t
+        raise KeyError(f"no tracker {name!r} in this run; its trackers: {', '.join(self.trackers)}")
+
+    def tracks(self, name):
+        """Every track of tracker `name` after every scan: dict of t, track,
+        confirmed, hit, estimate (n x 3) and target ('' where none)."""
+        return self._raw.tracks(name)
+
+    def detections(self):
+        """Every detection: t, position (n x 3), origin (a target id or 'clutter')."""
+        return self._raw.detections()
+
+    def gospa(self, name):
+        """GOSPA per scan of tracker `name`, its parts and OSPA."""
+        return self._raw.gospa(name)
+
+    def write(self, directory, plots=True):
+        """What chaostrack run writes for it (metrics.json, tracks.csv, ...)."""
+        self._raw.write(str(directory), plots)
+
+
 def run(scenario, seed=None, predictors=None, samples=None):
     """Runs `scenario` (a Scenario, a dict or a path); predictors= replaces
-    its list with dicts ({'type': 'cv-kalman', ...}) and Predictor objects."""
+    its list with dicts ({'type': 'cv-kalman', ...}) and Predictor objects.
+    A scenario with tracker: returns a TrackingResult (its predictors by
+    type only: each track builds its own)."""
     if isinstance(scenario, dict):
         scenario = Scenario.from_dict(scenario)
     elif not isinstance(scenario, Scenario):
         scenario = load_scenario(str(scenario))
-    return Result(_run(scenario, seed, list(predictors) if predictors is not None else None,
-                       samples))
+    raw = _run(scenario, seed, list(predictors) if predictors is not None else None, samples)
+    return TrackingResult(raw) if isinstance(raw, _TrackingResult) else Result(raw)
 
 
 def tune(scenario, predictor, params, objective="rmse_3d@1", train_seeds=range(1, 11),

@@ -5,4 +5,6 @@
 
 namespace chaostrack::python {
 void define_module(pybind11::module_ &m);
+// A tracker's run (tracking_bindings.cpp): the class TrackingResult.
+void define_tracking(pybind11::module_ &m);
 } // namespace chaostrack::python

@@ -14,6 +14,7 @@
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/run_outputs.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/run/tracking_run.hpp"
 #include "chaostrack/scenarios/run/tuning.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 #include "chaostrack/sim/sensor.hpp"
@@ -158,6 +159,7 @@ py::dict summary_dict(const scenarios::SweepSummary &s) {
 } // namespace
 
 void chaostrack::python::define_module(py::module_ &m) {
+  define_tracking(m);
   m.doc() = "chaostrack: online trajectory prediction of maneuvering targets (C++ underneath)";
   py::register_exception<scenarios::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
   python::register_python_types();
@@ -438,6 +440,19 @@ void chaostrack::python::define_module(py::module_ &m) {
           replace_predictors(s, *predictors, held);
           dropped = keep_applicable_expectations(s);
         }
+        if (s.tracker) { // each track its own instance: a type, never one object for all
+          for (const auto &p : s.predictors)
+            if (p.type == "python")
+              throw py::type_error("a tracker builds a predictor per track: give it a registered "
+                                   "type ({'type': ...}; chaostrack.register_predictor), not a "
+                                   "Predictor object");
+          scenarios::TrackingResult tracked;
+          {
+            py::gil_scoped_release release;
+            tracked = scenarios::run_tracking(s, options(seed, samples));
+          }
+          return py::cast(std::move(tracked));
+        }
         scenarios::RunResult result;
         {
           py::gil_scoped_release release;
@@ -445,7 +460,7 @@ void chaostrack::python::define_module(py::module_ &m) {
         }
         for (auto &d : dropped)
           result.series.warnings.push_back(std::move(d));
-        return result;
+        return py::cast(std::move(result));
       },
       py::arg("scenario"), py::arg("seed") = py::none(), py::arg("predictors") = py::none(),
       py::arg("samples") = py::none());

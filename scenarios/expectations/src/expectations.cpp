@@ -376,7 +376,7 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Scenario &scenario,
 }
 
 static std::optional<double> tracking_value(const TrackingResult &r, const TrackerRun &t,
-                                     const Expectation &e) {
+                                            const Expectation &e) {
   long breaks = 0, switches = 0;
   for (const auto &m : t.targets) {
     breaks += m.breaks;
