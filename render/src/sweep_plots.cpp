@@ -25,6 +25,10 @@ std::string group_name(const scenarios::SweepCurve &c) {
     s += fmt::format("-pd-{:g}", *c.detection_probability);
   if (c.delay)
     s += fmt::format("-delay-{:g}", *c.delay);
+  if (c.clutter_rate)
+    s += fmt::format("-clutter-{:g}", *c.clutter_rate);
+  if (!c.association.empty())
+    s += "-" + c.association;
   return s;
 }
 

@@ -134,6 +134,20 @@ std::optional<double> sweep_value(const SweepPoint &p, const Expectation &e) {
     return h->sharpness_median;
   if (e.metric == "whole_space_share")
     return h->whole_space_median;
+  if (const auto &t = p.tracking) { // a tracker's point: its medians over the seeds
+    if (e.metric == "gospa")
+      return t->gospa_median;
+    if (e.metric == "gospa_missed")
+      return t->missed_median;
+    if (e.metric == "gospa_false")
+      return t->false_median;
+    if (e.metric == "track_breaks")
+      return t->breaks_median;
+    if (e.metric == "id_switches")
+      return t->switches_median;
+    if (e.metric == "false_tracks")
+      return t->false_tracks_median;
+  }
   return std::nullopt;
 }
 
@@ -471,6 +485,10 @@ std::vector<ExpectationOutcome> evaluate_expectations(const Sweep &sweep,
         where += fmt::format(" Pd={}", number(*curve.detection_probability));
       if (curve.delay)
         where += fmt::format(" delay={} s", number(*curve.delay));
+      if (curve.clutter_rate)
+        where += fmt::format(" clutter={}", number(*curve.clutter_rate));
+      if (!curve.association.empty())
+        where += " " + curve.association;
       for (const auto &point : curve.points) {
         if (e.sigma && std::abs(point.sigma - *e.sigma) > 1e-12 * std::max(1.0, *e.sigma))
           continue;

@@ -7,7 +7,8 @@ namespace {
 
 using C = ExpectationContext;
 const std::vector<C> kAll{C::run, C::comparison, C::sweep};
-const std::vector<C> kTracking{C::tracking};
+const std::vector<C> kTracking{C::tracking, C::sweep};
+const std::vector<C> kTrackingRun{C::tracking}; // not kept per case in a sweep
 
 } // namespace
 
@@ -75,12 +76,12 @@ const std::vector<ExpectationMetric> &expectation_metrics() {
        false},
       {"gospa", "m", "a tracker's mean GOSPA per scan", false, false, kTracking},
       {"gospa_localisation", "m^p", "mean localisation part of GOSPA^p per scan", false, false,
-       kTracking},
+       kTrackingRun},
       {"gospa_missed", "m^p", "mean missed-target part of GOSPA^p per scan (c^p / 2 each)", false,
        false, kTracking},
       {"gospa_false", "m^p", "mean false-track part of GOSPA^p per scan (c^p / 2 each)", false,
        false, kTracking},
-      {"ospa", "m", "a tracker's mean OSPA per scan", false, false, kTracking},
+      {"ospa", "m", "a tracker's mean OSPA per scan", false, false, kTrackingRun},
       {"track_breaks", "", "times a held target lost its track, over every target", false, false,
        kTracking},
       {"id_switches", "", "times a target's holding track changed, over every target", false, false,

@@ -104,6 +104,8 @@ std::vector<std::uint64_t> read_seeds(const detail::YamlReader &r, const YAML::N
 struct Setting {
   double sigma = 0;
   std::optional<double> outlier_rate, dropout, detection_probability, delay;
+  std::optional<double> clutter_rate; // a tracker's scenarios only
+  std::string association;
 };
 
 // A predictor entry; parameters written `sigma` follow the case's sigma (the
@@ -196,7 +198,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
     r.fail(root["list"], "give either a grid or a list of noise settings, not both");
   if (const auto grid = root["grid"]) {
     r.expect_map(grid, "grid",
-                 {"sigma", "outlier_rate", "dropout", "detection_probability", "delay"});
+                 {"sigma", "outlier_rate", "dropout", "detection_probability", "delay",
+                  "clutter_rate", "association"});
     const auto sigma = grid["sigma"] ? numbers(r, grid["sigma"], "sigma", 0, kInf, false)
                                      : std::vector<double>{0.0};
     std::vector<std::optional<double>> outliers{std::nullopt}, dropouts{std::nullopt};
@@ -222,9 +225,28 @@ Sweep load_sweep(const std::filesystem::path &path) {
       for (double v : numbers(r, grid["delay"], "delay", 0, 86400, false))
         delays.push_back(v);
     }
+    std::vector<std::optional<double>> clutters{std::nullopt};
+    std::vector<std::string> associations{""};
+    if (grid["clutter_rate"]) {
+      clutters.clear();
+      for (double v : numbers(r, grid["clutter_rate"], "clutter_rate", 0, 1e6, false))
+        clutters.push_back(v);
+    }
+    if (const auto a = grid["association"]) {
+      r.expect_sequence(a, "grid association");
+      associations.clear();
+      for (const auto &item : a) {
+        const std::string name = r.text(item, "an association");
+        if (name != "nearest" && name != "gnn" && name != "pda" && name != "jpda")
+          r.fail(item, fmt::format("association '{}' is not one of nearest, gnn, pda, jpda", name));
+        associations.push_back(name);
+      }
+      if (associations.empty())
+        r.fail(a, "grid association is empty");
+    }
     // Counted before anything is built (each list alone may be long).
     if (static_cast<double>(outliers.size()) * dropouts.size() * sigma.size() * detections.size() *
-            delays.size() >
+            delays.size() * clutters.size() * associations.size() >
         kMaxSweepCases)
       r.fail(grid, fmt::format("the grid's {} x {} x {} x {} x {} noise settings are more than "
                                "{:g} cases",
@@ -234,13 +256,16 @@ Sweep load_sweep(const std::filesystem::path &path) {
       for (const auto &d : dropouts)
         for (const auto &pd : detections)
           for (const auto &delay : delays)
-            for (double sg : sigma)
-              settings.push_back({sg, o, d, pd, delay});
+            for (const auto &clutter : clutters)
+              for (const auto &association : associations)
+                for (double sg : sigma)
+                  settings.push_back({sg, o, d, pd, delay, clutter, association});
   } else if (const auto items = root["list"]) {
     r.expect_sequence(items, "list");
     for (const auto &item : items) {
       r.expect_map(item, "a noise setting",
-                   {"sigma", "outlier_rate", "dropout", "detection_probability", "delay"});
+                   {"sigma", "outlier_rate", "dropout", "detection_probability", "delay",
+                    "clutter_rate", "association"});
       Setting st;
       st.sigma = r.bounded(item, "sigma", 0, 0, kInf);
       if (item["outlier_rate"])
@@ -251,6 +276,11 @@ Sweep load_sweep(const std::filesystem::path &path) {
         st.detection_probability = r.bounded(item, "detection_probability", 0, 0, 1);
       if (item["delay"])
         st.delay = r.bounded(item, "delay", 0, 0, 86400, sim::Quantity::time);
+      if (item["clutter_rate"])
+        st.clutter_rate = r.bounded(item, "clutter_rate", 0, 0, 1e6);
+      st.association = r.text(item, "association", "");
+      if (!st.association.empty())
+        st.association = r.choice(item, "association", "", {"nearest", "gnn", "pda", "jpda"});
       settings.push_back(st);
     }
     if (settings.empty())
@@ -263,9 +293,19 @@ Sweep load_sweep(const std::filesystem::path &path) {
   const bool detection = std::any_of(settings.begin(), settings.end(), [](const Setting &st) {
     return st.detection_probability.has_value();
   });
+  const bool tracking = std::any_of(settings.begin(), settings.end(), [](const Setting &st) {
+    return st.clutter_rate.has_value() || !st.association.empty();
+  });
   for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
     const auto &radar = s.scenarios[i].sensor.radar;
     const auto at = root["scenarios"] ? root["scenarios"] : root;
+    if (tracking && !s.scenarios[i].tracker)
+      r.fail(at, fmt::format("clutter_rate or association is swept, but scenario '{}' has no "
+                             "tracker:",
+                             s.scenarios[i].name));
+    if (s.scenarios[i].tracker && s.vary == "all")
+      r.fail(root["vary"], "vary: all is for single-target scenarios; a tracker's sweep varies "
+                           "the noise and clutter per seed");
     if (radar && !(radar->range_sigma > 0))
       r.fail(at, fmt::format("scenario '{}' has a radar: the sweep's sigma scales its noise from "
                              "its range_sigma, which must be > 0",
@@ -298,6 +338,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
           c.dropout = st.dropout;
           c.detection_probability = st.detection_probability;
           c.delay = st.delay;
+          c.clutter_rate = st.clutter_rate;
+          c.association = st.association;
           c.seed = seed;
           s.cases.push_back(c);
         }
@@ -340,6 +382,8 @@ Sweep load_sweep(const std::filesystem::path &path) {
                       c.seed));
     if (c.detection_probability || c.delay) // only then: older sweeps keep their fingerprints
       f.add(fmt::format("{} {}", c.detection_probability.value_or(-1.0), c.delay.value_or(-1.0)));
+    if (c.clutter_rate || !c.association.empty())
+      f.add(fmt::format("tracking {} {}", c.clutter_rate.value_or(-1.0), c.association));
   }
   if (s.vary == "all") { // only then: older sweeps keep their fingerprints
     f.add(fmt::format("vary all {} {} {} {} {}", s.variation.position, s.variation.heading,

@@ -52,6 +52,20 @@ nlohmann::json to_json(const Sweep &s, const CaseResult &r) {
     j["detection_probability"] = *c.detection_probability;
   if (c.delay)
     j["delay"] = *c.delay;
+  if (c.clutter_rate)
+    j["clutter_rate"] = *c.clutter_rate;
+  if (!c.association.empty())
+    j["association"] = c.association;
+  if (r.ok && r.tracking) {
+    const auto &t = *r.tracking;
+    j["tracking"] = {{"gospa", t.gospa},
+                     {"gospa_missed", t.gospa_missed},
+                     {"gospa_false", t.gospa_false},
+                     {"ospa", t.ospa},
+                     {"track_breaks", t.track_breaks},
+                     {"id_switches", t.id_switches},
+                     {"false_tracks", t.false_tracks}};
+  }
   if (r.ok) {
     // Metrics of no scored sample are null, never a perfect 0.
     const auto scored = [](std::size_t n, double v) {
@@ -137,6 +151,17 @@ CaseResult from_json(const Sweep &s, const nlohmann::json &j) {
     }
     r.step_us = number("step_us");
     r.axes = j.value("axes", 3);
+    if (const auto it = j.find("tracking"); it != j.end()) {
+      TrackingCaseResult t;
+      t.gospa = it->at("gospa").get<double>();
+      t.gospa_missed = it->at("gospa_missed").get<double>();
+      t.gospa_false = it->at("gospa_false").get<double>();
+      t.ospa = it->at("ospa").get<double>();
+      t.track_breaks = it->at("track_breaks").get<double>();
+      t.id_switches = it->at("id_switches").get<double>();
+      t.false_tracks = it->at("false_tracks").get<double>();
+      r.tracking = t;
+    }
   } else {
     r.error = j.at("error").get<std::string>();
   }

@@ -1,5 +1,6 @@
 // Running sweep cases: each one a scenario run of one predictor, in parallel.
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/run/tracking_run.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include <fmt/format.h>
@@ -54,6 +55,14 @@ Scenario case_scenario(const Sweep &sweep, const SweepCase &c) {
     s.sensor.dropout_missing_fraction.reset();
     s.sensor.dropout_burst = sweep.dropout_burst;
   }
+  if (c.clutter_rate) {
+    if (!s.sensor.clutter)
+      s.sensor.clutter = ClutterSpec{};
+    s.sensor.clutter->rate = *c.clutter_rate;
+    s.sensor.clutter->density.reset();
+  }
+  if (!c.association.empty())
+    s.tracker->options.association = c.association;
   s.outputs = {false, false, false, false};
   return s;
 }
@@ -84,6 +93,46 @@ double measurement_error(const Series &s) {
   return n > 0 ? std::sqrt(sum / (static_cast<double>(n) * d)) : 0.0;
 }
 
+// A tracker's case: its one tracker's GOSPA and counts, and its holding
+// tracks' RMSE as the case's (at the next scan and at every horizon).
+void tracking_case(const Scenario &scenario, const RunOptions &options, CaseResult &r) {
+  const TrackingResult run = run_tracking(scenario, options);
+  const auto &t = run.trackers.at(0);
+  TrackingCaseResult m;
+  m.gospa = t.mean_gospa;
+  m.gospa_missed = t.mean_missed;
+  m.gospa_false = t.mean_false;
+  m.ospa = t.mean_ospa;
+  for (const auto &target : t.targets) {
+    m.track_breaks += static_cast<double>(target.breaks);
+    m.id_switches += static_cast<double>(target.id_switches);
+  }
+  m.false_tracks = static_cast<double>(t.false_tracks);
+  r.tracking = m;
+  r.scored = static_cast<std::size_t>(t.scored.at(0));
+  r.rmse_3d = r.scored ? t.rmse[0] : 0.0;
+  r.rmse.assign(3, std::nan("")); // per axis: not kept for tracks
+  // The detections' own error per axis, from their stated covariances.
+  double trace = 0, n = 0;
+  for (const auto &s : run.scans)
+    for (const auto &d : s.detections)
+      if (d.origin != "clutter" && d.covariance) {
+        trace += d.covariance->trace();
+        ++n;
+      }
+  r.measurement_error = n > 0 ? std::sqrt(trace / (3 * n)) : 0.0;
+  for (std::size_t h = 0; h < run.horizons.size(); ++h) {
+    HorizonResult hr;
+    hr.horizon = run.horizons[h];
+    hr.scored = static_cast<std::size_t>(t.scored[h]);
+    hr.rmse_3d = hr.scored ? t.rmse[h] : 0.0;
+    r.horizons.push_back(hr);
+  }
+  r.step_us = t.time_per_scan_us;
+  r.axes = 3;
+  r.ok = true;
+}
+
 } // namespace
 
 CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
@@ -94,6 +143,11 @@ CaseResult run_case(const Sweep &sweep, const SweepCase &c) {
     RunOptions options;
     options.seed = c.seed; // so `chaostrack run SCENARIO --seed SEED` repeats the case
     const Scenario scenario = case_scenario(sweep, c);
+    if (scenario.tracker) {
+      tracking_case(scenario, options, r);
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return r;
+    }
     const RunResult run = run_scenario(scenario, options);
     const auto &p = run.predictors.at(0);
     if (!p.unscored.empty())

@@ -37,6 +37,10 @@ std::string setting_name(const SweepCurve &c) {
     s += fmt::format(" Pd {:g}", *c.detection_probability);
   if (c.delay)
     s += fmt::format(" delay {:g} s", *c.delay);
+  if (c.clutter_rate)
+    s += fmt::format(" clutter {:g}", *c.clutter_rate);
+  if (!c.association.empty())
+    s += " " + c.association;
   return s;
 }
 
@@ -114,15 +118,25 @@ std::vector<HorizonPoint> horizon_points(const std::vector<const CaseResult *> &
 
 namespace {
 
-// scenario, outlier, dropout, detection probability, delay, predictor
-using CurveKey = std::tuple<int, double, double, double, double, int>;
+// scenario, outlier, dropout, detection probability, delay, clutter rate,
+// association, predictor
+using CurveKey = std::tuple<int, double, double, double, double, double, std::string, int>;
 CurveKey curve_key(const SweepCase &c) {
   return {c.scenario,
           c.outlier_rate.value_or(-1),
           c.dropout.value_or(-1),
           c.detection_probability.value_or(-1),
           c.delay.value_or(-1),
+          c.clutter_rate.value_or(-1),
+          c.association,
           c.predictor};
+}
+// The same setting: every part of the key but the predictor.
+bool same_setting(const CurveKey &a, const CurveKey &b) {
+  return std::get<0>(a) == std::get<0>(b) && std::get<1>(a) == std::get<1>(b) &&
+         std::get<2>(a) == std::get<2>(b) && std::get<3>(a) == std::get<3>(b) &&
+         std::get<4>(a) == std::get<4>(b) && std::get<5>(a) == std::get<5>(b) &&
+         std::get<6>(a) == std::get<6>(b);
 }
 using Groups = std::map<CurveKey, std::map<double, std::vector<const CaseResult *>>>;
 
@@ -152,11 +166,7 @@ void add_seed_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
       SweepPoint &point = s.curves[i].points[j];
       std::optional<std::size_t> best;
       for (std::size_t o = 0; o < keys.size(); ++o) // the same setting, any predictor
-        if (std::get<0>(keys[o]) == std::get<0>(keys[i]) &&
-            std::get<1>(keys[o]) == std::get<1>(keys[i]) &&
-            std::get<2>(keys[o]) == std::get<2>(keys[i]) &&
-            std::get<3>(keys[o]) == std::get<3>(keys[i]) &&
-            std::get<4>(keys[o]) == std::get<4>(keys[i]) && j < s.curves[o].points.size() &&
+        if (same_setting(keys[o], keys[i]) && j < s.curves[o].points.size() &&
             s.curves[o].points[j].sigma == point.sigma && s.curves[o].points[j].runs > 0 &&
             (!best || s.curves[o].points[j].rmse_median < s.curves[*best].points[j].rmse_median))
           best = o;
@@ -197,13 +207,7 @@ void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSumma
   std::vector<CurveKey> keys;
   for (const auto &[key, by_sigma] : groups)
     keys.push_back(key);
-  const auto same_setting = [&](std::size_t a, std::size_t b) {
-    return std::get<0>(keys[a]) == std::get<0>(keys[b]) &&
-           std::get<1>(keys[a]) == std::get<1>(keys[b]) &&
-           std::get<2>(keys[a]) == std::get<2>(keys[b]) &&
-           std::get<3>(keys[a]) == std::get<3>(keys[b]) &&
-           std::get<4>(keys[a]) == std::get<4>(keys[b]);
-  };
+  const auto same = [&](std::size_t a, std::size_t b) { return same_setting(keys[a], keys[b]); };
   const auto at = [](SweepPoint &p, int horizon) -> HorizonPoint * {
     for (auto &h : p.horizons)
       if (h.horizon == horizon)
@@ -228,7 +232,7 @@ void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSumma
         std::optional<std::size_t> best;
         double best_median = 0;
         for (std::size_t o = 0; o < keys.size(); ++o) {
-          if (!same_setting(o, i) || j >= s.curves[o].points.size() ||
+          if (!same(o, i) || j >= s.curves[o].points.size() ||
               s.curves[o].points[j].sigma != point.sigma || s.curves[o].points[j].runs == 0)
             continue;
           const HorizonPoint *theirs = at(s.curves[o].points[j], mine.horizon);
@@ -256,6 +260,81 @@ void add_horizon_seed_tests(const Sweep &sweep, const Groups &groups, SweepSumma
           mine.verdict =
               fmt::format("too few seeds to tell ({} < {})", a.size(), metrics::kMinSeeds);
       }
+    }
+  holm_verdicts(tables);
+}
+
+// A tracker's point: medians over its seeds' cases.
+std::optional<TrackingPoint> tracking_point(const std::vector<const CaseResult *> &rs) {
+  std::vector<double> gospa, missed, false_, breaks, switches, tracks;
+  for (const auto *r : rs)
+    if (r->ok && r->tracking) {
+      gospa.push_back(r->tracking->gospa);
+      missed.push_back(r->tracking->gospa_missed);
+      false_.push_back(r->tracking->gospa_false);
+      breaks.push_back(r->tracking->track_breaks);
+      switches.push_back(r->tracking->id_switches);
+      tracks.push_back(r->tracking->false_tracks);
+    }
+  if (gospa.empty())
+    return std::nullopt;
+  for (auto *v : {&gospa, &missed, &false_, &breaks, &switches, &tracks})
+    std::sort(v->begin(), v->end());
+  TrackingPoint p;
+  p.gospa_median = percentile(gospa, 0.5);
+  p.gospa_p10 = percentile(gospa, 0.1);
+  p.gospa_p90 = percentile(gospa, 0.9);
+  p.missed_median = percentile(missed, 0.5);
+  p.false_median = percentile(false_, 0.5);
+  p.breaks_median = percentile(breaks, 0.5);
+  p.switches_median = percentile(switches, 0.5);
+  p.false_tracks_median = percentile(tracks, 0.5);
+  return p;
+}
+
+// Each tracker's GOSPA against the tracker of least median GOSPA at its
+// setting and sigma: the seed-level tests of the cases' GOSPA, paired by
+// seed, Holm over each table (scenario and setting).
+void add_gospa_tests(const Sweep &sweep, const Groups &groups, SweepSummary &s) {
+  std::vector<CurveKey> keys;
+  for (const auto &[key, by_sigma] : groups)
+    keys.push_back(key);
+  const auto by_seed = [&](std::size_t curve, double sigma) {
+    std::map<std::uint64_t, double> out;
+    for (const auto *r : groups.at(keys[curve]).at(sigma))
+      if (r->ok && r->tracking && r->tracking->gospa > 0)
+        out[sweep.cases.at(r->id).seed] = r->tracking->gospa;
+    return out;
+  };
+  std::map<std::string, std::vector<TrackingPoint *>> tables;
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < s.curves[i].points.size(); ++j) {
+      SweepPoint &point = s.curves[i].points[j];
+      if (!point.tracking)
+        continue;
+      std::optional<std::size_t> best;
+      for (std::size_t o = 0; o < keys.size(); ++o)
+        if (same_setting(keys[o], keys[i]) && j < s.curves[o].points.size() &&
+            s.curves[o].points[j].sigma == point.sigma && s.curves[o].points[j].tracking &&
+            (!best || s.curves[o].points[j].tracking->gospa_median <
+                          s.curves[*best].points[j].tracking->gospa_median))
+          best = o;
+      auto &t = *point.tracking;
+      t.best = s.curves[*best].predictor;
+      if (*best == i)
+        continue;
+      const auto reference = by_seed(*best, point.sigma);
+      std::vector<double> mine, theirs;
+      for (const auto &[seed, v] : by_seed(i, point.sigma))
+        if (const auto it = reference.find(seed); it != reference.end()) {
+          mine.push_back(v);
+          theirs.push_back(it->second);
+        }
+      t.vs_best = metrics::seed_test(mine, theirs, sweep.cases.at(0).seed);
+      if (t.vs_best)
+        tables[s.curves[i].scenario + setting_name(s.curves[i])].push_back(&t);
+      else
+        t.verdict = fmt::format("too few seeds to tell ({} < {})", mine.size(), metrics::kMinSeeds);
     }
   holm_verdicts(tables);
 }
@@ -290,6 +369,8 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
     curve.dropout = c.dropout;
     curve.detection_probability = c.detection_probability;
     curve.delay = c.delay;
+    curve.clutter_rate = c.clutter_rate;
+    curve.association = c.association;
   }
   // In case order, not the order threads finished them: sums over seeds (the
   // ANEES) and the seeded bootstrap then give the same bits however the
@@ -327,6 +408,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
       std::sort(noise.begin(), noise.end());
       p.measurement_median = noise.empty() ? sigma : percentile(noise, 0.5);
       p.horizons = horizon_points(rs);
+      p.tracking = tracking_point(rs);
       curve.points.push_back(p);
     }
     // Broken down from the smallest sigma > 0 on which the median stays above
@@ -344,6 +426,7 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
   }
   add_seed_tests(sweep, groups, s);
   add_horizon_seed_tests(sweep, groups, s);
+  add_gospa_tests(sweep, groups, s);
   return s;
 }
 
@@ -490,6 +573,86 @@ std::string versus_best(const SweepPoint &p, const std::string &predictor) {
 
 } // namespace
 
+namespace {
+
+bool has_tracking(const SweepSummary &s) {
+  for (const auto &c : s.curves)
+    for (const auto &p : c.points)
+      if (p.tracking)
+        return true;
+  return false;
+}
+
+// A tracker's sweep: per setting, each tracker's median GOSPA with its spread
+// and its test against the best, then its track counts.
+std::string tracking_markdown(const SweepSummary &s) {
+  if (!has_tracking(s))
+    return "";
+  std::string md = "\n### Tracking: GOSPA (m) per scan, median over the seeds [10 %, 90 %]\n\n"
+                   "Against the tracker of least median GOSPA at the same setting: the paired "
+                   "t test of the per-seed log GOSPA ratios, Holm over the table. Then the "
+                   "medians of the missed and false parts of GOSPA^p, of the track breaks, "
+                   "identity switches and false tracks per run.\n";
+  std::string last;
+  for (const auto &c : s.curves) {
+    const std::string title = c.scenario + setting_name(c);
+    if (title != last) {
+      md += fmt::format("\n| {} |", title);
+      for (const auto &p : c.points)
+        md += fmt::format(" sigma {:g} |", p.sigma);
+      md += "\n|---|";
+      for (std::size_t i = 0; i < c.points.size(); ++i)
+        md += "---|";
+      md += "\n";
+      last = title;
+    }
+    md += fmt::format("| {} |", c.predictor);
+    for (const auto &p : c.points) {
+      if (!p.tracking) {
+        md += " - |";
+        continue;
+      }
+      const auto &t = *p.tracking;
+      md +=
+          fmt::format(" {} [{}, {}]{}; missed {}, false {}; breaks {}, switches {}, false "
+                      "tracks {} |",
+                      num(t.gospa_median), num(t.gospa_p10), num(t.gospa_p90),
+                      t.best == c.predictor ? " best" : (t.verdict.empty() ? "" : " " + t.verdict),
+                      num(t.missed_median), num(t.false_median), num(t.breaks_median),
+                      num(t.switches_median), num(t.false_tracks_median));
+    }
+    md += "\n";
+  }
+  return md;
+}
+
+// tracking.csv: a row per tracker's point.
+void write_tracking_csv(const SweepSummary &s, const std::filesystem::path &path) {
+  sim::AtomicOutputFile f(path);
+  f.stream() << "scenario,predictor,detection_probability,clutter_rate,association,sigma,runs,"
+                "gospa_median,gospa_p10,gospa_p90,missed_median,false_median,breaks_median,"
+                "switches_median,false_tracks_median,best,seeds,gospa_ratio,t_p_value,"
+                "holm_p_value,verdict\n";
+  for (const auto &c : s.curves)
+    for (const auto &p : c.points) {
+      if (!p.tracking)
+        continue;
+      const auto &t = *p.tracking;
+      const std::string versus =
+          t.vs_best ? fmt::format("{},{},{},{}", t.vs_best->seeds, t.vs_best->rmse_ratio,
+                                  t.vs_best->t_p_value, t.vs_best->holm_p_value)
+                    : std::string(",,,");
+      fmt::print(f.stream(), "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.scenario,
+                 c.predictor, csv(c.detection_probability), csv(c.clutter_rate), c.association,
+                 p.sigma, p.runs, csv(t.gospa_median), csv(t.gospa_p10), csv(t.gospa_p90),
+                 csv(t.missed_median), csv(t.false_median), csv(t.breaks_median),
+                 csv(t.switches_median), csv(t.false_tracks_median), t.best, versus, t.verdict);
+    }
+  f.commit();
+}
+
+} // namespace
+
 std::string sweep_summary_markdown(const SweepSummary &s) {
   std::string md = fmt::format(
       "## Sweep {}\n\n{} of {} cases done, {} failed. Median 3-D RMSE "
@@ -530,6 +693,7 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
   }
   md += horizons_markdown(s);
   md += detection_delay_markdown(s);
+  md += tracking_markdown(s);
   return md;
 }
 
@@ -590,6 +754,8 @@ void write_sweep_summary(const SweepSummary &s, const std::filesystem::path &dir
                            : std::string(",,,"));
     }
   csvf.commit();
+  if (has_tracking(s))
+    write_tracking_csv(s, dir / "tracking.csv");
   sim::AtomicOutputFile md(dir / "summary.md");
   md.stream() << sweep_summary_markdown(s);
   md.commit();

@@ -1,6 +1,7 @@
 // Noise sweeps: expansion, resume after a kill, shards, threads, failures,
 // foreign files, the summary.
 #include "chaostrack/scenarios/run/runner.hpp"
+#include "chaostrack/scenarios/run/tracking_run.hpp"
 #include "chaostrack/scenarios/sweeps/sweep.hpp"
 
 #include "test_paths.hpp"
@@ -805,4 +806,69 @@ TEST_F(SweepTest, EveryHorizonHasItsBestAndItsSeedTest) {
   EXPECT_NE(md.find("| cv-kalman | 5 | 10 [10, 10] too few seeds to tell (3 < 5) |"),
             std::string::npos)
       << md;
+}
+
+TEST_F(SweepTest, ATrackersSweepCrossesClutterAndAssociationAndTestsItsGospa) {
+  std::ofstream(dir_ / "pair.yaml")
+      << "name: pair\ntargets:\n"
+         "  - {id: a, source: {type: kinematic, process_noise: 0.5, position: [0, 0, 1000], "
+         "velocity: [20, 0, 0]}}\n"
+         "  - {id: b, source: {type: kinematic, process_noise: 0.5, position: [0, 300, 1000], "
+         "velocity: [20, -5, 0]}}\n"
+         "sampling: {interval: 1, samples: 30}\nsensor: {gaussian: {sigma: 5}, clutter: {rate: "
+         "1}}\ntracker: {association: gnn}\n";
+  std::ofstream(dir_ / "sweep.yaml")
+      << "experiment: sweep\nname: tracking\nscenarios: [pair.yaml]\n"
+         "grid: {sigma: [5], clutter_rate: [0, 8], association: [gnn, jpda]}\nseeds: {from: 1, "
+         "count: 5}\npredictors:\n  - {type: cv-kalman, process_noise: 0.5, measurement_noise: "
+         "5}\n  - {type: persistence}\nexpect:\n  - {predictor: cv-kalman, metric: gospa, "
+         "max_ratio: 1, of: persistence}\n";
+  const Sweep sweep = load_sweep(dir_ / "sweep.yaml");
+  ASSERT_EQ(sweep.cases.size(), 2u * 2 * 2 * 5);
+  // A case is the tracker's run of its scenario with that clutter and association.
+  const SweepCase &c = sweep.cases.at(7);
+  const Scenario sc = case_scenario(sweep, c);
+  EXPECT_EQ(*sc.sensor.clutter->rate, *c.clutter_rate);
+  EXPECT_EQ(sc.tracker->options.association, c.association);
+  RunOptions o;
+  o.seed = c.seed;
+  const auto direct = run_tracking(sc, o);
+  const CaseResult r = run_case(sweep, c);
+  ASSERT_TRUE(r.ok && r.tracking) << r.error;
+  EXPECT_EQ(r.tracking->gospa, direct.trackers.at(0).mean_gospa);
+  // Results go through the file and back unchanged; the summary tests GOSPA by seed.
+  {
+    SweepResults file(dir_ / "results.jsonl", sweep);
+    run_sweep(sweep, file, {});
+  }
+  const auto results = read_sweep_results(dir_ / "results.jsonl", sweep);
+  ASSERT_EQ(results.size(), sweep.cases.size());
+  for (const auto &x : results) {
+    if (x.id == 7) {
+      EXPECT_EQ(x.tracking->gospa, r.tracking->gospa);
+    }
+  }
+  const auto summary = summarise_sweep(sweep, results);
+  ASSERT_EQ(summary.curves.size(), 2u * 2 * 2);
+  for (const auto &curve : summary.curves) {
+    ASSERT_TRUE(curve.points.at(0).tracking) << curve.predictor;
+    const auto &t = *curve.points[0].tracking;
+    EXPECT_EQ(t.best, "cv-kalman") << curve.predictor << " clutter " << *curve.clutter_rate;
+    if (curve.predictor == "persistence") {
+      EXPECT_TRUE(t.vs_best) << "five seeds: a test";
+    }
+  }
+  EXPECT_NE(sweep_summary_markdown(summary).find("Tracking: GOSPA"), std::string::npos);
+  // Swept clutter on a scenario without a tracker is refused.
+  std::ofstream(dir_ / "bad.yaml") << "experiment: sweep\nscenarios: [turn.yaml]\ngrid: {sigma: "
+                                      "[1], clutter_rate: [5]}\n";
+  try {
+    load_sweep(dir_ / "bad.yaml");
+    FAIL() << "no error";
+  } catch (const ScenarioError &e) {
+    EXPECT_NE(std::string(e.what()).find("clutter_rate or association is swept, but scenario "
+                                         "'turn' has no tracker:"),
+              std::string::npos)
+        << e.what();
+  }
 }

@@ -35,6 +35,9 @@ struct SweepCase {
   std::optional<double> outlier_rate, dropout; // none: the scenario's own
   std::optional<double> detection_probability; // a radar's; none: the scenario's own
   std::optional<double> delay;                 // latency's constant part, s; none: the scenario's
+  // A tracker's scenario: the false alarms a scan and the association; none: the scenario's.
+  std::optional<double> clutter_rate;
+  std::string association;
   std::uint64_t seed = 1;
 };
 
@@ -84,8 +87,17 @@ struct HorizonResult {
   std::vector<double> nees_series;
 };
 
+// A tracker's case (a scenario with tracker:): its means over the scans and
+// counts over the targets (TrackerRun's); its rmse_3d and horizons are the
+// holding tracks' predictions.
+struct TrackingCaseResult {
+  double gospa = 0, gospa_missed = 0, gospa_false = 0, ospa = 0;
+  double track_breaks = 0, id_switches = 0, false_tracks = 0;
+};
+
 struct CaseResult {
   int id = 0;
+  std::optional<TrackingCaseResult> tracking;
   bool ok = false;
   std::string error;                                  // when !ok
   double rmse_3d = 0, max_3d = 0, fraction_above = 0; // the next sample's
@@ -208,8 +220,19 @@ struct HorizonPoint {
   std::optional<metrics::SeedTest> vs_best;
   std::string verdict;
 };
+// A tracker's point: medians over the seeds, and the seed-level test of the
+// cases' GOSPA against the tracker of least median GOSPA at this setting.
+struct TrackingPoint {
+  double gospa_median = 0, gospa_p10 = 0, gospa_p90 = 0;
+  double missed_median = 0, false_median = 0; // of the parts of GOSPA^p
+  double breaks_median = 0, switches_median = 0, false_tracks_median = 0;
+  std::string best;
+  std::optional<metrics::SeedTest> vs_best;
+  std::string verdict;
+};
 struct SweepPoint {
   double sigma = 0;
+  std::optional<TrackingPoint> tracking; // a tracker's cases
   int runs = 0, failed = 0;
   double rmse_median = 0, rmse_p10 = 0, rmse_p90 = 0; // the next sample's
   double max_median = 0, max_p10 = 0, max_p90 = 0;
@@ -227,6 +250,8 @@ struct SweepPoint {
 struct SweepCurve {
   std::string scenario, predictor;
   std::optional<double> outlier_rate, dropout, detection_probability, delay;
+  std::optional<double> clutter_rate;
+  std::string association;
   std::vector<SweepPoint> points; // by increasing sigma
   // The smallest sigma > 0 from which on (at it and every larger sigma) the
   // median RMSE exceeds breakdown_factor x the measurement's own error
