@@ -279,8 +279,15 @@ void Tracker::forecast(const std::vector<double> &times) {
     k.forecast_valid = false;
     if (!k.predicts || times.empty())
       continue;
+    const auto *calibrated = dynamic_cast<const CalibratedPredictor *>(k.predictor.get());
     k.forecasts.resize(d, static_cast<Eigen::Index>(times.size()));
     k.forecasts.col(0) = k.prediction;
+    k.forecast_covariances.assign(times.size(), Eigen::MatrixXd());
+    k.forecast_own.assign(times.size(), false);
+    if (k.states_covariance) {
+      k.forecast_covariances[0] = k.covariance;
+      k.forecast_own[0] = !k.region_is_measurement;
+    }
     if (times.size() == 1) {
       k.forecast_valid = true;
       continue;
@@ -297,6 +304,13 @@ void Tracker::forecast(const std::vector<double> &times) {
     }
     k.forecasts.rightCols(static_cast<Eigen::Index>(later.size())) = forecast_.mean;
     k.forecast_valid = true;
+    if (forecast_.covariance.size() == later.size())
+      for (std::size_t i = 0; i < later.size(); ++i)
+        if (forecast_.covariance[i].rows() == d && forecast_.covariance[i].cols() == d &&
+            forecast_.covariance[i].allFinite()) {
+          k.forecast_covariances[i + 1] = forecast_.covariance[i];
+          k.forecast_own[i + 1] = !calibrated || calibrated->issued(i + 1) == RegionSource::own;
+        }
   }
 }
 

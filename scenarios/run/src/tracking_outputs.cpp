@@ -53,7 +53,11 @@ json tracker_json(const TrackingResult &r, const TrackerRun &t) {
       horizons.push_back({{"horizon", r.horizons[h]},
                           {"seconds", r.horizons[h] * r.interval},
                           {"rmse_3d", finite_or_null(m.rmse[h])},
-                          {"scored", m.scored[h]}});
+                          {"scored", m.scored[h]},
+                          {"coverage_95", finite_or_null(m.coverage_95[h])},
+                          {"with_region", m.with_region[h]},
+                          {"nees", finite_or_null(m.nees[h])},
+                          {"with_own_covariance", m.with_own[h]}});
     targets.push_back(
         {{"id", m.id},
          {"scans_alive", m.scans_alive},

@@ -16,6 +16,9 @@ struct TrackForecasts {
   std::vector<long> ids;
   std::vector<Eigen::MatrixXd> predictions; // 3 x horizons
   std::vector<std::vector<bool>> valid;
+  // Per track and horizon: the stated covariance (empty: none) and whether it is its own.
+  std::vector<std::vector<Eigen::MatrixXd>> covariances;
+  std::vector<std::vector<bool>> own;
 };
 void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &forecasts,
                    const metrics::GospaParameters &gospa, TrackerRun &run);

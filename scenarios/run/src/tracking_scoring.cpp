@@ -3,10 +3,15 @@
 // and the holding tracks' predictions at the run's horizons.
 #include "tracking_scans.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <map>
 
 namespace chaostrack::scenarios {
+
+// The 95 % quantile of chi-square with 3 degrees of freedom: a 3-D region's radius^2.
+constexpr double kChi2Three95 = 7.814727903251178;
 
 void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &forecasts,
                    const metrics::GospaParameters &gospa, TrackerRun &run) {
@@ -16,6 +21,10 @@ void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &f
     run.targets[i].id = r.truths[i].id;
     run.targets[i].rmse.assign(H, 0.0);
     run.targets[i].scored.assign(H, 0);
+    run.targets[i].coverage_95.assign(H, 0.0);
+    run.targets[i].nees.assign(H, 0.0);
+    run.targets[i].with_region.assign(H, 0);
+    run.targets[i].with_own.assign(H, 0);
   }
   run.rmse.assign(H, 0.0);
   run.scored.assign(H, 0);
@@ -84,9 +93,22 @@ void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &f
         const std::size_t later = k + static_cast<std::size_t>(r.horizons[h]);
         if (later >= K || !r.truths[i].alive[later] || !f.valid[j][h])
           continue;
-        const double e2 = (f.predictions[j].col(static_cast<Eigen::Index>(h)) -
-                           r.truths[i].position.row(static_cast<Eigen::Index>(later)).transpose())
-                              .squaredNorm();
+        const Eigen::Vector3d e =
+            f.predictions[j].col(static_cast<Eigen::Index>(h)) -
+            r.truths[i].position.row(static_cast<Eigen::Index>(later)).transpose();
+        const double e2 = e.squaredNorm();
+        if (const auto &P = f.covariances[j][h]; P.size() == 9) {
+          const Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
+          if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+            const double d2 = e.dot(ldlt.solve(e));
+            m.coverage_95[h] += d2 <= kChi2Three95 ? 1.0 : 0.0;
+            ++m.with_region[h];
+            if (f.own[j][h]) {
+              m.nees[h] += d2;
+              ++m.with_own[h];
+            }
+          }
+        }
         m.rmse[h] += e2;
         ++m.scored[h];
         run.rmse[h] += e2;
@@ -95,8 +117,12 @@ void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &f
     }
   }
   for (auto &m : run.targets)
-    for (std::size_t h = 0; h < H; ++h)
+    for (std::size_t h = 0; h < H; ++h) {
       m.rmse[h] = m.scored[h] ? std::sqrt(m.rmse[h] / double(m.scored[h])) : std::nan("");
+      m.coverage_95[h] = m.with_region[h] ? m.coverage_95[h] / double(m.with_region[h])
+                                          : std::nan("");
+      m.nees[h] = m.with_own[h] ? m.nees[h] / double(m.with_own[h]) : std::nan("");
+    }
   for (std::size_t h = 0; h < H; ++h)
     run.rmse[h] = run.scored[h] ? std::sqrt(run.rmse[h] / double(run.scored[h])) : std::nan("");
   for (const auto &[id, life] : lives)

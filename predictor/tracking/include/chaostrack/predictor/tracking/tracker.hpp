@@ -86,9 +86,13 @@ struct Track {
   Eigen::MatrixXd covariance;
   bool predicts = false, states_covariance = false;
   bool region_is_measurement = false; // covariance is a calibrated region (S, not P)
-  // Tracker::forecast's: column i its prediction at times[i], where valid.
+  // Tracker::forecast's: column i its prediction at times[i], where valid;
+  // its covariance where stated (empty otherwise), and whether that is the
+  // predictor's own (not a calibrated region, which is one for the measurement).
   Eigen::MatrixXd forecasts;
   bool forecast_valid = false;
+  std::vector<Eigen::MatrixXd> forecast_covariances;
+  std::vector<bool> forecast_own;
 };
 
 class Tracker {

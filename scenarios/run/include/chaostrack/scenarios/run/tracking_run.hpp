@@ -47,6 +47,11 @@ struct TargetTrackMetrics {
   // issued at scan k for scan k + h, and how many it rests on.
   std::vector<double> rmse;
   std::vector<long> scored;
+  // Of those with a stated region: the share whose truth is inside its 95 %
+  // ellipsoid, and the mean NEES over those where it is the predictor's own
+  // Gaussian (3 when consistent); NaN where there is none.
+  std::vector<double> coverage_95, nees;
+  std::vector<long> with_region, with_own;
 };
 
 struct TrackerRun {
