@@ -221,6 +221,16 @@ int run_command(const std::vector<std::string> &args) {
         outcomes.insert(outcomes.end(), run_outcomes.begin(), run_outcomes.end());
         if (sc.outputs.plots && !vm.count("no-plots"))
           render::write_tracking_plots(result, dir);
+        for (std::size_t k : stills) {
+          const auto png = dir / fmt::format("frame-{}.png", k);
+          render::write_png(png, render::tracking_frame(result, k, {video.width, video.height}));
+          std::cout << fmt::format("  still: {}\n", png.string());
+        }
+        if (sc.outputs.video && !vm.count("no-video")) {
+          const auto v = render::write_tracking_video(result, dir / "video.mp4", video);
+          std::cout << fmt::format("  video: {} frames {}x{} {} ({}) -> {}\n", v.frames,
+                                   video.width, video.height, v.codec, v.encoder, v.path.string());
+        }
         written.emplace_back(dir, sc.name);
         std::cout << fmt::format("  -> {}\n", dir.string());
         continue;

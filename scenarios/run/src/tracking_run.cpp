@@ -90,11 +90,9 @@ void track(const TrackingResult &r, const predictor::PredictorSpec &spec, std::u
       f.predictions.push_back(k2.forecast_valid ? k2.forecasts
                                                 : Eigen::MatrixXd::Zero(3, long(times.size())));
       f.valid.push_back(std::vector<bool>(times.size(), k2.forecast_valid));
-      f.covariances.push_back(k2.forecast_valid
-                                  ? k2.forecast_covariances
-                                  : std::vector<Eigen::MatrixXd>(times.size()));
-      f.own.push_back(k2.forecast_valid ? k2.forecast_own
-                                        : std::vector<bool>(times.size(), false));
+      f.covariances.push_back(k2.forecast_valid ? k2.forecast_covariances
+                                                : std::vector<Eigen::MatrixXd>(times.size()));
+      f.own.push_back(k2.forecast_valid ? k2.forecast_own : std::vector<bool>(times.size(), false));
     }
     run.tracks.push_back(std::move(now));
     forecasts.push_back(std::move(f));

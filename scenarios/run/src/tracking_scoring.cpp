@@ -119,8 +119,8 @@ void score_tracker(const TrackingResult &r, const std::vector<TrackForecasts> &f
   for (auto &m : run.targets)
     for (std::size_t h = 0; h < H; ++h) {
       m.rmse[h] = m.scored[h] ? std::sqrt(m.rmse[h] / double(m.scored[h])) : std::nan("");
-      m.coverage_95[h] = m.with_region[h] ? m.coverage_95[h] / double(m.with_region[h])
-                                          : std::nan("");
+      m.coverage_95[h] =
+          m.with_region[h] ? m.coverage_95[h] / double(m.with_region[h]) : std::nan("");
       m.nees[h] = m.with_own[h] ? m.nees[h] / double(m.with_own[h]) : std::nan("");
     }
   for (std::size_t h = 0; h < H; ++h)
