@@ -231,7 +231,12 @@ int run_command(const std::vector<std::string> &args) {
           std::cout << fmt::format("  video: {} frames {}x{} {} ({}) -> {}\n", v.frames,
                                    video.width, video.height, v.codec, v.encoder, v.path.string());
         }
-        written.emplace_back(dir, sc.name);
+        if (reports) // the tracking table, per target, the plots and the video
+          report::write_folder_index(dir, {sc.name, sc.description,
+                                           {"metrics.csv", "targets.csv"},
+                                           expectations_json(run_outcomes),
+                                           "report.html"});
+        // Not in the suite's summary.csv: its metrics.csv has a tracker's columns.
         std::cout << fmt::format("  -> {}\n", dir.string());
         continue;
       }

@@ -252,7 +252,8 @@ void write_suite_index(const fs::path &root, const std::vector<RunRecord> &runs,
 }
 
 void write_folder_index(const fs::path &folder, const FolderPage &p) {
-  write_text_file(folder / "expectations.json", p.expectations.dump(2) + "\n");
+  if (p.page == "index.html") // a run's report keeps its outcomes in metrics.json
+    write_text_file(folder / "expectations.json", p.expectations.dump(2) + "\n");
   std::string b = fmt::format("<h1>{}</h1>\n", html_escape(p.title));
   if (!p.description.empty())
     b += fmt::format("<p>{}</p>\n", html_escape(p.description));
@@ -260,6 +261,9 @@ void write_folder_index(const fs::path &folder, const FolderPage &p) {
   for (const auto &t : p.tables)
     if (fs::exists(folder / t))
       b += fmt::format("<h2>{}</h2>\n", html_escape(t)) + csv_table(folder / t);
+  if (fs::exists(folder / "video.mp4"))
+    b += "<h2>Video</h2>\n<video src=\"video.mp4\" controls preload=\"metadata\" "
+         "style=\"max-width:100%\"></video>\n";
   std::vector<std::string> images;
   std::error_code ec;
   for (const auto &e : fs::directory_iterator(folder, ec))
@@ -271,7 +275,7 @@ void write_folder_index(const fs::path &folder, const FolderPage &p) {
     for (const auto &i : images)
       b += figure(i, fs::path(i).stem().string());
   }
-  write_text_file(folder / "index.html", page(p.title, b));
+  write_text_file(folder / p.page, page(p.title, b));
 }
 
 } // namespace chaostrack::report

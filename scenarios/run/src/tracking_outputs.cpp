@@ -180,6 +180,25 @@ void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path
     f.commit();
   }
   {
+    sim::AtomicOutputFile f(dir / "targets.csv");
+    auto &out = f.stream();
+    out << "tracker,target,scans_alive,held_share,time_to_confirmed_s,track_breaks,id_switches";
+    for (int h : r.horizons)
+      out << fmt::format(",rmse_3d_h{0},coverage_95_h{0},nees_h{0}", h);
+    out << '\n';
+    const auto cell = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; };
+    for (const auto &t : r.trackers)
+      for (const auto &m : t.targets) {
+        fmt::print(out, "{},{},{},{},{},{},{}", csv_field(t.name), csv_field(m.id), m.scans_alive,
+                   m.held_share(), m.time_to_confirmed ? cell(*m.time_to_confirmed) : "",
+                   m.breaks, m.id_switches);
+        for (std::size_t h = 0; h < r.horizons.size(); ++h)
+          out << ',' << cell(m.rmse[h]) << ',' << cell(m.coverage_95[h]) << ',' << cell(m.nees[h]);
+        out << '\n';
+      }
+    f.commit();
+  }
+  {
     sim::AtomicOutputFile f(dir / "metrics.csv");
     auto &out = f.stream();
     out << "scenario,tracker,gospa,gospa_localisation,gospa_missed,gospa_false,ospa,"

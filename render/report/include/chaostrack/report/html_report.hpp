@@ -19,12 +19,15 @@ void write_suite_index(const std::filesystem::path &root, const std::vector<RunR
                        const std::vector<FailedRun> &failed, const std::string &title);
 
 // index.html of an experiment or a sweep folder: its CSV tables, expectation
-// outcomes (expectations_json) and every PNG in the folder; and the outcomes
-// as expectations.json beside it.
+// outcomes (expectations_json), its video.mp4 if there is one and every PNG
+// in the folder; and the outcomes as expectations.json beside it. A
+// tracker's run has the same page as its report.html (page), its outcomes
+// in its metrics.json.
 struct FolderPage {
   std::string title, description;
   std::vector<std::string> tables; // CSV file names in the folder
   nlohmann::json expectations = nlohmann::json::array();
+  std::string page = "index.html";
 };
 void write_folder_index(const std::filesystem::path &folder, const FolderPage &page);
 
