@@ -7,6 +7,8 @@
 #include "chaostrack/predictor/tracking/tracker.hpp"
 #include "chaostrack/sim/clutter.hpp"
 
+#include <Eigen/LU>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -134,4 +136,36 @@ TEST(Tracker, ATrackIsConfirmedAtItsThirdHitAndDeletedAtItsThirdMissInARow) {
   }
   EXPECT_EQ(tracker.tracks_started(), 1);
   EXPECT_EQ(tracker.tracks_confirmed(), 1);
+}
+
+TEST(Tracker, UnderJpdaAGatedDetectionLessLikelyThanAMissStartsATrack) {
+  predictor::RunInfo info;
+  info.measurement_covariance = Eigen::MatrixXd::Identity(3, 3) * 25;
+  TrackerOptions o;
+  o.association = "jpda";
+  o.detection_probability = 0.9;
+  o.clutter_density = 1e-4; // a miss weighs lambda (1 - Pd Pg) = 1.09e-5
+  predictor::Parameters p;
+  p.set("process_noise", 0.1);
+  p.set("measurement_noise", 5.0);
+  Tracker tracker(
+      [&](std::uint64_t) {
+        return predictor::make_predictor({"cv-kalman", "", p}, 3);
+      },
+      info, o);
+  const auto at = [](double t) { return Eigen::Vector3d(10 * t, 0, 1000); };
+  for (int k = 0; k < 5; ++k)
+    tracker.scan(k, {at(k)}, k + 1);
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  ASSERT_EQ(tracker.tracks()[0].status, TrackStatus::confirmed);
+  // A second detection at d^2 = 10 (inside the 99 % gate, 11.34): its weight
+  // Pd N = 0.9 exp(-5) / ((2 pi)^1.5 |S|^0.5) is below the miss's, so it
+  // may be a new target and starts a track; the target's own is taken.
+  const Eigen::MatrixXd S = tracker.tracks()[0].covariance + info.measurement_covariance;
+  const Eigen::Vector3d other = at(5) + Eigen::Vector3d(std::sqrt(10 * S(0, 0)), 0, 0);
+  ASSERT_LT(0.9 * std::exp(-5) / (std::pow(2 * M_PI, 1.5) * std::sqrt(S.determinant())),
+            1e-4 * (1 - 0.9 * 0.99));
+  tracker.scan(5, {at(5), other}, 6);
+  EXPECT_EQ(tracker.tracks_started(), 2);
+  EXPECT_TRUE(tracker.tracks()[0].hit);
 }
