@@ -16,17 +16,11 @@ PerAxisPredictor::PerAxisPredictor(std::vector<std::unique_ptr<ScalarPredictor>>
       throw std::invalid_argument("a per-axis predictor was given an empty axis");
 }
 
-const Eigen::VectorXd *PerAxisPredictor::step(double t,
-                                              const Eigen::Ref<const Eigen::VectorXd> &observation,
-                                              bool valid, double t_next) {
-  if (observation.size() != dimension())
-    throw std::invalid_argument(fmt::format("observation has {} values, the predictor {} axes",
-                                            observation.size(), dimension()));
+template <class StepAxis> const Eigen::VectorXd *PerAxisPredictor::step_each(StepAxis &&step_axis) {
   bool all = true;
   for (int a = 0; a < dimension(); ++a) {
     // Every axis is stepped, even once one has no prediction, so all stay in sync.
-    const auto p =
-        axes_[a]->step(t, valid ? std::optional<double>(observation[a]) : std::nullopt, t_next);
+    const auto p = step_axis(a);
     if (p)
       prediction_[a] = *p;
     else
@@ -34,6 +28,17 @@ const Eigen::VectorXd *PerAxisPredictor::step(double t,
   }
   predicted_ = all;
   return all ? &prediction_ : nullptr;
+}
+
+const Eigen::VectorXd *PerAxisPredictor::step(double t,
+                                              const Eigen::Ref<const Eigen::VectorXd> &observation,
+                                              bool valid, double t_next) {
+  if (observation.size() != dimension())
+    throw std::invalid_argument(fmt::format("observation has {} values, the predictor {} axes",
+                                            observation.size(), dimension()));
+  return step_each([&](int a) {
+    return axes_[a]->step(t, valid ? std::optional<double>(observation[a]) : std::nullopt, t_next);
+  });
 }
 
 const Eigen::MatrixXd *PerAxisPredictor::covariance() const {
@@ -114,19 +119,12 @@ PerAxisPredictor::step_associated(double t, const Eigen::Ref<const Eigen::Matrix
                                             "predictor of {} axes",
                                             detections.cols(), detections.rows(), beta.size(),
                                             dimension()));
-  bool all = true;
-  for (int a = 0; a < dimension(); ++a) {
+  return step_each([&](int a) {
     axis_values_.clear();
     for (Eigen::Index i = 0; i < detections.cols(); ++i)
       axis_values_.push_back(detections(a, i));
-    const auto p = axes_[a]->step_associated(t, axis_values_, beta, beta_none, t_next);
-    if (p)
-      prediction_[a] = *p;
-    else
-      all = false;
-  }
-  predicted_ = all;
-  return all ? &prediction_ : nullptr;
+    return axes_[a]->step_associated(t, axis_values_, beta, beta_none, t_next);
+  });
 }
 
 bool Predictor::forecast(const std::vector<double> &, Forecast &) { return false; }

@@ -9,16 +9,10 @@ import numpy as np
 import pytest
 
 import chaostrack as ct
+from conftest import without_timing
 
-TIMING = ("step_time_us", "forecast_time_us")
 
 
-def without_timing(obj):
-    if isinstance(obj, dict):
-        return {k: without_timing(v) for k, v in obj.items() if k not in TIMING}
-    if isinstance(obj, list):
-        return [without_timing(v) for v in obj]
-    return obj
 
 
 @pytest.mark.parametrize("name", ["turn-30-noisy.yaml", "paper-lorenz-x.yaml"])

@@ -9,16 +9,10 @@ import pytest
 from scipy.stats import chi2, multivariate_normal
 
 import chaostrack as ct
+from conftest import without_timing
 
-TIMING = ("time_per_scan_us",)
 
 
-def without_timing(obj):
-    if isinstance(obj, dict):
-        return {k: without_timing(v) for k, v in obj.items() if k not in TIMING}
-    if isinstance(obj, list):
-        return [without_timing(v) for v in obj]
-    return obj
 
 
 def test_a_trackers_run_gives_the_clis_metrics_and_its_tracks(shipped, chaostrack_bin, tmp_path):

@@ -55,10 +55,7 @@ cv::Mat gospa_plot(const TrackingResult &r, cv::Size size) {
   return image;
 }
 
-cv::Mat tracks_plot(const TrackingResult &r, cv::Size panel) {
-  const int n = static_cast<int>(std::max<std::size_t>(1, r.trackers.size()));
-  const int columns = std::min(n, 2), rows = (n + columns - 1) / columns;
-  cv::Mat image(panel.height * rows, panel.width * columns, CV_8UC3, cv::Scalar(255, 255, 255));
+std::pair<Range, Range> top_view_ranges(const TrackingResult &r) {
   std::vector<double> xs, ys;
   for (const auto &t : r.truths)
     for (Eigen::Index k = 0; k < t.position.rows(); ++k)
@@ -76,6 +73,14 @@ cv::Mat tracks_plot(const TrackingResult &r, cv::Size panel) {
   const double pad = 0.15 * std::max(x.hi - x.lo, y.hi - y.lo);
   x = {x.lo - pad, x.hi + pad};
   y = {y.lo - pad, y.hi + pad};
+  return {x, y};
+}
+
+cv::Mat tracks_plot(const TrackingResult &r, cv::Size panel) {
+  const int n = static_cast<int>(std::max<std::size_t>(1, r.trackers.size()));
+  const int columns = std::min(n, 2), rows = (n + columns - 1) / columns;
+  cv::Mat image(panel.height * rows, panel.width * columns, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto [x, y] = top_view_ranges(r);
   for (int i = 0; i < n && i < static_cast<int>(r.trackers.size()); ++i) {
     const auto &tr = r.trackers[static_cast<std::size_t>(i)];
     const cv::Rect area{(i % columns) * panel.width, (i / columns) * panel.height, panel.width,

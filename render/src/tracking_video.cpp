@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace chaostrack::render {
 
@@ -34,24 +35,7 @@ Views layout(const TrackingResult &r, cv::Size size, std::size_t n) {
   const int w = size.width / columns, h = (size.height - 40) / rows;
   for (std::size_t i = 0; i < n; ++i)
     v.areas.push_back({static_cast<int>(i % 2) * w, 40 + static_cast<int>(i / 2) * h, w, h});
-  std::vector<double> xs, ys;
-  for (const auto &t : r.truths)
-    for (Eigen::Index k = 0; k < t.position.rows(); ++k)
-      if (t.alive[static_cast<std::size_t>(k)]) {
-        xs.push_back(t.position(k, 0));
-        ys.push_back(t.position(k, 1));
-      }
-  if (xs.empty())
-    for (const auto &s : r.scans)
-      for (const auto &d : s.detections) {
-        xs.push_back(d.position[0]);
-        ys.push_back(d.position[1]);
-      }
-  v.x = data_range(xs);
-  v.y = data_range(ys);
-  const double pad = 0.15 * std::max(v.x.hi - v.x.lo, v.y.hi - v.y.lo);
-  v.x = {v.x.lo - pad, v.x.hi + pad};
-  v.y = {v.y.lo - pad, v.y.hi + pad};
+  std::tie(v.x, v.y) = top_view_ranges(r);
   return v;
 }
 
@@ -147,19 +131,6 @@ void draw_frame(const TrackingResult &r, const Views &v, std::size_t k, const Ei
   }
 }
 
-// The mean of the detections' covariances: the R a gate drawn adds to P.
-Eigen::Matrix3d mean_noise(const TrackingResult &r) {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
-  double n = 0;
-  for (const auto &s : r.scans)
-    for (const auto &d : s.detections)
-      if (d.covariance) {
-        R += *d.covariance;
-        ++n;
-      }
-  return n > 0 ? Eigen::Matrix3d(R / n) : R;
-}
-
 double gate_of(const TrackingResult &r) {
   return boost::math::quantile(boost::math::chi_squared(3),
                                r.resolved.tracker->options.gate_probability);
@@ -172,7 +143,7 @@ cv::Mat tracking_frame(const TrackingResult &r, std::size_t scan, cv::Size size)
     throw std::invalid_argument(
         fmt::format("video frame {}: the run has {} scans", scan, r.scans.size()));
   cv::Mat image(size, CV_8UC3);
-  draw_frame(r, layout(r, size, std::min<std::size_t>(4, r.trackers.size())), scan, mean_noise(r),
+  draw_frame(r, layout(r, size, std::min<std::size_t>(4, r.trackers.size())), scan, r.noise,
              gate_of(r), image);
   return image;
 }
@@ -190,7 +161,7 @@ VideoReport write_tracking_video(const TrackingResult &r, const std::filesystem:
   settings.fps = std::min(o.fps, 10.0); // a scan a frame: slower than a sample a frame
   const auto partial =
       path.parent_path() / fmt::format("{}.partial-{}.mp4", path.stem().string(), ::getpid());
-  const Eigen::Matrix3d R = mean_noise(r);
+  const Eigen::Matrix3d &R = r.noise;
   const double threshold = gate_of(r);
   const Views views = layout(r, size, std::min<std::size_t>(4, r.trackers.size()));
   int frames = 0;

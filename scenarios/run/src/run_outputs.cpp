@@ -244,9 +244,6 @@ json metrics_json(const Scenario &sc, const RunResult &r, const json &expectatio
   return j;
 }
 
-namespace {
-
-// A CSV field, quoted if it must be (RFC 4180).
 std::string csv_field(const std::string &text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos)
     return text;
@@ -255,6 +252,8 @@ std::string csv_field(const std::string &text) {
     quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
   return quoted + '"';
 }
+
+namespace {
 
 // weights.csv, long form: one row per sample, predictor and component.
 void write_component_weights(const RunResult &r, const std::filesystem::path &path) {
@@ -277,27 +276,30 @@ void write_component_weights(const RunResult &r, const std::filesystem::path &pa
 
 } // namespace
 
-void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expectations,
-                       const std::filesystem::path &dir) {
+void write_run_header(const std::filesystem::path &dir, const json &metrics,
+                      const std::string &name, const Scenario &resolved) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec)
     throw std::runtime_error(
         fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
-  const auto &axes = r.series.axes;
   {
     sim::AtomicOutputFile f(dir / "metrics.json");
-    f.stream() << metrics_json(sc, r, expectations).dump(2) << '\n';
+    f.stream() << metrics.dump(2) << '\n';
     f.commit();
   }
-  {
-    sim::AtomicOutputFile f(dir / "scenario.resolved.yaml");
-    f.stream() << "# " << r.scenario
-               << " as run: every default and seed written out; `chaostrack run` on this file "
-                  "repeats the run.\n"
-               << save_scenario(r.resolved) << '\n';
-    f.commit();
-  }
+  sim::AtomicOutputFile f(dir / "scenario.resolved.yaml");
+  f.stream() << "# " << name
+             << " as run: every default and seed written out; `chaostrack run` on this file "
+                "repeats the run.\n"
+             << save_scenario(resolved) << '\n';
+  f.commit();
+}
+
+void write_run_outputs(const Scenario &sc, const RunResult &r, const json &expectations,
+                       const std::filesystem::path &dir) {
+  const auto &axes = r.series.axes;
+  write_run_header(dir, metrics_json(sc, r, expectations), r.scenario, r.resolved);
   if (sc.outputs.metrics_csv) {
     sim::AtomicOutputFile f(dir / "metrics.csv");
     auto &out = f.stream();

@@ -18,15 +18,6 @@ using json = nlohmann::json;
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::string csv_field(const std::string &s) {
-  if (s.find_first_of(",\"\n") == std::string::npos)
-    return s;
-  std::string quoted = "\"";
-  for (char c : s)
-    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + '"';
-}
-
 json tracker_json(const TrackingResult &r, const TrackerRun &t) {
   json j;
   j["name"] = t.name;
@@ -115,24 +106,7 @@ json tracking_json(const TrackingResult &r, const json &expectations) {
 
 void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path &dir,
                             const json &expectations) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
-  {
-    sim::AtomicOutputFile f(dir / "metrics.json");
-    f.stream() << tracking_json(r, expectations).dump(2) << '\n';
-    f.commit();
-  }
-  {
-    sim::AtomicOutputFile f(dir / "scenario.resolved.yaml");
-    f.stream() << "# " << r.scenario
-               << " as run: every default and seed written out; `chaostrack run` on this file "
-                  "repeats the run.\n"
-               << save_scenario(r.resolved) << '\n';
-    f.commit();
-  }
+  write_run_header(dir, tracking_json(r, expectations), r.scenario, r.resolved);
   write_detections_csv(dir / "detections.csv", r.scans);
   {
     sim::AtomicOutputFile f(dir / "truths.csv");
@@ -190,8 +164,8 @@ void write_tracking_outputs(const TrackingResult &r, const std::filesystem::path
     for (const auto &t : r.trackers)
       for (const auto &m : t.targets) {
         fmt::print(out, "{},{},{},{},{},{},{}", csv_field(t.name), csv_field(m.id), m.scans_alive,
-                   m.held_share(), m.time_to_confirmed ? cell(*m.time_to_confirmed) : "",
-                   m.breaks, m.id_switches);
+                   m.held_share(), m.time_to_confirmed ? cell(*m.time_to_confirmed) : "", m.breaks,
+                   m.id_switches);
         for (std::size_t h = 0; h < r.horizons.size(); ++h)
           out << ',' << cell(m.rmse[h]) << ',' << cell(m.coverage_95[h]) << ',' << cell(m.nees[h]);
         out << '\n';

@@ -26,19 +26,7 @@ void track(const TrackingResult &r, const predictor::PredictorSpec &spec, std::u
   info.horizons = r.horizons;
   info.axes = {"x", "y", "z"};
   info.label = spec.display_name();
-  // R: the mean of the detections' covariances (a Gaussian sensor's is
-  // every detection's); each detection's own goes with it.
-  Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
-  double n = 0;
-  for (const auto &s : r.scans)
-    for (const auto &d : s.detections)
-      if (d.covariance) {
-        R += *d.covariance;
-        ++n;
-      }
-  R = n > 0 ? Eigen::Matrix3d(R / n) : Eigen::Matrix3d::Identity();
-  if (!(R.diagonal().minCoeff() > 0)) // noise-free detections: a gate of 1 mm
-    R += Eigen::Matrix3d::Identity() * 1e-6;
+  const Eigen::Matrix3d R = r.noise; // each detection's own goes with it
   info.measurement_covariance = R;
   const bool seeded = registry.at(spec.type).seeded();
   auto make = [&](std::uint64_t track_seed) -> std::unique_ptr<predictor::Predictor> {

@@ -262,6 +262,17 @@ void build_tracking_scans(const Scenario &sc, const RunOptions &options, Trackin
   if (r.detections == 0)
     throw ScenarioError(
         fmt::format("{}: no scan holds a detection: there is nothing to track", sc.name));
+  Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
+  double n = 0;
+  for (const auto &s : r.scans)
+    for (const auto &d : s.detections)
+      if (d.covariance) {
+        R += *d.covariance;
+        ++n;
+      }
+  r.noise = n > 0 ? Eigen::Matrix3d(R / n) : Eigen::Matrix3d::Identity();
+  if (!(r.noise.diagonal().minCoeff() > 0))
+    r.noise += Eigen::Matrix3d::Identity() * 1e-6;
   const auto &t = *sc.tracker;
   if (t.detection_probability_given)
     r.detection_probability = t.options.detection_probability;

@@ -2,6 +2,7 @@
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/run/runner.hpp"
 
+#include "scenario_error.hpp"
 #include "test_paths.hpp"
 
 #include <gtest/gtest.h>
@@ -26,14 +27,7 @@ std::vector<fs::path> shipped() {
   return files;
 }
 
-std::string error_of(const std::string &yaml) {
-  try {
-    parse_scenario(yaml, "s.yaml", chaostrack::test::test_data());
-  } catch (const ScenarioError &e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string &yaml) { return chaostrack::test::scenario_error_of(yaml); }
 
 const std::string kMinimal = R"(name: t
 source:

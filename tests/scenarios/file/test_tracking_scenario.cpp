@@ -2,6 +2,7 @@
 // tracker read, saved and read back the same; bad input refused at its line.
 #include "chaostrack/scenarios/file/scenario.hpp"
 
+#include "scenario_error.hpp"
 #include "test_paths.hpp"
 
 #include <gtest/gtest.h>
@@ -25,14 +26,7 @@ sensor:
 tracker: {association: jpda, gate_probability: 0.995, confirm_hits: 2, confirm_scans: 3, detection_probability: 0.8, gospa: {c: 30}}
 )";
 
-std::string error_of(const std::string &yaml) {
-  try {
-    parse_scenario(yaml, "s.yaml", chaostrack::test::test_data());
-  } catch (const ScenarioError &e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string &yaml) { return chaostrack::test::scenario_error_of(yaml); }
 
 std::string replaced(std::string text, const std::string &from, const std::string &to) {
   const auto at = text.find(from);

@@ -176,6 +176,9 @@ public:
                                          double t_next) override;
 
 private:
+  // Steps each axis by step_axis(a) and gathers the prediction (every axis
+  // or none).
+  template <class StepAxis> const Eigen::VectorXd *step_each(StepAxis &&step_axis);
   std::vector<std::unique_ptr<ScalarPredictor>> axes_;
   mutable Eigen::VectorXd estimate_;
   std::vector<double> axis_values_;

@@ -5,16 +5,20 @@
 // (the targets' dark grey, false alarms light grey: the origin is shown to
 // the viewer only), and the tracks, each in its identity's colour,
 // confirmed as lines and tentative as dots.
+#include "chaostrack/render/plot.hpp"
 #include "chaostrack/render/run_render.hpp"
 #include "chaostrack/scenarios/run/tracking_run.hpp"
 
 #include <opencv2/core.hpp>
 
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 namespace chaostrack::render {
 
+// The top views' x and y ranges: the truths' (else the detections'), padded by 15 %.
+std::pair<Range, Range> top_view_ranges(const scenarios::TrackingResult &result);
 cv::Mat gospa_plot(const scenarios::TrackingResult &result, cv::Size size = {1400, 900});
 cv::Mat tracks_plot(const scenarios::TrackingResult &result, cv::Size panel = {900, 700});
 // video.mp4: a frame a scan (at most 10 frames/s), a top view per tracker

@@ -17,8 +17,14 @@ namespace chaostrack::scenarios {
 // (expectations_json(evaluate_expectations(scenario, result))), or [].
 nlohmann::json metrics_json(const Scenario &scenario, const RunResult &result,
                             const nlohmann::json &expectations);
+// A CSV field, quoted if it must be (RFC 4180).
+std::string csv_field(const std::string &text);
 // A predictor's parameters as JSON (a mixture's members as objects).
 nlohmann::json parameters_object(const predictor::Parameters &parameters);
+// The folder made, then its metrics.json and scenario.resolved.yaml (a
+// single-target run's and a tracker's alike).
+void write_run_header(const std::filesystem::path &directory, const nlohmann::json &metrics,
+                      const std::string &name, const Scenario &resolved);
 void write_run_outputs(const Scenario &scenario, const RunResult &result,
                        const nlohmann::json &expectations, const std::filesystem::path &directory);
 void print_table(std::ostream &out, const RunResult &result);

@@ -85,6 +85,10 @@ struct TrackingResult {
   std::vector<TargetTruthSeries> truths;
   std::vector<int> horizons;                             // in scans, ascending, 1 first
   double detection_probability = 1, clutter_density = 0; // what PDA/JPDA took
+  // R: the mean of the detections' covariances (a Gaussian sensor's is every
+  // detection's), what gates take where a scan states none; 1e-6 m^2 is
+  // added to a noise-free one (a gate of about a millimetre).
+  Eigen::Matrix3d noise = Eigen::Matrix3d::Identity();
   std::size_t detections = 0, false_alarms = 0;
   std::vector<TrackerRun> trackers;
 };
