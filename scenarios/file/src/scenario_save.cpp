@@ -246,6 +246,13 @@ void emit_what_flies(YAML::Emitter &out, const Scenario &s) {
         << "file" << YAML::Value << YAML::DoubleQuoted << s.detections->file;
     if (!s.detections->truths.empty())
       out << YAML::Key << "truths" << YAML::Value << YAML::DoubleQuoted << s.detections->truths;
+    if (const auto &site = s.detections->site) {
+      out << YAML::Key << "site" << YAML::Value;
+      emit_triple(out, *site);
+      out << YAML::Key << "range_sigma" << YAML::Value << num(s.detections->range_sigma)
+          << YAML::Key << "azimuth_sigma" << YAML::Value << num(s.detections->azimuth_sigma)
+          << YAML::Key << "elevation_sigma" << YAML::Value << num(s.detections->elevation_sigma);
+    }
     out << YAML::EndMap;
   } else if (!s.targets.empty()) {
     out << YAML::Key << "targets" << YAML::Value << YAML::BeginSeq;

@@ -92,12 +92,25 @@ ClutterSpec read_clutter(const YamlReader &r, const YAML::Node &node) {
 }
 
 DetectionsSource read_detections_source(const YamlReader &r, const YAML::Node &node) {
-  r.expect_map(node, "detections", {"file", "truths"});
+  r.expect_map(node, "detections",
+               {"file", "truths", "site", "range_sigma", "azimuth_sigma", "elevation_sigma"});
   DetectionsSource d;
   if (!node["file"])
     r.fail(node, "detections needs a file (CSV: t, x, y, z, ...; scenarios/README.md)");
   d.file = r.text(node["file"], "the detection file");
   d.truths = r.text(node, "truths", "");
+  if (node["site"]) {
+    d.site = r.triple(node, "site", {0, 0, 0}, sim::Quantity::length);
+    for (double v : *d.site)
+      if (!(std::abs(v) <= sim::kMaxLength))
+        r.fail(node["site"], fmt::format("a site's coordinates must be within {:g} m, got {}",
+                                         sim::kMaxLength, v));
+  }
+  d.range_sigma = r.bounded(node, "range_sigma", 0, 0, kInf, sim::Quantity::length);
+  d.azimuth_sigma = r.bounded(node, "azimuth_sigma", 0, 0, 90, sim::Quantity::angle);
+  d.elevation_sigma = r.bounded(node, "elevation_sigma", 0, 0, 90, sim::Quantity::angle);
+  if (!d.site && (node["range_sigma"] || node["azimuth_sigma"] || node["elevation_sigma"]))
+    r.fail(node, "the polar sigmas are a radar log's: give its site too");
   return d;
 }
 

@@ -194,7 +194,13 @@ void simulated_scans(const Scenario &sc, const RunOptions &options, TrackingResu
 
 void recorded_scans(const Scenario &sc, const RunOptions &options, TrackingResult &r) {
   const auto file = sc.base_directory / sc.detections->file;
-  r.scans = load_detections_csv(file);
+  std::optional<RadarForm> radar;
+  if (const auto &site = sc.detections->site)
+    radar = RadarForm{{(*site)[0], (*site)[1], (*site)[2]},
+                      sc.detections->range_sigma,
+                      sc.detections->azimuth_sigma,
+                      sc.detections->elevation_sigma};
+  r.scans = load_detections_csv(file, radar);
   if (options.max_samples && static_cast<long>(r.scans.size()) > *options.max_samples)
     r.scans.resize(static_cast<std::size_t>(*options.max_samples));
   if (r.scans.size() < 2)

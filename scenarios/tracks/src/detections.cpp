@@ -1,5 +1,7 @@
 #include "chaostrack/scenarios/tracks/detections.hpp"
 
+#include "chaostrack/sim/radar.hpp"
+
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/sim/csv_output.hpp"
 
@@ -107,11 +109,21 @@ const char *const kSix[6] = {"sxx", "sxy", "sxz", "syy", "syz", "szz"};
 
 } // namespace
 
-std::vector<DetectionScan> load_detections_csv(const std::filesystem::path &path) {
+std::vector<DetectionScan> load_detections_csv(const std::filesystem::path &path,
+                                               const std::optional<RadarForm> &radar) {
   Table table(path);
   const std::size_t t = table.need("t", "the time of the scan, s");
-  const std::size_t x = table.need("x", "m"), y = table.need("y", "m"), z = table.need("z", "m");
+  const bool polar = table.column("range") && !table.column("x");
+  if (polar && !radar)
+    throw ScenarioError(fmt::format("{}:{}:1: range, azimuth and elevation are a radar's: give "
+                                    "its site (detections: {{site: [x, y, z]}})",
+                                    path.string(), table.header_line()));
+  const std::size_t x = table.need(polar ? "range" : "x", "m"),
+                    y = table.need(polar ? "azimuth" : "y", polar ? "deg" : "m"),
+                    z = table.need(polar ? "elevation" : "z", polar ? "deg" : "m");
   const auto origin = table.column("origin"), sigma = table.column("sigma");
+  const std::optional<std::size_t> polar_sigma[3] = {
+      table.column("range_sigma"), table.column("azimuth_sigma"), table.column("elevation_sigma")};
   std::optional<std::size_t> six[6];
   int given = 0;
   for (int k = 0; k < 6; ++k)
@@ -134,7 +146,19 @@ std::vector<DetectionScan> load_detections_csv(const std::filesystem::path &path
     d.position = {table.number(x), table.number(y), table.number(z)};
     if (origin)
       d.origin = table.text(*origin);
-    if (given == 6) {
+    if (polar) { // about the site; the covariance converted from the polar sigmas
+      constexpr double kDeg = sim::kPi / 180;
+      const sim::Polar p{d.position[0], d.position[1] * kDeg, d.position[2] * kDeg};
+      if (p.range < 0)
+        throw table.error(fmt::format("range {} is negative", p.range), x);
+      double sd[3] = {radar->range_sigma, radar->azimuth_sigma, radar->elevation_sigma};
+      for (int k = 0; k < 3; ++k)
+        if (polar_sigma[k] && (sd[k] = table.number(*polar_sigma[k])) < 0)
+          throw table.error(fmt::format("a sigma of {} is negative", sd[k]), *polar_sigma[k]);
+      d.position = radar->site + sim::to_cartesian(p);
+      if (sd[0] > 0 || sd[1] > 0 || sd[2] > 0)
+        d.covariance = sim::converted_covariance(p, sd[0], sd[1] * kDeg, sd[2] * kDeg);
+    } else if (given == 6) {
       const double v[6] = {table.number(*six[0]), table.number(*six[1]), table.number(*six[2]),
                            table.number(*six[3]), table.number(*six[4]), table.number(*six[5])};
       Eigen::Matrix3d c;

@@ -3,10 +3,12 @@
 // refused at their line and column.
 #include "chaostrack/scenarios/file/scenario.hpp"
 #include "chaostrack/scenarios/tracks/detections.hpp"
+#include "chaostrack/sim/radar.hpp"
 #include "test_helpers.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -97,4 +99,34 @@ TEST(Detections, BadFilesNameTheLineAndColumn) {
   EXPECT_EQ(error_of("t,x,y,z,sxx,sxy,sxz,syy,syz,szz\n0,0,0,0,1,2,0,1,0,1\n"),
             ":2:5: the covariance is not positive semi-definite (its least eigenvalue is -1)");
   EXPECT_EQ(error_of("t,x,y,z\n0,0,0\n"), ":2: 3 fields, the header has 4");
+}
+
+TEST(Detections, ARadarsLogIsConvertedAboutItsSiteWithItsConvertedCovariance) {
+  // A target 5 km off at azimuth 30 deg and elevation 10 deg from the site
+  // (100, -200, 5): x = 100 + 5000 cos 10 cos 30, y = -200 + 5000 cos 10
+  // sin 30, z = 5 + 5000 sin 10; its own azimuth sigma 0.2 deg, the rest the
+  // scenario's (10 m, 0.1 deg).
+  const auto path = write("radar.csv", "t,range,azimuth,elevation,origin,azimuth_sigma\n"
+                                       "0,5000,30,10,a,0.2\n1,4000,-90,0,clutter,0.1\n");
+  const RadarForm radar{{100, -200, 5}, 10, 0.1, 0.1};
+  const auto scans = load_detections_csv(path, radar);
+  ASSERT_EQ(scans.size(), 2u);
+  const double d = M_PI / 180;
+  const auto &a = scans[0].detections.at(0);
+  EXPECT_NEAR(a.position[0], 100 + 5000 * std::cos(10 * d) * std::cos(30 * d), 1e-9);
+  EXPECT_NEAR(a.position[1], -200 + 5000 * std::cos(10 * d) * std::sin(30 * d), 1e-9);
+  EXPECT_NEAR(a.position[2], 5 + 5000 * std::sin(10 * d), 1e-9);
+  // J diag(10^2, (0.2 deg)^2, (0.1 deg)^2) J^T, J the conversion's Jacobian.
+  const chaostrack::sim::Polar p{5000, 30 * d, 10 * d};
+  const Eigen::Matrix3d J = chaostrack::sim::conversion_jacobian(p);
+  const Eigen::Matrix3d expected =
+      J * Eigen::Vector3d(100, std::pow(0.2 * d, 2), std::pow(0.1 * d, 2)).asDiagonal() *
+      J.transpose();
+  ASSERT_TRUE(a.covariance);
+  EXPECT_LT((*a.covariance - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_EQ(scans[1].detections.at(0).origin, "clutter");
+  EXPECT_NEAR(scans[1].detections[0].position[1], -200 - 4000, 1e-9);
+  EXPECT_EQ(error_of("t,range,azimuth,elevation\n0,1,2,3\n"),
+            ":1:1: range, azimuth and elevation are a radar's: give its site (detections: {site: "
+            "[x, y, z]})");
 }

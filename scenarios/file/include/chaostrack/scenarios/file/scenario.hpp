@@ -168,6 +168,10 @@ struct TargetSpec {
 // files"): the detection file and, for scoring, the truths file (optional).
 struct DetectionsSource {
   std::string file, truths; // as written, relative to the scenario file
+  // A radar's log (range, azimuth, elevation columns): its site (m) and the
+  // sigmas of rows that state none (m, deg, deg).
+  std::optional<std::array<double, 3>> site;
+  double range_sigma = 0, azimuth_sigma = 0, elevation_sigma = 0;
 };
 
 // `tracker:`: every predictor of the scenario tracks in a tracker of its own
