@@ -3,8 +3,8 @@
 // same seed and from its resolved scenario, and refuses a bad value of each
 // numeric parameter naming that parameter.
 #include "chaostrack/predictor/factory.hpp"
-#include "chaostrack/scenarios/run/runner.hpp"
 #include "chaostrack/scenarios/file/scenario.hpp"
+#include "chaostrack/scenarios/run/runner.hpp"
 
 #include "test_paths.hpp"
 
@@ -21,7 +21,11 @@ namespace {
 constexpr int kSamples = 110; // past every type's first window (20; ngrc's 100) and warm-up
 
 scenarios::Scenario scenario_with(const std::string &type) {
-  auto s = scenarios::load_scenario(chaostrack::test::shipped_scenarios() / "turn-30-noisy.yaml");
+  // A type on a radar's raw readings runs under the shipped radar.
+  const auto &t = predictor::predictor_registry().at(type);
+  const bool raw = t.needs_raw_readings && t.needs_raw_readings({});
+  auto s = scenarios::load_scenario(chaostrack::test::shipped_scenarios() /
+                                    (raw ? "random-maneuvers-radar.yaml" : "turn-30-noisy.yaml"));
   s.predictors = {{type, "", {}}};
   s.expect.clear(); // they name the shipped predictors
   s.outputs = {false, false, false, false};

@@ -25,7 +25,7 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
         EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError); // no command
         continue;
       }
-      if (type == "imm" && d != 3) { // the IMM's models are 3-D; other sizes are refused
+      if ((type == "imm" || type == "cv-ekf") && d != 3) { // 3-D models; other sizes refused
         EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError);
         continue;
       }
@@ -39,7 +39,8 @@ TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
   EXPECT_EQ(
       error_of({"cv-kalmn", "", {}}),
       "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: analog, ca-kalman, "
-      "current-statistical, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, otp-ssct, "
+      "current-statistical, cv-ekf, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, "
+      "otp-ssct, "
       "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
   Parameters p;
   p.set("proces_noise", 1.0);

@@ -1,6 +1,7 @@
 #include "chaostrack/predictor/filters/imm.hpp"
 #include "chaostrack/predictor/filters/kalman.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
+#include "chaostrack/predictor/filters/polar_ekf.hpp"
 #include "chaostrack/predictor/filters/refiltering.hpp"
 #include "chaostrack/predictor/filters/singer.hpp"
 
@@ -82,6 +83,23 @@ void register_filters(PredictorRegistry &registry) {
                          "predictor 'imm' needs 3 axes (x, y, z), the source has {}", axes));
                    return std::make_unique<RefilteredPredictor<ImmPredictor>>(ImmPredictor(m));
                  }));
+  auto ekf =
+      whole_type("cv-ekf",
+                 "Constant-velocity EKF on a radar's range, azimuth, elevation (and range "
+                 "rate), or on its converted points (3 axes)",
+                 PolarEkfParameters::parameters(),
+                 [](const PolarEkfParameters &m, int axes) -> std::unique_ptr<Predictor> {
+                   if (axes != 3)
+                     throw std::invalid_argument(fmt::format(
+                         "predictor 'cv-ekf' needs 3 axes (x, y, z), the source has {}", axes));
+                   return std::make_unique<RefilteredPredictor<PolarEkf>>(PolarEkf(m));
+                 });
+  ekf.needs_raw_readings = [](const Parameters &p) {
+    const auto it = p.values().find("measurement");
+    const auto *v = it == p.values().end() ? nullptr : std::get_if<std::string>(&it->second);
+    return !v || *v != "converted";
+  };
+  registry.add(std::move(ekf));
 }
 
 } // namespace chaostrack::predictor

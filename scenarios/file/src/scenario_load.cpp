@@ -290,6 +290,23 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
   }
   if (s.predictors.empty())
     r.fail(root["predictors"], "predictors is empty: list at least one, e.g. {type: cv-kalman}");
+  // A predictor on raw readings needs a sensor that gives them (a radar, not a tracker's scans).
+  for (std::size_t i = 0; i < s.predictors.size(); ++i) {
+    const auto &spec = s.predictors[i];
+    const auto &type = predictor::predictor_registry().at(spec.type);
+    if (!type.needs_raw_readings || !type.needs_raw_readings(spec.parameters))
+      continue;
+    const YAML::Node at = root["predictors"] ? root["predictors"][i] : root;
+    if (!s.sensor.radar)
+      r.fail(at, fmt::format("{} takes a radar's raw readings (range, azimuth, elevation), but "
+                             "the sensor gives positions only: give it a radar, or measurement: "
+                             "converted",
+                             spec.display_name()));
+    if (s.tracker)
+      r.fail(at, fmt::format("{} takes a radar's raw readings, but a tracker's tracks get its "
+                             "detections' positions: give it measurement: converted",
+                             spec.display_name()));
+  }
   s.metrics = read_metrics(r, root["metrics"]);
   if (const auto out = root["outputs"]) {
     r.expect_map(out, "outputs", {"trajectory_csv", "metrics_csv", "plots", "video"});

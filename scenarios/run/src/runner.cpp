@@ -326,6 +326,30 @@ void step(LivePredictors &live, RunResult &result) {
     ++given[p];
     taken[p] += live.predictors[p]->set_measurement_covariance(R) ? 1 : 0;
   };
+  // A radar's raw readings, to the predictors that take them (set_raw_reading).
+  const auto &radar_spec = result.resolved.sensor.radar;
+  std::vector<bool> raw(live.predictors.size(), false);
+  for (std::size_t p = 0; p < raw.size(); ++p)
+    raw[p] = radar_spec && !s.radar.empty() && live.predictors[p]->takes_raw_readings();
+  predictor::RawReading reading;
+  if (radar_spec) {
+    constexpr double kRad = M_PI / 180;
+    reading.site = Eigen::Vector3d(radar_spec->site[0], radar_spec->site[1], radar_spec->site[2]);
+    reading.range_sigma = radar_spec->range_sigma;
+    reading.azimuth_sigma = radar_spec->azimuth_sigma * kRad;
+    reading.elevation_sigma = radar_spec->elevation_sigma * kRad;
+    reading.range_rate_sigma = radar_spec->range_rate_sigma;
+  }
+  const auto give_raw = [&](std::size_t p, Eigen::Index k) {
+    if (!raw[p])
+      return;
+    const auto &r = s.radar[static_cast<std::size_t>(k)];
+    reading.range = r.polar.range;
+    reading.azimuth = r.polar.azimuth;
+    reading.elevation = r.polar.elevation;
+    reading.range_rate = r.range_rate;
+    live.predictors[p]->set_raw_reading(reading);
+  };
   auto &predictors = live.predictors;
   Eigen::VectorXd z(d);
   std::vector<double> times;
@@ -356,14 +380,17 @@ void step(LivePredictors &live, RunResult &result) {
       for (const std::size_t j : late) { // in arrival order, before this step
         const auto row = static_cast<Eigen::Index>(j);
         give_covariance(p, row);
+        give_raw(p, row);
         late_z = s.measured.row(row).transpose();
         if (predictors[p]->insert(s.t[j], late_z))
           ++live.inserted[p];
         else
           ++live.dropped[p];
       }
-      if (on_time)
+      if (on_time) {
         give_covariance(p, k);
+        give_raw(p, k);
+      }
       const Eigen::VectorXd *next = predictors[p]->step(s.t[k], z, on_time, s.t[k + 1]);
       const auto stop = std::chrono::steady_clock::now();
       run.step_time_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());

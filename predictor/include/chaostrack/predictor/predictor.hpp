@@ -99,6 +99,19 @@ struct RunInfo {
   Eigen::MatrixXd measurement_covariance;
 };
 
+// A measurement in its sensor's own space, beside the converted point every
+// predictor gets: a radar's range, azimuth (from x towards y) and elevation
+// (above the x-y plane) about its site, the range rate where it reads one,
+// and its noise there. What a filter on raw readings (an EKF) takes.
+struct RawReading {
+  std::string sensor = "radar";                                   // the sensor's id
+  Eigen::Vector3d site = Eigen::Vector3d::Zero();                 // m
+  double range = 0, azimuth = 0, elevation = 0;                   // m, rad, rad
+  std::optional<double> range_rate;                               // m/s
+  double range_sigma = 0, azimuth_sigma = 0, elevation_sigma = 0; // m, rad, rad
+  std::optional<double> range_rate_sigma;                         // m/s
+};
+
 class Predictor {
 public:
   virtual ~Predictor() = default;
@@ -139,6 +152,12 @@ public:
   // columns of `detections`, weights beta and beta_none). The default
   // step_associated steps with their weighted mean.
   virtual const Eigen::VectorXd *estimate() const { return nullptr; }
+  // Raw readings: true if it takes them (set_raw_reading) in place of the
+  // converted point; then the raw reading of the measurement the next
+  // step() or insert() gets, where the sensor gives one. A scenario refuses
+  // such a predictor on a sensor that gives none (PredictorType::raw_readings).
+  virtual bool takes_raw_readings() const { return false; }
+  virtual bool set_raw_reading(const RawReading & /*reading*/) { return false; }
   virtual bool takes_associated() const { return false; }
   virtual const Eigen::VectorXd *
   step_associated(double t, const Eigen::Ref<const Eigen::MatrixXd> &detections,

@@ -60,6 +60,9 @@ struct PredictorType {
   // Keys with this prefix (e.g. "parameters.") are accepted as given, besides
   // the declared ones; empty: none.
   std::string passthrough_prefix;
+  // Where given: whether a predictor of these parameters needs a sensor's raw
+  // readings (a radar's), so that a scenario without them is refused at load.
+  std::function<bool(const Parameters &)> needs_raw_readings;
   bool seeded() const;
 };
 
@@ -95,7 +98,7 @@ template <class Options, class Make>
 PredictorType per_axis_type(std::string name, std::string summary,
                             const ParameterTable<Options> &table, Make make,
                             void (*seed_into)(Options &, std::uint64_t) = nullptr) {
-  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}};
+  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}, nullptr};
   if (seed_into)
     t.parameters.push_back(seed_parameter());
   t.build = [&table, make, seed_into](const Parameters &p, int dimension) {
@@ -124,7 +127,7 @@ PredictorType per_axis_type(std::string name, std::string summary,
 template <class Options, class Make>
 PredictorType whole_type(std::string name, std::string summary,
                          const ParameterTable<Options> &table, Make make) {
-  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}};
+  PredictorType t{std::move(name), std::move(summary), table.info(), nullptr, {}, nullptr};
   t.build = [&table, make](const Parameters &p, int dimension) {
     std::vector<Options> o(1);
     table.read(p, 0, dimension, o[0]);

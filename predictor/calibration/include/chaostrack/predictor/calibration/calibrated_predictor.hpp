@@ -55,6 +55,10 @@ public:
   // The inner predictor's; an associated step's outcome for the regions is
   // the detections' weighted mean.
   const Eigen::VectorXd *estimate() const override { return inner_->estimate(); }
+  bool takes_raw_readings() const override { return inner_->takes_raw_readings(); }
+  bool set_raw_reading(const RawReading &reading) override {
+    return inner_->set_raw_reading(reading);
+  }
   bool takes_associated() const override { return inner_->takes_associated(); }
   const Eigen::VectorXd *step_associated(double t,
                                          const Eigen::Ref<const Eigen::MatrixXd> &detections,

@@ -117,15 +117,17 @@ public:
   const Eigen::VectorXd *step(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
                               bool valid, double t_next) override {
     if (keep_ > 0) {
-      history_.push_back({t, t_next, observation, valid, next_covariance_, filter_});
+      history_.push_back({t, t_next, observation, valid, next_covariance_, next_raw_, filter_});
       if (history_.size() > keep_)
         history_.pop_front();
     }
     const auto R = std::exchange(next_covariance_, std::nullopt);
-    return run(t, observation, valid, t_next, R);
+    const auto raw = std::exchange(next_raw_, std::nullopt);
+    return run(t, observation, valid, t_next, R, raw);
   }
   bool insert(double t, const Eigen::Ref<const Eigen::VectorXd> &observation) override {
     const auto R = std::exchange(next_covariance_, std::nullopt);
+    const auto raw = std::exchange(next_raw_, std::nullopt);
     auto it = history_.end();
     while (it != history_.begin() && !detail::same_time((it - 1)->t, t))
       --it;
@@ -135,10 +137,11 @@ public:
     it->observation = observation;
     it->valid = true;
     it->covariance = R;
+    it->raw = raw;
     filter_ = it->before;
     for (; it != history_.end(); ++it) {
       it->before = filter_;
-      run(it->t, it->observation, it->valid, it->t_next, it->covariance);
+      run(it->t, it->observation, it->valid, it->t_next, it->covariance, it->raw);
     }
     return true;
   }
@@ -156,6 +159,15 @@ public:
   std::vector<std::string> component_labels() const override { return filter_.component_labels(); }
   const Eigen::VectorXd *component_weights() const override { return filter_.component_weights(); }
   const Eigen::VectorXd *estimate() const override { return filter_.estimate(); }
+  // Raw readings, kept with their step for a re-run as covariances are.
+  bool takes_raw_readings() const override { return filter_.takes_raw_readings(); }
+  bool set_raw_reading(const RawReading &reading) override {
+    Filter probe = filter_;
+    if (!probe.set_raw_reading(reading))
+      return false;
+    next_raw_ = reading;
+    return true;
+  }
   const Filter &filter() const { return filter_; }
 
 private:
@@ -164,12 +176,16 @@ private:
     Eigen::VectorXd observation;
     bool valid;
     std::optional<Eigen::MatrixXd> covariance;
+    std::optional<RawReading> raw;
     Filter before;
   };
   const Eigen::VectorXd *run(double t, const Eigen::Ref<const Eigen::VectorXd> &observation,
-                             bool valid, double t_next, const std::optional<Eigen::MatrixXd> &R) {
+                             bool valid, double t_next, const std::optional<Eigen::MatrixXd> &R,
+                             const std::optional<RawReading> &raw = std::nullopt) {
     if (R)
       filter_.set_measurement_covariance(*R);
+    if (raw)
+      filter_.set_raw_reading(*raw);
     return filter_.step(t, observation, valid, t_next);
   }
 
@@ -177,6 +193,7 @@ private:
   std::size_t keep_ = 0;
   std::deque<Entry> history_;
   std::optional<Eigen::MatrixXd> next_covariance_;
+  std::optional<RawReading> next_raw_;
 };
 
 } // namespace chaostrack::predictor

@@ -12,8 +12,8 @@
 // of its prediction (a calibrated region, which is already one for the
 // measurement, is S itself); otherwise (a new track, or a predictor that
 // states none) a ball of radius max_speed x (t - its last detection's t)
-// about its last detection, S = r^2 / threshold I, so that d^2 <= threshold
-// is |nu| <= r.
+// about its prediction (its last detection while it predicts nothing),
+// S = r^2 / threshold I, so that d^2 <= threshold is |nu| <= r.
 //
 // Association of the confirmed tracks: nearest (each track in turn), gnn
 // (optimal assignment), pda (each track weighs the detections in its gate
