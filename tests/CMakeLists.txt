@@ -12,7 +12,7 @@ if(CHAOSTRACK_BUILD_TESTS)
     sim/test_waypoints.cpp
     predictor/test_parameter_table.cpp predictor/test_seeds.cpp predictor/test_factory.cpp
     predictor/test_conformance.cpp predictor/test_registry.cpp
-    filters/test_kalman.cpp filters/test_singer.cpp filters/test_imm.cpp filters/test_polar_ekf.cpp
+    filters/test_kalman.cpp filters/test_singer.cpp filters/test_imm.cpp filters/test_radar_filter.cpp
     filters/test_refiltering.cpp
     identification/test_volterra.cpp identification/test_identification.cpp
     identification/test_initial_population.cpp identification/test_particle_swarm.cpp

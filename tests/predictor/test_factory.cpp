@@ -25,7 +25,10 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
         EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError); // no command
         continue;
       }
-      if ((type == "imm" || type == "cv-ekf") && d != 3) { // 3-D models; other sizes refused
+      const bool three_d = type == "imm" || type == "pf" ||
+                           type.find("-ekf") != std::string::npos ||
+                           type.find("-ukf") != std::string::npos;
+      if (three_d && d != 3) { // 3-D models; other sizes refused
         EXPECT_THROW(make_predictor({type, "", {}}, d), ParameterError);
         continue;
       }
@@ -38,10 +41,10 @@ TEST(Factory, BuildsEveryTypeForAnyDimension) {
 TEST(Factory, UnknownTypesAndParametersSuggestTheClosest) {
   EXPECT_EQ(
       error_of({"cv-kalmn", "", {}}),
-      "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: analog, ca-kalman, "
-      "current-statistical, cv-ekf, cv-kalman, external, imm, klms, krls, lstm, mixture, ngrc, "
-      "otp-ssct, "
-      "otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
+      "unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: analog, ca-ekf, "
+      "ca-kalman, ca-ukf, ct-ekf, ct-ukf, current-statistical, cv-ekf, cv-kalman, cv-ukf, "
+      "external, imm, klms, krls, lstm, mixture, ngrc, otp-ssct, otp-ssct-robust, otp-ssct-wls, "
+      "persistence, pf, singer, svr");
   Parameters p;
   p.set("proces_noise", 1.0);
   EXPECT_EQ(error_of({"cv-kalman", "", p}),

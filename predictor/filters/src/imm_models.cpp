@@ -2,6 +2,7 @@
 // 11.7): constant velocity, the coordinated turn with its turn rate in the
 // state, and constant acceleration; each a transition and its process noise.
 #include "chaostrack/predictor/filters/imm.hpp"
+#include "chaostrack/predictor/filters/radar_filter.hpp"
 
 #include <array>
 #include <cmath>
@@ -41,45 +42,21 @@ Eigen::MatrixXd ImmPredictor::ca_process_covariance(double dt, double sigma) {
 }
 
 ImmPredictor::Ct ImmPredictor::ct_transition(const Ct &x, double dt, CtCov *F) {
-  const double w = x[4], s = std::sin(w * dt), c = std::cos(w * dt);
-  // a = sin(w dt)/w, b = (1 - cos(w dt))/w and their derivatives in w, with
-  // the series near w = 0.
-  double a, b, da, db;
-  if (std::abs(w * dt) < 1e-4) {
-    a = dt - w * w * dt * dt * dt / 6;
-    b = w * dt * dt / 2;
-    da = -w * dt * dt * dt / 3;
-    db = dt * dt / 2;
-  } else {
-    a = s / w;
-    b = (1 - c) / w;
-    da = (dt * c - a) / w;
-    db = (dt * s - b) / w;
+  // The radar filters' turn (radar_models.cpp) in the IMM's order [x vx y vy w z vz].
+  constexpr std::array<int, 7> at{0, 3, 1, 4, 6, 2, 5}; // IMM index -> radar filter index
+  RadarState r(7);
+  for (int i = 0; i < 7; ++i)
+    r[at[i]] = x[i];
+  RadarStateCov G;
+  const RadarState y = motion_step(MotionModel::ct, r, dt, F ? &G : nullptr);
+  Ct out;
+  for (int i = 0; i < 7; ++i) {
+    out[i] = y[at[i]];
+    if (F)
+      for (int j = 0; j < 7; ++j)
+        (*F)(i, j) = G(at[i], at[j]);
   }
-  const double vx = x[1], vy = x[3];
-  Ct y = x;
-  y[0] = x[0] + a * vx - b * vy;
-  y[1] = c * vx - s * vy;
-  y[2] = x[2] + b * vx + a * vy;
-  y[3] = s * vx + c * vy;
-  y[5] = x[5] + dt * x[6];
-  if (F) {
-    F->setIdentity();
-    (*F)(0, 1) = a;
-    (*F)(0, 3) = -b;
-    (*F)(0, 4) = da * vx - db * vy;
-    (*F)(1, 1) = c;
-    (*F)(1, 3) = -s;
-    (*F)(1, 4) = -dt * s * vx - dt * c * vy;
-    (*F)(2, 1) = b;
-    (*F)(2, 3) = a;
-    (*F)(2, 4) = db * vx + da * vy;
-    (*F)(3, 1) = s;
-    (*F)(3, 3) = c;
-    (*F)(3, 4) = dt * c * vx - dt * s * vy;
-    (*F)(5, 6) = dt;
-  }
-  return y;
+  return out;
 }
 
 void ImmPredictor::predict(const Model &m, Eigen::VectorXd &x, Eigen::MatrixXd &P,

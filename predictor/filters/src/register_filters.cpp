@@ -1,7 +1,8 @@
 #include "chaostrack/predictor/filters/imm.hpp"
 #include "chaostrack/predictor/filters/kalman.hpp"
+#include "chaostrack/predictor/filters/particle_filter.hpp"
 #include "chaostrack/predictor/filters/persistence.hpp"
-#include "chaostrack/predictor/filters/polar_ekf.hpp"
+#include "chaostrack/predictor/filters/radar_filter.hpp"
 #include "chaostrack/predictor/filters/refiltering.hpp"
 #include "chaostrack/predictor/filters/singer.hpp"
 
@@ -83,23 +84,53 @@ void register_filters(PredictorRegistry &registry) {
                          "predictor 'imm' needs 3 axes (x, y, z), the source has {}", axes));
                    return std::make_unique<RefilteredPredictor<ImmPredictor>>(ImmPredictor(m));
                  }));
-  auto ekf =
-      whole_type("cv-ekf",
-                 "Constant-velocity EKF on a radar's range, azimuth, elevation (and range "
-                 "rate), or on its converted points (3 axes)",
-                 PolarEkfParameters::parameters(),
-                 [](const PolarEkfParameters &m, int axes) -> std::unique_ptr<Predictor> {
-                   if (axes != 3)
-                     throw std::invalid_argument(fmt::format(
-                         "predictor 'cv-ekf' needs 3 axes (x, y, z), the source has {}", axes));
-                   return std::make_unique<RefilteredPredictor<PolarEkf>>(PolarEkf(m));
-                 });
-  ekf.needs_raw_readings = [](const Parameters &p) {
+  // The filters on a radar's own readings: three motion models x EKF, UKF.
+  const auto needs_raw = [](const Parameters &p) {
     const auto it = p.values().find("measurement");
     const auto *v = it == p.values().end() ? nullptr : std::get_if<std::string>(&it->second);
     return !v || *v != "converted";
   };
-  registry.add(std::move(ekf));
+  const auto three_axes = [](const std::string &name, int axes) {
+    if (axes != 3)
+      throw std::invalid_argument(
+          fmt::format("predictor '{}' needs 3 axes (x, y, z), the source has {}", name, axes));
+  };
+  for (const auto update : {RadarUpdate::ekf, RadarUpdate::ukf})
+    for (const auto motion : {MotionModel::cv, MotionModel::ca, MotionModel::ct}) {
+      const std::string filter = update == RadarUpdate::ekf ? "EKF" : "UKF (cubature by default)";
+      const std::string model = motion == MotionModel::cv   ? "Constant-velocity"
+                                : motion == MotionModel::ca ? "Constant-acceleration"
+                                                            : "Coordinated-turn";
+      const std::string name =
+          fmt::format("{}-{}", to_string(motion), update == RadarUpdate::ekf ? "ekf" : "ukf");
+      auto type = whole_type(
+          name,
+          model + " " + filter +
+              " on a radar's range, azimuth, elevation (and range rate), or on its converted or "
+              "unbiased converted points (3 axes)",
+          RadarFilterParameters::parameters(motion, update),
+          [name, motion, update, three_axes](const RadarFilterParameters &m,
+                                             int axes) -> std::unique_ptr<Predictor> {
+            three_axes(name, axes);
+            RadarFilterParameters with = m;
+            with.motion = motion;
+            with.update = update;
+            return std::make_unique<RefilteredPredictor<RadarFilter>>(RadarFilter(with));
+          });
+      type.needs_raw_readings = needs_raw;
+      registry.add(std::move(type));
+    }
+  auto pf = whole_type(
+      "pf",
+      "Bootstrap particle filter, constant velocity, on a radar's range, "
+      "azimuth, elevation (and range rate) (3 axes)",
+      ParticleFilterParameters::parameters(),
+      [three_axes](const ParticleFilterParameters &m, int axes) -> std::unique_ptr<Predictor> {
+        three_axes("pf", axes);
+        return std::make_unique<RefilteredPredictor<ParticleFilter>>(ParticleFilter(m));
+      });
+  pf.needs_raw_readings = [](const Parameters &) { return true; };
+  registry.add(std::move(pf));
 }
 
 } // namespace chaostrack::predictor

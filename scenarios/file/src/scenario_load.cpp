@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -297,15 +298,19 @@ Scenario parse_scenario(const std::string &text, const std::string &file,
     if (!type.needs_raw_readings || !type.needs_raw_readings(spec.parameters))
       continue;
     const YAML::Node at = root["predictors"] ? root["predictors"][i] : root;
+    const bool convertible =
+        std::any_of(type.parameters.begin(), type.parameters.end(),
+                    [](const predictor::ParameterInfo &p) { return p.key == "measurement"; });
     if (!s.sensor.radar)
-      r.fail(at, fmt::format("{} takes a radar's raw readings (range, azimuth, elevation), but "
-                             "the sensor gives positions only: give it a radar, or measurement: "
-                             "converted",
-                             spec.display_name()));
+      r.fail(at,
+             fmt::format("{} takes a radar's raw readings (range, azimuth, elevation), but "
+                         "the sensor gives positions only: give it a radar{}",
+                         spec.display_name(), convertible ? ", or measurement: converted" : ""));
     if (s.tracker)
       r.fail(at, fmt::format("{} takes a radar's raw readings, but a tracker's tracks get its "
-                             "detections' positions: give it measurement: converted",
-                             spec.display_name()));
+                             "detections' positions{}",
+                             spec.display_name(),
+                             convertible ? ": give it measurement: converted" : ""));
   }
   s.metrics = read_metrics(r, root["metrics"]);
   if (const auto out = root["outputs"]) {

@@ -162,10 +162,9 @@ TEST(ScenarioErrors, UnknownKeyGetsLineColumnAndSuggestion) {
             "'process_noise'?); known: measurement_noise, process_noise");
   EXPECT_EQ(error_of(kMinimal + "predictors:\n  - {type: cv-kalmn}\n"),
             "s.yaml:7:12: unknown predictor type 'cv-kalmn' (did you mean 'cv-kalman'?); known: "
-            "analog, ca-kalman, current-statistical, cv-ekf, cv-kalman, external, imm, klms, krls, "
-            "lstm, "
-            "mixture, ngrc, "
-            "otp-ssct, otp-ssct-robust, otp-ssct-wls, persistence, singer, svr");
+            "analog, ca-ekf, ca-kalman, ca-ukf, ct-ekf, ct-ukf, current-statistical, cv-ekf, "
+            "cv-kalman, cv-ukf, external, imm, klms, krls, lstm, mixture, ngrc, otp-ssct, "
+            "otp-ssct-robust, otp-ssct-wls, persistence, pf, singer, svr");
   EXPECT_NE(error_of(R"(source:
   type: uav3dof
   maneuvers:
