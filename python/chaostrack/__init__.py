@@ -45,7 +45,15 @@ class Predictor:
                       the d x d covariance of the measurement the next
                       step() or insert() gets, where the sensor states one
                       (a radar's, converted to x, y, z); return False to
-                      decline it.
+                      decline it;
+      raw_reading(reading)
+                      a radar's own reading of the measurement the next
+                      step() or insert() gets: a dict of sensor, site (3
+                      numbers), range, azimuth, elevation, range_rate (None
+                      where the radar reads none) and range_sigma,
+                      azimuth_sigma, elevation_sigma, range_rate_sigma
+                      (metres, radians, m/s); called only under a radar
+                      (examples/python/radar_ukf.py).
     A value that is not finite, or of the wrong size, ends the run with one
     message naming the predictor, the sample and the method."""
 

@@ -60,7 +60,8 @@ PythonPredictor::PythonPredictor(py::object object, int dimension, std::string n
       has_covariance_method_(py::hasattr(object_, "covariance")),
       has_forecast_method_(py::hasattr(object_, "forecast")),
       has_measurement_covariance_method_(py::hasattr(object_, "measurement_covariance")),
-      has_estimate_method_(py::hasattr(object_, "estimate")) {}
+      has_estimate_method_(py::hasattr(object_, "estimate")),
+      has_raw_reading_method_(py::hasattr(object_, "raw_reading")) {}
 
 std::runtime_error PythonPredictor::failure(const std::string &what, const std::string &why) const {
   return std::runtime_error(fmt::format("python predictor '{}' at sample {} (t = {}), {}: {}",
@@ -218,6 +219,34 @@ bool PythonPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::M
   } catch (const py::error_already_set &e) {
     throw std::runtime_error(fmt::format("python predictor '{}', measurement_covariance(): {}",
                                          name_, python_error_line(e)));
+  }
+}
+
+bool PythonPredictor::set_raw_reading(const predictor::RawReading &r) {
+  if (!has_raw_reading_method_)
+    return false;
+  py::gil_scoped_acquire gil;
+  try {
+    py::dict d;
+    d["sensor"] = r.sensor;
+    py::array_t<double> site(3);
+    for (int a = 0; a < 3; ++a)
+      site.mutable_at(a) = r.site[a];
+    d["site"] = site;
+    d["range"] = r.range;
+    d["azimuth"] = r.azimuth;
+    d["elevation"] = r.elevation;
+    d["range_rate"] = r.range_rate ? py::object(py::float_(*r.range_rate)) : py::none();
+    d["range_sigma"] = r.range_sigma;
+    d["azimuth_sigma"] = r.azimuth_sigma;
+    d["elevation_sigma"] = r.elevation_sigma;
+    d["range_rate_sigma"] =
+        r.range_rate_sigma ? py::object(py::float_(*r.range_rate_sigma)) : py::none();
+    const py::object answer = object_.attr("raw_reading")(d);
+    return answer.is_none() || py::bool_(answer);
+  } catch (const py::error_already_set &e) {
+    throw std::runtime_error(
+        fmt::format("python predictor '{}', raw_reading(): {}", name_, python_error_line(e)));
   }
 }
 

@@ -3,7 +3,8 @@
 // GIL and calls the object's step(t, z, valid, t_next), then, if it has them,
 // covariance() (of that prediction) and forecast(times) (the horizons beyond
 // the next sample); a late measurement its insert(t, z); the sensor's stated
-// measurement covariance its measurement_covariance(R). What it raises or
+// measurement covariance its measurement_covariance(R); a radar's raw
+// reading its raw_reading(reading). What it raises or
 // returns wrong ends the run with one message (never a crash).
 #include "chaostrack/predictor/predictor.hpp"
 
@@ -32,6 +33,12 @@ public:
   // measurement_covariance(R): the d x d covariance of the measurement the
   // next step() or insert() gets (a radar's); taken unless it returns False.
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
+  // raw_reading(reading): a radar's reading of the measurement the next
+  // step() or insert() gets, as a dict (sensor, site, range, azimuth,
+  // elevation, range_rate or None, and their sigmas; metres, radians, m/s);
+  // taken unless it returns False. Without the method the predictor gets none.
+  bool takes_raw_readings() const override { return has_raw_reading_method_; }
+  bool set_raw_reading(const predictor::RawReading &reading) override;
   // estimate(): None or d numbers, its filtered estimate at the last step's
   // t (a tracker's track estimate), asked after each step.
   const Eigen::VectorXd *estimate() const override;
@@ -48,7 +55,7 @@ private:
   bool has_estimate_ = false;
   // Looked up once (the GIL is held at construction), not at every step.
   bool has_covariance_method_, has_forecast_method_, has_measurement_covariance_method_,
-      has_estimate_method_;
+      has_estimate_method_, has_raw_reading_method_;
   long samples_ = 0;
   double t_ = 0;
 };

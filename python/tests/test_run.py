@@ -358,6 +358,17 @@ def test_predictors_keep_the_expectations_on_the_predictors_they_run(shipped):
                for w in gone.series.warnings), gone.series.warnings
 
 
+def on_radar_and_gaussian(shipped, predictor_class):
+    """One instance run 60 samples under the shipped radar, one under a
+    position sensor (the noisy 30-degree turn)."""
+    radar, gaussian = predictor_class(), predictor_class()
+    ct.run(ct.load_scenario(str(shipped / "random-maneuvers-radar.yaml")), samples=60,
+           predictors=[radar])
+    ct.run(ct.load_scenario(str(shipped / "turn-30-noisy.yaml")), samples=60,
+           predictors=[gaussian])
+    return radar, gaussian
+
+
 def test_a_python_predictor_gets_the_radars_measurement_covariance(shipped):
     class Seen(ct.Predictor):
         def __init__(self):
@@ -369,11 +380,7 @@ def test_a_python_predictor_gets_the_radars_measurement_covariance(shipped):
         def step(self, t, z, valid, t_next):
             return z if valid else None
 
-    radar, gaussian = Seen(), Seen()
-    ct.run(ct.load_scenario(str(shipped / "random-maneuvers-radar.yaml")), samples=60,
-           predictors=[radar])
-    ct.run(ct.load_scenario(str(shipped / "turn-30-noisy.yaml")), samples=60,
-           predictors=[gaussian])
+    radar, gaussian = on_radar_and_gaussian(shipped, Seen)
     assert gaussian.given == []  # a sensor that states none tells none
     assert 40 <= len(radar.given) <= 60  # one per detection (p_D = 0.9)
     for R in radar.given:
@@ -397,3 +404,43 @@ def test_errors_drop_the_samples_before_first_scored_so_a_naive_rmse_is_the_tool
         everything = result.errors(imm["name"], entry["horizon"], scored_only=False)
         assert np.isnan(e[:entry["first_scored"]]).all()
         assert (~np.isnan(everything).any(axis=1)).sum() > len(rows)
+
+
+def test_a_python_predictor_gets_the_radars_raw_readings_with_its_site(shipped):
+    class Seen(ct.Predictor):
+        def __init__(self):
+            self.pairs, self.raw = [], None
+
+        def raw_reading(self, reading):
+            self.raw = reading
+
+        def step(self, t, z, valid, t_next):
+            if valid:
+                self.pairs.append((self.raw, np.array(z)))
+            self.raw = None
+            return z if valid else None
+
+    radar, gaussian = on_radar_and_gaussian(shipped, Seen)
+    assert all(r is None for r, _ in gaussian.pairs)  # a position sensor gives none
+    assert 40 <= len(radar.pairs) <= 60
+    for r, z in radar.pairs:
+        assert list(r["site"]) == [1500, -2500, 0]
+        assert r["range_sigma"] == 5 and r["range_rate_sigma"] == 0.5
+        assert abs(r["azimuth_sigma"] - 0.1 * np.pi / 180) < 1e-15
+        ce = np.cos(r["elevation"])
+        p = r["site"] + r["range"] * np.array(
+            [ce * np.cos(r["azimuth"]), ce * np.sin(r["azimuth"]), np.sin(r["elevation"])])
+        assert np.allclose(p, z, atol=1e-6)  # converted, the reading is the measurement
+        assert r["range_rate"] is not None
+
+
+def test_the_python_ukf_example_equals_the_built_in_cv_ukf():
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
+    sys.path.insert(0, str(examples))
+    import radar_ukf  # registers cv-ukf-py
+    result = ct.run(ct.load_scenario(str(examples / "far-radar-python.yaml")), samples=150)
+    py, built_in = (result.metrics["predictors"][i]["horizons"][0] for i in range(2))
+    assert py["against_truth"]["scored"] == built_in["against_truth"]["scored"] > 0
+    # The same arithmetic in another order: equal to rounding.
+    assert abs(py["against_truth"]["rmse_3d"] / built_in["against_truth"]["rmse_3d"] - 1) < 1e-9
+    assert abs(py["consistency"]["nees"] / built_in["consistency"]["nees"] - 1) < 1e-9
