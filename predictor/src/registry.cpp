@@ -19,7 +19,7 @@ ParameterInfo seed_parameter() {
   s.kind = ParameterKind::seed;
   s.range = Range::at_least(0);
   s.doc = "the predictor's random streams; default: derived from the run's seed and the "
-          "predictor's place in the list";
+          "predictor's name (its label, else its type)";
   s.default_value = 1.0;
   return s;
 }

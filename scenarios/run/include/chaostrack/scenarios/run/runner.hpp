@@ -134,7 +134,7 @@ void score_common_samples(RunResult &result);
 
 // The scenario with the seed, noise seeds and every predictor's seed made
 // explicit (a predictor's seed, unless given: predictor::predictor_seed of the
-// scenario's seed and its place in the list) and the sample count of a
+// scenario's seed and its name) and the sample count of a
 // shortened run; predictors' other defaults are filled in by run_scenario.
 Scenario resolve_seeds(const Scenario &scenario, const RunOptions &options = {});
 // The horizons scored, in samples (1 and the scenario's, ascending, each
