@@ -10,6 +10,7 @@
 
 #include "scenarios/file/scenario_error.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -185,6 +186,122 @@ metrics: {warmup: 20}
   EXPECT_LT(rmse(2), 0.8 * rmse(0));
   EXPECT_LT(std::abs(rmse(2) / rmse(1) - 1), 0.1);
   EXPECT_LT(rmse(3), 2 * rmse(1));
+}
+
+TEST(RadarFilter, BehindTheRadarAcrossPlusMinusPiTheAzimuthIsWrapped) {
+  // A target crossing the -x axis (azimuth +-pi) 2 km behind the radar: each
+  // filter (without the range rate, which the converted one cannot use) as
+  // close as at short range to the converted-measurement filter, which never
+  // sees an angle.
+  const auto sc = scenarios::parse_scenario(R"(name: behind
+source: {type: kinematic, process_noise: 0.3, position: [-2000, -1200, 300], velocity: [0, 20, 0]}
+sampling: {interval: 1, samples: 121}
+sensor:
+  radar: {site: [0, 0, 0], range_sigma: 5, azimuth_sigma: 0.05, elevation_sigma: 0.05,
+          range_rate_sigma: 0.5, covariance: true}
+predictors:
+  - {type: cv-ekf, label: converted, process_noise: 0.3, measurement: converted}
+  - {type: cv-ekf, process_noise: 0.3, range_rate: false}
+  - {type: cv-ukf, process_noise: 0.3, range_rate: false}
+  - {type: pf, process_noise: 0.3, particles: 4000, range_rate: false}
+metrics: {warmup: 10}
+)",
+                                            "s.yaml");
+  const auto r = scenarios::run_scenario(sc);
+  const double converted = r.predictors.at(0).next().against_truth.rmse_3d;
+  for (std::size_t i = 1; i < r.predictors.size(); ++i) {
+    const double rmse = r.predictors[i].next().against_truth.rmse_3d;
+    std::printf("1-step 3-D RMSE behind the radar: %-10s %.4f m (converted %.4f)\n",
+                r.predictors[i].name.c_str(), rmse, converted);
+    EXPECT_LT(std::abs(rmse / converted - 1), r.predictors[i].name == "pf" ? 0.1 : 0.05)
+        << r.predictors[i].name;
+  }
+}
+
+namespace {
+// A reading of position p, velocity v from the origin, noise-free, with the
+// sigmas of far_reading(); its range rate `extra` m/s above the true one.
+predictor::RawReading reading_of(const Eigen::Vector3d &p, const Eigen::Vector3d &v, double extra) {
+  predictor::RawReading r;
+  r.range = p.norm();
+  r.azimuth = std::atan2(p[1], p[0]);
+  r.elevation = std::atan2(p[2], std::hypot(p[0], p[1]));
+  r.range_rate = p.dot(v) / p.norm() + extra;
+  r.range_sigma = 5;
+  r.azimuth_sigma = r.elevation_sigma = 0.01;
+  r.range_rate_sigma = 0.1;
+  return r;
+}
+} // namespace
+
+TEST(RadarFilter, TheRangeRatePullsTheRadialVelocityToTheReadingsWithoutItItStays) {
+  // Two readings start the filter; the third reads a range rate 10 m/s above
+  // the truth with a 0.1 m/s sigma: the radial velocity moves more than half
+  // way to it where the range rate is used (EKF 9.9 m/s, UKF 6.8: its sigma
+  // points spread 30 m/s across, where the range rate bends), and by less
+  // than 1 m/s where it is not.
+  const Eigen::Vector3d v(0, 30, 0);
+  for (const auto update : {predictor::RadarUpdate::ekf, predictor::RadarUpdate::ukf})
+    for (const bool use : {true, false}) {
+      predictor::RadarFilterParameters p;
+      p.update = update;
+      p.range_rate = use;
+      predictor::RadarFilter f(p);
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d at = Eigen::Vector3d(3000, 0, 500) + k * v;
+        const auto r = reading_of(at, v, k == 2 ? 10.0 : 0.0);
+        ASSERT_TRUE(f.set_raw_reading(r));
+        f.step(k, predictor::converted_point(r).first, true, k + 1.0);
+      }
+      const Eigen::Vector3d at = Eigen::Vector3d(3000, 0, 500) + 2 * v;
+      const double radial = f.state().segment<3>(3).dot(at / at.norm()),
+                   truth = v.dot(at / at.norm());
+      std::printf("%s, range rate %s: radial velocity %+.3f m/s off\n",
+                  update == predictor::RadarUpdate::ekf ? "ekf" : "ukf", use ? "used" : "unused",
+                  radial - truth);
+      if (use)
+        EXPECT_GT(radial - truth, 5) << (update == predictor::RadarUpdate::ekf ? "ekf" : "ukf");
+      else
+        EXPECT_LT(std::abs(radial - truth), 1)
+            << (update == predictor::RadarUpdate::ekf ? "ekf" : "ukf");
+    }
+}
+
+TEST(RadarFilter, TheUnbiasedFilterWeighsItsPointByTheCovarianceAboutThePrediction) {
+  // The decorrelated filter's third update by hand: the prediction of the
+  // filtered state by F, Q of white-noise acceleration (Bar-Shalom 6.3.2),
+  // then the Kalman update on the unbiased point with R = the unbiased
+  // conversion's covariance about the predicted position (not the point).
+  predictor::RadarFilterParameters p;
+  p.measurement = predictor::RadarMeasurement::unbiased;
+  p.process_noise = 2;
+  predictor::RadarFilter f(p);
+  auto r = far_reading();
+  for (int k = 0; k < 2; ++k) {
+    r.azimuth = 0.7 + 0.001 * k;
+    ASSERT_TRUE(f.set_raw_reading(r));
+    f.step(k, predictor::unbiased_point(r), true, k + 1.0);
+  }
+  const Eigen::VectorXd x = f.state();
+  const Eigen::MatrixXd P = f.state_covariance();
+  Eigen::MatrixXd F = Eigen::MatrixXd::Identity(6, 6), Q = Eigen::MatrixXd::Zero(6, 6);
+  F.topRightCorner(3, 3) = Eigen::MatrixXd::Identity(3, 3); // dt = 1
+  for (int k = 0; k < 3; ++k) {                             // 4 [1/4 1/2; 1/2 1]
+    Q(k, k) = 1;
+    Q(k, 3 + k) = Q(3 + k, k) = 2;
+    Q(3 + k, 3 + k) = 4;
+  }
+  const Eigen::VectorXd xp = F * x;
+  const Eigen::MatrixXd Pp = F * P * F.transpose() + Q;
+  r.azimuth = 0.705;
+  const Eigen::Vector3d z = predictor::unbiased_point(r);
+  const Eigen::Matrix3d R = predictor::unbiased_covariance(r, xp.head<3>());
+  const Eigen::MatrixXd K = Pp.leftCols(3) * (Pp.topLeftCorner(3, 3) + R).inverse();
+  const Eigen::VectorXd expected = xp + K * (z - xp.head<3>());
+  ASSERT_TRUE(f.set_raw_reading(r));
+  f.step(2, z, true, 3);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(f.state()[i], expected[i], 1e-6 * (1 + std::abs(expected[i]))) << "state " << i;
 }
 
 TEST(RadarFilter, TheParticleFilterGivesTheSameBitsForTheSameSeedAndOthersForAnother) {

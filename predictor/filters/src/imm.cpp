@@ -284,13 +284,17 @@ const Eigen::VectorXd *ImmPredictor::estimate() const {
   return &estimate_;
 }
 
-bool ImmPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+bool ImmPredictor::accepts_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
   if (R.rows() != 3 || R.cols() != 3 || !R.allFinite())
     return false;
   const Eigen::Matrix3d symmetric = 0.5 * (R + R.transpose());
-  if (Eigen::LLT<Eigen::Matrix3d>(symmetric).info() != Eigen::Success)
-    return false; // not positive definite
-  next_R_ = symmetric;
+  return Eigen::LLT<Eigen::Matrix3d>(symmetric).info() == Eigen::Success; // positive definite
+}
+
+bool ImmPredictor::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  if (!accepts_measurement_covariance(R))
+    return false;
+  next_R_ = 0.5 * (R + R.transpose());
   return true;
 }
 

@@ -1,7 +1,5 @@
 #include "chaostrack/predictor/filters/particle_filter.hpp"
 
-#include "chaostrack/predictor/filters/radar_filter.hpp"
-
 #include <Eigen/Cholesky>
 
 #include <algorithm>
@@ -69,26 +67,17 @@ Counters ParticleFilter::counters() const {
 }
 
 bool ParticleFilter::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
-  if (R.rows() != 3 || R.cols() != 3 || !R.allFinite())
+  if (!accepts_measurement_covariance(R))
     return false;
-  next_R_ = R;
+  next_.R = R;
   return true;
 }
 
 bool ParticleFilter::set_raw_reading(const RawReading &reading) {
-  if (!weighable(reading))
+  if (!accepts_raw_reading(reading))
     return false;
-  next_raw_ = reading;
+  next_.raw = reading;
   return true;
-}
-
-std::pair<Eigen::Vector3d, Eigen::Matrix3d> ParticleFilter::point(const Eigen::Vector3d &z) const {
-  if (next_raw_)
-    return converted_point(*next_raw_);
-  const Eigen::Matrix3d R = next_R_ ? *next_R_
-                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() *
-                                                      p_.measurement_noise * p_.measurement_noise);
-  return {z, R};
 }
 
 std::pair<State, StateCov> ParticleFilter::moments() const {
@@ -111,8 +100,9 @@ void ParticleFilter::propagate(double dt) {
 
 void ParticleFilter::weigh(const Eigen::Vector3d &z) {
   const Eigen::Index n = x_.cols();
-  if (next_raw_) {
-    const RawReading &r = *next_raw_;
+  Eigen::VectorXd log_w = w_.array().log();
+  if (next_.raw) {
+    const RawReading &r = *next_.raw;
     const bool rr = uses_range_rate(r, p_.range_rate);
     for (Eigen::Index i = 0; i < n; ++i) {
       const RadarReading h = radar_reading(RadarState(x_.col(i)), r.site, rr);
@@ -124,23 +114,21 @@ void ParticleFilter::weigh(const Eigen::Vector3d &z) {
         const double ed = (*r.range_rate - h[3]) / *r.range_rate_sigma;
         d2 += ed * ed;
       }
-      log_w_[i] -= d2 / 2;
+      log_w[i] -= d2 / 2;
     }
   } else {
-    const auto [p, R] = point(z);
+    const auto [p, R] = next_.point(z, p_.measurement_noise);
     const Eigen::LLT<Eigen::Matrix3d> llt(R);
     if (llt.info() != Eigen::Success)
       throw std::runtime_error("pf: a measurement covariance that is not positive definite");
     for (Eigen::Index i = 0; i < n; ++i)
-      log_w_[i] -= llt.matrixL().solve(Eigen::Vector3d(p - x_.col(i).head<3>())).squaredNorm() / 2;
+      log_w[i] -= llt.matrixL().solve(Eigen::Vector3d(p - x_.col(i).head<3>())).squaredNorm() / 2;
   }
-  const double top = log_w_.maxCoeff();
+  const double top = log_w.maxCoeff();
   if (!std::isfinite(top))
     throw std::runtime_error("pf: every particle's weight is zero or not finite");
-  log_w_.array() -= top;
-  w_ = log_w_.array().exp();
+  w_ = (log_w.array() - top).exp();
   w_ /= w_.sum();
-  log_w_ = w_.array().log();
   ++updates_;
 }
 
@@ -172,7 +160,6 @@ void ParticleFilter::resample() {
     }
   }
   w_.setConstant(1.0 / n);
-  log_w_ = w_.array().log();
   ++resamples_;
 }
 
@@ -182,9 +169,8 @@ const Eigen::VectorXd *ParticleFilter::step(double t, const Eigen::Ref<const Eig
     valid = false;
   if (!initialised_) {
     if (valid)
-      first_.emplace_back(t, point(obs));
-    next_raw_.reset();
-    next_R_.reset();
+      first_.emplace_back(t, next_.point(obs, p_.measurement_noise));
+    next_.clear();
     if (first_.size() < 2)
       return nullptr;
     const auto [mean, P] = two_point_start(first_[0], first_[1], "pf");
@@ -200,11 +186,8 @@ const Eigen::VectorXd *ParticleFilter::step(double t, const Eigen::Ref<const Eig
       x_.col(i) = mean + llt.matrixL() * u;
     }
     w_ = Eigen::VectorXd::Constant(n, 1.0 / static_cast<double>(n));
-    log_w_ = w_.array().log();
-    t_ = first_[1].first;
-    initialised_ = true;
+    initialised_ = true; // at the second point's time, t
     first_.clear();
-    propagate(t - t_);
   } else {
     propagate(t - t_);
     if (valid) {
@@ -212,8 +195,7 @@ const Eigen::VectorXd *ParticleFilter::step(double t, const Eigen::Ref<const Eig
       resample();
     } else
       ++coasts_;
-    next_raw_.reset();
-    next_R_.reset();
+    next_.clear();
   }
   t_ = t;
   dt_next_ = t_next - t_;

@@ -18,6 +18,33 @@ using ReadingCov = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4
 
 double wrapped(double angle) { return std::remainder(angle, 2 * M_PI); }
 
+// The 2n + 1 points of the scaled unscented transform of (x, P) (Julier
+// 2002), x + sqrt(n + lambda) L and x - sqrt(n + lambda) L, L L^T = P, and
+// their weights: the central point's for the mean and the covariance, and
+// every other point's.
+struct SigmaPoints {
+  Sigmas X;
+  double wm0, wc0, wi;
+};
+SigmaPoints sigma_points(const RadarState &x, const RadarStateCov &P,
+                         const RadarFilterParameters &p, const char *who) {
+  const auto n = static_cast<int>(x.size());
+  const double lambda = p.alpha * p.alpha * (n + p.kappa) - n;
+  const Eigen::LLT<RadarStateCov> llt(P);
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error(fmt::format("{}: the state covariance is not positive definite", who));
+  const RadarStateCov L = llt.matrixL();
+  const double c = std::sqrt(n + lambda), wm0 = lambda / (n + lambda);
+  SigmaPoints sp{Sigmas(n, 2 * n + 1), wm0, wm0 + 1 - p.alpha * p.alpha + p.beta,
+                 1 / (2 * (n + lambda))};
+  sp.X.col(0) = x;
+  for (int i = 0; i < n; ++i) {
+    sp.X.col(1 + i) = x + c * L.col(i);
+    sp.X.col(1 + n + i) = x - c * L.col(i);
+  }
+  return sp;
+}
+
 const char *name_of(RadarMeasurement m) {
   return m == RadarMeasurement::polar       ? "polar"
          : m == RadarMeasurement::converted ? "converted"
@@ -97,31 +124,25 @@ bool RadarFilter::takes_raw_readings() const {
 }
 
 bool RadarFilter::set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) {
-  if (R.rows() != 3 || R.cols() != 3 || !R.allFinite())
+  if (!accepts_measurement_covariance(R))
     return false;
-  next_R_ = R;
+  next_.R = R;
   return true;
 }
 
 bool RadarFilter::set_raw_reading(const RawReading &reading) {
-  if (!takes_raw_readings() || !weighable(reading))
-    return false;
-  next_raw_ = reading;
+  if (!accepts_raw_reading(reading))
+    return false; // a noise-free reading has no likelihood to weigh: take the point
+  next_.raw = reading;
   return true;
 }
 
 std::pair<Eigen::Vector3d, Eigen::Matrix3d> RadarFilter::point(const Eigen::Vector3d &z) const {
-  if (next_raw_) {
-    if (p_.measurement != RadarMeasurement::unbiased)
-      return converted_point(*next_raw_);
-    const Eigen::Vector3d u = unbiased_point(*next_raw_);
-    // Before the filter has a prediction, the covariance about the point itself.
-    return {u, unbiased_covariance(*next_raw_, initialised_ ? Eigen::Vector3d(x_.head<3>()) : u)};
-  }
-  const Eigen::Matrix3d R = next_R_ ? *next_R_
-                                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() *
-                                                      p_.measurement_noise * p_.measurement_noise);
-  return {z, R};
+  if (!next_.raw || p_.measurement != RadarMeasurement::unbiased)
+    return next_.point(z, p_.measurement_noise);
+  const Eigen::Vector3d u = unbiased_point(*next_.raw);
+  // Before the filter has a prediction, the covariance about the point itself.
+  return {u, unbiased_covariance(*next_.raw, initialised_ ? Eigen::Vector3d(x_.head<3>()) : u)};
 }
 
 void RadarFilter::predict(RadarState &x, RadarStateCov &P, double dt) const {
@@ -135,20 +156,12 @@ void RadarFilter::predict(RadarState &x, RadarStateCov &P, double dt) const {
     return;
   }
   // The coordinated turn through sigma points.
+  SigmaPoints sp = sigma_points(x, P, p_, "ct-ukf");
   const int n = n_;
-  const double lambda = p_.alpha * p_.alpha * (n + p_.kappa) - n;
-  const Eigen::LLT<RadarStateCov> llt(P);
-  if (llt.info() != Eigen::Success)
-    throw std::runtime_error("ct-ukf: the state covariance is not positive definite");
-  const RadarStateCov L = llt.matrixL();
-  const double c = std::sqrt(n + lambda), wm0 = lambda / (n + lambda),
-               wc0 = wm0 + 1 - p_.alpha * p_.alpha + p_.beta, wi = 1 / (2 * (n + lambda));
-  Sigmas X(n, 2 * n + 1);
-  X.col(0) = motion_step(p_.motion, x, dt);
-  for (int i = 0; i < n; ++i) {
-    X.col(1 + i) = motion_step(p_.motion, x + c * L.col(i), dt);
-    X.col(1 + n + i) = motion_step(p_.motion, x - c * L.col(i), dt);
-  }
+  for (int i = 0; i <= 2 * n; ++i)
+    sp.X.col(i) = motion_step(p_.motion, sp.X.col(i), dt);
+  const Sigmas &X = sp.X;
+  const double wm0 = sp.wm0, wc0 = sp.wc0, wi = sp.wi;
   RadarState mean = wm0 * X.col(0);
   for (int i = 1; i <= 2 * n; ++i)
     mean += wi * X.col(i);
@@ -184,19 +197,9 @@ void RadarFilter::update_polar(const RawReading &r) {
     S = H * cross + R;
   } else {
     const int n = n_;
-    const double lambda = p_.alpha * p_.alpha * (n + p_.kappa) - n;
-    const Eigen::LLT<RadarStateCov> llt(P_);
-    if (llt.info() != Eigen::Success)
-      throw std::runtime_error("ukf: the state covariance is not positive definite");
-    const RadarStateCov L = llt.matrixL();
-    const double c = std::sqrt(n + lambda), wm0 = lambda / (n + lambda),
-                 wc0 = wm0 + 1 - p_.alpha * p_.alpha + p_.beta, wi = 1 / (2 * (n + lambda));
-    Sigmas X(n, 2 * n + 1);
-    X.col(0) = x_;
-    for (int i = 0; i < n; ++i) {
-      X.col(1 + i) = x_ + c * L.col(i);
-      X.col(1 + n + i) = x_ - c * L.col(i);
-    }
+    const SigmaPoints sp = sigma_points(x_, P_, p_, "ukf");
+    const Sigmas &X = sp.X;
+    const double wm0 = sp.wm0, wc0 = sp.wc0, wi = sp.wi;
     SigmaReadings Z(m, 2 * n + 1);
     for (int i = 0; i <= 2 * n; ++i)
       Z.col(i) = radar_reading(X.col(i), r.site, rr);
@@ -255,8 +258,7 @@ const Eigen::VectorXd *RadarFilter::step(double t, const Eigen::Ref<const Eigen:
   if (!initialised_) {
     if (valid)
       first_.emplace_back(t, point(obs));
-    next_raw_.reset();
-    next_R_.reset();
+    next_.clear();
     if (first_.size() < 2)
       return nullptr;
     const auto [x0, P0] = two_point_start(first_[0], first_[1], "radar filter");
@@ -269,23 +271,20 @@ const Eigen::VectorXd *RadarFilter::step(double t, const Eigen::Ref<const Eigen:
       P_.block<3, 3>(6, 6) = P_.block<3, 3>(3, 3) / (dt * dt);
     if (p_.motion == MotionModel::ct)
       P_(6, 6) = p_.initial_turn_rate_std * p_.initial_turn_rate_std;
-    t_ = first_[1].first;
+    t_ = t; // the second point's time
     initialised_ = true;
     first_.clear();
-    predict(x_, P_, t - t_);
-    t_ = t;
   } else {
     predict(x_, P_, t - t_);
     t_ = t;
-    if (valid && next_raw_ && p_.measurement == RadarMeasurement::polar)
-      update_polar(*next_raw_);
+    if (valid && next_.raw && p_.measurement == RadarMeasurement::polar)
+      update_polar(*next_.raw);
     else if (valid) {
       const auto [z, R] = point(obs);
       update_point(z, R);
     } else
       ++coasts_;
-    next_raw_.reset();
-    next_R_.reset();
+    next_.clear();
   }
   if (!x_.allFinite() || !P_.allFinite())
     throw std::runtime_error("radar filter: the state turned non-finite");

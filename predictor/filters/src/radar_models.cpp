@@ -185,6 +185,17 @@ Eigen::Matrix3d unbiased_covariance(const RawReading &r, const Eigen::Vector3d &
   return M - d * d.transpose();
 }
 
+bool PendingMeasurement::accepts(const Eigen::Ref<const Eigen::MatrixXd> &R) {
+  return R.rows() == 3 && R.cols() == 3 && R.allFinite();
+}
+
+std::pair<Eigen::Vector3d, Eigen::Matrix3d> PendingMeasurement::point(const Eigen::Vector3d &z,
+                                                                      double noise) const {
+  if (raw)
+    return converted_point(*raw);
+  return {z, R ? *R : Eigen::Matrix3d(Eigen::Matrix3d::Identity() * noise * noise)};
+}
+
 bool weighable(const RawReading &r) {
   const bool finite = std::isfinite(r.range) && std::isfinite(r.azimuth) &&
                       std::isfinite(r.elevation) && r.site.allFinite();

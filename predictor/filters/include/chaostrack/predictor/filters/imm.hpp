@@ -62,6 +62,9 @@ public:
   // The next update's R (3 x 3, positive definite) instead of
   // measurement_noise^2 I; the initialisation keeps measurement_noise.
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override;
+  // Whether set_measurement_covariance would take R (for re-filtering, without a copy).
+  static bool accepts_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R);
+  bool accepts_raw_reading(const RawReading &) const { return false; }
 
   // Mode probabilities (CV, CT[, CA]) after the last step.
   const std::vector<double> &mode_probabilities() const { return mu_; }

@@ -11,6 +11,7 @@
 // prediction and covariance are the particles' weighted mean and covariance,
 // carried ahead by the model (exact for its linear model). Started from its
 // first two measurements as the radar filters are, drawn from that Gaussian.
+#include "chaostrack/predictor/filters/radar_filter.hpp"
 #include "chaostrack/predictor/parameter_table.hpp"
 #include "chaostrack/predictor/predictor.hpp"
 
@@ -51,6 +52,11 @@ public:
   bool takes_raw_readings() const override { return true; }
   bool set_raw_reading(const RawReading &reading) override;
   const Eigen::VectorXd *estimate() const override;
+  // Whether the setters above would take these (for re-filtering, without a copy).
+  bool accepts_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) const {
+    return PendingMeasurement::accepts(R);
+  }
+  bool accepts_raw_reading(const RawReading &reading) const { return weighable(reading); }
 
   const Particles &particles() const { return x_; }
   const Eigen::VectorXd &weights() const { return w_; }
@@ -61,7 +67,6 @@ private:
   void propagate(double dt);
   void weigh(const Eigen::Vector3d &z);
   void resample();
-  std::pair<Eigen::Vector3d, Eigen::Matrix3d> point(const Eigen::Vector3d &z) const;
 
   ParticleFilterParameters p_;
   std::mt19937_64 rng_;
@@ -69,10 +74,9 @@ private:
   bool initialised_ = false;
   double t_ = 0, dt_next_ = 0;
   Particles x_;
-  Eigen::VectorXd w_, log_w_;
-  std::optional<RawReading> next_raw_;
-  std::optional<Eigen::Matrix3d> next_R_;
-  std::vector<std::pair<double, std::pair<Eigen::Vector3d, Eigen::Matrix3d>>> first_;
+  Eigen::VectorXd w_;
+  PendingMeasurement next_;
+  std::vector<TimedPoint> first_;
   long updates_ = 0, resamples_ = 0, coasts_ = 0;
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);
   Eigen::MatrixXd covariance_ = Eigen::MatrixXd::Zero(3, 3);

@@ -90,6 +90,22 @@ bool weighable(const RawReading &r);
 // Whether the reading's range rate is to be used.
 bool uses_range_rate(const RawReading &r, bool wanted);
 
+// What a radar filter is told of its next measurement before its step: the
+// sensor's covariance of the point and the radar's own reading.
+struct PendingMeasurement {
+  std::optional<RawReading> raw;
+  std::optional<Eigen::Matrix3d> R;
+  // A covariance a filter can use: 3 x 3 and finite.
+  static bool accepts(const Eigen::Ref<const Eigen::MatrixXd> &R);
+  // The raw reading converted with its linearised covariance, else `z` with
+  // the sensor's covariance, else `noise`^2 I.
+  std::pair<Eigen::Vector3d, Eigen::Matrix3d> point(const Eigen::Vector3d &z, double noise) const;
+  void clear() {
+    raw.reset();
+    R.reset();
+  }
+};
+
 // A measured point: time, position and its covariance.
 using TimedPoint = std::pair<double, std::pair<Eigen::Vector3d, Eigen::Matrix3d>>;
 // The constant-velocity start [p v] from two points: the second's position,
@@ -131,6 +147,13 @@ public:
   bool takes_raw_readings() const override;
   bool set_raw_reading(const RawReading &reading) override;
   const Eigen::VectorXd *estimate() const override;
+  // Whether the setters above would take these (for re-filtering, without a copy).
+  bool accepts_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) const {
+    return PendingMeasurement::accepts(R);
+  }
+  bool accepts_raw_reading(const RawReading &reading) const {
+    return takes_raw_readings() && weighable(reading);
+  }
 
   const RadarState &state() const { return x_; }
   const RadarStateCov &state_covariance() const { return P_; }
@@ -149,8 +172,7 @@ private:
   double t_ = 0, dt_next_ = 0;
   RadarState x_;
   RadarStateCov P_;
-  std::optional<RawReading> next_raw_;
-  std::optional<Eigen::Matrix3d> next_R_;
+  PendingMeasurement next_;
   std::vector<TimedPoint> first_;
   long polar_updates_ = 0, converted_updates_ = 0, coasts_ = 0;
   Eigen::VectorXd prediction_ = Eigen::VectorXd::Zero(3);

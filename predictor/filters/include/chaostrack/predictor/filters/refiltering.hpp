@@ -145,9 +145,10 @@ public:
     }
     return true;
   }
+  // Whether the filter takes them is asked of it (accepts_*), not of a copy:
+  // it is told them only when it steps.
   bool set_measurement_covariance(const Eigen::Ref<const Eigen::MatrixXd> &R) override {
-    Filter probe = filter_;
-    if (!probe.set_measurement_covariance(R))
+    if (!filter_.accepts_measurement_covariance(R))
       return false;
     next_covariance_ = R;
     return true;
@@ -162,8 +163,7 @@ public:
   // Raw readings, kept with their step for a re-run as covariances are.
   bool takes_raw_readings() const override { return filter_.takes_raw_readings(); }
   bool set_raw_reading(const RawReading &reading) override {
-    Filter probe = filter_;
-    if (!probe.set_raw_reading(reading))
+    if (!filter_.accepts_raw_reading(reading))
       return false;
     next_raw_ = reading;
     return true;
