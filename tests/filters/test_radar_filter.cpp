@@ -189,12 +189,13 @@ metrics: {warmup: 20}
 }
 
 TEST(RadarFilter, BehindTheRadarAcrossPlusMinusPiTheAzimuthIsWrapped) {
-  // A target crossing the -x axis (azimuth +-pi) 2 km behind the radar: each
+  // A target flying out along the -x axis (azimuth +-pi) 2-4 km behind the
+  // radar, its readings on either side of +-pi at random: each
   // filter (without the range rate, which the converted one cannot use) as
   // close as at short range to the converted-measurement filter, which never
   // sees an angle.
   const auto sc = scenarios::parse_scenario(R"(name: behind
-source: {type: kinematic, process_noise: 0.3, position: [-2000, -1200, 300], velocity: [0, 20, 0]}
+source: {type: kinematic, process_noise: 0, position: [-2000, 0, 300], velocity: [-15, 0, 0]}
 sampling: {interval: 1, samples: 121}
 sensor:
   radar: {site: [0, 0, 0], range_sigma: 5, azimuth_sigma: 0.05, elevation_sigma: 0.05,
