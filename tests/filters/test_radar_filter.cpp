@@ -305,6 +305,41 @@ TEST(RadarFilter, TheUnbiasedFilterWeighsItsPointByTheCovarianceAboutThePredicti
     EXPECT_NEAR(f.state()[i], expected[i], 1e-6 * (1 + std::abs(expected[i]))) << "state " << i;
 }
 
+TEST(RadarFilter, AnAzimuthAFullTurnAroundIsTheSameReading) {
+  // A radar that reports azimuths in [0, 2 pi) rather than (-pi, pi]: every
+  // filter's estimate is the same, to rounding, with each azimuth + 2 pi.
+  using predictor::Predictor;
+  const auto make = [](int which) -> std::unique_ptr<Predictor> {
+    if (which == 2) {
+      predictor::ParticleFilterParameters p;
+      p.particles = 500;
+      return std::make_unique<predictor::ParticleFilter>(p);
+    }
+    predictor::RadarFilterParameters p;
+    p.update = which == 0 ? predictor::RadarUpdate::ekf : predictor::RadarUpdate::ukf;
+    return std::make_unique<predictor::RadarFilter>(p);
+  };
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  for (int which = 0; which < 3; ++which) {
+    auto plain = make(which), turned = make(which);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d at(-2000 + 10.0 * k, 30.0 * k, 400);
+      auto r = reading_of(at, Eigen::Vector3d(10, 30, 0), 0.3 * n(rng));
+      r.azimuth += 0.01 * n(rng);
+      const Eigen::Vector3d z = predictor::converted_point(r).first;
+      ASSERT_TRUE(plain->set_raw_reading(r));
+      plain->step(k, z, true, k + 1.0);
+      r.azimuth += 2 * M_PI;
+      ASSERT_TRUE(turned->set_raw_reading(r));
+      turned->step(k, z, true, k + 1.0);
+    }
+    ASSERT_NE(plain->estimate(), nullptr);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR((*plain->estimate())[a], (*turned->estimate())[a], 1e-6) << which << ", " << a;
+  }
+}
+
 TEST(RadarFilter, TheParticleFilterGivesTheSameBitsForTheSameSeedAndOthersForAnother) {
   const auto run = [](const std::string &seed) {
     return scenarios::run_scenario(scenarios::parse_scenario(
