@@ -3,6 +3,7 @@
 // in order (each at its own time) the measurements that have arrived by then.
 #include "chaostrack/predictor/filters/imm.hpp"
 #include "chaostrack/predictor/filters/kalman.hpp"
+#include "chaostrack/predictor/filters/radar_filter.hpp"
 #include "chaostrack/predictor/filters/refiltering.hpp"
 #include "chaostrack/predictor/filters/singer.hpp"
 
@@ -194,4 +195,25 @@ TEST(Refiltering, RefusesAMeasuredSampleAndOneOlderThanKept) {
   RefilteredScalar<ConstantVelocityKalman> g{ConstantVelocityKalman()};
   g.step(0, std::nullopt, 1);
   EXPECT_FALSE(g.insert(0.0, 1.0));
+}
+
+TEST(Refiltering, DeclinesWhatItsFilterWouldDeclineWithoutTellingIt) {
+  // The IMM takes a positive definite 3 x 3 covariance only; a radar filter
+  // on converted points takes no raw reading, a polar one no noise-free one.
+  RefilteredPredictor<ImmPredictor> imm{ImmPredictor()};
+  EXPECT_TRUE(imm.set_measurement_covariance(Eigen::Matrix3d::Identity()));
+  EXPECT_FALSE(imm.set_measurement_covariance(Eigen::Matrix3d(-Eigen::Matrix3d::Identity())));
+  EXPECT_FALSE(imm.set_measurement_covariance(Eigen::Matrix2d::Identity()));
+  RawReading r;
+  r.range = 1000;
+  r.range_sigma = 5;
+  r.azimuth_sigma = r.elevation_sigma = 0.01;
+  RadarFilterParameters converted;
+  converted.measurement = RadarMeasurement::converted;
+  RefilteredPredictor<RadarFilter> to_points{RadarFilter(converted)}, polar{RadarFilter()};
+  EXPECT_FALSE(to_points.set_raw_reading(r));
+  EXPECT_TRUE(polar.set_raw_reading(r));
+  r.azimuth_sigma = 0;
+  EXPECT_FALSE(polar.set_raw_reading(r));
+  EXPECT_FALSE(polar.set_measurement_covariance(Eigen::Matrix2d::Identity()));
 }
