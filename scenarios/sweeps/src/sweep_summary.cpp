@@ -432,6 +432,23 @@ SweepSummary summarise_sweep(const Sweep &sweep, const std::vector<CaseResult> &
 
 namespace {
 
+// A markdown table's header: the leading columns, one per sigma of `points`,
+// then the trailing ones, and the rule beneath.
+std::string sigma_header(const std::vector<std::string> &lead,
+                         const std::vector<SweepPoint> &points,
+                         const std::vector<std::string> &trail = {}) {
+  std::string md = "|", rule = "\n|";
+  for (const auto &l : lead)
+    md += fmt::format(" {} |", l);
+  for (const auto &p : points)
+    md += fmt::format(" sigma {:g} |", p.sigma);
+  for (const auto &t : trail)
+    md += fmt::format(" {} |", t);
+  for (std::size_t i = 0; i < lead.size() + points.size() + trail.size(); ++i)
+    rule += "---|";
+  return md + rule + "\n";
+}
+
 // Beyond the next sample: per scenario setting and horizon > 1, the median
 // 3-D RMSE; where a covariance exists, the median NEES and 95 % coverage.
 std::string horizons_markdown(const SweepSummary &s) {
@@ -459,15 +476,9 @@ std::string horizons_markdown(const SweepSummary &s) {
     md += fmt::format("\n### {}: by horizon (samples)\n\nMedian 3-D RMSE (m) over the seeds "
                       "[10 %, 90 %]; NEES of a predictor's own covariance and coverage of the 95 % "
                       "region, with the region's mean semi-axis (medians), where there is "
-                      "one.\n\n| predictor | horizon |",
+                      "one.\n\n",
                       title);
-    const auto &sigmas = curves.front()->points;
-    for (const auto &p : sigmas)
-      md += fmt::format(" sigma {:g} |", p.sigma);
-    md += "\n|---|---|";
-    for (std::size_t i = 0; i < sigmas.size(); ++i)
-      md += "---|";
-    md += "\n";
+    md += sigma_header({"predictor", "horizon"}, curves.front()->points);
     for (const auto *c : curves)
       for (int h : horizons) {
         md += fmt::format("| {} | {} |", c->predictor, h);
@@ -597,13 +608,7 @@ std::string tracking_markdown(const SweepSummary &s) {
   for (const auto &c : s.curves) {
     const std::string title = c.scenario + setting_name(c);
     if (title != last) {
-      md += fmt::format("\n| {} |", title);
-      for (const auto &p : c.points)
-        md += fmt::format(" sigma {:g} |", p.sigma);
-      md += "\n|---|";
-      for (std::size_t i = 0; i < c.points.size(); ++i)
-        md += "---|";
-      md += "\n";
+      md += "\n" + sigma_header({title}, c.points);
       last = title;
     }
     md += fmt::format("| {} |", c.predictor);
@@ -669,13 +674,8 @@ std::string sweep_summary_markdown(const SweepSummary &s) {
   for (const auto &c : s.curves) {
     const std::string title = c.scenario + setting_name(c);
     if (title != last) {
-      md += fmt::format("\n### {}\n\n| predictor |", title);
-      for (const auto &p : c.points)
-        md += fmt::format(" sigma {:g} |", p.sigma);
-      md += " breaks down at |\n|---|";
-      for (std::size_t i = 0; i <= c.points.size(); ++i)
-        md += "---|";
-      md += "\n";
+      md += fmt::format("\n### {}\n\n", title) +
+            sigma_header({"predictor"}, c.points, {"breaks down at"});
       last = title;
     }
     md += fmt::format("| {} |", c.predictor);
