@@ -148,7 +148,7 @@ TEST(RadarFilter, AtShortRangeEkfUkfConvertedAndUnbiasedAgreeWithin2PercentParti
   for (std::size_t i = 0; i < r.predictors.size(); ++i) {
     const double rmse = r.predictors[i].next().against_truth.rmse_3d;
     std::printf("1-step 3-D RMSE: %-10s %.4f m\n", r.predictors[i].name.c_str(), rmse);
-    // The particles' own sampling noise costs a few per cent (5.5 % with 4000).
+    // The particles' own sampling noise costs a few per cent (3.1 % with 4000).
     EXPECT_LT(std::abs(rmse / converted - 1), r.predictors[i].name == "pf" ? 0.1 : 0.02)
         << r.predictors[i].name;
   }

@@ -73,15 +73,18 @@ void register_filters(PredictorRegistry &registry) {
                                return std::make_unique<RefilteredScalar<SingerFilter>>(
                                    SingerFilter(s, SingerFilter::Model::current_statistical));
                              }));
+  const auto three_axes = [](const std::string &name, int axes) {
+    if (axes != 3)
+      throw std::invalid_argument(
+          fmt::format("predictor '{}' needs 3 axes (x, y, z), the source has {}", name, axes));
+  };
   registry.add(
       whole_type("imm",
                  "IMM of constant velocity, the coordinated turn and optionally constant "
                  "acceleration (3 axes)",
                  ImmParameters::parameters(),
-                 [](const ImmParameters &m, int axes) -> std::unique_ptr<Predictor> {
-                   if (axes != 3)
-                     throw std::invalid_argument(fmt::format(
-                         "predictor 'imm' needs 3 axes (x, y, z), the source has {}", axes));
+                 [three_axes](const ImmParameters &m, int axes) -> std::unique_ptr<Predictor> {
+                   three_axes("imm", axes);
                    return std::make_unique<RefilteredPredictor<ImmPredictor>>(ImmPredictor(m));
                  }));
   // The filters on a radar's own readings: three motion models x EKF, UKF.
@@ -89,11 +92,6 @@ void register_filters(PredictorRegistry &registry) {
     const auto it = p.values().find("measurement");
     const auto *v = it == p.values().end() ? nullptr : std::get_if<std::string>(&it->second);
     return !v || *v != "converted";
-  };
-  const auto three_axes = [](const std::string &name, int axes) {
-    if (axes != 3)
-      throw std::invalid_argument(
-          fmt::format("predictor '{}' needs 3 axes (x, y, z), the source has {}", name, axes));
   };
   for (const auto update : {RadarUpdate::ekf, RadarUpdate::ukf})
     for (const auto motion : {MotionModel::cv, MotionModel::ca, MotionModel::ct}) {
